@@ -1,12 +1,17 @@
 """Load benchmark of the camber service on loopback (not a test).
 
 Starts ``camber-service`` on a free loopback port (or targets ``--url``, loopback only), POSTs
-a 160-point NACA 4412 to ``/v1/camber`` from 1, 4, 8 and 16 concurrent clients for a bounded
-time each, and prints requests/s, p50 and p99 latency, and the throughput as a fraction of the
-compute limit: workers / median in-process ``core.extract_camber`` time, measured again
-before each level.
+a 160-point NACA 4412 to ``/v1/camber`` from 1, 4, 8 and 16 concurrent clients, and prints
+requests/s, p50 and p99 latency, and the throughput as a fraction of the compute limit:
+workers / median in-process ``core.extract_camber`` time (this process given the workers'
+heap settings, so that the limit is as high as this process can make it).
 
-    .venv/bin/python bench/load.py [--url http://127.0.0.1:8000] [--duration 5]
+The speed of a shared VM drifts by tens of per cent within seconds, so a limit measured once
+before a level says little about the level. Each level alternates short load windows with
+short samplings of the in-process compute time, and both the rate and the limit are taken
+over the same windows.
+
+    .venv/bin/python bench/load.py [--url http://127.0.0.1:8000] [--duration 12]
 """
 
 from __future__ import annotations
@@ -29,16 +34,18 @@ import uvloop
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core
+from service.heap import keep_heap
 from tests.service.helpers import camber_service
 
 
 @dataclass
 class Level:
-    """What the clients of one concurrency level saw."""
+    """What the clients of one concurrency level saw, over all its windows."""
 
     concurrency: int
-    elapsed_s: float = 0.0
-    latencies_s: list[float] = field(default_factory=list)  # successful requests only
+    elapsed_s: float = 0.0  # load windows only
+    latencies_s: list[float] = field(default_factory=list)  # requests answered 200 in time
+    compute_s: list[float] = field(default_factory=list)  # in-process samples between windows
     rejected: int = 0  # 503: overloaded or worker lost
     failed: int = 0  # any other status or transport error
 
@@ -49,16 +56,18 @@ class Level:
     def rate(self) -> float:
         return len(self.latencies_s) / self.elapsed_s
 
+    def limit(self, workers: int) -> float:
+        return workers / statistics.median(self.compute_s)
 
-def compute_time_s(points: np.ndarray, runs: int) -> float:
-    """Median wall time of ``core.extract_camber`` in this process, after a warm-up."""
-    core.extract_camber(points)
+
+def compute_times_s(points: np.ndarray, runs: int) -> list[float]:
+    """Wall times of ``runs`` calls of ``core.extract_camber`` in this process."""
     times = []
     for _ in range(runs):
         started = time.perf_counter()
         core.extract_camber(points)
         times.append(time.perf_counter() - started)
-    return statistics.median(times)
+    return times
 
 
 def loopback(url: str) -> str:
@@ -98,32 +107,36 @@ async def read_response(reader: asyncio.StreamReader) -> tuple[int, dict[str, st
     return int(status_line.split()[1]), headers
 
 
-async def run_level(url: str, request: bytes, concurrency: int, duration_s: float) -> Level:
-    """``concurrency`` clients, each on its own keep-alive connection, posting back to back
-    until ``duration_s`` is over.
+async def run_window(url: str, request: bytes, level: Level, duration_s: float) -> None:
+    """``level.concurrency`` clients, each on its own keep-alive connection, posting back to
+    back for ``duration_s``; only the answers that arrive within it count, so the rate is
+    the steady one, without the drain of the last requests.
 
     A minimal client on raw streams: the load generator shares the machine with the server,
     and a full HTTP client library would take a good part of a core from it.
     """
-    level = Level(concurrency)
     parts = urlsplit(url)
-    deadline = time.perf_counter() + duration_s
+    connections = await asyncio.gather(*(
+        asyncio.open_connection(parts.hostname, parts.port) for _ in range(level.concurrency)))
+    started = time.perf_counter()
+    deadline = started + duration_s
 
-    async def one_client() -> None:
-        reader, writer = await asyncio.open_connection(parts.hostname, parts.port)
+    async def one_client(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         try:
-            while (started := time.perf_counter()) < deadline:
+            while (sent := time.perf_counter()) < deadline:
                 writer.write(request)
                 try:
                     status, headers = await read_response(reader)
                 except (asyncio.IncompleteReadError, ConnectionError):
                     level.failed += 1
                     return
+                answered = time.perf_counter()
                 if status == 200:
-                    level.latencies_s.append(time.perf_counter() - started)
+                    if answered <= deadline:
+                        level.latencies_s.append(answered - sent)
                 elif status == 503:
                     level.rejected += 1
-                    # Honour Retry-After, but never past the end of this level.
+                    # Honour Retry-After, but never past the end of this window.
                     wait = float(headers.get("retry-after", "1"))
                     await asyncio.sleep(max(0.0, min(wait, deadline - time.perf_counter())))
                 else:
@@ -131,9 +144,18 @@ async def run_level(url: str, request: bytes, concurrency: int, duration_s: floa
         finally:
             writer.close()
 
-    started = time.perf_counter()
-    await asyncio.gather(*(one_client() for _ in range(concurrency)))
-    level.elapsed_s = time.perf_counter() - started
+    await asyncio.gather(*(one_client(*connection) for connection in connections))
+    level.elapsed_s += duration_s
+
+
+async def run_level(url: str, request: bytes, points: np.ndarray, concurrency: int,
+                    duration_s: float, window_s: float, runs: int) -> Level:
+    """Load windows of ``window_s`` until ``duration_s`` of load, each preceded by ``runs``
+    in-process compute timings (the server idle meanwhile)."""
+    level = Level(concurrency)
+    while level.elapsed_s < duration_s - 1e-9:
+        level.compute_s += compute_times_s(points, runs)
+        await run_window(url, request, level, min(window_s, duration_s - level.elapsed_s))
     return level
 
 
@@ -143,32 +165,40 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--workers", type=int, default=2,
                         help="pool size of the started server, and the cores of the compute "
                         "limit (default 2)")
-    parser.add_argument("--duration", type=float, default=5.0,
-                        help="seconds per concurrency level (default 5)")
+    parser.add_argument("--duration", type=float, default=12.0,
+                        help="seconds of load per concurrency level (default 12)")
+    parser.add_argument("--window", type=float, default=1.5,
+                        help="seconds per load window (default 1.5)")
     parser.add_argument("--concurrency", type=int, nargs="+", default=[1, 4, 8, 16])
-    parser.add_argument("--runs", type=int, default=50,
-                        help="in-process compute timings for the median (default 50)")
+    parser.add_argument("--runs", type=int, default=30,
+                        help="in-process compute timings before each window (default 30)")
     args = parser.parse_args(argv)
-    if args.duration <= 0 or args.duration > 600:
-        parser.error("--duration must be in (0, 600] seconds")
+    if not 0 < args.duration <= 600 or not 0 < args.window <= args.duration:
+        parser.error("need 0 < --window <= --duration <= 600 seconds")
 
     points = core.naca("4412", 160)
     body = orjson.dumps({"points": points.tolist()})
+    # The in-process reference gets the workers' allocator settings: the limit is then the
+    # fastest this process computes, never one inflated by page faults.
+    keep_heap()
+    core.extract_camber(points)  # warm-up: imports, caches
     server = (local_server(args.workers, max(args.concurrency)) if args.url is None
               else nullcontext(loopback(args.url)))
     with server as url:
-        print(f"target {url}, {args.duration:g} s per level; the compute limit is measured "
-              f"again just before each level ({args.workers} cores / median in-process "
-              "time), as this machine's speed drifts")
-        print(f"{'clients':>7} {'req/s':>8} {'p50 ms':>8} {'p99 ms':>8} {'limit':>7} "
-              f"{'of limit':>9} {'503s':>6} {'errors':>6}")
+        print(f"target {url}; per level {args.duration:g} s of load in {args.window:g} s "
+              f"windows, each after {args.runs} in-process compute timings; limit = "
+              f"{args.workers} cores / their median")
+        print(f"{'clients':>7} {'req/s':>8} {'p50 ms':>8} {'p99 ms':>8} {'compute':>8} "
+              f"{'limit':>7} {'of limit':>9} {'503s':>6} {'errors':>6}")
         request = http_post(url, "/v1/camber", body)
         for concurrency in args.concurrency:
-            limit = args.workers / compute_time_s(points, args.runs)
-            level = uvloop.run(run_level(url, request, concurrency, args.duration))
+            level = uvloop.run(run_level(url, request, points, concurrency, args.duration,
+                                         args.window, args.runs))
+            limit = level.limit(args.workers)
             print(f"{concurrency:>7} {level.rate:>8.1f} {level.percentile_ms(50):>8.1f} "
-                  f"{level.percentile_ms(99):>8.1f} {limit:>7.1f} {level.rate / limit:>9.0%} "
-                  f"{level.rejected:>6} {level.failed:>6}")
+                  f"{level.percentile_ms(99):>8.1f} "
+                  f"{1e3 * statistics.median(level.compute_s):>8.2f} {limit:>7.1f} "
+                  f"{level.rate / limit:>9.0%} {level.rejected:>6} {level.failed:>6}")
 
 
 if __name__ == "__main__":

@@ -2,24 +2,28 @@
 
 Each worker is a process forked from a fork server that has imported the core once, joined
 to the server by a socket pair: a task goes over as one pickled frame, its answer comes back
-as one, and the event loop reads it like any stream. No threads stand between the two, so a
-request costs the server process little beyond HTTP. A task over its time limit, a cancelled
-one (its client left) and a worker that died (crash, OOM kill) each cost only that worker,
-which is killed if need be and replaced at once. The queue of requests waiting for a free
-worker is ours: its depth is exact and its order first come, first served.
+as one. The server's end of each pair is a protocol of the event loop, so the moment an
+answer is read (in the loop's I/O phase, before any other callback runs) the next task in
+line is written to the worker just freed: a worker never idles while a task waits and the
+server is busy with HTTP. A task over its time limit, a cancelled one (its client left) and
+a worker that died (crash, OOM kill) each cost only that worker, which is killed if need be
+and replaced at once. The queue of tasks waiting for a free worker is ours: its depth is
+exact and its order first come, first served.
 """
 
 from __future__ import annotations
 
 import asyncio
+import logging
 import multiprocessing
 import pickle
 import socket
 import struct
+from collections import deque
 from collections.abc import AsyncIterator, Callable
-from contextlib import asynccontextmanager
+from contextlib import asynccontextmanager, suppress
 from multiprocessing.process import BaseProcess
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 from . import worker
 from .errors import OverloadedError, TaskTimeoutError, WorkerLostError
@@ -33,6 +37,8 @@ T = TypeVar("T")
 
 _HEADER = struct.Struct("!Q")  # frame length, then the pickled frame
 _FORKSERVER = multiprocessing.get_context("forkserver")
+_RESTART_DELAY_S = 1.0  # between attempts when a replacement worker cannot be started
+_log = logging.getLogger(__name__)
 
 
 class ComputePool:
@@ -57,25 +63,35 @@ class ComputePool:
         # threads) is unsafe, and spawning would re-import everything for every replacement.
         _FORKSERVER.set_forkserver_preload(["service.worker", "service.pool"])
         self._workers: list[_Worker | None] = [None] * self.workers
-        self._idle: asyncio.Queue[int] = asyncio.Queue()
-        for index in range(self.workers):
-            self._idle.put_nowait(index)
-        self._waiting = 0
+        self._free: deque[_Worker] = deque()
+        self._queue: deque[_Task] = deque()
         self._replacing: set[asyncio.Task[None]] = set()
         self._closed = False
-        metrics.queue_depth.set_function(lambda: self._waiting)
+        metrics.queue_depth.set_function(lambda: len(self._queue))
 
     async def start(self) -> None:
         """Start every worker and wait until each has answered once."""
-        self._workers = list(await asyncio.gather(*(_Worker.start() for _ in self._workers)))
+        started = await asyncio.gather(*(self._start(index) for index in range(self.workers)))
+        self._workers = list(started)
+        self._free.extend(started)
         async with self.reserve(self.workers):
             await asyncio.gather(*(self.call(worker.ping) for _ in range(self.workers)))
 
     async def close(self) -> None:
-        """Stop the workers; running tasks are abandoned (the server is going away)."""
+        """Stop the workers; tasks still running or queued fail (the server is going away)."""
         self._closed = True  # nothing started from here on: no worker outlives the server
         await asyncio.gather(*self._replacing)
-        await asyncio.gather(*(one.stop() for one in self._workers if one is not None))
+        gone = WorkerLostError("the service is shutting down; retry")
+        for task in self._queue:
+            task.fail(gone)
+        self._queue.clear()
+        self._free.clear()
+        running = [one for one in self._workers if one is not None]
+        self._workers = [None] * self.workers
+        await asyncio.gather(*(one.stop() for one in running))
+        for one in running:
+            if one.task is not None:
+                one.task.fail(gone)
 
     @asynccontextmanager
     async def reserve(self, wanted: int = 1) -> AsyncIterator[int]:
@@ -113,7 +129,8 @@ class ComputePool:
     async def call(self, function: Callable[..., T], *args: Any) -> T:
         """``function(*args)`` in a worker; the caller holds a slot (see :meth:`reserve`).
 
-        Cancelling the caller cancels the task: its worker is killed and replaced.
+        Cancelling the caller cancels the task: a queued one is dropped, a running one's
+        worker is killed and replaced.
 
         Raises
         ------
@@ -122,94 +139,172 @@ class ComputePool:
         WorkerLostError
             The worker died during the task (crash, OOM kill); it was replaced.
         """
-        self._waiting += 1
+        if self._closed:
+            raise WorkerLostError("the service is shutting down; retry")
+        # Pickled now, so that a worker coming free is handed this task by a plain write.
+        task = _Task(_frame((function, args)))
+        self._queue.append(task)
+        self._dispatch()
         try:
-            index = await self._idle.get()
-        finally:
-            self._waiting -= 1
-        handed_over = False
-        try:
-            one = await self._alive(index)
-            try:
-                ok, value = await asyncio.wait_for(one.ask(function, args), self._timeout)
-            except TimeoutError:
-                await self._replace(index, "timeout")
-                raise TaskTimeoutError(
-                    f"the computation ran past {self._timeout:g} s") from None
-            except (asyncio.IncompleteReadError, ConnectionError):
-                code = await self._replace(index, "lost")
-                raise WorkerLostError(f"the worker computing this request died (exit code "
-                                      f"{code}); retry") from None
-            except asyncio.CancelledError:
-                # The caller and its slot go at once; the worker's place returns to the idle
-                # queue when its replacement is up, so nobody is handed the dying one.
-                replacing = asyncio.create_task(self._replace(index, "cancelled"))
-                self._replacing.add(replacing)
-                replacing.add_done_callback(self._replacing.discard)
-                replacing.add_done_callback(lambda _: self._idle.put_nowait(index))
-                handed_over = True
-                raise
-        finally:
-            if not handed_over:
-                self._idle.put_nowait(index)
+            payload = await task.answer
+        except asyncio.CancelledError:
+            if task.worker is None:
+                with suppress(ValueError):
+                    self._queue.remove(task)
+            elif task.worker.task is task:
+                self._retire(task.worker, "cancelled")
+            raise
+        ok, value = pickle.loads(payload)
         if ok:
             return value
         raise value
 
-    async def _alive(self, index: int) -> _Worker:
-        # A worker that died idle (killed from outside) is replaced before it is used.
-        one = self._workers[index]
-        if one is None or not one.process.is_alive():
-            await self._replace(index, "rebuilt")
-        one = self._workers[index]
-        if one is None:
-            raise WorkerLostError("the service is shutting down; retry")
-        return one
+    def _dispatch(self) -> None:
+        """Hand queued tasks to free workers, in order."""
+        while self._free and self._queue:
+            self._free.popleft().run(self._queue.popleft(), self._timeout)
 
-    async def _replace(self, index: int, reason: str) -> int | None:
-        """Stop worker ``index`` (killing it if it still runs) and start another; returns
-        the old one's exit code."""
-        old = self._workers[index]
-        self._workers[index] = None
+    def _finished(self, one: _Worker, task: _Task, payload: bytes) -> None:
+        # The next task goes out first: the worker computes while this answer travels on.
+        self._free.append(one)
+        self._dispatch()
+        if not task.answer.done():
+            task.answer.set_result(payload)
+
+    def _timed_out(self, one: _Worker) -> None:
+        self._retire(one, "timeout", lambda _: TaskTimeoutError(
+            f"the computation ran past {self._timeout:g} s"))
+
+    def _lost(self, one: _Worker) -> None:
+        if one.task is None:  # died while idle: replaced before anyone is handed it
+            self._retire(one, "rebuilt")
+        else:
+            self._retire(one, "lost", lambda code: WorkerLostError(
+                f"the worker computing this request died (exit code {code}); retry"))
+
+    def _retire(self, one: _Worker, reason: str,
+                error: Callable[[int | None], Exception] | None = None) -> None:
+        """Take ``one`` out of service; in the background, kill it, fail its task with
+        ``error(exit code)`` and start its replacement."""
+        if self._workers[one.index] is not one:  # retired already, or the pool is closing
+            return
+        self._workers[one.index] = None
+        with suppress(ValueError):
+            self._free.remove(one)
         self._metrics.worker_restarts.labels(reason=reason).inc()
-        code = await old.stop() if old is not None else None
-        if not self._closed:
-            self._workers[index] = await _Worker.start()
-        return code
+        job = asyncio.create_task(self._replace(one, one.task, error))
+        self._replacing.add(job)
+        job.add_done_callback(self._replacing.discard)
 
+    async def _replace(self, old: _Worker, task: _Task | None,
+                       error: Callable[[int | None], Exception] | None) -> None:
+        code = await old.stop()
+        if task is not None and error is not None:
+            task.fail(error(code))  # once the old worker is gone for good
+        while not self._closed:
+            try:
+                new = await self._start(old.index)
+            except Exception:  # the fork server gone, no memory, no file descriptors...
+                _log.exception("could not start a worker; trying again")
+                await asyncio.sleep(_RESTART_DELAY_S)
+                continue
+            if self._closed:
+                await new.stop()
+                return
+            self._workers[old.index] = new
+            self._free.append(new)
+            self._dispatch()
+            return
 
-class _Worker:
-    """One compute process and the server's end of the socket pair joining them."""
-
-    def __init__(self, process: BaseProcess, reader: asyncio.StreamReader,
-                 writer: asyncio.StreamWriter) -> None:
-        self.process, self._reader, self._writer = process, reader, writer
-
-    @classmethod
-    async def start(cls) -> _Worker:
+    async def _start(self, index: int) -> _Worker:
         ours, theirs = socket.socketpair()
         process = _FORKSERVER.Process(target=_serve, args=(theirs,), daemon=True)
-        await asyncio.to_thread(process.start)  # talks to the fork server: keep the loop free
-        theirs.close()
-        reader, writer = await asyncio.open_unix_connection(sock=ours)
-        return cls(process, reader, writer)
+        try:
+            await asyncio.to_thread(process.start)  # talks to the fork server: keep loop free
+        finally:
+            theirs.close()
+        loop = asyncio.get_running_loop()
+        _, one = await loop.create_unix_connection(
+            lambda: _Worker(self, index, process), sock=ours)
+        return one
 
-    async def ask(self, function: Callable[..., Any], args: tuple[Any, ...]
-                  ) -> tuple[bool, Any]:
-        """Send one task, wait for its answer: ``(True, result)`` or ``(False, error)``."""
-        frame = pickle.dumps((function, args), protocol=pickle.HIGHEST_PROTOCOL)
-        self._writer.write(_HEADER.pack(len(frame)) + frame)
-        await self._writer.drain()
-        (size,) = _HEADER.unpack(await self._reader.readexactly(_HEADER.size))
-        return pickle.loads(await self._reader.readexactly(size))
+
+class _Task:
+    """One call: its frame, the future of its answer's payload, the worker running it."""
+
+    __slots__ = ("answer", "frame", "worker")
+
+    def __init__(self, frame: bytes) -> None:
+        self.frame = frame
+        self.answer: asyncio.Future[bytes] = asyncio.get_running_loop().create_future()
+        self.worker: _Worker | None = None
+
+    def fail(self, error: Exception) -> None:
+        if not self.answer.done():
+            self.answer.set_exception(error)
+
+
+class _Worker(asyncio.Protocol):
+    """One compute process and the server's end of the socket pair joining them."""
+
+    def __init__(self, pool: ComputePool, index: int, process: BaseProcess) -> None:
+        self.index, self.process = index, process
+        self.task: _Task | None = None
+        self._pool = pool
+        self._transport: asyncio.Transport | None = None
+        self._buffer = bytearray()
+        self._timer: asyncio.TimerHandle | None = None
+
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        # A socket stream's transport (uvloop's does not subclass asyncio.Transport).
+        self._transport = cast(asyncio.Transport, transport)
+
+    def run(self, task: _Task, timeout: float) -> None:
+        """Send ``task``; its time limit runs from now."""
+        assert self._transport is not None
+        self.task, task.worker = task, self
+        self._transport.write(task.frame)
+        self._timer = asyncio.get_running_loop().call_later(
+            timeout, self._pool._timed_out, self)
+
+    def data_received(self, data: bytes) -> None:
+        self._buffer += data
+        if len(self._buffer) < _HEADER.size:
+            return
+        (size,) = _HEADER.unpack_from(self._buffer)
+        end = _HEADER.size + size
+        if len(self._buffer) < end or self.task is None:
+            return
+        payload = bytes(self._buffer[_HEADER.size:end])
+        del self._buffer[:end]
+        task, self.task = self.task, None
+        self._cancel_timer()
+        self._pool._finished(self, task, payload)
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        self._cancel_timer()
+        self._pool._lost(self)
 
     async def stop(self) -> int | None:
         """Kill the process (a task it runs is abandoned) and return its exit code."""
-        self._writer.close()
+        self._cancel_timer()
+        if self._transport is not None:
+            self._transport.close()
         if self.process.is_alive():
             self.process.kill()
         await asyncio.to_thread(self.process.join, 5)
         return self.process.exitcode
+
+    def _cancel_timer(self) -> None:
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
+
+
+def _frame(message: object) -> bytes:
+    """``message`` pickled, behind its length."""
+    payload = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
+    return _HEADER.pack(len(payload)) + payload
 
 
 def _serve(connection: socket.socket) -> None:
@@ -223,10 +318,10 @@ def _serve(connection: socket.socket) -> None:
             except Exception as error:  # the caller re-raises it: CamberError, or a bug
                 answer = (False, error)
             try:
-                frame = pickle.dumps(answer, protocol=pickle.HIGHEST_PROTOCOL)
+                frame = _frame(answer)
             except Exception as error:  # an error that does not pickle still gets an answer
-                frame = pickle.dumps((False, RuntimeError(f"unpicklable: {error!r}")))
-            connection.sendall(_HEADER.pack(len(frame)) + frame)
+                frame = _frame((False, RuntimeError(f"unpicklable: {error!r}")))
+            connection.sendall(frame)
 
 
 def _receive(connection: socket.socket) -> bytes | None:

@@ -22,12 +22,20 @@ import core
 from core.errors import CamberError, OptionError
 from core.images import render_images
 
+from .heap import keep_heap
 from .schemas import CamberRequest
 from .threads import pin_threads
 
 __all__ = [
-    "Limits", "compute", "compute_json", "initialize", "ping",
+    "NICENESS", "Limits", "compute", "compute_json", "initialize", "ping",
 ]
+
+NICENESS = 5
+"""Scheduling niceness of a worker: below the HTTP server, which then gets a core the moment
+it has work (an answer to send, the next task to hand over, a probe to answer) instead of
+waiting for a worker's time slice to end. With 2 workers on 2 cores this took the idle CPU
+under load from ~5 % to ~2 % and the throughput up ~5 % (bench/load.py, concurrency 8)."""
+
 
 @dataclass(frozen=True)
 class Limits:
@@ -42,6 +50,8 @@ def initialize() -> None:
     # Libraries that read these lazily (OpenMP at its first parallel region) see them even
     # if the process was started before the parent pinned them.
     pin_threads()
+    keep_heap()
+    os.nice(NICENESS)
     # Nothing in a worker needs cleaning up: a SIGTERM (a container stopping, say) ends it at
     # once, even inside a long C loop (fast marching, the heat solve) where a Python-level
     # handler inherited from the fork server could not run.

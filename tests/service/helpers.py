@@ -75,10 +75,22 @@ def alive(pid: int) -> bool:
     return process_state(pid) != "Z"
 
 
-async def worker_pids(pool: ComputePool) -> list[int]:
-    """Process ids of every worker (one task on each at once)."""
+def _pid_after(seconds: float) -> int:
+    time.sleep(seconds)
+    return os.getpid()
+
+
+async def worker_pids(pool: ComputePool, within_s: float = 10.0) -> list[int]:
+    """Process ids of every worker: one task on each at once, each holding its worker long
+    enough for the others to be handed theirs; asked again while a worker is being replaced
+    (one worker then answers twice)."""
+    deadline = time.monotonic() + within_s
     async with pool.reserve(pool.workers):
-        return list(await asyncio.gather(*(pool.call(os.getpid) for _ in range(pool.workers))))
+        while True:
+            pids = await asyncio.gather(
+                *(pool.call(_pid_after, 0.05) for _ in range(pool.workers)))
+            if len(set(pids)) == pool.workers or time.monotonic() > deadline:
+                return list(pids)
 
 
 def descendants(pid: int) -> set[int]:

@@ -13,6 +13,7 @@ from typing import Any
 
 import pytest
 
+from service import worker
 from service.errors import OverloadedError, TaskTimeoutError, WorkerLostError
 from service.metrics import Metrics
 from service.pool import ComputePool
@@ -152,3 +153,57 @@ async def test_close_stops_every_worker() -> None:
         pids = await worker_pids(pool)
     await asyncio.sleep(0.2)
     assert not any(alive(pid) for pid in pids)
+
+
+async def test_workers_run_niced_below_the_server() -> None:
+    async with running(workers=1) as (pool, _):
+        assert await pool.run(os.nice, 0) == min(os.nice(0) + worker.NICENESS, 19)
+
+
+async def test_queued_tasks_run_in_arrival_order() -> None:
+    async with running(workers=1, queue=4) as (pool, _):
+        finished: list[int] = []
+
+        async def one(index: int) -> None:
+            await pool.run(time.sleep, 0.05)
+            finished.append(index)
+
+        await asyncio.gather(*(one(index) for index in range(5)))
+        assert finished == [0, 1, 2, 3, 4]
+
+
+async def test_the_time_limit_runs_from_the_start_of_a_task_not_its_queueing() -> None:
+    async with running(workers=1, queue=1, task_timeout_s=0.6) as (pool, metrics):
+        first = asyncio.ensure_future(pool.run(time.sleep, 0.4))
+        second = asyncio.ensure_future(pool.run(time.sleep, 0.4))  # done 0.8 s from now
+        await asyncio.gather(first, second)
+        assert restarts(metrics, "timeout") == 0
+
+
+async def test_cancelling_a_queued_task_costs_no_worker() -> None:
+    async with running(workers=1, queue=1) as (pool, metrics):
+        (before,) = await worker_pids(pool)
+        busy = asyncio.ensure_future(pool.run(time.sleep, 0.3))
+        queued = asyncio.ensure_future(pool.run(time.sleep, 30))
+        await asyncio.sleep(0.1)
+        queued.cancel()
+        await busy
+        started = time.perf_counter()
+        assert await pool.run(os.getpid) == before  # the queued sleep never ran
+        assert time.perf_counter() - started < 1
+        assert restarts(metrics, "cancelled") == 0
+
+
+async def test_close_fails_what_is_still_queued() -> None:
+    metrics = Metrics()
+    pool = ComputePool(Settings(workers=1, queue=1), metrics)
+    await pool.start()
+    busy = asyncio.ensure_future(pool.run(time.sleep, 30))
+    queued = asyncio.ensure_future(pool.run(os.getpid))
+    await asyncio.sleep(0.2)
+    await pool.close()
+    for task in (busy, queued):
+        with pytest.raises(WorkerLostError):
+            await task
+    with pytest.raises(WorkerLostError):
+        await pool.run(os.getpid)
