@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import asyncio
-from collections.abc import Coroutine
+from collections.abc import Awaitable
 from typing import Annotated, Any, TypeVar
 
 import orjson
@@ -22,6 +22,7 @@ from .errors import (
     TooManyItemsError,
     to_problem,
 )
+from .json_route import JSONRoute
 from .metrics import Metrics
 from .pool import ComputePool
 from .schemas import (
@@ -40,7 +41,7 @@ __all__ = ["router"]
 
 T = TypeVar("T")
 
-router = APIRouter()
+router = APIRouter(route_class=JSONRoute)
 
 
 def _problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
@@ -68,21 +69,31 @@ def _limits(request: Request) -> worker.Limits:
     return worker.Limits(max_points=settings.max_points, max_resolution=settings.max_resolution)
 
 
-async def _unless_disconnected(request: Request, work: Coroutine[Any, Any, T]) -> T:
-    """Await ``work``, cancelling it (and so its pool task) if the client goes away."""
-    task = asyncio.ensure_future(work)
+async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
+    """Await ``work`` in this handler's task, cancelling it (and so its pool task) if the
+    client goes away first; the pool has let go of the task once this raises."""
+    handler = asyncio.current_task()
+    assert handler is not None
+    waiting, left = True, False
+
+    def on_disconnect(watch: asyncio.Task[None]) -> None:
+        nonlocal left
+        if waiting and not watch.cancelled():
+            left = True
+            handler.cancel()
+
     watch = asyncio.ensure_future(_disconnected(request))
+    watch.add_done_callback(on_disconnect)
     try:
-        await asyncio.wait({task, watch}, return_when=asyncio.FIRST_COMPLETED)
+        return await work
+    except asyncio.CancelledError:
+        if not left:  # cancelled from elsewhere: the server is stopping
+            raise
+        handler.uncancel()
+        raise ClientClosedError("the client disconnected before the answer was ready") from None
     finally:
+        waiting = False
         watch.cancel()
-        if not task.done():  # the client left, or this handler itself is being cancelled
-            task.cancel()
-            # Until the pool has let go of it: once this returns, its slot is free.
-            await asyncio.gather(task, return_exceptions=True)
-    if task.cancelled():
-        raise ClientClosedError("the client disconnected before the answer was ready")
-    return task.result()
 
 
 async def _disconnected(request: Request) -> None:
