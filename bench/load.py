@@ -60,11 +60,11 @@ class Level:
         return workers / statistics.median(self.compute_s)
 
 
-def compute_times_s(points: np.ndarray, runs: int) -> list[float]:
-    """Wall times of ``runs`` calls of ``core.extract_camber`` in this process."""
-    times = []
-    for _ in range(runs):
-        started = time.perf_counter()
+def compute_times_s(points: np.ndarray, budget_s: float) -> list[float]:
+    """Wall times of calls of ``core.extract_camber`` in this process, for ``budget_s``."""
+    times: list[float] = []
+    until = time.perf_counter() + budget_s
+    while (started := time.perf_counter()) < until or not times:
         core.extract_camber(points)
         times.append(time.perf_counter() - started)
     return times
@@ -149,13 +149,14 @@ async def run_window(url: str, request: bytes, level: Level, duration_s: float) 
 
 
 async def run_level(url: str, request: bytes, points: np.ndarray, concurrency: int,
-                    duration_s: float, window_s: float, runs: int) -> Level:
-    """Load windows of ``window_s`` until ``duration_s`` of load, each preceded by ``runs``
-    in-process compute timings (the server idle meanwhile)."""
+                    duration_s: float, window_s: float, sample_s: float) -> Level:
+    """Load windows of ``window_s`` until ``duration_s`` of load, each one between two
+    ``sample_s`` of in-process compute timings (the server idle meanwhile)."""
     level = Level(concurrency)
+    level.compute_s += compute_times_s(points, sample_s)
     while level.elapsed_s < duration_s - 1e-9:
-        level.compute_s += compute_times_s(points, runs)
         await run_window(url, request, level, min(window_s, duration_s - level.elapsed_s))
+        level.compute_s += compute_times_s(points, sample_s)
     return level
 
 
@@ -167,14 +168,17 @@ def main(argv: Sequence[str] | None = None) -> None:
                         "limit (default 2)")
     parser.add_argument("--duration", type=float, default=12.0,
                         help="seconds of load per concurrency level (default 12)")
-    parser.add_argument("--window", type=float, default=1.5,
-                        help="seconds per load window (default 1.5)")
+    parser.add_argument("--window", type=float, default=1.0,
+                        help="seconds per load window (default 1)")
     parser.add_argument("--concurrency", type=int, nargs="+", default=[1, 4, 8, 16])
-    parser.add_argument("--runs", type=int, default=30,
-                        help="in-process compute timings before each window (default 30)")
+    parser.add_argument("--sample", type=float, default=0.4,
+                        help="seconds of in-process compute timings between windows "
+                        "(default 0.4)")
     args = parser.parse_args(argv)
     if not 0 < args.duration <= 600 or not 0 < args.window <= args.duration:
         parser.error("need 0 < --window <= --duration <= 600 seconds")
+    if not 0 < args.sample <= 60:
+        parser.error("--sample must be in (0, 60] seconds")
 
     points = core.naca("4412", 160)
     body = orjson.dumps({"points": points.tolist()})
@@ -186,14 +190,14 @@ def main(argv: Sequence[str] | None = None) -> None:
               else nullcontext(loopback(args.url)))
     with server as url:
         print(f"target {url}; per level {args.duration:g} s of load in {args.window:g} s "
-              f"windows, each after {args.runs} in-process compute timings; limit = "
+              f"windows between {args.sample:g} s of in-process compute timings; limit = "
               f"{args.workers} cores / their median")
         print(f"{'clients':>7} {'req/s':>8} {'p50 ms':>8} {'p99 ms':>8} {'compute':>8} "
               f"{'limit':>7} {'of limit':>9} {'503s':>6} {'errors':>6}")
         request = http_post(url, "/v1/camber", body)
         for concurrency in args.concurrency:
             level = uvloop.run(run_level(url, request, points, concurrency, args.duration,
-                                         args.window, args.runs))
+                                         args.window, args.sample))
             limit = level.limit(args.workers)
             print(f"{concurrency:>7} {level.rate:>8.1f} {level.percentile_ms(50):>8.1f} "
                   f"{level.percentile_ms(99):>8.1f} "
