@@ -206,6 +206,10 @@ class ComputePool:
                 new = await self._start(old.index)
             except Exception:  # the fork server gone, no memory, no file descriptors...
                 _log.exception("could not start a worker; trying again")
+                if not any(self._workers):  # nobody left to run what waits: no hanging
+                    failed = WorkerLostError("no worker could be started; retry")
+                    while self._queue:
+                        self._queue.popleft().fail(failed)
                 await asyncio.sleep(_RESTART_DELAY_S)
                 continue
             if self._closed:

@@ -207,3 +207,23 @@ async def test_close_fails_what_is_still_queued() -> None:
             await task
     with pytest.raises(WorkerLostError):
         await pool.run(os.getpid)
+
+
+async def test_without_any_worker_tasks_fail_instead_of_waiting(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    async with running(workers=1) as (pool, _):
+        (only,) = await worker_pids(pool)
+
+        async def cannot_start(index: int) -> None:
+            raise OSError("no fork server")
+
+        starts = pool._start
+        monkeypatch.setattr(pool, "_start", cannot_start)
+        os.kill(only, signal.SIGKILL)
+        await asyncio.sleep(0.2)
+        started = time.perf_counter()
+        with pytest.raises(WorkerLostError):
+            await pool.run(os.getpid)
+        assert time.perf_counter() - started < 2.5  # within a restart attempt or two
+        monkeypatch.setattr(pool, "_start", starts)  # the next attempt heals the pool
+        assert await asyncio.wait_for(pool.run(os.getpid), 5) != only
