@@ -88,10 +88,11 @@ class ComputePool:
         self._free.clear()
         running = [one for one in self._workers if one is not None]
         self._workers = [None] * self.workers
+        abandoned = [one.detach() for one in running]
         await asyncio.gather(*(one.stop() for one in running))
-        for one in running:
-            if one.task is not None:
-                one.task.fail(gone)
+        for task in abandoned:
+            if task is not None:
+                task.fail(gone)
 
     @asynccontextmanager
     async def reserve(self, wanted: int = 1) -> AsyncIterator[int]:
@@ -192,7 +193,9 @@ class ComputePool:
         with suppress(ValueError):
             self._free.remove(one)
         self._metrics.worker_restarts.labels(reason=reason).inc()
-        job = asyncio.create_task(self._replace(one, one.task, error))
+        # Detached now, not when the kill comes round: an answer read in between must not
+        # hand the dying worker back to the free list.
+        job = asyncio.create_task(self._replace(one, one.detach(), error))
         self._replacing.add(job)
         job.add_done_callback(self._replacing.discard)
 
@@ -224,12 +227,17 @@ class ComputePool:
         ours, theirs = socket.socketpair()
         process = _FORKSERVER.Process(target=_serve, args=(theirs,), daemon=True)
         try:
-            await asyncio.to_thread(process.start)  # talks to the fork server: keep loop free
-        finally:
-            theirs.close()
-        loop = asyncio.get_running_loop()
-        _, one = await loop.create_unix_connection(
-            lambda: _Worker(self, index, process), sock=ours)
+            try:
+                await asyncio.to_thread(process.start)  # talks to the fork server
+            finally:
+                theirs.close()
+            _, one = await asyncio.get_running_loop().create_unix_connection(
+                lambda: _Worker(self, index, process), sock=ours)
+        except BaseException:
+            ours.close()
+            if process.pid is not None:
+                process.kill()
+            raise
         return one
 
 
@@ -272,12 +280,14 @@ class _Worker(asyncio.Protocol):
             timeout, self._pool._timed_out, self)
 
     def data_received(self, data: bytes) -> None:
+        if self.task is None:  # detached: whatever it still sends is nobody's
+            return
         self._buffer += data
         if len(self._buffer) < _HEADER.size:
             return
         (size,) = _HEADER.unpack_from(self._buffer)
         end = _HEADER.size + size
-        if len(self._buffer) < end or self.task is None:
+        if len(self._buffer) < end:
             return
         payload = bytes(self._buffer[_HEADER.size:end])
         del self._buffer[:end]
@@ -289,11 +299,17 @@ class _Worker(asyncio.Protocol):
         self._cancel_timer()
         self._pool._lost(self)
 
-    async def stop(self) -> int | None:
-        """Kill the process (a task it runs is abandoned) and return its exit code."""
+    def detach(self) -> _Task | None:
+        """Stop listening to the process at once; returns the task it was running."""
+        task, self.task = self.task, None
         self._cancel_timer()
         if self._transport is not None:
             self._transport.close()
+        return task
+
+    async def stop(self) -> int | None:
+        """Kill the process (a task it runs is abandoned) and return its exit code."""
+        self.detach()
         if self.process.is_alive():
             self.process.kill()
         await asyncio.to_thread(self.process.join, 5)
