@@ -4,8 +4,9 @@ glibc returns memory to the kernel as soon as the free space at the top of its h
 128 KiB. A worker computes one section, frees its arrays and waits for the next, so every
 task faulted its working set back in: ~400 page faults and ~0.8 ms of kernel time per
 section on a two-core VM, a sixth of the compute itself. Raising the trim threshold keeps
-that memory mapped; arrays above the mmap threshold (fine grids) still go back at once, so a
-worker holds at most about ``trim_bytes`` it does not use.
+that memory mapped. Arrays above the mmap threshold (fine grids) still go back at once;
+below it a worker may keep what it once used (glibc only trims the top of the heap), at most
+its peak use under that threshold.
 """
 
 from __future__ import annotations

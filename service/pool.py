@@ -71,16 +71,26 @@ class ComputePool:
 
     async def start(self) -> None:
         """Start every worker and wait until each has answered once."""
-        started = await asyncio.gather(*(self._start(index) for index in range(self.workers)))
-        self._workers = list(started)
-        self._free.extend(started)
+        results = await asyncio.gather(
+            *(self._start(index) for index in range(self.workers)), return_exceptions=True)
+        started = [one for one in results if isinstance(one, _Worker)]
+        for one in started:
+            self._workers[one.index] = one
+            self._free.append(one)
+        for failure in results:
+            if isinstance(failure, BaseException):
+                raise failure  # close() stops the workers that did start
+        for one in started:
+            if one.lost:  # died while the others were starting
+                self._retire(one, "rebuilt")
         async with self.reserve(self.workers):
             await asyncio.gather(*(self.call(worker.ping) for _ in range(self.workers)))
 
     async def close(self) -> None:
         """Stop the workers; tasks still running or queued fail (the server is going away)."""
         self._closed = True  # nothing started from here on: no worker outlives the server
-        await asyncio.gather(*self._replacing)
+        while self._replacing:  # including any retired while we wait
+            await asyncio.gather(*self._replacing)
         gone = WorkerLostError("the service is shutting down; retry")
         for task in self._queue:
             task.fail(gone)
@@ -96,7 +106,8 @@ class ComputePool:
 
     @asynccontextmanager
     async def reserve(self, wanted: int = 1) -> AsyncIterator[int]:
-        """Hold up to ``wanted`` in-flight slots, at least one, without waiting.
+        """Hold up to ``wanted`` in-flight slots (at least one if ``wanted`` is), without
+        waiting.
 
         Yields
         ------
@@ -163,14 +174,21 @@ class ComputePool:
     def _dispatch(self) -> None:
         """Hand queued tasks to free workers, in order."""
         while self._free and self._queue:
-            self._free.popleft().run(self._queue.popleft(), self._timeout)
+            one, task = self._free.popleft(), self._queue[0]
+            try:
+                one.run(task, self._timeout)
+            except Exception:  # its connection just went (uvloop raises on a closed handle)
+                self._retire(one, "rebuilt")
+                continue  # the task stays first in line
+            self._queue.popleft()
 
     def _finished(self, one: _Worker, task: _Task, payload: bytes) -> None:
-        # The next task goes out first: the worker computes while this answer travels on.
+        if not task.answer.done():
+            task.answer.set_result(payload)  # only schedules its caller
+        # The next task goes out before any other callback runs: the worker computes while
+        # this answer travels on.
         self._free.append(one)
         self._dispatch()
-        if not task.answer.done():
-            task.answer.set_result(payload)
 
     def _timed_out(self, one: _Worker) -> None:
         self._retire(one, "timeout", lambda _: TaskTimeoutError(
@@ -201,9 +219,14 @@ class ComputePool:
 
     async def _replace(self, old: _Worker, task: _Task | None,
                        error: Callable[[int | None], Exception] | None) -> None:
-        code = await old.stop()
-        if task is not None and error is not None:
-            task.fail(error(code))  # once the old worker is gone for good
+        code = None
+        try:
+            code = await old.stop()
+        except Exception:
+            _log.exception("could not stop a worker")
+        finally:
+            if task is not None and error is not None:
+                task.fail(error(code))  # once the old worker is gone for good
         while not self._closed:
             try:
                 new = await self._start(old.index)
@@ -233,6 +256,8 @@ class ComputePool:
                 theirs.close()
             _, one = await asyncio.get_running_loop().create_unix_connection(
                 lambda: _Worker(self, index, process), sock=ours)
+            if one.lost:
+                raise OSError(f"worker died as it started (exit code {process.exitcode})")
         except BaseException:
             ours.close()
             if process.pid is not None:
@@ -262,6 +287,7 @@ class _Worker(asyncio.Protocol):
     def __init__(self, pool: ComputePool, index: int, process: BaseProcess) -> None:
         self.index, self.process = index, process
         self.task: _Task | None = None
+        self.lost = False  # its connection closed: the process died or was stopped
         self._pool = pool
         self._transport: asyncio.Transport | None = None
         self._buffer = bytearray()
@@ -274,8 +300,8 @@ class _Worker(asyncio.Protocol):
     def run(self, task: _Task, timeout: float) -> None:
         """Send ``task``; its time limit runs from now."""
         assert self._transport is not None
-        self.task, task.worker = task, self
         self._transport.write(task.frame)
+        self.task, task.worker = task, self
         self._timer = asyncio.get_running_loop().call_later(
             timeout, self._pool._timed_out, self)
 
@@ -296,6 +322,7 @@ class _Worker(asyncio.Protocol):
         self._pool._finished(self, task, payload)
 
     def connection_lost(self, exc: Exception | None) -> None:
+        self.lost = True
         self._cancel_timer()
         self._pool._lost(self)
 
@@ -327,6 +354,16 @@ def _frame(message: object) -> bytes:
     return _HEADER.pack(len(payload)) + payload
 
 
+def _answer_frame(answer: tuple[bool, Any]) -> bytes:
+    try:
+        frame = _frame(answer)
+        if not answer[0]:  # an exception must unpickle on the other side too (its __init__)
+            pickle.loads(memoryview(frame)[_HEADER.size:])
+    except Exception as error:  # still an answer, for a bug to surface as one
+        frame = _frame((False, RuntimeError(f"an answer that does not pickle: {error!r}")))
+    return frame
+
+
 def _serve(connection: socket.socket) -> None:
     """A worker's life: run the tasks that come over ``connection`` until it closes."""
     worker.initialize()
@@ -337,11 +374,7 @@ def _serve(connection: socket.socket) -> None:
                 answer = (True, function(*args))
             except Exception as error:  # the caller re-raises it: CamberError, or a bug
                 answer = (False, error)
-            try:
-                frame = _frame(answer)
-            except Exception as error:  # an error that does not pickle still gets an answer
-                frame = _frame((False, RuntimeError(f"unpicklable: {error!r}")))
-            connection.sendall(frame)
+            connection.sendall(_answer_frame(answer))
 
 
 def _receive(connection: socket.socket) -> bytes | None:

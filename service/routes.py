@@ -78,7 +78,7 @@ async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
 
     def on_disconnect(watch: asyncio.Task[None]) -> None:
         nonlocal left
-        if waiting and not watch.cancelled():
+        if waiting and not watch.cancelled() and watch.exception() is None:
             left = True
             handler.cancel()
 
@@ -87,9 +87,8 @@ async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
     try:
         return await work
     except asyncio.CancelledError:
-        if not left:  # cancelled from elsewhere: the server is stopping
+        if not left or handler.uncancel():  # cancelled (also) from elsewhere: server stopping
             raise
-        handler.uncancel()
         raise ClientClosedError("the client disconnected before the answer was ready") from None
     finally:
         waiting = False
@@ -196,7 +195,10 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
             for index, one in queue:
                 await item(index, one)
 
-        await asyncio.gather(*(lane() for _ in range(count)))
+        # A task group: should a lane fail (a bug), the others stop before the slots go.
+        async with asyncio.TaskGroup() as group:
+            for _ in range(count):
+                group.create_task(lane())
 
     async with pool.reserve(min(len(body.items), pool.workers)) as count:
         await _unless_disconnected(request, lanes(count))

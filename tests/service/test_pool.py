@@ -227,3 +227,21 @@ async def test_without_any_worker_tasks_fail_instead_of_waiting(
         assert time.perf_counter() - started < 2.5  # within a restart attempt or two
         monkeypatch.setattr(pool, "_start", starts)  # the next attempt heals the pool
         assert await asyncio.wait_for(pool.run(os.getpid), 5) != only
+
+
+class _PickyError(Exception):
+    def __init__(self, first: int, second: int) -> None:  # unpickles as _PickyError(first): fails
+        super().__init__(first)
+
+
+def _raise_picky() -> None:
+    raise _PickyError(1, 2)
+
+
+async def test_an_error_that_cannot_cross_back_still_gets_an_answer() -> None:
+    async with running(workers=1) as (pool, metrics):
+        with pytest.raises(RuntimeError, match="does not pickle"):
+            await pool.run(_raise_picky)
+        assert await pool.run(sum, [4, 4]) == 8  # same worker, still serving
+        assert sum(restarts(metrics, reason) for reason in
+                   ("timeout", "lost", "cancelled", "rebuilt")) == 0
