@@ -56,8 +56,12 @@ class Level:
     def rate(self) -> float:
         return len(self.latencies_s) / self.elapsed_s
 
+    @property
+    def compute_median_s(self) -> float:
+        return statistics.median(self.compute_s)
+
     def limit(self, workers: int) -> float:
-        return workers / statistics.median(self.compute_s)
+        return workers / self.compute_median_s
 
 
 def compute_times_s(points: np.ndarray, budget_s: float) -> list[float]:
@@ -201,7 +205,7 @@ def main(argv: Sequence[str] | None = None) -> None:
             limit = level.limit(args.workers)
             print(f"{concurrency:>7} {level.rate:>8.1f} {level.percentile_ms(50):>8.1f} "
                   f"{level.percentile_ms(99):>8.1f} "
-                  f"{1e3 * statistics.median(level.compute_s):>8.2f} {limit:>7.1f} "
+                  f"{1e3 * level.compute_median_s:>8.2f} {limit:>7.1f} "
                   f"{level.rate / limit:>9.0%} {level.rejected:>6} {level.failed:>6}")
 
 

@@ -92,9 +92,7 @@ class ComputePool:
         while self._replacing:  # including any retired while we wait
             await asyncio.gather(*self._replacing)
         gone = WorkerLostError("the service is shutting down; retry")
-        for task in self._queue:
-            task.fail(gone)
-        self._queue.clear()
+        self._fail_queued(gone)
         self._free.clear()
         running = [one for one in self._workers if one is not None]
         self._workers = [None] * self.workers
@@ -182,6 +180,10 @@ class ComputePool:
                 continue  # the task stays first in line
             self._queue.popleft()
 
+    def _fail_queued(self, error: Exception) -> None:
+        while self._queue:
+            self._queue.popleft().fail(error)
+
     def _finished(self, one: _Worker, task: _Task, payload: bytes) -> None:
         if not task.answer.done():
             task.answer.set_result(payload)  # only schedules its caller
@@ -233,9 +235,7 @@ class ComputePool:
             except Exception:  # the fork server gone, no memory, no file descriptors...
                 _log.exception("could not start a worker; trying again")
                 if not any(self._workers):  # nobody left to run what waits: no hanging
-                    failed = WorkerLostError("no worker could be started; retry")
-                    while self._queue:
-                        self._queue.popleft().fail(failed)
+                    self._fail_queued(WorkerLostError("no worker could be started; retry"))
                 await asyncio.sleep(_RESTART_DELAY_S)
                 continue
             if self._closed:

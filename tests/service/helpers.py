@@ -61,9 +61,19 @@ def problem(response: httpx.Response, status: int, code: str) -> dict[str, Any]:
     return body
 
 
+def _stat_fields(pid: int) -> list[str]:
+    # /proc/PID/stat after the command name, which may itself hold spaces and parentheses.
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+
+
 def process_state(pid: int) -> str:
     """One-letter scheduler state of ``pid`` (R running, S sleeping, ...)."""
-    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    return _stat_fields(pid)[0]
+
+
+def page_faults(pid: int) -> int:
+    """Minor page faults of process ``pid`` so far."""
+    return int(_stat_fields(pid)[7])
 
 
 def alive(pid: int) -> bool:

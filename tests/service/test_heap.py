@@ -4,19 +4,13 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from pathlib import Path
 
 import httpx
 import pytest
 
-from .helpers import camber_service, descendants, naca_points
+from .helpers import camber_service, descendants, naca_points, page_faults
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
-
-
-def page_faults(pid: int) -> int:
-    """Minor page faults of process ``pid`` so far."""
-    return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[7])
 
 
 def test_glibc_takes_the_settings() -> None:
