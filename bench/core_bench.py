@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core  # noqa: E402
-from tests.truth import SAMPLE, medial_error, selig_sides  # noqa: E402
+from support.truth import SAMPLE, medial_error, selig_sides  # noqa: E402
 
 
 def load(folder: Path) -> list[tuple[str, np.ndarray]]:

@@ -1,15 +1,15 @@
 """The pipeline: coordinates in, mean camber line and section parameters out.
 
 Stages follow TU Delft report 20-3 (contour -> oriented frame -> grid -> distance field ->
-derivative -> ridge mask -> chain), then refine each camber point against the exact outline
-and continue the line to the leading and trailing edge. ``plain=True`` stops after the chain
-and reports the ridge cells as the paper does.
+derivative -> ridge mask -> chain). The refined recipe then puts each camber point on the
+exact outline's medial axis and continues the line to the leading and trailing edge;
+``plain=True`` stops after the chain and reports the ridge cells as the paper does.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
@@ -20,6 +20,7 @@ from .chain import chain_points
 from .contour import prepare_contour
 from .distance import fast_marching, heat
 from .edges import (
+    TrailingEdge,
     end_direction,
     farthest_vertex,
     le_radius,
@@ -28,21 +29,24 @@ from .edges import (
     trailing_edge,
     trailing_end_first,
 )
-from .errors import ContourError, OptionError
-from .frame import chord_frame, oriented_frame
+from .errors import ContourError, ErrorCode, OptionError
+from .frame import Frame, chord_frame, oriented_frame
 from .grid import Grid, cartesian_grid, inside_mask, signed_level_set
-from .naca import cosine_spacing
+from .options import (
+    AUTO_RESOLUTION,
+    N_POINTS_RANGE,
+    RESOLUTION_RANGE,
+    Convention,
+    InputKind,
+    Method,
+)
+from .parameters import extremum
 from .refine import chord_normal_points, medial_points, ridge_guess
 from .ridge import central_gradient, ridge_cells
+from .spacing import cosine_spacing
 
-__all__ = ["CONVENTIONS", "METHODS", "CamberResult", "Fields", "extract_camber"]
+__all__ = ["CamberResult", "Fields", "extract_camber"]
 
-METHODS = ("fmm", "heat")
-CONVENTIONS = ("medial", "chord-normal")
-RESOLUTION_RANGE = (16, 4096)
-N_POINTS_RANGE = (3, 5001)
-AUTO_RESOLUTION = (128, 1024)
-"""Automatic cells along the box: at least 128, more for thin sections, at most 1024."""
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
 _MIN_CHAIN_CELLS = 4
@@ -105,15 +109,15 @@ class CamberResult:
         edge (0 for a sharp edge).
     contour : ndarray, shape (n, 2)
         The outline used, counter-clockwise, closing vertex not repeated.
-    input_kind : {"ordered", "point_cloud"}
+    input_kind : InputKind
     points_used : int
         Distinct outline points.
-    method : {"fmm", "heat"}
+    method : Method
     resolution : int
         Grid cells along the section's oriented box.
     plain : bool
         The paper's plain recipe: cell-snapped mask, ridge cells, no refinement.
-    convention : {"medial", "chord-normal"}
+    convention : Convention
     fields : Fields
     timings_ms : Mapping of str to float
         Wall time per stage.
@@ -133,12 +137,12 @@ class CamberResult:
     le_radius: float
     te_thickness: float
     contour: np.ndarray
-    input_kind: str
+    input_kind: InputKind
     points_used: int
-    method: str
+    method: Method
     resolution: int
     plain: bool
-    convention: str
+    convention: Convention
     fields: Fields
     timings_ms: Mapping[str, float]
 
@@ -154,40 +158,96 @@ class _Stopwatch:
         self._last = now
 
 
-def _check_options(
-    method: str, resolution: int | None, n_points: int, convention: str, plain: bool
-) -> None:
-    if method not in METHODS:
-        raise OptionError(f"method must be one of {', '.join(METHODS)}")
-    if convention not in CONVENTIONS:
-        raise OptionError(f"convention must be one of {', '.join(CONVENTIONS)}")
-    if plain and convention != "medial":
+@dataclass(frozen=True)
+class _Solver:
+    """A distance-field method: the level set it starts from, and the solver itself."""
+
+    level_set: Callable[[Grid, np.ndarray, np.ndarray], np.ndarray]
+    """``(grid, ring, inside) -> phi``: what the solver reads the outline from."""
+    distance: Callable[[np.ndarray, float], np.ndarray]
+    """``(phi, spacing) -> distance``, positive inside."""
+
+
+def _cell_mask(grid: Grid, ring: np.ndarray, inside: np.ndarray) -> np.ndarray:
+    return np.where(inside, 1.0, -1.0)  # the paper's +-1 mask: the interface snapped to cells
+
+
+def _inside(grid: Grid, ring: np.ndarray, inside: np.ndarray) -> np.ndarray:
+    return inside
+
+
+_SOLVERS: Mapping[tuple[Method, bool], _Solver] = MappingProxyType({
+    # (method, plain): the refined recipe gives fast marching the exact sub-cell interface.
+    (Method.FMM, False): _Solver(signed_level_set, fast_marching),
+    (Method.FMM, True): _Solver(_cell_mask, fast_marching),
+    (Method.HEAT, False): _Solver(_inside, heat),
+    (Method.HEAT, True): _Solver(_inside, heat),
+})
+
+
+@dataclass(frozen=True, eq=False)
+class _Ridge:
+    """What the grid stages found: the ridge chain and the fields it came from."""
+
+    oriented: Frame
+    """Oriented-box frame -> normalised frame."""
+    cells: int
+    """Grid cells along the oriented box."""
+    fields: Fields
+    points: np.ndarray
+    """The chain, normalised frame, leading edge end first."""
+    distance: np.ndarray
+    """Distance-field value at each chain point, oriented-box units."""
+
+
+@dataclass(frozen=True, eq=False)
+class _Line:
+    """A camber line in the chord frame (leading edge at 0, trailing edge at (1, 0))."""
+
+    chord: Frame
+    """Chord frame -> normalised frame."""
+    points: np.ndarray
+    thickness: np.ndarray
+    le_radius: float
+    """Outline units (normalised frame)."""
+    te_thickness: float
+    """Fraction of the chord."""
+
+
+def _check_options(method: str, resolution: int | None, n_points: int, convention: str,
+                   plain: bool) -> tuple[Method, Convention]:
+    try:
+        method = Method(method)
+    except ValueError:
+        raise OptionError(f"method must be one of {', '.join(Method)}") from None
+    try:
+        convention = Convention(convention)
+    except ValueError:
+        raise OptionError(f"convention must be one of {', '.join(Convention)}") from None
+    if plain and convention is not Convention.MEDIAL:
         raise OptionError("the plain recipe reports the ridge itself: convention 'medial'")
-    for name, value, (lo, hi) in (("resolution", resolution, RESOLUTION_RANGE),
-                                  ("n_points", n_points, N_POINTS_RANGE)):
-        if value is None and name == "resolution":
-            continue
-        if isinstance(value, bool) or not isinstance(value, int | np.integer):
-            raise OptionError(f"{name} must be an integer")
-        if not lo <= value <= hi:
-            raise OptionError(f"{name} must be between {lo} and {hi}")
+    for name, value, bounds in (("resolution", resolution, RESOLUTION_RANGE),
+                                ("n_points", n_points, N_POINTS_RANGE)):
+        if value is not None and value not in bounds:
+            raise OptionError(f"{name} must be an integer between {bounds.lo} and {bounds.hi}")
+    return method, convention
 
 
 def auto_resolution(ring: np.ndarray) -> int:
     """Cells along the box so that the mean thickness spans :data:`_CELLS_ACROSS` cells."""
     mean_thickness = shapely.Polygon(ring).area  # the box has length 1
-    lo, hi = AUTO_RESOLUTION
-    return int(np.clip(np.ceil(_CELLS_ACROSS / mean_thickness), lo, hi))
+    return int(np.clip(np.ceil(_CELLS_ACROSS / mean_thickness), AUTO_RESOLUTION.lo,
+                       AUTO_RESOLUTION.hi))
 
 
 def extract_camber(
     points: np.ndarray,
     *,
-    method: str = "fmm",
+    method: Method | str = Method.FMM,
     resolution: int | None = None,
     plain: bool = False,
     n_points: int = 101,
-    convention: str = "medial",
+    convention: Convention | str = Convention.MEDIAL,
 ) -> CamberResult:
     """Mean camber line of an airfoil by the distance-field method.
 
@@ -196,18 +256,19 @@ def extract_camber(
     points : array_like, shape (n, 2)
         Outline points: ordered (either direction, any start, closed or open trailing edge)
         or an unordered cloud.
-    method : {"fmm", "heat"}
+    method : Method or {"fmm", "heat"}
         Distance field by fast marching, or by the heat equation (paper Alg. 3).
     resolution : int, optional
-        Grid cells along the section's oriented box; by default chosen from the section's
-        thickness (at least 128).
+        Grid cells along the section's oriented box (:data:`core.RESOLUTION_RANGE`); by
+        default chosen from the section's thickness (at least 128).
     plain : bool
         Reproduce the paper's plain recipe: a +-1 mask snapped to cells, the ridge cells'
         centres as the camber line, no refinement and no extension to the edges.
     n_points : int
-        Camber points returned (cosine-spaced chord stations, both edges included); ignored
-        by the plain recipe, which returns one point per ridge cell.
-    convention : {"medial", "chord-normal"}
+        Camber points returned (cosine-spaced chord stations, both edges included,
+        :data:`core.N_POINTS_RANGE`); ignored by the plain recipe, which returns one point
+        per ridge cell.
+    convention : Convention or {"medial", "chord-normal"}
         ``"medial"``: the distance field's ridge, points equidistant from both sides and
         thickness as twice the inscribed radius (the "American" definition). ``"chord-normal"``:
         the midpoint of the outline's cut normal to the chord at each station and the cut's
@@ -225,77 +286,36 @@ def extract_camber(
         ``unresolved``: the grid holds no ridge (raise ``resolution``).
     OptionError
         An option is out of range.
+
+    Examples
+    --------
+    >>> import core
+    >>> result = core.extract_camber(core.naca("4412"))
+    >>> round(result.max_camber, 3), round(result.max_camber_at, 1)
+    (0.04, 0.4)
+    >>> round(result.max_thickness, 2), result.method
+    (0.12, <Method.FMM: 'fmm'>)
     """
-    _check_options(method, resolution, n_points, convention, plain)
+    method, convention = _check_options(method, resolution, n_points, convention, plain)
     watch = _Stopwatch()
     contour = prepare_contour(points)
     watch.lap("contour")
-
-    oriented = oriented_frame(contour.ring)
-    ring_g = oriented.to_local(contour.ring)
-    watch.lap("frame")
-
-    cells = resolution if resolution is not None else auto_resolution(ring_g)
-    grid = cartesian_grid(ring_g, cells, contour.frame.then(oriented))
-    inside = inside_mask(grid, ring_g)
-    if plain or method == "heat":
-        phi = np.where(inside, 1.0, -1.0)
-    else:
-        phi = signed_level_set(grid, ring_g, inside)
-    watch.lap("grid")
-
-    if not inside.any():
-        raise _unresolved(cells)
-    distance = fast_marching(phi, grid.spacing) if method == "fmm" else heat(inside, grid.spacing)
-    watch.lap("distance")
-
-    gradient = central_gradient(distance, grid.spacing)
-    mask, offset = ridge_cells(distance, gradient, inside, subcell=not plain)
-    watch.lap("ridge")
-
-    ridge_g, ridge_d = chain_points(grid, distance, mask, offset)
-    if len(ridge_g) < _MIN_CHAIN_CELLS:
-        raise _unresolved(cells)
-    if trailing_end_first(ring_g, ridge_g):
-        ridge_g, ridge_d = ridge_g[::-1], ridge_d[::-1]
-    watch.lap("chain")
-
-    ridge = oriented.to_input(ridge_g)  # normalised frame from here on
-    ring = contour.ring
-    te = trailing_edge(ring, end_direction(ridge), contour.open_gap)
-    leading = farthest_vertex(ring, te.point, te.corners)
-    corners = te.corners
+    ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, watch)
+    te = trailing_edge(contour.ring, end_direction(ridge.points), contour.open_gap)
     if plain:
-        tangent = te.point - ring[leading]
+        line = _plain_line(contour.ring, te, ridge, watch)
     else:
-        leading, tangent = leading_edge(ring, leading, corners, te.point, ridge)
-    frame = chord_frame(ring[leading], te.point)
-    nose = le_radius(ring, leading, tangent)
-    watch.lap("edges")
+        line = _refined_line(contour.ring, te, ridge, n_points, convention, watch)
 
-    ring_c = frame.to_local(ring)
-    if plain:
-        camber_c = frame.to_local(ridge)
-        thickness = 2.0 * ridge_d * oriented.scale / frame.scale
-    else:
-        camber_c, thickness = _refined_line(ring_c, leading, corners, frame.to_local(ridge),
-                                            n_points, convention)
-    watch.lap("refine")
-
-    te_thickness = float(np.hypot(*(ring_c[corners[0]] - ring_c[corners[1]])))
-    if not plain:
-        thickness[-1] = te_thickness
-    to_input = contour.frame.then(frame)
-    max_camber, max_camber_at = _extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
-    max_thickness, max_thickness_at = _extremum(camber_c[:, 0], thickness, signed=False)
+    to_input = contour.frame.then(line.chord)
+    camber_c = line.points
+    max_camber, max_camber_at = extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
+    max_thickness, max_thickness_at = extremum(camber_c[:, 0], line.thickness, signed=False)
     watch.lap("parameters")
-
-    fields = Fields(grid=grid, distance=distance, gradient=gradient, ridge_mask=mask,
-                    ridge=ridge_g)
     return CamberResult(
         camber=_frozen(to_input.to_input(camber_c)),
         chord_fraction=_frozen(camber_c[:, 0]),
-        thickness=_frozen(thickness),
+        thickness=_frozen(line.thickness),
         leading_edge=_frozen(to_input.to_input(np.zeros(2))),
         trailing_edge=_frozen(to_input.to_input(np.array([1.0, 0.0]))),
         chord=float(to_input.scale),
@@ -304,76 +324,106 @@ def extract_camber(
         max_camber_at=max_camber_at,
         max_thickness=max_thickness,
         max_thickness_at=max_thickness_at,
-        le_radius=nose / frame.scale,
-        te_thickness=te_thickness,
+        le_radius=line.le_radius / line.chord.scale,
+        te_thickness=line.te_thickness,
         contour=_frozen(contour.frame.to_input(contour.ring)),
         input_kind=contour.kind,
         points_used=len(contour.ring),
         method=method,
-        resolution=cells,
+        resolution=ridge.cells,
         plain=plain,
         convention=convention,
-        fields=_freeze_fields(fields),
+        fields=ridge.fields,
         timings_ms=MappingProxyType(watch.laps),
     )
+def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
+                    resolution: int | None, plain: bool, watch: _Stopwatch) -> _Ridge:
+    """The report's grid stages: oriented frame, mesh, distance field, ridge, longest chain."""
+    oriented = oriented_frame(ring)
+    ring_g = oriented.to_local(ring)
+    watch.lap("frame")
+
+    cells = resolution if resolution is not None else auto_resolution(ring_g)
+    grid = cartesian_grid(ring_g, cells, normalised.then(oriented))
+    inside = inside_mask(grid, ring_g)
+    if not inside.any():
+        raise _unresolved(cells)
+    solver = _SOLVERS[method, plain]
+    phi = solver.level_set(grid, ring_g, inside)
+    watch.lap("grid")
+    distance = solver.distance(phi, grid.spacing)
+    watch.lap("distance")
+
+    gradient = central_gradient(distance, grid.spacing)
+    mask, offset = ridge_cells(distance, gradient, inside, subcell=not plain)
+    watch.lap("ridge")
+
+    chain, chain_distance = chain_points(grid, distance, mask, offset)
+    if len(chain) < _MIN_CHAIN_CELLS:
+        raise _unresolved(cells)
+    if trailing_end_first(ring_g, chain):
+        chain, chain_distance = chain[::-1], chain_distance[::-1]
+    watch.lap("chain")
+    fields = Fields(grid=grid, distance=distance, gradient=gradient, ridge_mask=mask,
+                    ridge=chain)
+    return _Ridge(oriented=oriented, cells=cells, fields=_freeze_fields(fields),
+                  points=oriented.to_input(chain), distance=chain_distance)
 
 
-def _unresolved(cells: int) -> ContourError:
-    return ContourError(
-        "unresolved",
-        f"the grid ({cells} cells along the section) resolves no ridge: the section is too "
-        "thin for it; raise the resolution",
-    )
+def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
+                watch: _Stopwatch) -> _Line:
+    """The paper's answer: the ridge cells themselves, thickness from the grid's distance."""
+    leading = farthest_vertex(ring, te.point, te.corners)
+    chord = chord_frame(ring[leading], te.point)
+    nose = le_radius(ring, leading, te.point - ring[leading])
+    watch.lap("edges")
+    thickness = 2.0 * ridge.distance * ridge.oriented.scale / chord.scale
+    line = _Line(chord=chord, points=chord.to_local(ridge.points), thickness=thickness,
+                 le_radius=nose, te_thickness=_gap(chord.to_local(ring), te.corners))
+    watch.lap("refine")
+    return line
 
 
-def _refined_line(ring_c: np.ndarray, leading: int, corners: tuple[int, int],
-                  ridge_c: np.ndarray, n_points: int, convention: str
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def _refined_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge, n_points: int,
+                  convention: Convention, watch: _Stopwatch) -> _Line:
     """Camber points at cosine stations, with the edges: equidistant from both sides
     (medial), or midway across the outline on each chord normal (chord-normal)."""
+    leading = farthest_vertex(ring, te.point, te.corners)
+    leading, tangent = leading_edge(ring, leading, te.corners, te.point, ridge.points)
+    chord = chord_frame(ring[leading], te.point)
+    nose = le_radius(ring, leading, tangent)
+    watch.lap("edges")
+
+    ring_c = chord.to_local(ring)
     stations = cosine_spacing(n_points)[1:-1]
-    guess = ridge_guess(ridge_c, stations)
-    if convention == "medial":
-        medial = medial_points(stations, guess, ring_c, *split_sides(ring_c, leading, corners))
+    guess = ridge_guess(chord.to_local(ridge.points), stations)
+    if convention is Convention.MEDIAL:
+        sides = split_sides(ring_c, leading, te.corners)
+        medial = medial_points(stations, guess, ring_c, *sides)
         height, thickness = medial.y, 2.0 * medial.radius
     else:
         height, thickness = chord_normal_points(stations, guess, ring_c)
     ok = np.isfinite(height)
-    camber = np.concatenate([[[0.0, 0.0]], np.column_stack([stations[ok], height[ok]]),
+    te_thickness = _gap(ring_c, te.corners)
+    points = np.concatenate([[[0.0, 0.0]], np.column_stack([stations[ok], height[ok]]),
                              [[1.0, 0.0]]])
-    return camber, np.concatenate([[0.0], thickness[ok], [0.0]])
+    thickness = np.concatenate([[0.0], thickness[ok], [te_thickness]])
+    watch.lap("refine")
+    return _Line(chord=chord, points=points, thickness=thickness, le_radius=nose,
+                 te_thickness=te_thickness)
 
 
-def _extremum(x: np.ndarray, values: np.ndarray, *, signed: bool) -> tuple[float, float]:
-    """Largest value (largest magnitude, sign kept, when ``signed``) and where it occurs.
+def _gap(ring_c: np.ndarray, corners: tuple[int, int]) -> float:
+    """Distance between the trailing edge's corners: 0 for a sharp edge."""
+    return float(np.hypot(*(ring_c[corners[0]] - ring_c[corners[1]])))
 
-    The value is the peak of a parabola through the best sample and its neighbours. The
-    position is the maximum of a least-squares cubic over the crest (the contiguous
-    samples within 10 % of the peak): a flat crest drawn from a sparse outline wobbles
-    between the outline's points, and the wider fit averages that out.
-    """
-    magnitude = np.abs(values) if signed else values
-    i = int(np.argmax(magnitude))
-    if not 0 < i < len(values) - 1:
-        return float(values[i]), float(x[i])
-    (x0, x1, x2), (v0, v1, v2) = x[i - 1 : i + 2] - x[i], values[i - 1 : i + 2]
-    a = ((v2 - v1) / x2 - (v1 - v0) / (x1 - x0)) / (x2 - x0)  # x1 = 0: the best sample
-    b = (v2 - v1) / x2 - a * x2
-    top = -b / (2 * a) if a != 0 else 0.0
-    inside = abs(top) <= x2 - x0
-    peak = float(v1 + b * top + a * top * top) if inside else float(values[i])
-    crest = magnitude >= 0.9 * magnitude[i]
-    edges = np.flatnonzero(~crest)
-    lo = edges[edges < i].max(initial=-1) + 1
-    hi = edges[edges > i].min(initial=len(values))
-    if hi - lo < 5:
-        return peak, float(x[i] + (top if inside else 0.0))
-    # A cubic: crests are lopsided (a NACA 4-digit line bends 2.25 times harder ahead of
-    # its maximum than behind it), and a parabola's vertex would drift aft.
-    cubic = np.polyfit(x[lo:hi], values[lo:hi], 3)
-    dense = np.linspace(x[lo], x[hi - 1], 512)
-    fitted = np.polyval(cubic, dense)
-    return peak, float(dense[np.argmax(np.abs(fitted) if signed else fitted)])
+
+def _unresolved(cells: int) -> ContourError:
+    return ContourError(
+        ErrorCode.UNRESOLVED,
+        f"the grid ({cells} cells along the section) resolves no ridge: the section is too "
+        "thin for it; raise the resolution",
+    )
 
 
 def _frozen(array: np.ndarray) -> np.ndarray:

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 import shapely
 
-from .errors import ContourError
+from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
+from .options import InputKind
 
 __all__ = ["MIN_POINTS", "Contour", "prepare_contour", "read_dat"]
 
@@ -46,7 +46,7 @@ class Contour:
         Distinct vertices, counter-clockwise, in the normalised frame, closing edge implied.
     frame : Frame
         Normalised frame -> input coordinates.
-    kind : {"ordered", "point_cloud"}
+    kind : InputKind
         How the input was read.
     open_gap : bool
         True when an ordered input did not return to its first point: the closing edge
@@ -55,7 +55,7 @@ class Contour:
 
     ring: np.ndarray
     frame: Frame
-    kind: Literal["ordered", "point_cloud"]
+    kind: InputKind
     open_gap: bool
 
 
@@ -90,6 +90,17 @@ def read_dat(text: str) -> np.ndarray:
     ContourError
         ``parse_error`` when there are no coordinates, or when a line inside the coordinate
         block is not a coordinate line; the message names the line.
+
+    Examples
+    --------
+    >>> text = '''NACA 0012 (coarse)
+    ... 1.0 0.0013
+    ... 0.5 0.0529
+    ... 0.0 0.0
+    ... 0.5 -0.0529
+    ... 1.0 -0.0013'''
+    >>> read_dat(text).shape
+    (5, 2)
     """
     rows: list[tuple[int, list[float] | None]] = []  # (line number, numbers or None for text)
     for number, raw in enumerate(text.splitlines(), start=1):
@@ -102,18 +113,18 @@ def read_dat(text: str) -> np.ndarray:
     coordinate = [i for i, (_, v) in enumerate(rows) if v is not None and len(v) in (2, 3)]
     if not coordinate:
         where = f"line {rows[0][0]} is not a coordinate line" if rows else "the text is empty"
-        raise ContourError("parse_error", f"no coordinates found: {where}")
+        raise ContourError(ErrorCode.PARSE_ERROR, f"no coordinates found: {where}")
     first, last = coordinate[0], coordinate[-1]
     for number, values in rows[first : last + 1]:
         if values is None or len(values) not in (2, 3):
             what = "text" if values is None else f"{len(values)} numbers"
             raise ContourError(
-                "parse_error", f"line {number}: {what} inside the coordinate block"
+                ErrorCode.PARSE_ERROR, f"line {number}: {what} inside the coordinate block"
             )
     values = [rows[i][1] for i in range(first, last + 1)]
     widths = {len(v) for v in values}
     if len(widths) > 1:
-        raise ContourError("parse_error", "coordinate lines mix two and three columns")
+        raise ContourError(ErrorCode.PARSE_ERROR, "coordinate lines mix two and three columns")
     points = np.array(values, dtype=float)
     if points.shape[1] == 3:
         points = _drop_constant_column(points)
@@ -125,7 +136,8 @@ def _drop_constant_column(xyz: np.ndarray) -> np.ndarray:
     constant = np.flatnonzero(spans <= 1e-12 * max(float(spans.max()), 1e-300))
     if len(constant) != 1:
         raise ContourError(
-            "parse_error", "three-column coordinates must keep one column constant (a plane)"
+            ErrorCode.PARSE_ERROR,
+            "three-column coordinates must keep one column constant (a plane)",
         )
     return np.delete(xyz, constant[0], axis=1)
 
@@ -161,30 +173,37 @@ def prepare_contour(points: np.ndarray) -> Contour:
     ContourError
         ``parse_error`` (not an (n, 2) array), ``non_finite``, ``too_few_points``,
         ``zero_area``, ``multiple_loops``, ``self_intersecting``, ``cloud_ambiguous``.
+
+    Examples
+    --------
+    >>> import core
+    >>> contour = prepare_contour(core.naca("0012", 40)[::-1])  # clockwise in, ccw out
+    >>> contour.kind, len(contour.ring), contour.open_gap
+    (<InputKind.ORDERED: 'ordered'>, 39, False)
     """
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 2:
-        raise ContourError("parse_error", "points must be a list of [x, y] pairs")
+        raise ContourError(ErrorCode.PARSE_ERROR, "points must be a list of [x, y] pairs")
     if not np.all(np.isfinite(points)):
-        raise ContourError("non_finite", "coordinates must be finite numbers")
+        raise ContourError(ErrorCode.NON_FINITE, "coordinates must be finite numbers")
     if len(points) < MIN_POINTS:
         raise ContourError(
-            "too_few_points", f"{len(points)} points given, at least {MIN_POINTS} needed"
+            ErrorCode.TOO_FEW_POINTS, f"{len(points)} points given, at least {MIN_POINTS} needed"
         )
     frame = normalising_frame(points)
     if not np.isfinite(frame.scale) or frame.scale <= 0:
-        raise ContourError("zero_area", "all points coincide or their extent overflows")
+        raise ContourError(ErrorCode.ZERO_AREA, "all points coincide or their extent overflows")
     local = frame.to_local(points)
     path = _drop_repeats(local)
     if len(path) < MIN_POINTS:
         raise ContourError(
-            "too_few_points", f"{len(path)} distinct points, at least {MIN_POINTS} needed"
+            ErrorCode.TOO_FEW_POINTS, f"{len(path)} distinct points, at least {MIN_POINTS} needed"
         )
     if _looks_unordered(path):
-        ring, kind, open_gap = _concave_outline(path), "point_cloud", False
+        ring, kind, open_gap = _concave_outline(path), InputKind.POINT_CLOUD, False
     else:
         open_gap = bool(np.hypot(*(local[-1] - local[0])) > _DUPLICATE)
-        ring, kind = _ordered_outline(path), "ordered"
+        ring, kind = _ordered_outline(path), InputKind.ORDERED
     return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap)
 
 
@@ -197,7 +216,7 @@ def _drop_repeats(path: np.ndarray) -> np.ndarray:
 def _looks_unordered(path: np.ndarray) -> bool:
     perimeter = shapely.MultiPoint(path).convex_hull.length
     if perimeter == 0:
-        raise ContourError("zero_area", "all points lie on one line")
+        raise ContourError(ErrorCode.ZERO_AREA, "all points lie on one line")
     length = float(np.hypot(*np.diff(path, axis=0, append=path[:1]).T).sum())
     return length > _CLOUD_PATH_RATIO * perimeter
 
@@ -206,11 +225,11 @@ def _ordered_outline(path: np.ndarray) -> np.ndarray:
     _reject_extra_loops(path)
     polygon = shapely.Polygon(path)
     if polygon.convex_hull.area < _MIN_AREA or (polygon.is_valid and polygon.area < _MIN_AREA):
-        raise ContourError("zero_area", "the outline encloses no area")
+        raise ContourError(ErrorCode.ZERO_AREA, "the outline encloses no area")
     if not polygon.is_valid:
         reason = shapely.is_valid_reason(polygon).split("[")[0].strip().lower()
         raise ContourError(
-            "self_intersecting", f"the outline crosses or touches itself ({reason})"
+            ErrorCode.SELF_INTERSECTING, f"the outline crosses or touches itself ({reason})"
         )
     return _counter_clockwise(path)
 
@@ -220,7 +239,7 @@ def _reject_extra_loops(path: np.ndarray) -> None:
     back_at_start = np.flatnonzero(np.hypot(*(path[1:] - path[0]).T) <= _DUPLICATE) + 1
     if len(back_at_start) and len(path) - back_at_start[0] >= 3:
         raise ContourError(
-            "multiple_loops", "the points describe more than one closed outline"
+            ErrorCode.MULTIPLE_LOOPS, "the points describe more than one closed outline"
         )
 
 
@@ -242,6 +261,6 @@ def _concave_outline(cloud: np.ndarray) -> np.ndarray:
         if len(ring) == len(points) and hull.area >= _MIN_AREA:
             return _counter_clockwise(ring)
     raise ContourError(
-        "cloud_ambiguous",
+        ErrorCode.CLOUD_AMBIGUOUS,
         "the unordered points do not lie on one closed outline; send them in outline order",
     )

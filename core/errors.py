@@ -1,8 +1,44 @@
-"""Errors raised by the camber pipeline, each with a stable machine-readable ``code``."""
+"""Errors raised by the camber pipeline, each with a stable machine-readable ``code``.
+
+The codes are :class:`ErrorCode` members, defined here once: the service's problem documents,
+its OpenAPI contract and the README list them from this enum.
+"""
 
 from __future__ import annotations
 
-__all__ = ["CamberError", "ContourError", "OptionError"]
+from enum import StrEnum
+
+__all__ = ["CamberError", "ContourError", "ErrorCode", "OptionError"]
+
+
+class ErrorCode(StrEnum):
+    """Why the pipeline refused an input; ``description`` says it in a sentence.
+
+    Examples
+    --------
+    >>> ErrorCode.SELF_INTERSECTING == "self_intersecting"
+    True
+    >>> ErrorCode("zero_area").description
+    'the outline encloses no area'
+    """
+
+    description: str
+
+    def __new__(cls, value: str, description: str) -> ErrorCode:
+        member = str.__new__(cls, value)
+        member._value_ = value
+        member.description = description
+        return member
+
+    PARSE_ERROR = "parse_error", "the text or the array holds no readable outline"
+    TOO_FEW_POINTS = "too_few_points", "fewer distinct points than an outline needs"
+    NON_FINITE = "non_finite", "a coordinate is NaN or infinite"
+    ZERO_AREA = "zero_area", "the outline encloses no area"
+    SELF_INTERSECTING = "self_intersecting", "the outline crosses or touches itself"
+    MULTIPLE_LOOPS = "multiple_loops", "the points describe more than one closed outline"
+    CLOUD_AMBIGUOUS = "cloud_ambiguous", "an unordered cloud that is not one closed outline"
+    UNRESOLVED = "unresolved", "the grid resolves no ridge: raise the resolution"
+    INVALID_OPTION = "invalid_option", "an option is outside its documented range"
 
 
 class CamberError(Exception):
@@ -11,7 +47,8 @@ class CamberError(Exception):
     Parameters
     ----------
     code : str
-        Stable identifier (snake_case) that clients may branch on.
+        Stable identifier (snake_case) that clients may branch on: an :class:`ErrorCode`
+        for the pipeline's own refusals.
     message : str
         Human-readable explanation; never contains the submitted data.
     """
@@ -26,18 +63,14 @@ class CamberError(Exception):
 
 
 class ContourError(CamberError):
-    """The coordinates do not describe one simple closed airfoil outline.
-
-    Codes: ``parse_error``, ``too_few_points``, ``non_finite``, ``zero_area``,
-    ``self_intersecting``, ``multiple_loops``, ``cloud_ambiguous``, ``unresolved``.
-    """
+    """The coordinates do not describe one simple closed airfoil outline."""
 
 
 class OptionError(CamberError, ValueError):
-    """An option is outside its documented range. Code: ``invalid_option``."""
+    """An option is outside its documented range (:attr:`ErrorCode.INVALID_OPTION`)."""
 
     def __init__(self, message: str) -> None:
-        super().__init__("invalid_option", message)
+        super().__init__(ErrorCode.INVALID_OPTION, message)
 
     def __reduce__(self):
         return (type(self), (self.message,))

@@ -17,14 +17,13 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 from .errors import OptionError
+from .options import ImageKind
 
 if TYPE_CHECKING:
     from .camber import CamberResult
     from .grid import Grid
 
-__all__ = ["IMAGE_KINDS", "RIDGE_LEGEND", "render_images", "viridis_lut"]
-
-IMAGE_KINDS = ("distance", "gradient", "ridge")
+__all__ = ["RIDGE_LEGEND", "render_images", "viridis_lut"]
 
 MIN_WIDTH = 400  # px: small grids are upscaled to at least this width ...
 MAX_SIDE = 1000  # px: ... but no side exceeds this
@@ -191,7 +190,8 @@ def _ridge_image(result: CamberResult, view: _View) -> Image.Image:
     return image
 
 
-_RENDERERS = {"distance": _distance_image, "gradient": _gradient_image, "ridge": _ridge_image}
+_RENDERERS = {ImageKind.DISTANCE: _distance_image, ImageKind.GRADIENT: _gradient_image,
+              ImageKind.RIDGE: _ridge_image}
 
 
 def _png(image: Image.Image) -> bytes:
@@ -200,15 +200,16 @@ def _png(image: Image.Image) -> bytes:
     return buffer.getvalue()
 
 
-def render_images(result: CamberResult, kinds: Sequence[str]) -> dict[str, bytes]:
+def render_images(result: CamberResult, kinds: Sequence[ImageKind | str]
+                  ) -> dict[ImageKind, bytes]:
     """Render diagnostic images of a camber extraction as PNG files.
 
     Parameters
     ----------
     result : CamberResult
         Output of :func:`core.extract_camber`; its ``fields`` hold the grid arrays.
-    kinds : sequence of str
-        Images to render, each one of ``IMAGE_KINDS``:
+    kinds : sequence of ImageKind or str
+        Images to render, each an :class:`~core.ImageKind`:
 
         ``"distance"``
             The distance field inside the section, viridis colour map from 0 (contour) to the
@@ -229,12 +230,19 @@ def render_images(result: CamberResult, kinds: Sequence[str]) -> dict[str, bytes
     Raises
     ------
     OptionError
-        If a kind is not one of ``IMAGE_KINDS``.
+        If a kind is not an :class:`~core.ImageKind`.
+
+    Examples
+    --------
+    >>> import core
+    >>> pngs = render_images(core.extract_camber(core.naca("0012")), ["ridge"])
+    >>> list(pngs), pngs[core.ImageKind.RIDGE][:4]
+    ([<ImageKind.RIDGE: 'ridge'>], b'\x89PNG')
     """
     unknown = [kind for kind in kinds if kind not in _RENDERERS]
     if unknown:
         raise OptionError(
-            f"unknown image kind {unknown[0]!r}; expected one of {', '.join(IMAGE_KINDS)}"
+            f"unknown image kind {unknown[0]!r}; expected one of {', '.join(ImageKind)}"
         )
     view = _view(result)
-    return {kind: _png(_RENDERERS[kind](result, view)) for kind in kinds}
+    return {ImageKind(kind): _png(_RENDERERS[ImageKind(kind)](result, view)) for kind in kinds}

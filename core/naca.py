@@ -8,17 +8,14 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["cosine_spacing", "mean_line", "naca", "naca_surfaces"]
+from .spacing import cosine_spacing
+
+__all__ = ["mean_line", "naca", "naca_surfaces"]
 
 # Non-reflexed 5-digit mean lines, indexed by the second digit (max-camber position):
 # (m, k1) for a design lift coefficient of 0.3.
 _FIVE_DIGIT = {1: (0.0580, 361.4), 2: (0.1260, 51.640), 3: (0.2025, 15.957),
                4: (0.2900, 6.643), 5: (0.3910, 3.230)}
-
-
-def cosine_spacing(n: int) -> np.ndarray:
-    """``n`` chord stations in [0, 1], clustered at both ends."""
-    return 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, n)))
 
 
 def _parse(code: str) -> tuple[str, float]:
@@ -31,7 +28,14 @@ def _parse(code: str) -> tuple[str, float]:
 
 
 def mean_line(code: str, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Mean line height and slope at chord stations ``x`` for a NACA designation."""
+    """Mean line height and slope at chord stations ``x`` for a NACA designation.
+
+    Examples
+    --------
+    >>> height, slope = mean_line("4412", np.array([0.4]))
+    >>> round(float(height[0]), 6), round(float(slope[0]), 6)
+    (0.04, 0.0)
+    """
     digits, _ = _parse(code)
     x = np.asarray(x, dtype=float)
     if len(digits) == 4:
@@ -56,7 +60,14 @@ def mean_line(code: str, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def naca_surfaces(
     code: str, x: np.ndarray, *, closed_te: bool = True
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Upper and lower surfaces, each shape (len(x), 2), leading edge -> trailing edge."""
+    """Upper and lower surfaces, each shape (len(x), 2), leading edge -> trailing edge.
+
+    Examples
+    --------
+    >>> upper, lower = naca_surfaces("0012", np.array([0.0, 0.3, 1.0]))
+    >>> round(float(upper[1, 1] - lower[1, 1]), 4)
+    0.12
+    """
     _, t = _parse(code)
     x = np.asarray(x, dtype=float)
     a4 = -0.1036 if closed_te else -0.1015
@@ -83,6 +94,12 @@ def naca(code: str, n: int = 100, *, spacing: str = "cosine", closed_te: bool = 
         Distribution of chord stations.
     closed_te : bool
         Use the closed-trailing-edge thickness coefficient (-0.1036) instead of -0.1015.
+
+    Examples
+    --------
+    >>> points = naca("4412", 50)
+    >>> points.shape, points[25].round(4).tolist()  # the leading edge
+    ((50, 2), [0.0, 0.0])
     """
     stations = {"cosine": cosine_spacing, "uniform": lambda k: np.linspace(0.0, 1.0, k)}
     if spacing not in stations:

@@ -58,6 +58,13 @@ def sample_stations(result: CamberResult, fractions: np.ndarray) -> Stations:
     ------
     OptionError
         A fraction is not a finite number in [0, 1].
+
+    Examples
+    --------
+    >>> import core
+    >>> found = sample_stations(core.extract_camber(core.naca("4412")), [0.25, 0.5])
+    >>> found.height.round(3).tolist()
+    [0.034, 0.039]
     """
     # Imported here: scipy.interpolate takes a sixth of a second to import, which every
     # command-line run would pay for a feature it seldom uses.

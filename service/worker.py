@@ -20,7 +20,6 @@ import orjson
 
 import core
 from core.errors import CamberError, OptionError
-from core.images import render_images
 
 from .heap import keep_heap
 from .schemas import CamberRequest
@@ -111,8 +110,9 @@ def compute(request: CamberRequest, limits: Limits) -> dict[str, Any]:
     answer["images"] = None
     if options.images:
         started = time.perf_counter()
-        pngs = render_images(result, sorted(options.images))
-        answer["images"] = {kind: "data:image/png;base64," + base64.b64encode(png).decode("ascii")
+        pngs = core.render_images(result, sorted(options.images))
+        answer["images"] = {kind.value: "data:image/png;base64,"
+                            + base64.b64encode(png).decode("ascii")
                             for kind, png in pngs.items()}
         timings["images"] = _ms_since(started)
     answer["contour"] = result.contour.tolist() if options.contour else None

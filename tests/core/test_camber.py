@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import zlib
+
 import numpy as np
 import pytest
 
 import core
 from core.naca import mean_line
-from tests.truth import medial_error, naca_sides
+from support.truth import medial_error, naca_sides
 
 SECTIONS = ["0006", "0012", "2412", "4412", "4424", "6409", "9612", "2408", "23012", "23018"]
 SAMPLINGS = [(100, "cosine"), (30, "cosine"), (160, "uniform")]
@@ -47,7 +49,7 @@ def apply(points: np.ndarray, matrix: np.ndarray, scale: float, offset: np.ndarr
 @pytest.mark.parametrize(("n", "spacing"), SAMPLINGS)
 @pytest.mark.parametrize("code", SECTIONS)
 def test_naca_accuracy(code: str, n: int, spacing: str, transform_kind: str) -> None:
-    seed = hash((code, n, transform_kind)) % 2**32
+    seed = zlib.crc32(f"{code} {n} {transform_kind}".encode())  # stable across runs
     matrix, scale, offset, mirrors = transform(transform_kind, seed)
     upper, lower = naca_sides(code, n, spacing)
     points = apply(core.naca(code, n, spacing=spacing), matrix, scale, offset)

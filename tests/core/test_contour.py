@@ -7,7 +7,7 @@ import pytest
 
 import core
 from core.contour import MIN_POINTS
-from tests.truth import DATA
+from support.truth import DATA
 
 SELIG = """NACA 0012 test
   1.0  0.0

@@ -10,8 +10,9 @@ import pytest
 from PIL import Image
 
 import core
+from core import RIDGE_LEGEND, ImageKind, render_images
 from core.errors import OptionError
-from core.images import IMAGE_KINDS, RIDGE_LEGEND, render_images, viridis_lut
+from core.images import viridis_lut
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 RADIUS = 0.06  # capsule half-thickness, grid-frame units (chord 1)
@@ -77,7 +78,7 @@ def result() -> SimpleNamespace:
 
 @pytest.fixture(scope="module")
 def images(result) -> dict[str, bytes]:
-    return render_images(result, IMAGE_KINDS)
+    return render_images(result, list(ImageKind))
 
 
 def rgba(png: bytes) -> np.ndarray:
@@ -103,7 +104,7 @@ def where(image: np.ndarray, colour: tuple[int, int, int]) -> tuple[np.ndarray, 
 
 
 def test_renders_each_requested_kind_as_small_png(result, images):
-    assert set(images) == set(IMAGE_KINDS)
+    assert set(images) == set(list(ImageKind))
     ny, nx = result.fields.grid.shape
     for png in images.values():
         assert png.startswith(PNG_SIGNATURE)
@@ -183,7 +184,7 @@ def test_ridge_image_draws_camber_contour_and_edges_in_place(result, images):
 
 
 def test_grid_frame_pointing_to_the_leading_edge_is_turned_not_mirrored(images):
-    turned = render_images(capsule_result(reverse=True), IMAGE_KINDS)
+    turned = render_images(capsule_result(reverse=True), list(ImageKind))
     for kind in ("distance", "gradient"):
         np.testing.assert_array_equal(rgba(turned[kind]), rgba(images[kind])[::-1, ::-1])
     ridge = rgba(turned["ridge"])
@@ -211,7 +212,7 @@ def naca4412():
 
 
 def test_real_result_renders_small_pngs(naca4412):
-    for png in render_images(naca4412, IMAGE_KINDS).values():
+    for png in render_images(naca4412, list(ImageKind)).values():
         assert png.startswith(PNG_SIGNATURE)
         assert len(png) < 60_000
         assert 400 <= Image.open(io.BytesIO(png)).width <= 1000

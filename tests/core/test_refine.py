@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 import shapely
 
-from core.naca import cosine_spacing, naca_surfaces
+from core.naca import naca_surfaces
 from core.refine import TOLERANCE, medial_points
+from core.spacing import cosine_spacing
 
 # The iteration stops when |d_a - d_b| <= TOLERANCE (1e-12); the difference falls at a rate
 # |d/dy (d_a - d_b)| ~ 2 cos(angle of the sides) ~ 2 near y = 0, so the height is within

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import core
-from tests.truth import SAMPLE, medial_error, selig_sides
+from support.truth import SAMPLE, medial_error, selig_sides
 
 FILES = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
 pytestmark = pytest.mark.skipif(not FILES, reason=f"{SAMPLE} is absent")

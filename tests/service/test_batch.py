@@ -9,7 +9,7 @@ import pytest
 
 from service.batch import dat_files, file_line, parse_shard, resume
 from service.schemas import CamberOptions
-from tests.truth import DATA
+from support.truth import DATA
 
 
 @pytest.mark.parametrize("text, shard", [("0/1", (0, 1)), ("3/4", (3, 4)), ("10/12", (10, 12))])

@@ -14,12 +14,12 @@ import yaml
 from PIL import Image
 
 import core
-from core.images import RIDGE_LEGEND
+from core import RIDGE_LEGEND
 from service import worker
 from service.batch import NO_LIMITS
 from service.cli import main
 from service.schemas import CamberRequest, CamberResponse
-from tests.truth import DATA
+from support.truth import DATA
 
 from .helpers import CAMBER, camber, result_lines
 

@@ -11,7 +11,7 @@ import httpx
 import pytest
 
 from service.fanout import retry_after
-from tests.truth import DATA
+from support.truth import DATA
 
 from .helpers import Server, camber, camber_service, free_port, result_lines
 

@@ -16,7 +16,7 @@ import httpx
 import numpy as np
 import pytest
 
-from tests.truth import DATA
+from support.truth import DATA
 
 from .helpers import naca_points, problem, serve
 

@@ -17,7 +17,7 @@ import pytest
 import uvicorn
 
 from service.__main__ import main
-from tests.truth import SAMPLE
+from support.truth import SAMPLE
 
 from .helpers import (
     COMMAND,

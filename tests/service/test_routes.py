@@ -13,7 +13,7 @@ import httpx
 import pytest
 
 from service.schemas import CamberRequest
-from tests.truth import DATA
+from support.truth import DATA
 
 from .helpers import SLOW_OPTIONS, naca_points, problem, process_state, serve, worker_pids
 

@@ -7,7 +7,6 @@ import pytest
 from pydantic import ValidationError
 
 import core
-from core.images import IMAGE_KINDS
 from service.schemas import (
     BatchRequest,
     CamberOptions,
@@ -31,9 +30,9 @@ def errors_of(payload: Any) -> list[tuple[str, tuple]]:
 
 
 def test_literals_match_the_core() -> None:
-    assert get_args(Method) == core.METHODS
-    assert get_args(Convention) == core.CONVENTIONS
-    assert get_args(ImageKind) == IMAGE_KINDS
+    assert get_args(Method) == tuple(core.Method)
+    assert get_args(Convention) == tuple(core.Convention)
+    assert get_args(ImageKind) == tuple(core.ImageKind)
 
 
 def test_defaults() -> None:

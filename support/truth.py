@@ -16,7 +16,7 @@ from core import CamberResult
 from core.naca import naca
 
 SAMPLE = Path(__file__).resolve().parents[2] / "shared" / "airfoils" / "uiuc-sample"
-DATA = Path(__file__).resolve().parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
 
 
 def naca_sides(code: str, n: int, spacing: str) -> tuple[np.ndarray, np.ndarray]:
