@@ -13,12 +13,14 @@ from .frame import Frame
 from .grid import Grid
 from .naca import naca, naca_surfaces
 from .stations import Stations, sample_stations
+from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
 
 __all__ = [
     "CONVENTIONS",
     "METHODS",
     "CamberError",
     "CamberResult",
+    "CamberSurface",
     "Contour",
     "ContourError",
     "Fields",
@@ -26,10 +28,13 @@ __all__ = [
     "Grid",
     "OptionError",
     "Stations",
+    "SurfaceError",
+    "camber_surface",
     "extract_camber",
     "naca",
     "naca_surfaces",
     "prepare_contour",
     "read_dat",
+    "read_mesh",
     "sample_stations",
 ]
