@@ -14,12 +14,14 @@ Each station's outline, drawn in a 2D frame shared by all stations, goes through
 
 from __future__ import annotations
 
+import inspect
 import io
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import shapely
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import depth_first_order
 
@@ -49,8 +51,12 @@ MAX_STATIONS = 1000
 _STRAY_LOOP = 0.01
 """A loop enclosing less than this share of the largest loop's area is mesh debris (a speck
 left by a scan or a boolean), not a second section."""
-_SNAP = 1e-6
-"""Vertices closer to a cut than this share of the largest span position lie on it."""
+_FACETS = 1e-6
+"""Points of a cut that lie closer than this share of the outline's extent to the line through
+their neighbours are dropped: a cut between the vertices of a faceted surface zigzags by about
+that much (crossing each triangle's diagonal), and the 2D pipeline's edge fits read that as
+geometry where the outline is finely sampled."""
+_N_POINTS = inspect.signature(extract_camber).parameters["n_points"].default
 _ON_STATION = 1e-4
 """A given section lies on its station when its points' spread in the cut's field (distance
 along the axis, or radius) is at most this share of its extent."""
@@ -159,8 +165,12 @@ class CamberSurface:
         upper = lower + n_points
         faces = np.concatenate([np.column_stack([lower, upper, lower + 1]),
                                 np.column_stack([lower + 1, upper, upper + 1])])
-        return trimesh.Trimesh(self.camber[ok].reshape(-1, 3), faces.reshape(-1, 3),
-                               process=False)
+        vertices = self.camber[ok].reshape(-1, 3)
+        # The plain recipe's lines stop short of the edges: NaN points there.
+        faces = faces[np.isfinite(vertices).all(axis=1)[faces].all(axis=1)]
+        mesh = trimesh.Trimesh(vertices, faces, process=False)
+        mesh.remove_unreferenced_vertices()
+        return mesh
 
 
 @dataclass(frozen=True, eq=False)
@@ -252,9 +262,10 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
         raise SurfaceError("not_a_mesh", f"the {kind} data holds no triangles")
     if not np.all(np.isfinite(mesh.vertices)):
         raise SurfaceError("not_a_mesh", f"the {kind} data has non-finite vertices")
-    # Texture seams and split normals keep coincident vertices apart, which would read as
-    # holes to the cut.
-    mesh.merge_vertices(merge_tex=True, merge_norm=True)
+    if kind != "stl":  # STL has no texture seams or split normals: loading merged it all
+        # Texture seams and split normals keep coincident vertices apart, which would read
+        # as holes to the cut.
+        mesh.merge_vertices(merge_tex=True, merge_norm=True)
     return mesh
 
 
@@ -330,7 +341,9 @@ def camber_surface(
     point = np.zeros(3) if axis_point is None else _vector(axis_point, "axis_point")
     if hasattr(source, "faces") and hasattr(source, "vertices"):
         vertices = np.asarray(source.vertices, dtype=float)
-        faces = np.asarray(source.faces, dtype=np.int64)
+        faces = np.asarray(source.faces, dtype=np.int64).reshape(-1, 3)
+        if len(faces) == 0:
+            raise SurfaceError("not_a_mesh", "the mesh has no triangles")
         axis = _axis(span_axis, cut, lambda: _principal_axis(vertices, faces))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels = _levels(stations, frame.field(vertices), cut)
@@ -339,15 +352,17 @@ def camber_surface(
         if stations is not None:
             raise OptionError("stations are the given sections; pass a mesh to choose them")
         points = [_section(points, i) for i, points in enumerate(source)]
+        if not points:
+            raise ContourError("parse_error", "no sections given")
         axis = _axis(span_axis, cut, lambda: _mean_normal(points))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels, outlines = _section_outlines(points, frame)
     results = [_station(outline, extract_options) for outline in outlines]
-    return _assemble(frame, levels, results, extract_options.get("n_points", 101))
+    return _assemble(frame, levels, results, extract_options.get("n_points", _N_POINTS))
 
 
 def _vector(values: Sequence[float], name: str) -> np.ndarray:
-    vector = np.asarray(values, dtype=float)
+    vector = np.array(values, dtype=float)
     if vector.shape != (3,) or not np.all(np.isfinite(vector)):
         raise OptionError(f"{name} must be three finite numbers")
     return vector
@@ -434,6 +449,8 @@ def _section(points: np.ndarray, index: int) -> np.ndarray:
     if points.ndim != 2 or points.shape[1] != 3 or not np.all(np.isfinite(points)):
         raise ContourError("parse_error",
                            f"section {index}: points must be a list of finite [x, y, z]")
+    if len(points) < 3:
+        raise ContourError("too_few_points", f"section {index}: {len(points)} points")
     return points
 
 
@@ -441,11 +458,10 @@ def _section_outlines(sections: list[np.ndarray], frame: _SpanFrame
                       ) -> tuple[np.ndarray, list[np.ndarray | CamberError]]:
     """Station and 2D outline (or why not) of each given section, sorted by station."""
     fields = [frame.field(points) for points in sections]
-    levels = np.array([field.mean() if len(field) else np.nan for field in fields])
+    levels = np.array([field.mean() for field in fields])
     outlines: list[np.ndarray | CamberError] = []
     for points, field, level in zip(sections, fields, levels, strict=True):
-        extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
-        if len(points) and np.ptp(field) > _ON_STATION * extent:
+        if np.ptp(field) > _ON_STATION * np.ptp(points, axis=0).max():
             code, where = (("not_planar", "in one plane normal to the span axis")
                            if frame.cut == "plane" else
                            ("not_on_cylinder", "on one cylinder about the axis"))
@@ -453,7 +469,7 @@ def _section_outlines(sections: list[np.ndarray], frame: _SpanFrame
                                          f"{where}"))
             continue
         flat = frame.flat(points)
-        if frame.cut == "cylinder" and len(points):
+        if frame.cut == "cylinder":
             flat[:, 1] = level * _unwrap(flat[:, 1], np.zeros(1, dtype=np.int64))
         outlines.append(flat)
     order = np.argsort(levels, kind="stable")
@@ -517,10 +533,16 @@ def _mesh_outlines(vertices: np.ndarray, faces: np.ndarray, frame: _SpanFrame,
                 "several_loops", f"{where} gives {outlines_found} separate outlines; cut "
                 "elsewhere or split the mesh"))
             continue
-        # Listed back to its start: an outline that stops short reads as an open trailing edge.
-        loop = loops.flat[loops.starts[largest] : ends[largest]]
-        outlines.append(np.concatenate([loop, loop[:1]]))
+        outlines.append(_simplified(loops.flat[loops.starts[largest] : ends[largest]]))
     return outlines
+
+
+def _simplified(loop: np.ndarray) -> np.ndarray:
+    """The loop without the points that lie within :data:`_FACETS` of the line through their
+    neighbours, listed back to its start (an outline that stops short reads as an open
+    trailing edge)."""
+    ring = shapely.LinearRing(loop)
+    return np.asarray(shapely.simplify(ring, _FACETS * np.ptp(loop, axis=0).max()).coords)
 
 
 def _cut_loops(vertices: np.ndarray, faces: np.ndarray, frame: _SpanFrame,
@@ -539,7 +561,7 @@ def _cut_loops(vertices: np.ndarray, faces: np.ndarray, frame: _SpanFrame,
                                       return_inverse=True)
     edges = np.column_stack(np.divmod(edge_keys, n_vertices))
     face_edges = face_edges.reshape(-1, 3)
-    field = _snapped(frame.field(vertices), levels)
+    field = frame.field(vertices)
     edge_field = field[edges]
     low, high = edge_field.min(axis=1), edge_field.max(axis=1)
 
@@ -595,17 +617,6 @@ def _cut_loops(vertices: np.ndarray, faces: np.ndarray, frame: _SpanFrame,
                   winding=winding)
 
 
-def _snapped(field: np.ndarray, levels: np.ndarray) -> np.ndarray:
-    """The field with values within rounding of a level set onto it: a vertex that lies on a
-    cut but for rounding (a float32 STL's) is on it, instead of spraying points along its
-    edges that move the 2D pipeline's edge fits."""
-    above = np.searchsorted(levels, field)
-    below, above = levels[np.maximum(above - 1, 0)], levels[np.minimum(above, len(levels) - 1)]
-    nearest = np.where(field - below <= above - field, below, above)
-    close = np.abs(field - nearest) <= _SNAP * max(np.abs(field).max(), np.abs(levels).max())
-    return np.where(close, nearest, field)
-
-
 def _crossed(low: np.ndarray, high: np.ndarray, levels: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
     """Pairs (item, level index) for every level in (low, high] of each item."""
@@ -618,15 +629,13 @@ def _crossed(low: np.ndarray, high: np.ndarray, levels: np.ndarray
 
 def _crossing_points(frame: _SpanFrame, ends: np.ndarray, field: np.ndarray,
                      level: np.ndarray) -> np.ndarray:
-    """Where each edge (ends: (n, 2, 3), field at the ends: (n, 2)) meets its level: linear
-    in the field for planes, the root of a quadratic for cylinders (a vertex set onto the
-    level gives itself)."""
+    """Where each edge (ends: (n, 2, 3), field at the ends: (n, 2)) meets its level, exactly:
+    linear for planes, the root of a quadratic for cylinders."""
     swap = field[:, 0] > field[:, 1]  # from below to above
     start = np.where(swap[:, None], ends[:, 1], ends[:, 0])
-    end = np.where(swap[:, None], ends[:, 0], ends[:, 1])
-    step = end - start
-    below, above = np.sort(field, axis=1).T
+    step = np.where(swap[:, None], ends[:, 0], ends[:, 1]) - start
     if frame.cut == "plane":
+        below, above = np.sort(field, axis=1).T
         t = (level - below) / (above - below)
     else:
         # |q0 + t dq|^2 = r^2 with q the parts normal to the axis: a t^2 + b t + c = 0 with
@@ -640,8 +649,7 @@ def _crossing_points(frame: _SpanFrame, ends: np.ndarray, field: np.ndarray,
         root = np.sqrt(b * b - 4 * a * c)
         with np.errstate(divide="ignore", invalid="ignore"):
             t = np.where(b >= 0, 2 * c / (-b - root), (root - b) / (2 * a))
-    # A vertex on the level is the crossing, exactly: the same point for all its edges.
-    return np.where((above == level)[:, None], end, start + np.clip(t, 0.0, 1.0)[:, None] * step)
+    return start + np.clip(t, 0.0, 1.0)[:, None] * step
 
 
 def _station(outline: np.ndarray | CamberError, options: Mapping[str, Any]
@@ -678,7 +686,10 @@ def _assemble(frame: _SpanFrame, levels: np.ndarray,
     errors = tuple(r if isinstance(r, CamberError) else None for r in results)
     camber = frame.space(flat, levels[:, None])
     leading, trailing = frame.space(edges, levels[:, None]).transpose(1, 0, 2)
+    scalars.flags.writeable = False
     chord, twist, max_camber, max_camber_at, max_thickness, max_thickness_at = scalars
+    for array in (levels, camber, leading, trailing, frame.axis, frame.point, frame.across):
+        array.flags.writeable = False
     return CamberSurface(
         cut=frame.cut, span_axis=frame.axis, axis_point=frame.point,
         reference_axis=frame.across, stations=levels, sections=sections, errors=errors,

@@ -85,13 +85,14 @@ def test_stacked_sections_give_the_same_answers(wing_mesh: trimesh.Trimesh) -> N
     assert stacked.span_axis == pytest.approx(Z_AXIS)
     assert stacked.stations == pytest.approx(WING.section_z, abs=1e-12)
     check_wing(stacked)
-    # Against the mesh cut at the same stations (the root's plane holds only the cap: no cut).
+    # Against the mesh cut at the same stations (the root's plane holds only the cap: no cut),
+    # whose outlines are the sections' points less those within 1e-6 of a straight line.
     inner = stacked.stations[1:]
     cut = core.camber_surface(wing_mesh, stations=inner, span_axis=Z_AXIS)
-    assert cut.chord == pytest.approx(stacked.chord[1:], rel=1e-9)
-    assert cut.twist_deg == pytest.approx(stacked.twist_deg[1:], abs=1e-7)
-    assert cut.max_camber == pytest.approx(stacked.max_camber[1:], abs=1e-9)
-    assert cut.camber == pytest.approx(stacked.camber[1:], abs=1e-9)
+    assert cut.chord == pytest.approx(stacked.chord[1:], rel=1e-6)
+    assert cut.twist_deg == pytest.approx(stacked.twist_deg[1:], abs=1e-4)
+    assert cut.max_camber == pytest.approx(stacked.max_camber[1:], abs=1e-6)
+    assert cut.camber == pytest.approx(stacked.camber[1:], abs=1e-6)
 
 
 def end_directions_deg(camber: np.ndarray) -> tuple[float, float]:
@@ -253,3 +254,19 @@ def test_camber_surface_mesh_exports(wing_surface: core.CamberSurface) -> None:
         data = data.encode() if isinstance(data, str) else data
         back = trimesh.load_mesh(io.BytesIO(data), file_type=file_type)
         assert back.area == pytest.approx(mesh.area, rel=1e-6)
+
+
+def test_options_reach_every_station_and_results_are_frozen() -> None:
+    sections = WING.sections()[::5]
+    plain = core.camber_surface(sections, plain=True, method="heat")
+    assert all(section.plain and section.method == "heat" for section in plain.sections)
+    # The plain recipe's lines stop short of the edges: the surface mesh skips those points.
+    assert np.isnan(plain.camber[:, [0, -1]]).all()
+    assert np.isfinite(plain.to_mesh().vertices).all() and len(plain.to_mesh().faces) > 0
+    short = core.camber_surface(sections, n_points=21)
+    assert short.camber.shape == (len(sections), 21, 3)
+    with pytest.raises(ValueError):
+        short.chord[0] = 0.0
+    with pytest.raises(core.SurfaceError) as refused:
+        core.camber_surface(trimesh.Trimesh())
+    assert refused.value.code == "not_a_mesh"
