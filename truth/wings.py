@@ -121,6 +121,11 @@ class Wing:
     def max_camber_at(self) -> float:
         return int(self.root_code[1]) / 10
 
+    def max_thickness(self, z: np.ndarray | float) -> np.ndarray:
+        """Largest thickness normal to the mean line, fraction of the chord."""
+        root, tip = (int(code[2:]) / 100 for code in (self.root_code, self.tip_code))
+        return _blend(root, tip, self.share(z))
+
     def quarter_chord(self, z: float) -> np.ndarray:
         return np.array([0.25 * self.root_chord + z * np.tan(np.radians(self.sweep_deg)),
                          z * np.tan(np.radians(self.dihedral_deg)), z])

@@ -10,6 +10,7 @@ import shapely
 import trimesh
 
 import core
+from core.naca import cosine_spacing
 from truth.wings import RotorBlade, Wing
 
 WING = Wing()
@@ -29,9 +30,10 @@ def wing_surface(wing_mesh: trimesh.Trimesh) -> core.CamberSurface:
 
 
 def medial_gap(camber: np.ndarray, upper: np.ndarray, lower: np.ndarray, chord: float) -> float:
-    """Largest ``|d(p, upper) - d(p, lower)| / 2`` over camber points from 5 to 95 % of the
-    line (points in one plane z = const, compared in x, y), as a fraction of ``chord``."""
-    fractions = np.linspace(0.0, 1.0, len(camber))  # only to pick the inner points
+    """Largest ``|d(p, upper) - d(p, lower)| / 2`` over the camber points from 5 to 95 % of
+    the chord (a surface's camber rows are at cosine-spaced chord fractions; points in one
+    plane z = const, compared in x, y), as a fraction of ``chord``."""
+    fractions = cosine_spacing(len(camber))
     inner = shapely.points(camber[(fractions >= 0.05) & (fractions <= 0.95), :2])
     gap = (shapely.distance(shapely.LineString(upper[:, :2]), inner)
            - shapely.distance(shapely.LineString(lower[:, :2]), inner))
@@ -45,6 +47,7 @@ def check_wing(surface: core.CamberSurface) -> None:
     assert surface.chord / WING.chord(z) == pytest.approx(1.0, abs=2e-3)
     assert surface.twist_deg == pytest.approx(WING.chord_angle_deg(z), abs=0.1)
     assert surface.max_camber == pytest.approx(WING.max_camber(z), abs=1e-3)
+    assert surface.max_thickness == pytest.approx(WING.max_thickness(z), abs=1e-3)
     for k, station in enumerate(z):
         chord = WING.chord(station)
         assert surface.camber[k, :, 2] == pytest.approx(station, abs=1e-12)
@@ -75,7 +78,6 @@ def test_wing_surface_parameters_and_frame(wing_surface: core.CamberSurface) -> 
     assert wing_surface.camber[0, :, :2] == pytest.approx(first.camber, abs=1e-8)
     assert wing_surface.leading_edge[0, :2] == pytest.approx(first.leading_edge)
     assert wing_surface.max_camber_at == pytest.approx(WING.max_camber_at, abs=0.02)
-    assert np.all(np.diff(wing_surface.max_thickness) < 0)  # thinner towards the tip
 
 
 def test_stacked_sections_give_the_same_answers(wing_mesh: trimesh.Trimesh) -> None:
@@ -180,9 +182,21 @@ def test_two_bodies_give_several_loops(wing_mesh: trimesh.Trimesh) -> None:
     assert [e.code for e in surface.errors] == ["several_loops"] * 3
 
 
+def test_a_speck_beside_the_section_is_ignored(wing_mesh: trimesh.Trimesh) -> None:
+    speck = trimesh.creation.icosphere(2, radius=0.01).apply_translation([3.0, 0.0, 2.5])
+    surface = core.camber_surface(trimesh.util.concatenate([wing_mesh, speck]),
+                                  stations=[2.5], span_axis=Z_AXIS)
+    assert surface.errors == (None,)
+    assert surface.chord[0] == pytest.approx(WING.chord(2.5), rel=2e-3)
+
+
 def test_stations_beyond_the_mesh_meet_nothing(wing_mesh: trimesh.Trimesh) -> None:
     surface = core.camber_surface(wing_mesh, stations=[-1.0, 2.0, 9.0], span_axis=Z_AXIS)
     assert [e and e.code for e in surface.errors] == ["no_section", None, "no_section"]
+    # Span positions are measured from axis_point.
+    shifted = core.camber_surface(wing_mesh, stations=[1.0], span_axis=Z_AXIS,
+                                  axis_point=(5.0, -3.0, 1.0))
+    assert shifted.camber[0] == pytest.approx(surface.camber[1], abs=1e-12)
 
 
 def test_a_ring_about_the_axis_is_no_blade() -> None:
@@ -211,6 +225,16 @@ def test_bytes_that_are_not_a_mesh_are_refused(data: bytes, file_type: str) -> N
     with pytest.raises(core.SurfaceError) as refused:
         core.read_mesh(data, file_type)
     assert refused.value.code == "not_a_mesh"
+
+
+@pytest.mark.parametrize("file_type", ["obj", "ply", "off", "glb"])
+def test_other_mesh_formats_give_the_same_wing(wing_mesh: trimesh.Trimesh,
+                                               file_type: str) -> None:
+    data = wing_mesh.export(file_type=file_type)
+    mesh = core.read_mesh(data.encode() if isinstance(data, str) else data, file_type)
+    assert mesh.is_watertight
+    surface = core.camber_surface(mesh, stations=[1.0, 4.0], span_axis=Z_AXIS)
+    assert surface.chord / WING.chord(surface.stations) == pytest.approx(1.0, abs=2e-3)
 
 
 def test_a_point_cloud_is_not_a_mesh() -> None:
