@@ -25,6 +25,7 @@ from .options import (
     Method,
 )
 from .stations import Stations, sample_stations
+from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
 
 __all__ = [
     "N_POINTS_RANGE",
@@ -32,6 +33,7 @@ __all__ = [
     "RIDGE_LEGEND",
     "CamberError",
     "CamberResult",
+    "CamberSurface",
     "Contour",
     "ContourError",
     "Convention",
@@ -45,11 +47,14 @@ __all__ = [
     "Method",
     "OptionError",
     "Stations",
+    "SurfaceError",
+    "camber_surface",
     "extract_camber",
     "naca",
     "naca_surfaces",
     "prepare_contour",
     "read_dat",
+    "read_mesh",
     "render_images",
     "sample_stations",
 ]

@@ -39,6 +39,15 @@ class ErrorCode(StrEnum):
     CLOUD_AMBIGUOUS = "cloud_ambiguous", "an unordered cloud that is not one closed outline"
     UNRESOLVED = "unresolved", "the grid resolves no ridge: raise the resolution"
     INVALID_OPTION = "invalid_option", "an option is outside its documented range"
+    NOT_A_MESH = "not_a_mesh", "the data is not a readable triangle mesh"
+    UNSUPPORTED_FORMAT = "unsupported_format", "a mesh format that is not read"
+    TOO_MANY_STATIONS = "too_many_stations", "more span stations than are computed at once"
+    NO_SECTION = "no_section", "a station's cut meets no closed outline"
+    OPEN_SECTION = "open_section", "a station's cut runs into a hole: its outline is not closed"
+    SEVERAL_LOOPS = "several_loops", "a station's cut gives several outlines of comparable size"
+    ENCIRCLES_AXIS = "encircles_axis", "a cylinder cut goes round the axis: not a blade section"
+    NOT_PLANAR = "not_planar", "a given section does not lie in one plane normal to the span"
+    NOT_ON_CYLINDER = "not_on_cylinder", "a given section does not lie on one cylinder"
 
 
 class CamberError(Exception):

@@ -84,8 +84,10 @@ def sample_stations(result: CamberResult, fractions: np.ndarray) -> Stations:
     dense = np.linspace(0.0, arc[-1], _DENSE)
     # The line advances along the chord: chord fraction is monotone in arc length.
     s = np.interp(fractions, np.maximum.accumulate(x_of_s(dense)), dense)
-    # No guessing beyond the line's ends (the plain recipe stops short of the edges).
-    beyond = (fractions < local[0, 0]) | (fractions > local[-1, 0])
+    # No guessing beyond the line's ends (the plain recipe stops short of the edges); the
+    # refined line's ends are the edges themselves, up to the rounding of the frame change.
+    reach = 1e-9
+    beyond = (fractions < local[0, 0] - reach) | (fractions > local[-1, 0] + reach)
     height = np.where(beyond, np.nan, y_of_s(s))
     points = frame.to_input(np.column_stack([fractions, height]))
     return Stations(chord_fraction=fractions, camber=points, height=height,

@@ -43,3 +43,14 @@ def test_plain_line_is_not_extrapolated() -> None:
     stations = core.sample_stations(result, [0.0, 0.5, 1.0])
     assert np.isnan(stations.height[[0, 2]]).all() and np.isnan(stations.thickness[[0, 2]]).all()
     assert stations.height[1] == pytest.approx(0.039, abs=0.01)
+
+
+@pytest.mark.parametrize("angle", [0.0, 17.0, 123.0, 250.0])
+def test_stations_at_the_edges_survive_the_rounding_of_the_frame(angle: float) -> None:
+    # The line's last chord fraction comes back from a rotated frame as 1 - 2e-16 or so.
+    turn = np.radians(angle)
+    rotation = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+    result = core.extract_camber(core.naca("4412", 120) @ rotation.T * 0.37 + [3.0, 1.0])
+    stations = core.sample_stations(result, [0.0, 1.0])
+    assert np.isfinite(stations.height).all() and np.isfinite(stations.thickness).all()
+    assert stations.camber == pytest.approx([result.leading_edge, result.trailing_edge])
