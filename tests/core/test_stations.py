@@ -53,4 +53,4 @@ def test_stations_at_the_edges_survive_the_rounding_of_the_frame(angle: float) -
     result = core.extract_camber(core.naca("4412", 120) @ rotation.T * 0.37 + [3.0, 1.0])
     stations = core.sample_stations(result, [0.0, 1.0])
     assert np.isfinite(stations.height).all() and np.isfinite(stations.thickness).all()
-    assert stations.camber == pytest.approx([result.leading_edge, result.trailing_edge])
+    assert stations.camber == pytest.approx(np.stack([result.leading_edge, result.trailing_edge]))
