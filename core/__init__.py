@@ -8,6 +8,7 @@ The public API is what this module exports; the stage modules behind it are priv
 (0.04, 0.4)
 """
 
+from .blade import MIN_ARC_POINTS, BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber
 from .contour import Contour, prepare_contour, read_dat
 from .errors import CamberError, ContourError, ErrorCode, OptionError
@@ -28,15 +29,18 @@ from .stations import Stations, sample_stations
 from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
 
 __all__ = [
+    "MIN_ARC_POINTS",
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",
     "RIDGE_LEGEND",
+    "BladeParameters",
     "CamberError",
     "CamberResult",
     "CamberSurface",
     "Contour",
     "ContourError",
     "Convention",
+    "EdgeCircle",
     "ErrorCode",
     "Fields",
     "Frame",
@@ -48,6 +52,7 @@ __all__ = [
     "OptionError",
     "Stations",
     "SurfaceError",
+    "blade_parameters",
     "camber_surface",
     "extract_camber",
     "naca",

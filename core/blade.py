@@ -1,0 +1,549 @@
+"""Turbomachinery section parameters read off a camber result.
+
+Everything is measured on the result's outline (``contour``): the edge circles are fitted
+to the arcs its curvature shows, each surface's direction is read where it leaves its edge
+circle (or tip), and the throat is measured against the section's two neighbours in the
+cascade. The metal angles follow from those directions: the camber line (the medial axis)
+leaves an edge circle from its centre along the bisector of the two surfaces' directions
+where they leave it, since the circle touches both there and its two contact points are
+mirror images across the line. The outline gives that direction to a tenth of a degree,
+where a camber line sampled at 101 stations near an edge would not.
+
+The work runs in the result's chord frame (leading edge at the origin, trailing edge at
+(1, 0)), so it sees the same numbers however the section is placed, turned or scaled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from scipy.interpolate import splev, splprep
+
+from .camber import CamberResult
+from .errors import OptionError
+from .frame import Frame, chord_frame
+
+__all__ = ["MIN_ARC_POINTS", "BladeParameters", "EdgeCircle", "blade_parameters"]
+
+MIN_ARC_POINTS = 5
+"""Outline points an edge's arc needs to be fitted as a circle; fewer make it a sharp edge."""
+_ARC_CURVATURE = 0.5
+"""An edge's arc runs on while the outline bends at least this share of its bend at the edge:
+a round edge joins its surfaces with a step in curvature, far below the circle's."""
+_ARC_ITERATIONS = 4
+"""Rounds of fitting a circle and taking the points on it as the arc (two settle it)."""
+_MAX_ROUND_RESIDUAL = 0.1
+"""Largest fit residual, as a share of the radius, for an edge to count as round (a blunt
+base with two corners fits a circle far worse)."""
+_INTERPOLATED_SCATTER = 1e-7
+"""Scatter (chords) below which the outline is taken as exact: coordinates printed to seven
+digits scatter about this much."""
+_SURFACE_RADII = 4.0
+_SURFACE_DEGREE = 3
+"""A surface's direction where it leaves an edge circle is that of a cubic through this many
+radii of outline beyond the arc: a quadratic over two radii errs by 0.3 degrees on a surface
+that bends fast there, a cubic over four by 0.1, with less scatter."""
+_SHARP_SURFACE = 0.02
+"""Chords of each surface fitted from a sharp or square edge's corner."""
+_CORNER_REACH = 0.05
+"""Chords from a sharp or square edge's point within which its corners are sought."""
+_FIT_POINTS = 5
+"""Fewest outline points a surface's polynomial is fitted to."""
+
+
+@dataclass(frozen=True, eq=False)
+class EdgeCircle:
+    """Circle fitted to a rounded edge.
+
+    Attributes
+    ----------
+    centre : ndarray, shape (2,)
+        In the input's coordinates.
+    radius : float
+    residual : float
+        Root-mean-square distance of the arc's outline points from the circle.
+    """
+
+    centre: np.ndarray
+    radius: float
+    residual: float
+
+
+@dataclass(frozen=True, eq=False)
+class BladeParameters:
+    """What a blade designer reads off a section.
+
+    Angles are in degrees, signed, counter-clockwise from the ``axial`` direction; lengths
+    are in the input's units, areas in its units squared, second moments in its fourth power.
+
+    Attributes
+    ----------
+    inlet_angle_deg, outlet_angle_deg : float
+        Metal angles: the camber line's direction (leading -> trailing edge) where it leaves
+        the leading-edge circle and enters the trailing-edge circle, at their centres (at
+        the edge itself for a sharp or square one). A local estimate: the bisector of the
+        two surfaces' directions where they leave the edge.
+    camber_angle_deg : float
+        ``inlet_angle_deg - outlet_angle_deg`` (within +-180).
+    stagger_deg : float
+        Direction of the chord line, leading -> trailing edge.
+    le_circle, te_circle : EdgeCircle or None
+        Least-squares (Taubin) circle over the arc of each rounded edge: the run of outline
+        points around the edge that bend at least half as hard as the edge point, then
+        those that stay on the circle fitted to them. None for a sharp or square edge (or a
+        round one with fewer than :data:`MIN_ARC_POINTS` points on its arc).
+    le_wedge_deg, te_wedge_deg : float
+        Angle between the two surfaces where they leave each edge circle (where they meet
+        at a sharp edge; at the corners of a square one). Each surface's direction is that
+        of a cubic through four radii of outline beyond the arc, where it touches the circle.
+    chord : float
+        Length of the chord line. It joins the edge points: where the camber line, continued
+        through an edge circle's centre along its metal angle, meets the circle, or the
+        result's edge point for a sharp or square edge.
+    axial_chord : float
+        Extent of the outline along ``axial``.
+    camber_length : float
+        Arc length of the result's camber line.
+    max_thickness : float
+        Largest thickness (twice the largest inscribed radius), a length.
+    max_thickness_at : float
+        Where it occurs, as a fraction of the chord from the leading edge (as the result
+        reports it).
+    area : float
+    centroid : ndarray, shape (2,)
+        In the input's coordinates.
+    ixx, iyy, ixy : float
+        Second moments of area about the centroid in the axial frame (``x`` along
+        ``axial``, ``y`` along ``axial`` turned 90 degrees counter-clockwise):
+        ``ixx = int y^2 dA``, ``iyy = int x^2 dA``, ``ixy = int x y dA``.
+    throat : float or None
+        With a pitch: shortest distance from the trailing-edge circle (or the trailing edge
+        of a sharp or square section) to the outlines of the two neighbours, the section
+        displaced by ``+-pitch`` normal to ``axial``.
+    throat_points : ndarray, shape (2, 2), or None
+        The throat's ends: on the trailing edge, then on the neighbour.
+    solidity : float or None
+        ``chord / pitch``.
+    """
+
+    inlet_angle_deg: float
+    outlet_angle_deg: float
+    camber_angle_deg: float
+    stagger_deg: float
+    le_circle: EdgeCircle | None
+    te_circle: EdgeCircle | None
+    le_wedge_deg: float
+    te_wedge_deg: float
+    chord: float
+    axial_chord: float
+    camber_length: float
+    max_thickness: float
+    max_thickness_at: float
+    area: float
+    centroid: np.ndarray
+    ixx: float
+    iyy: float
+    ixy: float
+    throat: float | None
+    throat_points: np.ndarray | None
+    solidity: float | None
+
+
+@dataclass(frozen=True, eq=False)
+class _Edge:
+    """One edge in the chord frame: its circle (None when sharp or square), the point the
+    camber line emerges from (the circle's centre, else the edge point) and the directions
+    of the two surfaces leaving it, pointing away from the edge; lengths in chords."""
+
+    circle: EdgeCircle | None
+    origin: np.ndarray
+    radius: float
+    surfaces: np.ndarray
+
+
+def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | None = None
+                     ) -> BladeParameters:
+    """Turbomachinery parameters of a section: metal angles, stagger, edge circles, wedges,
+    chords, area properties and, with a pitch, the cascade's throat.
+
+    Parameters
+    ----------
+    result : CamberResult
+        From :func:`core.extract_camber`.
+    axial : array_like, shape (2,)
+        The axial direction (it need not be of unit length): angles are measured from it
+        and the cascade is stacked normal to it.
+    pitch : float, optional
+        Spacing of the cascade, normal to ``axial``.
+
+    Returns
+    -------
+    BladeParameters
+
+    Raises
+    ------
+    OptionError
+        ``axial`` is zero or not finite, ``pitch`` is not a positive finite number, or the
+        section overlaps its neighbours at that pitch.
+
+    Examples
+    --------
+    A NACA 4412 in a cascade of pitch 0.8 chords, the axial direction along its chord:
+
+    >>> import core
+    >>> result = core.extract_camber(core.naca("4412", 301))
+    >>> blade = core.blade_parameters(result, axial=(1.0, 0.0), pitch=0.8)
+    >>> round(blade.inlet_angle_deg, 1), round(blade.outlet_angle_deg, 1)
+    (10.0, -7.6)
+    >>> round(blade.le_circle.radius, 3), blade.te_circle is None  # a sharp trailing edge
+    (0.016, True)
+    >>> round(blade.te_wedge_deg, 1)  # the surfaces' angle at the tip
+    16.4
+    >>> round(blade.area, 4), round(blade.solidity, 2), round(blade.throat, 3)
+    (0.082, 1.25, 0.777)
+    """
+    direction = _axial_direction(axial)
+    pitch = _pitch(pitch)
+    frame = chord_frame(result.leading_edge, result.trailing_edge)
+    ring = frame.to_local(result.contour)
+    noise = _noise(ring)
+    curvature = _curvature(ring, noise)
+    leading = _edge(ring, np.zeros(2), frame, curvature, noise)
+    trailing = _edge(ring, np.array([1.0, 0.0]), frame, curvature, noise)
+    inlet = _bisector(leading.surfaces)  # both surfaces point aft from the leading edge
+    outlet = -_bisector(trailing.surfaces)
+    le_point = _edge_point(leading, -inlet)
+    te_point = _edge_point(trailing, outlet)
+
+    axes = frame.axes.T  # chord-frame directions -> input directions
+    inlet_deg = _angle(direction, axes @ inlet)
+    outlet_deg = _angle(direction, axes @ outlet)
+    chord_vector = frame.scale * (axes @ (te_point - le_point))
+    along = result.contour @ direction
+    area, centroid, (ixx, iyy, ixy) = _area_properties(result.contour, direction)
+    throat = throat_points = solidity = None
+    if pitch is not None:
+        throat, throat_points = _throat(result.contour, frame, trailing, te_point, direction,
+                                        pitch)
+        solidity = float(np.hypot(*chord_vector) / pitch)
+    return BladeParameters(
+        inlet_angle_deg=inlet_deg,
+        outlet_angle_deg=outlet_deg,
+        camber_angle_deg=_wrapped(inlet_deg - outlet_deg),
+        stagger_deg=_angle(direction, chord_vector),
+        le_circle=leading.circle,
+        te_circle=trailing.circle,
+        le_wedge_deg=_wedge(leading.surfaces),
+        te_wedge_deg=_wedge(trailing.surfaces),
+        chord=float(np.hypot(*chord_vector)),
+        axial_chord=float(along.max() - along.min()),
+        camber_length=float(np.hypot(*np.diff(result.camber, axis=0).T).sum()),
+        max_thickness=result.max_thickness * result.chord,
+        max_thickness_at=result.max_thickness_at,
+        area=area,
+        centroid=_frozen(centroid),
+        ixx=ixx,
+        iyy=iyy,
+        ixy=ixy,
+        throat=throat,
+        throat_points=None if throat_points is None else _frozen(throat_points),
+        solidity=solidity,
+    )
+
+
+def _axial_direction(axial) -> np.ndarray:
+    raw = np.asarray(axial)
+    if raw.shape != (2,) or raw.dtype == bool:
+        raise OptionError("axial must be two numbers")
+    try:
+        vector = raw.astype(float)
+    except (TypeError, ValueError):
+        raise OptionError("axial must be two numbers") from None
+    length = float(np.hypot(*vector))
+    if not (np.isfinite(length) and length > 0):
+        raise OptionError("axial must be a finite, non-zero direction")
+    return vector / length
+
+
+def _pitch(pitch) -> float | None:
+    if pitch is None:
+        return None
+    if isinstance(pitch, bool):
+        raise OptionError("pitch must be a number")
+    try:
+        value = float(pitch)
+    except (TypeError, ValueError):
+        raise OptionError("pitch must be a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise OptionError("pitch must be a positive, finite number")
+    return value
+
+
+def _wrapped(degrees: float) -> float:
+    """An angle in (-180, 180]."""
+    return float(180.0 - (180.0 - degrees) % 360.0)
+
+
+def _angle(reference: np.ndarray, vector: np.ndarray) -> float:
+    """Direction of ``vector`` counter-clockwise from ``reference`` (a unit vector), degrees."""
+    cross = reference[0] * vector[1] - reference[1] * vector[0]
+    return float(np.degrees(np.arctan2(cross, reference @ vector)))
+
+
+def _wedge(surfaces: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip(surfaces[0] @ surfaces[1], -1.0, 1.0))))
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array = np.array(array, dtype=float)
+    array.flags.writeable = False
+    return array
+
+
+def _edge(ring: np.ndarray, point: np.ndarray, frame: Frame, curvature: np.ndarray,
+          noise: float) -> _Edge:
+    """The edge of a chord-frame ring at ``point``: round when the outline's curvature shows
+    an arc there that a circle fits, else sharp or square."""
+    nearest = int(np.argmin(np.hypot(*(ring - point).T)))
+    arc = _arc(curvature, nearest)
+    round_edge = None if arc is None else _round_edge(ring, nearest, arc, noise)
+    if round_edge is None:
+        return _pointed_edge(ring, nearest, point)
+    centre, radius, residual, arc = round_edge
+    surfaces = np.array([_leaving_direction(ring, end, step, centre, radius)
+                         for end, step in ((arc[-1], 1), (arc[0], -1))])
+    circle = EdgeCircle(centre=_frozen(frame.to_input(centre)), radius=radius * frame.scale,
+                        residual=residual * frame.scale)
+    return _Edge(circle=circle, origin=centre, radius=radius, surfaces=surfaces)
+
+
+def _noise(ring: np.ndarray) -> float:
+    """Robust estimate of the outline's scatter: the median residual of cubics fitted to each
+    run of seven vertices (the few runs across a corner or a step in curvature do not move
+    the median)."""
+    n = len(ring)
+    runs = ring[(np.arange(n)[:, None] + np.arange(-3, 4)) % n]  # (n, 7, 2)
+    chord = runs[:, -1] - runs[:, 0]
+    along = chord / np.hypot(*chord.T)[:, None]
+    local = runs - runs[:, :1]
+    u = np.einsum("nkd,nd->nk", local, along)
+    v = np.einsum("nkd,nd->nk", local, along @ np.array([[0.0, 1.0], [-1.0, 0.0]]))
+    scale = np.abs(u).max(axis=1, keepdims=True)
+    powers = (u / scale)[..., None] ** np.arange(4)  # (n, 7, 4)
+    coefficients = np.linalg.solve(np.einsum("nki,nkj->nij", powers, powers),
+                                   np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
+    residual = v - np.einsum("nki,ni->nk", powers, coefficients)
+    # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
+    return float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
+
+
+def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
+    """Signed curvature at each vertex of a periodic cubic spline of the ring over its chord
+    length (positive where a counter-clockwise ring is convex). Curvature is a second
+    derivative: an interpolating spline would hand it the scatter over the spacing squared,
+    so a scattered outline is smoothed down to its scatter; below
+    :data:`_INTERPOLATED_SCATTER` the spline interpolates."""
+    closed = np.vstack([ring, ring[:1]])
+    smoothing = len(ring) * noise * noise if noise > _INTERPOLATED_SCATTER else 0.0
+    spline, u = splprep(closed.T, s=smoothing, per=1, quiet=1)
+    (dx, dy), (ddx, ddy) = splev(u[:-1], spline, der=1), splev(u[:-1], spline, der=2)
+    return (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3
+
+
+def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
+    """Ring indices of the edge's arc, walked forward: the vertices around ``nearest`` that
+    bend at least half as hard as it; None when there are too few or ``nearest`` is no bend."""
+    bend = curvature[nearest]
+    if not bend > 0:
+        return None
+    return _run_around(curvature >= _ARC_CURVATURE * bend, nearest)
+
+
+def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
+    """Ring indices, walked forward, of the run of ``mask`` holding ``nearest``; None when it
+    has fewer than :data:`MIN_ARC_POINTS` or is the whole ring."""
+    n = len(mask)
+    offsets = np.arange(n)
+    ahead = int(np.argmin(mask[(nearest + offsets) % n]))
+    behind = int(np.argmin(mask[(nearest - offsets) % n]))
+    if not (ahead and behind) or ahead + behind - 1 < MIN_ARC_POINTS or ahead + behind > n:
+        return None
+    return (nearest + np.arange(-behind + 1, ahead)) % n
+
+
+def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
+                ) -> tuple[np.ndarray, float, float, np.ndarray] | None:
+    """Circle of a round edge: centre, radius, residual and the arc's ring indices; None when
+    no circle fits the arc.
+
+    A first circle is fitted inside the arc the curvature shows, less a tenth at each end
+    (where the smoothed curvature steps down to the surfaces'). The arc is then the run of
+    points around ``nearest`` within four times the scatter of the circle (or twice the fit's
+    residual, or :data:`_INTERPOLATED_SCATTER`), and the circle is fitted to it again, until
+    the run stays put. That puts the
+    arc's ends where the surfaces leave the circle, not where a smoothed curvature crosses
+    a threshold.
+    """
+    trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
+    arc = arc[trim : len(arc) - trim]
+    for _ in range(_ARC_ITERATIONS):
+        centre, radius, residual = _taubin_circle(ring[arc])
+        if residual > _MAX_ROUND_RESIDUAL * radius:
+            return None
+        tolerance = max(4.0 * noise, 2.0 * residual, _INTERPOLATED_SCATTER)
+        run = _run_around(np.abs(np.hypot(*(ring - centre).T) - radius) <= tolerance, nearest)
+        if run is None:
+            return None
+        if np.array_equal(run, arc):
+            break
+        arc = run
+    return centre, radius, residual, arc
+
+
+def _pointed_edge(ring: np.ndarray, nearest: int, point: np.ndarray) -> _Edge:
+    """A sharp or square edge at ``point`` (``nearest`` is its nearest vertex): each surface
+    leaves from the vertex that turns the outline most on its side of the edge point,
+    within :data:`_CORNER_REACH` of it (the tip itself for a sharp edge, a corner of the
+    base for a square one)."""
+    n = len(ring)
+    offsets = np.arange(n)
+    near = np.hypot(*(ring - point).T) <= _CORNER_REACH
+    turning = _turning(ring)
+    surfaces = []
+    for step in (1, -1):
+        walk = (nearest + step * offsets) % n
+        reach = walk[: int(np.argmin(near[walk])) or 1]
+        corner = int(reach[np.argmax(turning[reach])])
+        surfaces.append(_surface_direction(ring, corner, step))
+    return _Edge(circle=None, origin=point, radius=0.0, surfaces=np.array(surfaces))
+
+
+def _taubin_circle(points: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """Taubin's algebraic circle fit: ``A z + B x + C y + D = 0`` (``z = x^2 + y^2``) with
+    the mean squared gradient ``4 A^2 mean(z) + B^2 + C^2`` held at 1, which makes it nearly
+    unbiased on short arcs. Centred data turn it into the smallest singular vector. Returns
+    the centre, the radius and the root-mean-square distance of the points from the circle."""
+    mean = points.mean(axis=0)
+    x, y = (points - mean).T
+    z = x * x + y * y
+    z_mean = z.mean()
+    scale = 2.0 * np.sqrt(z_mean)
+    *_, vt = np.linalg.svd(np.column_stack([(z - z_mean) / scale, x, y]), full_matrices=False)
+    a_scaled, b, c = vt[-1]
+    a = a_scaled / scale
+    d = -a * z_mean
+    centre = mean - np.array([b, c]) / (2 * a)
+    radius = float(np.sqrt(b * b + c * c - 4 * a * d) / (2 * abs(a)))
+    residual = float(np.sqrt(np.mean((np.hypot(*(points - centre).T) - radius) ** 2)))
+    return centre, radius, residual
+
+
+def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,
+                       radius: float) -> np.ndarray:
+    """Direction, pointing away from the edge, of the surface that leaves the arc ending at
+    ring index ``end`` (walked in ``step``): a polynomial through the outline beyond the arc,
+    taken where it touches the circle (its point nearest the centre). The arc's own points
+    are left out, since a direction read a little inside the arc errs by that distance over
+    the radius."""
+    n = len(ring)
+    beyond = ring[(end + step * np.arange(1, n)) % n]
+    along, across, surface = _local_polynomial(beyond, _SURFACE_RADII * radius)
+    xi, eta = (centre - beyond[0]) @ along, (centre - beyond[0]) @ across
+    # Nearest point: d/dx of (x - xi)^2 + (surface(x) - eta)^2 vanishes.
+    x = np.polynomial.Polynomial([0.0, 1.0])
+    roots = ((x - xi) + (surface - eta) * surface.deriv()).roots()
+    real = roots[np.abs(roots.imag) < 1e-9].real
+    touch = real[np.argmin(np.abs(real))]
+    tangent = along + surface.deriv()(touch) * across
+    return tangent / np.hypot(*tangent)
+
+
+def _surface_direction(ring: np.ndarray, corner: int, step: int) -> np.ndarray:
+    """Direction, pointing away from ring index ``corner`` (walked in ``step``), of a
+    polynomial through :data:`_SHARP_SURFACE` of outline from there, at the corner."""
+    n = len(ring)
+    path = ring[(corner + step * np.arange(n)) % n]
+    along, across, surface = _local_polynomial(path, _SHARP_SURFACE)
+    tangent = along + surface.deriv()(0.0) * across
+    return tangent / np.hypot(*tangent)
+
+
+def _local_polynomial(path: np.ndarray, length: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.polynomial.Polynomial]:
+    """``across = p(along)`` fitted to the first ``length`` of a path (at least
+    :data:`_FIT_POINTS` points), both measured from its first point: the axes (``along``
+    towards the last point fitted) and the polynomial, of degree :data:`_SURFACE_DEGREE`."""
+    run = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+    points = path[: max(int(np.searchsorted(run, length)) + 1, _FIT_POINTS)]
+    chord = points[-1] - points[0]
+    along = chord / np.hypot(*chord)
+    across = np.array([-along[1], along[0]])
+    local = points - points[0]
+    coefficients = np.polynomial.polynomial.polyfit(local @ along, local @ across,
+                                                    min(_SURFACE_DEGREE, len(points) - 2))
+    return along, across, np.polynomial.Polynomial(coefficients)
+
+
+def _turning(ring: np.ndarray) -> np.ndarray:
+    """Exterior angle at each vertex (radians, unsigned)."""
+    before = ring - np.roll(ring, 1, axis=0)
+    after = np.roll(ring, -1, axis=0) - ring
+    cross = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+    return np.abs(np.arctan2(cross, (before * after).sum(axis=1)))
+
+
+def _bisector(surfaces: np.ndarray) -> np.ndarray:
+    """Unit bisector of two unit directions."""
+    middle = surfaces[0] + surfaces[1]
+    return middle / np.hypot(*middle)
+
+
+def _edge_point(edge: _Edge, outward: np.ndarray) -> np.ndarray:
+    """Where the camber line, continued from a round edge's centre along ``outward``, meets
+    the circle (in the chord frame); a sharp or square edge's own point."""
+    return edge.origin + edge.radius * outward
+
+
+def _area_properties(ring: np.ndarray, axial: np.ndarray
+                     ) -> tuple[float, np.ndarray, tuple[float, float, float]]:
+    """Area, centroid and second moments about the centroid (axial frame) of a
+    counter-clockwise polygon, by the exact polygon formulas."""
+    origin = ring.mean(axis=0)  # near the centroid: keeps the sums well conditioned
+    tangential = np.array([-axial[1], axial[0]])
+    x, y = (ring - origin) @ axial, (ring - origin) @ tangential
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = cross.sum() / 2
+    cx = ((x + xn) * cross).sum() / (6 * area)
+    cy = ((y + yn) * cross).sum() / (6 * area)
+    ixx = ((y * y + y * yn + yn * yn) * cross).sum() / 12 - area * cy * cy
+    iyy = ((x * x + x * xn + xn * xn) * cross).sum() / 12 - area * cx * cx
+    ixy = ((x * yn + 2 * x * y + 2 * xn * yn + xn * y) * cross).sum() / 24 - area * cx * cy
+    centroid = origin + cx * axial + cy * tangential
+    return float(area), centroid, (float(ixx), float(iyy), float(ixy))
+
+
+def _throat(contour: np.ndarray, frame: Frame, trailing: _Edge, te_point: np.ndarray,
+            axial: np.ndarray, pitch: float) -> tuple[float, np.ndarray]:
+    """Shortest distance from the trailing-edge circle (or edge point) to the outlines of
+    the section displaced by +-pitch normal to ``axial``, and its two ends."""
+    shift = pitch * np.array([-axial[1], axial[0]])
+    section = shapely.Polygon(contour)
+    if trailing.circle is None:
+        centre, radius = frame.to_input(te_point), 0.0
+    else:
+        centre, radius = trailing.circle.centre, trailing.circle.radius
+    best = None
+    for sign in (1.0, -1.0):
+        neighbour = shapely.Polygon(contour + sign * shift)
+        if section.intersects(neighbour):
+            raise OptionError("pitch is too small: the section overlaps its neighbours")
+        line = shapely.shortest_line(shapely.Point(centre), neighbour.exterior)
+        far = np.asarray(line.coords)[1]
+        if best is None or line.length < best[0]:
+            best = (line.length, far)
+    length, far = best
+    near = centre + radius * (far - centre) / length
+    return float(length - radius), np.array([near, far])
