@@ -8,7 +8,7 @@ The public API is what this module exports; the stage modules behind it are priv
 (0.04, 0.4)
 """
 
-from .blade import MIN_ARC_POINTS, BladeParameters, EdgeCircle, blade_parameters
+from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber
 from .contour import Contour, prepare_contour, read_dat
 from .errors import CamberError, ContourError, ErrorCode, OptionError
@@ -17,22 +17,27 @@ from .grid import Grid
 from .images import RIDGE_LEGEND, render_images
 from .naca import naca, naca_surfaces
 from .options import (
+    DEFAULT_N_POINTS,
     N_POINTS_RANGE,
     RESOLUTION_RANGE,
+    STATIONS_RANGE,
     Convention,
+    Cut,
     ImageKind,
     InputKind,
     IntRange,
+    MeshFormat,
     Method,
 )
 from .stations import Stations, sample_stations
 from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
 
 __all__ = [
-    "MIN_ARC_POINTS",
+    "DEFAULT_N_POINTS",
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",
     "RIDGE_LEGEND",
+    "STATIONS_RANGE",
     "BladeParameters",
     "CamberError",
     "CamberResult",
@@ -40,6 +45,7 @@ __all__ = [
     "Contour",
     "ContourError",
     "Convention",
+    "Cut",
     "EdgeCircle",
     "ErrorCode",
     "Fields",
@@ -48,6 +54,7 @@ __all__ = [
     "ImageKind",
     "InputKind",
     "IntRange",
+    "MeshFormat",
     "Method",
     "OptionError",
     "Stations",

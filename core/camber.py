@@ -34,6 +34,7 @@ from .frame import Frame, chord_frame, oriented_frame
 from .grid import Grid, cartesian_grid, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
+    DEFAULT_N_POINTS,
     N_POINTS_RANGE,
     RESOLUTION_RANGE,
     Convention,
@@ -246,7 +247,7 @@ def extract_camber(
     method: Method | str = Method.FMM,
     resolution: int | None = None,
     plain: bool = False,
-    n_points: int = 101,
+    n_points: int = DEFAULT_N_POINTS,
     convention: Convention | str = Convention.MEDIAL,
 ) -> CamberResult:
     """Mean camber line of an airfoil by the distance-field method.

@@ -12,12 +12,16 @@ from numbers import Integral
 
 __all__ = [
     "AUTO_RESOLUTION",
+    "DEFAULT_N_POINTS",
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",
+    "STATIONS_RANGE",
     "Convention",
+    "Cut",
     "ImageKind",
     "InputKind",
     "IntRange",
+    "MeshFormat",
     "Method",
 ]
 
@@ -56,6 +60,25 @@ class InputKind(StrEnum):
     POINT_CLOUD = "point_cloud"
 
 
+class Cut(StrEnum):
+    """How a wing or blade mesh is cut into sections."""
+
+    PLANE = "plane"
+    """Planes normal to the span axis."""
+    CYLINDER = "cylinder"
+    """Cylinders about the span axis, unrolled to (axial, r theta): a rotor's design sections."""
+
+
+class MeshFormat(StrEnum):
+    """Triangle mesh files that are read."""
+
+    STL = "stl"
+    OBJ = "obj"
+    PLY = "ply"
+    OFF = "off"
+    GLB = "glb"
+
+
 @dataclass(frozen=True)
 class IntRange:
     """Inclusive bounds of an integer option.
@@ -79,5 +102,9 @@ RESOLUTION_RANGE = IntRange(16, 4096)
 """Grid cells along the section's oriented box that a caller may ask for."""
 N_POINTS_RANGE = IntRange(3, 5001)
 """Camber points a caller may ask for."""
+DEFAULT_N_POINTS = 101
+"""Camber points returned unless asked otherwise."""
+STATIONS_RANGE = IntRange(1, 1000)
+"""Span stations of a camber surface that are computed at once."""
 AUTO_RESOLUTION = IntRange(128, 1024)
 """Automatic cells along the box: at least 128, more for thin sections, at most 1024."""

@@ -14,7 +14,6 @@ Each station's outline, drawn in a 2D frame shared by all stations, goes through
 
 from __future__ import annotations
 
-import inspect
 import io
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -25,8 +24,10 @@ import shapely
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import depth_first_order
 
+from .blade import BladeParameters, blade_parameters
 from .camber import CamberResult, extract_camber
 from .errors import CamberError, ContourError, ErrorCode, OptionError
+from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat
 from .spacing import cosine_spacing
 from .stations import sample_stations
 
@@ -34,20 +35,14 @@ if TYPE_CHECKING:
     import trimesh
 
 __all__ = [
-    "CUTS",
     "DEFAULT_STATIONS",
-    "MAX_STATIONS",
-    "MESH_FORMATS",
     "CamberSurface",
     "SurfaceError",
     "camber_surface",
     "read_mesh",
 ]
 
-CUTS = ("plane", "cylinder")
-MESH_FORMATS = ("stl", "obj", "ply", "off", "glb")
 DEFAULT_STATIONS = 20
-MAX_STATIONS = 1000
 _STRAY_LOOP = 0.01
 """A loop enclosing less than this share of the largest loop's area is mesh debris (a speck
 left by a scan or a boolean), not a second section."""
@@ -56,7 +51,6 @@ _FACETS = 1e-6
 their neighbours are dropped: a cut between the vertices of a faceted surface zigzags by about
 that much (crossing each triangle's diagonal), and the 2D pipeline's edge fits read that as
 geometry where the outline is finely sampled."""
-_N_POINTS = inspect.signature(extract_camber).parameters["n_points"].default
 _ON_STATION = 1e-4
 """A given section lies on its station when its points' spread in the cut's field (distance
 along the axis, or radius) is at most this share of its extent."""
@@ -92,7 +86,7 @@ class CamberSurface:
 
     Attributes
     ----------
-    cut : {"plane", "cylinder"}
+    cut : Cut
     span_axis, axis_point, reference_axis : ndarray, shape (3,)
         Unit span axis, a point on it, and the unit in-plane reference direction (normal to the
         span axis) from which the 2D frame is drawn.
@@ -100,6 +94,8 @@ class CamberSurface:
         Ascending span positions: distance along the span axis from ``axis_point`` (plane) or
         radius about the axis (cylinder).
     sections : tuple of CamberResult or None
+    blades : tuple of BladeParameters or None
+        Each station's blade parameters, when ``blade`` options were given.
     errors : tuple of CamberError or None
         Why a station has no section (``code`` and ``message``).
     camber : ndarray, shape (k, m, 3)
@@ -118,12 +114,13 @@ class CamberSurface:
         the left of the leading -> trailing edge direction in the station's 2D frame.
     """
 
-    cut: str
+    cut: Cut
     span_axis: np.ndarray
     axis_point: np.ndarray
     reference_axis: np.ndarray
     stations: np.ndarray
     sections: tuple[CamberResult | None, ...]
+    blades: tuple[BladeParameters | None, ...]
     errors: tuple[CamberError | None, ...]
     camber: np.ndarray
     leading_edge: np.ndarray
@@ -178,7 +175,7 @@ class CamberSurface:
 class _SpanFrame:
     """Where the stations are and how each is drawn in 2D (see :class:`CamberSurface`)."""
 
-    cut: str
+    cut: Cut
     axis: np.ndarray
     point: np.ndarray
     across: np.ndarray
@@ -192,14 +189,14 @@ class _SpanFrame:
         """Span position of points: along the axis (plane) or the radius (cylinder)."""
         relative = points - self.point
         along = relative @ self.axis
-        if self.cut == "plane":
+        if self.cut is Cut.PLANE:
             return along
         return np.linalg.norm(relative - along[:, None] * self.axis, axis=1)
 
     def flat(self, points: np.ndarray) -> np.ndarray:
         """2D coordinates (plane), or (axial, theta) with theta in (-pi, pi] (cylinder)."""
         relative = points - self.point
-        if self.cut == "plane":
+        if self.cut is Cut.PLANE:
             return np.column_stack([relative @ self.across, relative @ self.second])
         theta = np.arctan2(relative @ self.second, relative @ self.across)
         return np.column_stack([relative @ self.axis, theta])
@@ -209,7 +206,7 @@ class _SpanFrame:
         (broadcast against ``flat[..., 0]``)."""
         first, second = flat[..., 0, None], flat[..., 1, None]
         level = np.asarray(levels, dtype=float)[..., None]
-        if self.cut == "plane":
+        if self.cut is Cut.PLANE:
             return self.point + level * self.axis + first * self.across + second * self.second
         theta = second / level
         return self.point + first * self.axis + level * (
@@ -224,7 +221,7 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
     data : bytes
         The file's content (STL binary or ASCII, OBJ, PLY, OFF, GLB).
     file_type : str
-        One of :data:`MESH_FORMATS` (case and a leading dot ignored).
+        A :class:`~core.MeshFormat` (case and a leading dot ignored).
 
     Returns
     -------
@@ -250,9 +247,9 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
     import trimesh
 
     kind = file_type.lower().lstrip(".")
-    if kind not in MESH_FORMATS:
+    if kind not in tuple(MeshFormat):
         raise SurfaceError(ErrorCode.UNSUPPORTED_FORMAT,
-                           f"mesh files are read as {', '.join(MESH_FORMATS)}, not {kind!r}")
+                           f"mesh files are read as {', '.join(MeshFormat)}, not {kind!r}")
     try:
         mesh = trimesh.load_mesh(io.BytesIO(bytes(data)), file_type=kind)
     except Exception as error:  # parsers of untrusted bytes fail in many ways; all mean this
@@ -275,7 +272,7 @@ def camber_surface(
     *,
     stations: int | Sequence[float] | None = None,
     span_axis: Sequence[float] | None = None,
-    cut: str = "plane",
+    cut: Cut | str = Cut.PLANE,
     axis_point: Sequence[float] | None = None,
     blade: Mapping[str, Any] | None = None,
     **extract_options: Any,
@@ -297,13 +294,14 @@ def camber_surface(
         The span direction (plane cuts) or rotation axis (cylinder cuts). Default for plane
         cuts: a mesh's longest principal axis of its surface, or the sections' mean plane
         normal, signed with its largest component positive. Required for cylinder cuts.
-    cut : {"plane", "cylinder"}
+    cut : Cut
         Plane cuts normal to the span axis, or cylinders about it.
     axis_point : sequence of 3 floats, optional
         A point of the axis, where span positions are measured from; default the origin.
     blade : mapping, optional
-        Reserved for per-station blade parameters (``core.blade_parameters``' options);
-        refused until that function exists.
+        Also compute each station's blade parameters: the keyword arguments of
+        :func:`core.blade_parameters` (``axial``, ``pitch``), in the station's 2D frame (for
+        cylinder cuts ``(1, 0)`` is the axial direction, the default).
     **extract_options
         Passed to :func:`core.extract_camber` for every station.
 
@@ -314,8 +312,8 @@ def camber_surface(
     Raises
     ------
     SurfaceError
-        ``too_many_stations`` (more than :data:`MAX_STATIONS`). Per-station problems are not
-        raised: they are in ``CamberSurface.errors``.
+        ``too_many_stations`` (more than :data:`core.STATIONS_RANGE` allows). Per-station
+        problems are not raised: they are in ``CamberSurface.errors``.
     OptionError
         An option is out of range (also any of ``extract_options``).
     ContourError
@@ -334,11 +332,10 @@ def camber_surface(
     >>> surface.camber.shape, np.round(surface.max_camber, 3).tolist()
     ((3, 101, 3), [0.02, 0.02, 0.02])
     """
-    if cut not in CUTS:
-        raise OptionError(f"cut must be one of {', '.join(CUTS)}")
-    if blade is not None:
-        raise OptionError("per-station blade parameters need core.blade_parameters, which this "
-                          "version does not have yet")
+    try:
+        cut = Cut(cut)
+    except ValueError:
+        raise OptionError(f"cut must be one of {', '.join(Cut)}") from None
     point = np.zeros(3) if axis_point is None else _vector(axis_point, "axis_point")
     if hasattr(source, "faces") and hasattr(source, "vertices"):
         vertices = np.asarray(source.vertices, dtype=float)
@@ -359,7 +356,10 @@ def camber_surface(
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels, outlines = _section_outlines(points, frame)
     results = [_station(outline, extract_options) for outline in outlines]
-    return _assemble(frame, levels, results, extract_options.get("n_points", _N_POINTS))
+    blades = tuple(None if blade is None or isinstance(result, CamberError)
+                   else blade_parameters(result, **blade) for result in results)
+    return _assemble(frame, levels, results, blades,
+                     extract_options.get("n_points", DEFAULT_N_POINTS))
 
 
 def _vector(values: Sequence[float], name: str) -> np.ndarray:
@@ -369,10 +369,10 @@ def _vector(values: Sequence[float], name: str) -> np.ndarray:
     return vector
 
 
-def _axis(span_axis: Sequence[float] | None, cut: str, default: Callable[[], np.ndarray]
+def _axis(span_axis: Sequence[float] | None, cut: Cut, default: Callable[[], np.ndarray]
           ) -> np.ndarray:
     if span_axis is None:
-        if cut == "cylinder":
+        if cut is Cut.CYLINDER:
             raise OptionError("a cylinder cut needs span_axis: the rotation axis")
         return default()
     axis = _vector(span_axis, "span_axis")
@@ -434,15 +434,15 @@ def _levels(stations: int | Sequence[float] | None, field: np.ndarray, cut: str)
     if len(levels) == 0 or not np.all(np.isfinite(levels)):
         raise OptionError("station positions must be finite numbers, at least one")
     _check_count(len(levels))
-    if cut == "cylinder" and np.any(levels <= 0):
+    if cut is Cut.CYLINDER and np.any(levels <= 0):
         raise OptionError("the stations of a cylinder cut are radii: positive numbers")
     return np.sort(levels)
 
 
 def _check_count(count: int) -> None:
-    if count > MAX_STATIONS:
+    if count > STATIONS_RANGE.hi:
         raise SurfaceError(ErrorCode.TOO_MANY_STATIONS,
-                           f"{count} stations asked for, at most {MAX_STATIONS}")
+                           f"{count} stations asked for, at most {STATIONS_RANGE.hi}")
 
 
 def _section(points: np.ndarray, index: int) -> np.ndarray:
@@ -464,13 +464,13 @@ def _section_outlines(sections: list[np.ndarray], frame: _SpanFrame
     for points, field, level in zip(sections, fields, levels, strict=True):
         if np.ptp(field) > _ON_STATION * np.ptp(points, axis=0).max():
             code, where = ((ErrorCode.NOT_PLANAR, "in one plane normal to the span axis")
-                           if frame.cut == "plane" else
+                           if frame.cut is Cut.PLANE else
                            (ErrorCode.NOT_ON_CYLINDER, "on one cylinder about the axis"))
             outlines.append(SurfaceError(code, f"the section at {level:.6g} does not lie "
                                          f"{where}"))
             continue
         flat = frame.flat(points)
-        if frame.cut == "cylinder":
+        if frame.cut is Cut.CYLINDER:
             flat[:, 1] = level * _unwrap(flat[:, 1], np.zeros(1, dtype=np.int64))
         outlines.append(flat)
     order = np.argsort(levels, kind="stable")
@@ -607,7 +607,7 @@ def _cut_loops(vertices: np.ndarray, faces: np.ndarray, frame: _SpanFrame,
     flat = frame.flat(points[walk])
     following = np.arange(1, n_nodes + 1)
     following[np.append(starts[1:], n_nodes) - 1] = starts  # each loop closes on its start
-    if frame.cut == "cylinder":
+    if frame.cut is Cut.CYLINDER:
         turn = _wrap(flat[following, 1] - flat[:, 1])
         winding = np.add.reduceat(turn, starts) / (2 * np.pi)
         flat[:, 1] = _unwrap(flat[:, 1], starts) * levels[node_level[walk]]
@@ -637,7 +637,7 @@ def _crossing_points(frame: _SpanFrame, ends: np.ndarray, field: np.ndarray,
     swap = field[:, 0] > field[:, 1]  # from below to above
     start = np.where(swap[:, None], ends[:, 1], ends[:, 0])
     step = np.where(swap[:, None], ends[:, 0], ends[:, 1]) - start
-    if frame.cut == "plane":
+    if frame.cut is Cut.PLANE:
         below, above = np.sort(field, axis=1).T
         t = (level - below) / (above - below)
     else:
@@ -661,7 +661,6 @@ def _station(outline: np.ndarray | CamberError, options: Mapping[str, Any]
     if isinstance(outline, CamberError):
         return outline
     try:
-        # Per-station blade parameters (core.blade_parameters) will be computed here.
         return extract_camber(outline, **options)
     except OptionError:
         raise
@@ -670,7 +669,8 @@ def _station(outline: np.ndarray | CamberError, options: Mapping[str, Any]
 
 
 def _assemble(frame: _SpanFrame, levels: np.ndarray,
-              results: list[CamberResult | CamberError], n_points: int) -> CamberSurface:
+              results: list[CamberResult | CamberError],
+              blades: tuple[BladeParameters | None, ...], n_points: int) -> CamberSurface:
     fractions = cosine_spacing(n_points)
     n = len(levels)
     flat = np.full((n, n_points, 2), np.nan)
@@ -695,7 +695,8 @@ def _assemble(frame: _SpanFrame, levels: np.ndarray,
         array.flags.writeable = False
     return CamberSurface(
         cut=frame.cut, span_axis=frame.axis, axis_point=frame.point,
-        reference_axis=frame.across, stations=levels, sections=sections, errors=errors,
+        reference_axis=frame.across, stations=levels, sections=sections, blades=blades,
+        errors=errors,
         camber=camber, leading_edge=leading, trailing_edge=trailing, chord=chord,
         twist_deg=twist, max_camber=max_camber, max_camber_at=max_camber_at,
         max_thickness=max_thickness, max_thickness_at=max_thickness_at)

@@ -121,6 +121,12 @@ def check_metal_angles(surface: core.CamberSurface) -> None:
         inlet, outlet = end_directions_deg(surface.sections[k].camber)
         assert inlet == pytest.approx(BLADE.inlet_deg(radius), abs=1.0)
         assert outlet == pytest.approx(BLADE.outlet_deg(radius), abs=1.0)
+        # The blade parameters of each station, in its unrolled frame: the outlet (a sharp
+        # edge) agrees; the inlet is read where the surfaces leave the nose circle, which a
+        # NACA nose on a curved camber line is only roughly (within 2.5 deg here).
+        blade = surface.blades[k]
+        assert blade.outlet_angle_deg == pytest.approx(BLADE.outlet_deg(radius), abs=0.1)
+        assert blade.inlet_angle_deg == pytest.approx(BLADE.inlet_deg(radius), abs=2.5)
         on_cylinder = np.hypot(surface.camber[k, :, 0], surface.camber[k, :, 1])
         assert on_cylinder == pytest.approx(radius, abs=1e-12)
 
@@ -130,10 +136,12 @@ def test_rotor_blade_cut_on_cylinders_gives_its_metal_angles(given: str) -> None
     if given == "mesh":
         radii = BLADE.section_r[1:-1]  # the hub and tip radii hold the caps
         source = core.read_mesh(BLADE.mesh().export(file_type="stl"), "stl")
-        surface = core.camber_surface(source, stations=radii, cut="cylinder", span_axis=Z_AXIS)
+        surface = core.camber_surface(source, stations=radii, cut="cylinder", span_axis=Z_AXIS,
+                                      blade={})
     else:
         radii = BLADE.section_r
-        surface = core.camber_surface(BLADE.sections(), cut="cylinder", span_axis=Z_AXIS)
+        surface = core.camber_surface(BLADE.sections(), cut="cylinder", span_axis=Z_AXIS,
+                                      blade={})
     assert surface.stations == pytest.approx(radii, abs=1e-12)
     check_metal_angles(surface)
     assert surface.twist_deg == pytest.approx(BLADE.stagger_deg(radii), abs=0.1)
@@ -144,7 +152,7 @@ def test_rotor_blade_between_its_sections() -> None:
     middle = (BLADE.section_r[1:] + BLADE.section_r[:-1]) / 2
     source = core.read_mesh(BLADE.mesh().export(file_type="stl"), "stl")
     check_metal_angles(core.camber_surface(source, stations=middle, cut="cylinder",
-                                           span_axis=Z_AXIS))
+                                           span_axis=Z_AXIS, blade={}))
 
 
 def test_open_mesh_is_cut_where_its_sections_close(wing_mesh: trimesh.Trimesh) -> None:
@@ -249,11 +257,12 @@ def test_unknown_format_and_limits_are_refused(wing_mesh: trimesh.Trimesh) -> No
         core.read_mesh(b"anything", "step")
     assert refused.value.code == "unsupported_format"
     with pytest.raises(core.SurfaceError) as refused:
-        core.camber_surface(wing_mesh, stations=core.surface.MAX_STATIONS + 1)
+        core.camber_surface(wing_mesh, stations=core.STATIONS_RANGE.hi + 1)
     assert refused.value.code == "too_many_stations"
     for options in ({"cut": "cone"}, {"cut": "cylinder"}, {"stations": 0}, {"stations": 2.5},
                     {"stations": [1.0, np.nan]}, {"span_axis": (0, 0, 0)},
-                    {"blade": {"axial": (1, 0)}}, {"method": "magic"}):
+                    {"blade": {"axial": (0, 0)}}, {"blade": {"pitch": -1.0}},
+                    {"method": "magic"}):
         with pytest.raises(core.OptionError):
             core.camber_surface(wing_mesh, **options)
     with pytest.raises(core.OptionError):
