@@ -35,7 +35,7 @@ import uvloop
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core
 from service.heap import keep_heap
-from tests.service.helpers import camber_service
+from support.server import camber_service
 
 
 @dataclass

@@ -1,6 +1,6 @@
 """Reliability report of the camber service on loopback (a script, not a test).
 
-Runs the fault scenarios of ``tests/service/stress.py`` against fresh ``camber-service``
+Runs the fault scenarios of ``support/stress.py`` against fresh ``camber-service``
 processes on 127.0.0.1 and prints, for each, the requests sent, the answers by status and
 code, the failures the fault caused, the time to recover, the peak resident memory of the
 server and its workers, and the slowest ``/healthz`` answer meanwhile. The overload runs
@@ -18,7 +18,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from tests.service import stress
+from support import stress
 
 MIB = 2**20
 

@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 import core
+from support.server import Server, camber_service
 from support.truth import DATA
-from tests.service.helpers import Server, camber_service
 
 sync_api = pytest.importorskip("playwright.sync_api")
 

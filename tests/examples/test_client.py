@@ -13,8 +13,8 @@ import httpx
 import pytest
 
 import core
+from support.server import Server, camber_service
 from support.truth import DATA
-from tests.service.helpers import Server, camber_service
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "client.py"

@@ -9,8 +9,10 @@ import pytest
 
 from service.app import create_app
 from service.settings import Settings
+from support.processes import alive
+from support.sections import naca_points
 
-from .helpers import alive, naca_points, problem, serve, worker_pids
+from .helpers import problem, serve, worker_pids
 
 pytestmark = pytest.mark.anyio
 

@@ -7,7 +7,9 @@ from collections.abc import AsyncIterator
 
 import pytest
 
-from .helpers import naca_points, problem, serve
+from support.sections import naca_points
+
+from .helpers import problem, serve
 
 pytestmark = pytest.mark.anyio
 

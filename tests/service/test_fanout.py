@@ -11,9 +11,10 @@ import httpx
 import pytest
 
 from service.fanout import retry_after
+from support.server import Server, camber_service, free_port
 from support.truth import DATA
 
-from .helpers import Server, camber, camber_service, free_port, result_lines
+from .helpers import camber, result_lines
 
 
 @pytest.fixture(scope="module")

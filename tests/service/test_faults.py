@@ -1,5 +1,5 @@
 """Faults against a real ``camber-service`` on loopback: a worker killed, a task over the time
-limit, overload, SIGTERM under load, clients vanishing. Each scenario (``stress.py``) starts
+limit, overload, SIGTERM under load, clients vanishing. Each scenario (``support/stress.py``) starts
 its own server; a health probe runs beside each.
 
 About 25 s in all (marked ``faults``: ``pytest -m "not faults"`` skips them). The overload
@@ -12,7 +12,7 @@ import signal
 
 import pytest
 
-from . import stress
+from support import stress
 
 pytestmark = pytest.mark.faults
 

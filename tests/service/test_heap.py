@@ -8,7 +8,9 @@ import sys
 import httpx
 import pytest
 
-from .helpers import camber_service, descendants, naca_points, page_faults
+from support.processes import descendants, page_faults
+from support.sections import naca_points
+from support.server import camber_service
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
 

@@ -16,9 +16,10 @@ import httpx
 import numpy as np
 import pytest
 
+from support.sections import naca_points
 from support.truth import DATA
 
-from .helpers import naca_points, problem, serve
+from .helpers import problem, serve
 
 pytestmark = pytest.mark.anyio
 

@@ -17,18 +17,12 @@ import pytest
 import uvicorn
 
 from service.__main__ import main
+from support.processes import alive, descendants
+from support.sections import SLOW_OPTIONS, naca_points
+from support.server import COMMAND, Server, camber_service
 from support.truth import SAMPLE
 
-from .helpers import (
-    COMMAND,
-    SLOW_OPTIONS,
-    Server,
-    alive,
-    camber_service,
-    descendants,
-    naca_points,
-    problem,
-)
+from .helpers import problem
 
 
 @pytest.fixture(scope="module")

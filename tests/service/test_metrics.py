@@ -5,7 +5,9 @@ from __future__ import annotations
 import httpx
 import pytest
 
-from .helpers import naca_points, serve
+from support.sections import naca_points
+
+from .helpers import serve
 
 pytestmark = pytest.mark.anyio
 

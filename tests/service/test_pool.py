@@ -18,8 +18,9 @@ from service.errors import OverloadedError, TaskTimeoutError, WorkerLostError
 from service.metrics import Metrics
 from service.pool import ComputePool
 from service.settings import Settings
+from support.processes import alive, process_state
 
-from .helpers import alive, process_state, worker_pids
+from .helpers import worker_pids
 
 pytestmark = pytest.mark.anyio
 

@@ -13,9 +13,11 @@ import httpx
 import pytest
 
 from service.schemas import CamberRequest
+from support.processes import process_state
+from support.sections import SLOW_OPTIONS, naca_points
 from support.truth import DATA
 
-from .helpers import SLOW_OPTIONS, naca_points, problem, process_state, serve, worker_pids
+from .helpers import problem, serve, worker_pids
 
 pytestmark = pytest.mark.anyio
 

@@ -17,8 +17,7 @@ from service.schemas import (
     Method,
     field_errors,
 )
-
-from .helpers import naca_points
+from support.sections import naca_points
 
 POINTS = naca_points("0012", 20)
 

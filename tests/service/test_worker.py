@@ -14,8 +14,7 @@ from core.errors import CamberError, ContourError, OptionError
 from service import worker
 from service.schemas import CamberRequest, CamberResponse
 from service.threads import THREAD_VARIABLES
-
-from .helpers import naca_points
+from support.sections import naca_points
 
 LIMITS = worker.Limits(max_points=20_000, max_resolution=4096)
 

@@ -21,7 +21,9 @@ from typing import Any
 import httpx
 import psutil
 
-from .helpers import SLOW_OPTIONS, alive, camber_service, descendants, naca_points
+from .processes import alive, descendants
+from .sections import SLOW_OPTIONS, naca_points
+from .server import camber_service
 
 __all__ = [
     "Figures", "HealthProbe", "Tally", "client_vanishing", "hammer", "killed_worker",

@@ -1,0 +1,45 @@
+"""Processes as Linux's ``/proc`` shows them: state, page faults, liveness, descendants."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+__all__ = ["alive", "descendants", "page_faults", "process_state"]
+
+
+def _stat_fields(pid: int) -> list[str]:
+    # /proc/PID/stat after the command name, which may itself hold spaces and parentheses.
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+
+
+def process_state(pid: int) -> str:
+    """One-letter scheduler state of ``pid`` (R running, S sleeping, ...)."""
+    return _stat_fields(pid)[0]
+
+
+def page_faults(pid: int) -> int:
+    """Minor page faults of process ``pid`` so far."""
+    return int(_stat_fields(pid)[7])
+
+
+def alive(pid: int) -> bool:
+    """Whether ``pid`` exists and is not a zombie."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return process_state(pid) != "Z"
+
+
+def descendants(pid: int) -> set[int]:
+    """Every live process below ``pid``."""
+    found: set[int] = set()
+    todo = [pid]
+    while todo:
+        parent = todo.pop()
+        for task in Path(f"/proc/{parent}/task").iterdir():
+            children = {int(c) for c in (task / "children").read_text().split()}
+            todo.extend(children - found)
+            found |= children
+    return found
