@@ -34,7 +34,7 @@ import uvloop
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core
-from service.heap import keep_heap
+from service.compute.heap import keep_heap
 from support.server import camber_service
 
 

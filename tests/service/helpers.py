@@ -17,10 +17,10 @@ from typing import Any
 import httpx
 from fastapi import FastAPI
 
-from service.app import create_app
-from service.errors import PROBLEM_JSON
-from service.pool import ComputePool
-from service.settings import Settings
+from service.api.app import create_app
+from service.api.errors import PROBLEM_JSON
+from service.api.settings import Settings
+from service.compute.pool import ComputePool
 
 
 @asynccontextmanager

@@ -1,0 +1,67 @@
+"""The application factory: routes, error handlers, middleware, and the pool's lifespan."""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from importlib.metadata import version
+
+from fastapi import FastAPI
+from fastapi.middleware.cors import CORSMiddleware
+from fastapi.routing import APIRoute
+
+from ..compute.pool import ComputePool
+from . import demo
+from .body_limit import BodyLimitMiddleware
+from .errors import install_handlers
+from .metrics import Metrics, MetricsMiddleware
+from .openapi import install_openapi
+from .routes import router
+from .settings import Settings
+
+__all__ = ["create_app"]
+
+DESCRIPTION = """\
+Mean camber line (medial axis) of an airfoil by the distance-field method, with its section
+parameters: chord, maximum camber and thickness and where they occur, thickness
+distribution, leading edge radius and trailing edge thickness.
+
+Errors are `application/problem+json` (RFC 9457) with a stable `code`. Codes 503
+(`overloaded`, `worker_lost`) carry `Retry-After` and may be retried.
+"""
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """A ready-to-serve app; the compute pool starts and stops with its lifespan."""
+    settings = settings or Settings()
+    metrics = Metrics()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        pool = ComputePool(settings, metrics)
+        try:
+            await pool.start()
+            app.state.pool = pool
+            yield
+        finally:
+            await pool.close()
+
+    app = FastAPI(title="Camber line service", version=version("camberline"),
+                  description=DESCRIPTION, lifespan=lifespan)
+    app.state.settings = settings
+    app.state.metrics = metrics
+    app.include_router(router)
+    demo.install_demo(app)
+    install_handlers(app)
+    install_openapi(app)
+    # Added innermost first: metrics see every answer, CORS headers reach the 413s too.
+    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
+    if settings.cors_origins:
+        app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins,
+                           allow_methods=["GET", "POST"], allow_headers=["*"],
+                           expose_headers=["Retry-After"])
+    paths = [route.path for route in (*router.routes, *demo.router.routes)
+             if isinstance(route, APIRoute)]
+    app.add_middleware(MetricsMiddleware, metrics=metrics,
+                       paths=[*paths, app.openapi_url, app.docs_url])
+    return app

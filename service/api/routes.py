@@ -1,0 +1,236 @@
+"""HTTP endpoints: validate, hand the work to the pool, answer. No geometry here."""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Awaitable
+from typing import Annotated, Any, TypeVar
+
+import orjson
+from fastapi import APIRouter, File, Form, Request, UploadFile
+from fastapi.responses import Response
+from prometheus_client import CONTENT_TYPE_LATEST
+from pydantic import Json
+
+from core.errors import CamberError
+
+from ..compute import task as worker
+from ..compute.pool import ComputePool
+from .errors import (
+    ClientClosedError,
+    InvalidRequestError,
+    ServiceError,
+    TooManyItemsError,
+    to_problem,
+)
+from .json_route import JSONRoute
+from .metrics import Metrics
+from .schemas import (
+    BatchRequest,
+    BatchResponse,
+    CamberOptions,
+    CamberRequest,
+    CamberResponse,
+    FieldError,
+    Problem,
+    Status,
+)
+from .settings import Settings
+
+__all__ = ["router"]
+
+T = TypeVar("T")
+
+router = APIRouter(route_class=JSONRoute)
+
+
+def _problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
+    # Declared with the Problem model; the OpenAPI export files them under
+    # application/problem+json, the media type actually served.
+    descriptions = {
+        400: "The body cannot be decoded (bad_request): not UTF-8, nested deeper than the "
+             "JSON parser allows, an integer of over 4300 digits, a broken multipart form. "
+             "JSON text that is merely malformed is 422 invalid_request.",
+        413: "Request body too large (body_too_large).",
+        422: "The request or the section cannot be processed; see code.",
+        503: "Overloaded or worker lost; retry after Retry-After seconds.",
+        504: "The computation ran past the time limit (timeout).",
+    }
+    return {status: {"model": Problem, "description": descriptions[status]}
+            for status in statuses}
+
+
+def _pool(request: Request) -> ComputePool:
+    return request.app.state.pool
+
+
+def _limits(request: Request) -> worker.Limits:
+    settings: Settings = request.app.state.settings
+    return worker.Limits(max_points=settings.max_points, max_resolution=settings.max_resolution)
+
+
+async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
+    """Await ``work`` in this handler's task, cancelling it (and so its pool task) if the
+    client goes away first; the pool has let go of the task once this raises."""
+    handler = asyncio.current_task()
+    assert handler is not None
+    waiting, left = True, False
+
+    def on_disconnect(watch: asyncio.Task[None]) -> None:
+        nonlocal left
+        if waiting and not watch.cancelled() and watch.exception() is None:
+            left = True
+            handler.cancel()
+
+    watch = asyncio.ensure_future(_disconnected(request))
+    watch.add_done_callback(on_disconnect)
+    try:
+        return await work
+    except asyncio.CancelledError:
+        if not left or handler.uncancel():  # cancelled (also) from elsewhere: server stopping
+            raise
+        raise ClientClosedError("the client disconnected before the answer was ready") from None
+    finally:
+        waiting = False
+        watch.cancel()
+
+
+async def _disconnected(request: Request) -> None:
+    # The body has been read, so the next ASGI message can only be the disconnect.
+    while (await request.receive())["type"] != "http.disconnect":
+        pass
+
+
+async def _compute(request: Request, body: CamberRequest) -> Response:
+    # The worker's JSON goes out as it is: response_model documents it, and a Response
+    # return skips FastAPI's re-validation and re-encoding in this single process.
+    answer = await _unless_disconnected(
+        request, _pool(request).run(worker.compute_json, body, _limits(request))
+    )
+    return Response(answer, media_type="application/json")
+
+
+@router.post(
+    "/v1/camber",
+    operation_id="extract_camber",
+    summary="Mean camber line of one airfoil",
+    response_model=CamberResponse,
+    responses=_problems(400, 413, 422, 503, 504),
+    tags=["camber"],
+)
+async def extract_camber(body: CamberRequest, request: Request) -> Response:
+    """Extract the mean camber line and section parameters from coordinates or .dat text."""
+    return await _compute(request, body)
+
+
+@router.post(
+    "/v1/camber/file",
+    operation_id="extract_camber_file",
+    summary="Mean camber line of an uploaded .dat file",
+    response_model=CamberResponse,
+    responses=_problems(400, 413, 422, 503, 504),
+    tags=["camber"],
+)
+async def extract_camber_file(
+    request: Request,
+    file: Annotated[UploadFile, File(description="A Selig or Lednicer .dat file.")],
+    # A default factory rather than "| None = None": a multipart field cannot be null, and
+    # the JSON text "null" is no options object, so the contract offers no null either.
+    options: Annotated[
+        Json[CamberOptions],
+        Form(default_factory=CamberOptions,
+             description='The options object of /v1/camber as JSON text, e.g. '
+                         '{"method": "heat", "stations": [0.25, 0.5]}.'),
+    ],
+) -> Response:
+    """Same answer as ``/v1/camber`` for a multipart upload.
+
+    ``curl -F file=@naca4412.dat -F 'options={"images": ["ridge"]}' <host>/v1/camber/file``
+    """
+    # Undecodable bytes can only be in name or comment lines, which the parser skips.
+    text = (await file.read()).decode("utf-8", errors="replace")
+    return await _compute(request, CamberRequest(dat=text, options=options))
+
+
+@router.post(
+    "/v1/camber/batch",
+    operation_id="extract_camber_batch",
+    summary="Mean camber lines of several airfoils",
+    response_model=BatchResponse,
+    responses=_problems(400, 413, 422, 503),
+    tags=["camber"],
+)
+async def extract_camber_batch(body: BatchRequest, request: Request) -> Response:
+    """One result or one problem per item, in request order.
+
+    The batch is admitted (or refused with 503) as a whole and then runs on as many workers
+    as are free at that moment, so items never fail with ``overloaded``; each item has the
+    time limit of a single request.
+    """
+    settings: Settings = request.app.state.settings
+    if len(body.items) > settings.batch_limit:
+        raise TooManyItemsError(f"a batch holds at most {settings.batch_limit} items")
+    pool, limits = _pool(request), _limits(request)
+    results: list[bytes] = [b""] * len(body.items)
+
+    def failed(error: CamberError | ServiceError) -> bytes:
+        problem = to_problem(error).model_dump(mode="json", exclude_none=True)
+        return orjson.dumps({"result": None, "error": problem})
+
+    async def item(index: int, one: CamberRequest | list[FieldError]) -> None:
+        if not isinstance(one, CamberRequest):
+            results[index] = failed(InvalidRequestError(one))
+            return
+        try:
+            # The worker's JSON is spliced in as it is, as for a single request.
+            answer = await pool.call(worker.compute_json, one, limits)
+            results[index] = b'{"result":' + answer + b',"error":null}'
+        except (CamberError, ServiceError) as error:
+            results[index] = failed(error)
+
+    async def lanes(count: int) -> None:
+        queue = iter(enumerate(body.items))  # shared: each lane takes the next item
+
+        async def lane() -> None:
+            for index, one in queue:
+                await item(index, one)
+
+        # A task group: should a lane fail (a bug), the others stop before the slots go.
+        async with asyncio.TaskGroup() as group:
+            for _ in range(count):
+                group.create_task(lane())
+
+    async with pool.reserve(min(len(body.items), pool.workers)) as count:
+        await _unless_disconnected(request, lanes(count))
+    return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")
+
+
+@router.get("/healthz", operation_id="healthz", summary="Liveness", response_model=Status,
+            tags=["operations"])
+async def healthz() -> Status:
+    """The process answers HTTP (does not touch the pool)."""
+    return Status(status="ok")
+
+
+@router.get("/readyz", operation_id="readyz", summary="Readiness", response_model=Status,
+            responses=_problems(503, 504), tags=["operations"])
+async def readyz(request: Request) -> Status:
+    """A worker runs a tiny task; 503 when overloaded or no worker answers."""
+    await _pool(request).run(worker.ping)
+    return Status(status="ready")
+
+
+@router.get(
+    "/metrics",
+    operation_id="metrics",
+    summary="Prometheus metrics",
+    response_class=Response,
+    responses={200: {"content": {"text/plain": {"schema": {"type": "string"}}},
+                     "description": "Prometheus text exposition format."}},
+    tags=["operations"],
+)
+async def metrics(request: Request) -> Response:
+    """Requests, latency, pool queue depth and worker restarts."""
+    registry: Metrics = request.app.state.metrics
+    return Response(registry.render(), media_type=CONTENT_TYPE_LATEST)
+

@@ -1,0 +1,41 @@
+"""``camber-service``: run the HTTP server."""
+
+from __future__ import annotations
+
+import argparse
+import gc
+from collections.abc import Sequence
+
+import uvicorn
+from pydantic import ValidationError
+
+from .app import create_app
+from .settings import Settings
+
+__all__ = ["main"]
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Serve the app with uvicorn; flags override ``CAMBER_*`` environment variables."""
+    parser = argparse.ArgumentParser(
+        prog="camber-service", description="Mean camber line extraction over HTTP."
+    )
+    parser.add_argument("--host", help="interface to bind (default 127.0.0.1)")
+    parser.add_argument("--port", type=int, help="TCP port (default 8000)")
+    parser.add_argument("--workers", type=int, help="compute processes (default 2)")
+    args = parser.parse_args(argv)
+    try:
+        settings = Settings(**{k: v for k, v in vars(args).items() if v is not None})
+    except ValidationError as error:
+        parser.error(str(error))
+    app = create_app(settings)
+    # The ~90k objects of the imported libraries and the app live as long as the process: a
+    # full collection that scans them pauses the event loop for 50-100 ms under load, every
+    # /healthz included. Frozen, they are left out of every collection from now on.
+    gc.freeze()
+    # One server process: the parallelism is the compute pool, sized by --workers.
+    uvicorn.run(app, host=settings.host, port=settings.port, access_log=settings.access_log)
+
+
+if __name__ == "__main__":
+    main()

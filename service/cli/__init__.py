@@ -1,0 +1,5 @@
+"""The ``camber`` command."""
+
+from .command import main
+
+__all__ = ["main"]

@@ -1,0 +1,192 @@
+"""``camber``: the camber line of a .dat file, or of a folder of them, from the command line.
+
+``camber FILE.dat`` prints the section parameters (``--json``: the full answer of
+``POST /v1/camber``; ``--png``: a picture); ``camber batch DIR --out results.jsonl`` writes one
+JSON line per file, on local processes or (``--url``) through a running service.
+"""
+
+from __future__ import annotations
+
+from ..compute.threads import pin_threads
+
+# Before numpy loads (below): OpenBLAS sizes its thread pool then, and batch workers fork
+# from this process.
+pin_threads()
+
+import argparse  # noqa: E402
+import asyncio  # noqa: E402
+import base64  # noqa: E402
+import io  # noqa: E402
+import os  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Sequence  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any, get_args  # noqa: E402
+
+import orjson  # noqa: E402
+from PIL import Image  # noqa: E402
+
+from core.errors import CamberError  # noqa: E402
+
+from ..api.schemas import CamberOptions, CamberRequest, Convention, Method  # noqa: E402
+from ..compute import task as worker  # noqa: E402
+from . import batch  # noqa: E402
+
+__all__ = ["main"]
+
+PICTURE = ("distance", "ridge")
+"""The images stacked into ``--png``: the distance field, then the outline and camber line
+over the ridge."""
+
+
+def _add_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("extraction options (as in POST /v1/camber)")
+    group.add_argument("--method", choices=get_args(Method), default="fmm",
+                       help="distance field by fast marching or the heat equation (default fmm)")
+    group.add_argument("--resolution", type=int,
+                       help="grid cells along the section (default: from its thickness)")
+    group.add_argument("--plain", action="store_true", help="the paper's plain recipe")
+    group.add_argument("--convention", choices=get_args(Convention), default="medial",
+                       help="camber points equidistant from both sides, or midway across "
+                       "each chord normal (default medial)")
+
+
+def _options(args: argparse.Namespace, images: Sequence[str] = ()) -> CamberOptions:
+    return CamberOptions(method=args.method, resolution=args.resolution, plain=args.plain,
+                         convention=args.convention, images=set(images))
+
+
+def table(name: str, answer: dict[str, Any]) -> str:
+    """The section parameters of an answer as aligned text lines."""
+    rows = [
+        ("chord", f"{answer['chord']:.6g}"),
+        ("angle", f"{answer['angle_deg']:.2f} deg"),
+        ("max camber", f"{answer['max_camber']['value']:.4f} at {answer['max_camber']['at']:.3f}"),
+        ("max thickness",
+         f"{answer['max_thickness']['value']:.4f} at {answer['max_thickness']['at']:.3f}"),
+        ("LE radius", f"{answer['le_radius']:.4f}"),
+        ("TE thickness", f"{answer['te_thickness']:.4f}"),
+        ("input", f"{answer['input_kind']}, {answer['points_used']} points"),
+    ]
+    title = (f"{name}: {answer['method']}, {answer['convention']}, {answer['resolution']} cells"
+             + (", plain" if answer["plain"] else "") + " (lengths: fractions of the chord)")
+    width = max(len(label) for label, _ in rows)
+    return "\n".join([title, *(f"  {label:<{width}}  {value}" for label, value in rows)])
+
+
+def picture(answer: dict[str, Any]) -> bytes:
+    """The :data:`PICTURE` images of an answer, stacked on white, as one PNG."""
+    images = [Image.open(io.BytesIO(base64.b64decode(answer["images"][kind].split(",", 1)[1])))
+              .convert("RGBA") for kind in PICTURE]
+    gap = 8
+    canvas = Image.new("RGBA", (max(image.width for image in images),
+                                sum(image.height for image in images) + gap * (len(images) - 1)),
+                       "white")
+    top = 0
+    for image in images:
+        canvas.alpha_composite(image, (0, top))  # transparent outside the section: white
+        top += image.height + gap
+    buffer = io.BytesIO()
+    canvas.convert("RGB").save(buffer, format="PNG", optimize=True)
+    return buffer.getvalue()
+
+
+def _one(argv: Sequence[str]) -> int:
+    parser = argparse.ArgumentParser(
+        prog="camber", description="Mean camber line and section parameters of a .dat file.",
+        epilog="A folder of files: camber batch DIR --out results.jsonl (see camber batch -h).",
+    )
+    parser.add_argument("file", type=Path, help="a Selig or Lednicer .dat file")
+    parser.add_argument("--json", action="store_true",
+                        help="print the full answer, as POST /v1/camber gives it")
+    parser.add_argument("--png", type=Path, metavar="OUT.png",
+                        help="write a picture of the distance field, outline and camber line")
+    _add_options(parser)
+    args = parser.parse_args(argv)
+    try:
+        text = args.file.read_bytes().decode("utf-8", errors="replace")
+    except OSError as error:
+        parser.error(f"cannot read {args.file}: {error.strerror}")
+    request = CamberRequest(dat=text, options=_options(args, PICTURE if args.png else ()))
+    try:
+        answer = worker.compute(request, batch.NO_LIMITS)
+    except CamberError as error:
+        print(f"camber: {args.file}: {error.code}: {error.message}", file=sys.stderr)
+        return 1
+    if args.png:
+        args.png.write_bytes(picture(answer))
+    print(orjson.dumps(answer, option=orjson.OPT_INDENT_2).decode() if args.json
+          else table(args.file.name, answer))
+    return 0
+
+
+def _batch(argv: Sequence[str]) -> int:
+    parser = argparse.ArgumentParser(
+        prog="camber batch",
+        description="One JSON line per .dat file of a folder, appended to --out; files "
+        "already in it are skipped, so a run that stopped resumes.",
+    )
+    parser.add_argument("folder", type=Path, help="folder of .dat files")
+    parser.add_argument("--out", type=Path, required=True, help="JSON Lines file to append to")
+    parser.add_argument("--shard", type=batch.parse_shard, default=(0, 1), metavar="I/N",
+                        help="only the files whose index in name order is I modulo N")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="local processes (default: one per CPU)")
+    parser.add_argument("--url", help="send the files to the service at this URL instead")
+    parser.add_argument("--concurrency", type=int, default=8,
+                        help="requests in flight with --url (default 8)")
+    parser.add_argument("--retries", type=int, default=5,
+                        help="tries again per file after a 503 or no connection (default 5)")
+    _add_options(parser)
+    args = parser.parse_args(argv)
+    if not args.folder.is_dir():
+        parser.error(f"{args.folder} is not a folder")
+    if min(args.workers, args.concurrency) < 1 or args.retries < 0:
+        parser.error("--workers and --concurrency must be at least 1, --retries at least 0")
+
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    shard = batch.dat_files(args.folder, args.shard)
+    done = batch.resume(args.out)
+    files = [path for path in shard if path.name not in done]
+    options = _options(args)
+    started = time.perf_counter()
+    if args.url:
+        # Imported here: the HTTP client and FastAPI (for its error types) slow a local start.
+        import httpx
+
+        from .fanout import fan_out
+
+        with batch.ResultFile(args.out, len(files)) as sink:
+            try:
+                asyncio.run(fan_out(files, options, args.url, concurrency=args.concurrency,
+                                    retries=args.retries, record=sink.write))
+            except httpx.TransportError as error:
+                print(f"camber: cannot reach {args.url}: {error!r}", file=sys.stderr)
+                return 1
+    else:
+        with (batch.local_outcomes(files, options, args.workers) as outcomes,
+              batch.ResultFile(args.out, len(files)) as sink):
+            for outcome in outcomes:
+                sink.write(outcome)
+    elapsed = time.perf_counter() - started
+    print(f"{len(shard)} files: {sink.results} results, {sink.errors} errors, "
+          f"{len(shard) - len(files)} already in {args.out}; {len(files)} done in "
+          f"{elapsed:.2f} s ({len(files) / elapsed if elapsed else 0:.0f} files/s)")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``camber`` with ``argv`` (default: the command line); returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        return _batch(argv[1:]) if argv[:1] == ["batch"] else _one(argv)
+    except BrokenPipeError:
+        # Whoever read the output left early (``camber f.dat --json | head``): no traceback.
+        # stdout goes to devnull so that the interpreter's last flush stays quiet too.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
