@@ -1,11 +1,13 @@
-"""Processes as Linux's ``/proc`` shows them: state, page faults, liveness, descendants."""
+"""Processes as Linux's ``/proc`` shows them (state, page faults, liveness, descendants), and
+a task that tells which process ran it."""
 
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
-__all__ = ["alive", "descendants", "page_faults", "process_state"]
+__all__ = ["alive", "descendants", "page_faults", "pid_after", "process_state"]
 
 
 def _stat_fields(pid: int) -> list[str]:
@@ -43,3 +45,12 @@ def descendants(pid: int) -> set[int]:
             todo.extend(children - found)
             found |= children
     return found
+
+
+def pid_after(seconds: float) -> int:
+    """This process's id, after holding it ``seconds``: a pool task that shows its worker.
+
+    Light to import (a worker imports this module to run it), unlike the test helpers.
+    """
+    time.sleep(seconds)
+    return os.getpid()

@@ -10,7 +10,8 @@ from fastapi import FastAPI
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.routing import APIRoute
 
-from ..compute.pool import ComputePool
+from ..compute import ComputePool, worker
+from ..problems import ServiceCode
 from . import demo
 from .body_limit import BodyLimitMiddleware
 from .errors import install_handlers
@@ -21,13 +22,14 @@ from .settings import Settings
 
 __all__ = ["create_app"]
 
-DESCRIPTION = """\
+_RETRYABLE = ", ".join(f"`{code}`" for code in ServiceCode if code.retryable)
+DESCRIPTION = f"""\
 Mean camber line (medial axis) of an airfoil by the distance-field method, with its section
 parameters: chord, maximum camber and thickness and where they occur, thickness
 distribution, leading edge radius and trailing edge thickness.
 
 Errors are `application/problem+json` (RFC 9457) with a stable `code`. Codes 503
-(`overloaded`, `worker_lost`) carry `Retry-After` and may be retried.
+({_RETRYABLE}) carry `Retry-After` and may be retried.
 """
 
 
@@ -38,13 +40,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        pool = ComputePool(settings, metrics)
-        try:
-            await pool.start()
+        pool = ComputePool(settings.workers, capacity=settings.capacity,
+                           timeout=settings.task_timeout_s, initializer=worker.initialize,
+                           preload=worker.PRELOAD, on_restart=metrics.worker_restarted)
+        metrics.queue_depth.set_function(lambda: pool.queue_depth)
+        async with pool:
             app.state.pool = pool
             yield
-        finally:
-            await pool.close()
 
     app = FastAPI(title="Camber line service", version=version("camberline"),
                   description=DESCRIPTION, lifespan=lifespan)

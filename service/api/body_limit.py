@@ -7,7 +7,8 @@ import contextlib
 from starlette.datastructures import Headers
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from .errors import BodyTooLargeError, error_response
+from ..problems import BodyTooLargeError
+from .errors import error_response
 
 __all__ = ["BodyLimitMiddleware"]
 

@@ -8,6 +8,8 @@ from collections.abc import Collection
 from prometheus_client import CollectorRegistry, Counter, Gauge, Histogram, generate_latest
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from ..compute import Restart
+
 __all__ = ["Metrics", "MetricsMiddleware"]
 
 _LATENCY_BUCKETS = (0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0)
@@ -36,6 +38,10 @@ class Metrics:
             "(client went away), rebuilt (died while idle).",
             ["reason"], registry=self.registry,
         )
+
+    def worker_restarted(self, reason: Restart) -> None:
+        """Count one worker replaced (the pool's ``on_restart`` hook)."""
+        self.worker_restarts.labels(reason=reason).inc()
 
     def render(self) -> bytes:
         """The Prometheus text exposition of every metric."""

@@ -11,7 +11,7 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
 
-from .errors import PROBLEM_JSON
+from ..problems import PROBLEM_JSON
 
 __all__ = ["build_spec", "install_openapi", "main"]
 

@@ -12,16 +12,16 @@ from fastapi.responses import Response
 from prometheus_client import CONTENT_TYPE_LATEST
 from pydantic import Json
 
-from core.errors import CamberError
-
-from ..compute import task as worker
-from ..compute.pool import ComputePool
-from .errors import (
+from ..compute import ComputePool
+from ..compute.task import Limits, compute_json
+from ..problems import (
+    FAILURES,
     ClientClosedError,
+    Failure,
     InvalidRequestError,
-    ServiceError,
+    ServiceCode,
     TooManyItemsError,
-    to_problem,
+    problem,
 )
 from .json_route import JSONRoute
 from .metrics import Metrics
@@ -31,7 +31,6 @@ from .schemas import (
     CamberOptions,
     CamberRequest,
     CamberResponse,
-    FieldError,
     Problem,
     Status,
 )
@@ -48,13 +47,14 @@ def _problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
     # Declared with the Problem model; the OpenAPI export files them under
     # application/problem+json, the media type actually served.
     descriptions = {
-        400: "The body cannot be decoded (bad_request): not UTF-8, nested deeper than the "
-             "JSON parser allows, an integer of over 4300 digits, a broken multipart form. "
-             "JSON text that is merely malformed is 422 invalid_request.",
-        413: "Request body too large (body_too_large).",
+        400: f"The body cannot be decoded ({ServiceCode.BAD_REQUEST}): not UTF-8, nested "
+             "deeper than the JSON parser allows, an integer of over 4300 digits, a broken "
+             "multipart form. JSON text that is merely malformed is 422 "
+             f"{ServiceCode.INVALID_REQUEST}.",
+        413: f"Request body too large ({ServiceCode.BODY_TOO_LARGE}).",
         422: "The request or the section cannot be processed; see code.",
         503: "Overloaded or worker lost; retry after Retry-After seconds.",
-        504: "The computation ran past the time limit (timeout).",
+        504: f"The computation ran past the time limit ({ServiceCode.TIMEOUT}).",
     }
     return {status: {"model": Problem, "description": descriptions[status]}
             for status in statuses}
@@ -64,9 +64,9 @@ def _pool(request: Request) -> ComputePool:
     return request.app.state.pool
 
 
-def _limits(request: Request) -> worker.Limits:
+def _limits(request: Request) -> Limits:
     settings: Settings = request.app.state.settings
-    return worker.Limits(max_points=settings.max_points, max_resolution=settings.max_resolution)
+    return Limits(max_points=settings.max_points, max_resolution=settings.max_resolution)
 
 
 async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
@@ -105,7 +105,7 @@ async def _compute(request: Request, body: CamberRequest) -> Response:
     # The worker's JSON goes out as it is: response_model documents it, and a Response
     # return skips FastAPI's re-validation and re-encoding in this single process.
     answer = await _unless_disconnected(
-        request, _pool(request).run(worker.compute_json, body, _limits(request))
+        request, _pool(request).run(compute_json, body.to_section(), _limits(request))
     )
     return Response(answer, media_type="application/json")
 
@@ -173,19 +173,18 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
     pool, limits = _pool(request), _limits(request)
     results: list[bytes] = [b""] * len(body.items)
 
-    def failed(error: CamberError | ServiceError) -> bytes:
-        problem = to_problem(error).model_dump(mode="json", exclude_none=True)
-        return orjson.dumps({"result": None, "error": problem})
+    def failed(error: Failure) -> bytes:
+        return orjson.dumps({"result": None, "error": problem(error)})
 
-    async def item(index: int, one: CamberRequest | list[FieldError]) -> None:
+    async def item(index: int, one: CamberRequest | list[dict[str, Any]]) -> None:
         if not isinstance(one, CamberRequest):
             results[index] = failed(InvalidRequestError(one))
             return
         try:
             # The worker's JSON is spliced in as it is, as for a single request.
-            answer = await pool.call(worker.compute_json, one, limits)
+            answer = await pool.call(compute_json, one.to_section(), limits)
             results[index] = b'{"result":' + answer + b',"error":null}'
-        except (CamberError, ServiceError) as error:
+        except FAILURES as error:
             results[index] = failed(error)
 
     async def lanes(count: int) -> None:
@@ -200,7 +199,7 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
             for _ in range(count):
                 group.create_task(lane())
 
-    async with pool.reserve(min(len(body.items), pool.workers)) as count:
+    async with pool.reserve(min(len(body.items), pool.size)) as count:
         await _unless_disconnected(request, lanes(count))
     return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")
 
@@ -216,7 +215,7 @@ async def healthz() -> Status:
             responses=_problems(503, 504), tags=["operations"])
 async def readyz(request: Request) -> Status:
     """A worker runs a tiny task; 503 when overloaded or no worker answers."""
-    await _pool(request).run(worker.ping)
+    await _pool(request).ping()
     return Status(status="ready")
 
 

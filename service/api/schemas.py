@@ -1,15 +1,20 @@
 """Request and response models: the service's public contract (see ``openapi/openapi.json``).
 
 Numbers are strict: strings are not coerced, and NaN or infinities (which Python's JSON parser
-accepts as ``NaN``/``Infinity`` literals or as overflowing exponents) are rejected.
+accepts as ``NaN``/``Infinity`` literals or as overflowing exponents) are rejected. The choices
+are the core's vocabularies (``core.Method``, ...). The answers are built by
+:mod:`service.answer` and :mod:`service.problems`, not by these models, which describe them
+strictly: a key served but not declared here fails the tests.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from enum import StrEnum
 from typing import Annotated, Any, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
@@ -19,6 +24,12 @@ from pydantic import (
     model_validator,
 )
 
+import core
+
+from ..compute.task import Options, Section
+from ..problems import CODES
+from .settings import Settings
+
 __all__ = [
     "BatchItemResult",
     "BatchRequest",
@@ -26,11 +37,8 @@ __all__ = [
     "CamberOptions",
     "CamberRequest",
     "CamberResponse",
-    "Convention",
     "Extremum",
     "FieldError",
-    "ImageKind",
-    "Method",
     "Problem",
     "Stations",
     "Status",
@@ -38,11 +46,20 @@ __all__ = [
     "field_errors",
 ]
 
-# Mirrors core.METHODS, core.CONVENTIONS and core.images.IMAGE_KINDS; spelled out because the
-# contract must be static, and tests/service/test_schemas.py keeps them equal.
-Method = Literal["fmm", "heat"]
-Convention = Literal["medial", "chord-normal"]
-ImageKind = Literal["distance", "gradient", "ridge"]
+
+def _choice(kind: type[StrEnum]) -> Any:
+    """A field taking the values of ``kind`` and giving its members.
+
+    A ``Literal`` of the values rather than the enum itself: the contract then lists them
+    inline, as an enum of strings, and a wrong value is a ``literal_error`` naming them.
+    """
+    return Annotated[Literal[tuple(member.value for member in kind)], AfterValidator(kind)]
+
+
+Method = _choice(core.Method)
+Convention = _choice(core.Convention)
+ImageKind = _choice(core.ImageKind)
+InputKind = _choice(core.InputKind)
 
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Point = tuple[Coordinate, Coordinate]
@@ -57,7 +74,13 @@ _NACA0012 = [
 _NACA0012_DAT = "NACA 0012\n" + "".join(f"{x:.4f} {y:.4f}\n" for x, y in _NACA0012)
 
 
-class FieldError(BaseModel):
+class _Answer(BaseModel):
+    """A part of an answer: every key the service sends is declared, and only those."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class FieldError(_Answer):
     """One schema violation; the offending value is deliberately not echoed."""
 
     loc: list[str | int] = Field(description="Path to the offending field.",
@@ -71,10 +94,11 @@ def _repeats_allowed(schema: dict[str, Any]) -> None:
     schema.pop("uniqueItems")
 
 
-def field_errors(errors: Sequence[Mapping[str, Any]]) -> list[FieldError]:
-    """Pydantic error dicts without the client's data: no ``input``, no ``ctx``, and an unknown
-    field reported at the object that holds it, without its name."""
-    return [FieldError(loc=_known_path(e), msg=e["msg"], type=e["type"]) for e in errors]
+def field_errors(errors: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Pydantic error dicts as :class:`FieldError` documents without the client's data: no
+    ``input``, no ``ctx``, and an unknown field reported at the object that holds it, without
+    its name."""
+    return [{"loc": _known_path(e), "msg": e["msg"], "type": e["type"]} for e in errors]
 
 
 def _known_path(error: Mapping[str, Any]) -> list[str | int]:
@@ -84,7 +108,7 @@ def _known_path(error: Mapping[str, Any]) -> list[str | int]:
     return loc[:-1] if error["type"] == "extra_forbidden" else loc
 
 
-class Problem(BaseModel):
+class Problem(_Answer):
     """An error, as RFC 9457 ``application/problem+json``, with a stable ``code``."""
 
     type: str = Field(description="URI identifying the problem type.",
@@ -95,11 +119,7 @@ class Problem(BaseModel):
     detail: str = Field(description="Explanation of this occurrence.",
                         examples=["the outline crosses itself"])
     code: str = Field(
-        description="Stable machine-readable code: parse_error, too_few_points, non_finite, "
-        "zero_area, self_intersecting, multiple_loops, cloud_ambiguous, unresolved, "
-        "invalid_option, too_many_points, too_many_items, invalid_request, bad_request, "
-        "body_too_large, overloaded, timeout, worker_lost, not_found, method_not_allowed, "
-        "internal.",
+        description=f"Stable machine-readable code: {', '.join(CODES)}.",
         examples=["self_intersecting"],
     )
     errors: list[FieldError] | None = Field(
@@ -113,12 +133,15 @@ class CamberOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     method: Method = Field(
-        "fmm", description="Distance field solver: fast marching (fmm) or heat equation (heat)."
+        core.Method.FMM,
+        description="Distance field solver: fast marching (fmm) or heat equation (heat).",
     )
     resolution: Annotated[int, Field(strict=True)] | None = Field(
         None,
-        description="Grid cells along the section's oriented box, from 16 to the service's "
-        "limit (4096 by default); null chooses from the section's thickness (at least 128).",
+        description="Grid cells along the section's oriented box, from "
+        f"{core.RESOLUTION_RANGE.lo} to the service's limit "
+        f"({Settings.model_fields['max_resolution'].default} by default); null chooses from "
+        "the section's thickness (at least 128).",
         examples=[None, 512],
     )
     plain: StrictBool = Field(
@@ -127,7 +150,7 @@ class CamberOptions(BaseModel):
         "sub-cell refinement or extension to the edges.",
     )
     convention: Convention = Field(
-        "medial",
+        core.Convention.MEDIAL,
         description="medial: points equidistant from both sides, thickness twice the inscribed "
         "radius (the American definition). chord-normal: the midpoint of the outline's cut "
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
@@ -151,6 +174,10 @@ class CamberOptions(BaseModel):
         description="Also return the outline as it was used: ordered (a point cloud's order "
         "recovered), duplicates dropped, input coordinates; for drawing the answer.",
     )
+
+    def to_options(self) -> Options:
+        """The compute task's options: the same fields, validated."""
+        return Options(**dict(self))
 
 
 class CamberRequest(BaseModel):
@@ -183,15 +210,19 @@ class CamberRequest(BaseModel):
             raise ValueError("give exactly one of 'points' and 'dat'")
         return self
 
+    def to_section(self) -> Section:
+        """The compute task's input."""
+        return Section(points=self.points, dat=self.dat, options=self.options.to_options())
 
-class Extremum(BaseModel):
+
+class Extremum(_Answer):
     """A largest value along the chord and where it occurs."""
 
     value: float = Field(description="Fraction of the chord.")
     at: float = Field(description="Chord fraction where it occurs.")
 
 
-class ThicknessDistribution(BaseModel):
+class ThicknessDistribution(_Answer):
     """Local thickness at each camber point (parallel arrays, leading to trailing edge)."""
 
     chord_fraction: list[float] = Field(description="Position of each camber point on the chord.")
@@ -200,7 +231,7 @@ class ThicknessDistribution(BaseModel):
     )
 
 
-class Stations(BaseModel):
+class Stations(_Answer):
     """Camber and thickness interpolated at the requested chord fractions (parallel arrays).
 
     A station outside the span of the camber line (possible with ``plain``) is null.
@@ -215,7 +246,7 @@ class Stations(BaseModel):
     thickness: list[float | None] = Field(description="Local thickness, fraction of chord.")
 
 
-class CamberResponse(BaseModel):
+class CamberResponse(_Answer):
     """The mean camber line and section parameters of one airfoil."""
 
     camber: list[XY] = Field(
@@ -233,7 +264,7 @@ class CamberResponse(BaseModel):
     thickness: ThicknessDistribution
     le_radius: float = Field(description="Leading edge radius, fraction of chord.")
     te_thickness: float = Field(description="Trailing edge thickness, fraction of chord.")
-    input_kind: Literal["ordered", "point_cloud"] = Field(
+    input_kind: InputKind = Field(
         description="How the points were read: an ordered outline or an unordered cloud."
     )
     points_used: int = Field(description="Distinct outline points used.")
@@ -255,7 +286,7 @@ class CamberResponse(BaseModel):
     )
 
 
-def _item_or_errors(value: Any) -> CamberRequest | list[FieldError]:
+def _item_or_errors(value: Any) -> CamberRequest | list[dict[str, Any]]:
     # Each batch item is validated on its own so that one malformed item is reported in its
     # place instead of rejecting the whole batch.
     try:
@@ -271,27 +302,27 @@ class BatchRequest(BaseModel):
 
     items: list[
         Annotated[
-            CamberRequest | list[FieldError],
+            CamberRequest | list[dict[str, Any]],
             PlainValidator(_item_or_errors, json_schema_input_type=CamberRequest),
         ]
     ] = Field(min_length=1, description="Requests, at most the service's batch limit (100 by "
               "default).")
 
 
-class BatchItemResult(BaseModel):
+class BatchItemResult(_Answer):
     """Outcome of one batch item: exactly one of ``result`` and ``error`` is set."""
 
     result: CamberResponse | None = None
     error: Problem | None = None
 
 
-class BatchResponse(BaseModel):
+class BatchResponse(_Answer):
     """One outcome per request item, in the same order."""
 
     items: list[BatchItemResult]
 
 
-class Status(BaseModel):
+class Status(_Answer):
     """Liveness or readiness."""
 
     status: Literal["ok", "ready"]

@@ -7,6 +7,8 @@ from typing import Annotated
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
+from core import RESOLUTION_RANGE
+
 __all__ = ["Settings"]
 
 
@@ -28,7 +30,8 @@ class Settings(BaseSettings):
     )
     max_points: int = Field(20_000, ge=3, description="Most coordinates accepted per section.")
     max_resolution: int = Field(
-        4096, ge=1, description="Largest grid resolution (cells along the chord) a client may ask."
+        RESOLUTION_RANGE.hi, ge=1,
+        description="Largest grid resolution (cells along the chord) a client may ask.",
     )
     task_timeout_s: float = Field(
         10.0, gt=0, description="Compute time limit per section; the worker is then replaced."

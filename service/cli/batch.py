@@ -1,51 +1,64 @@
-"""``camber batch``: every ``.dat`` file of a folder to one JSON line, on a local process pool.
+"""``camber batch``: every ``.dat`` file of a folder to one JSON line, on the service's pool.
 
 A line is ``{"file": name, "result": answer}``, the answer being that of ``POST /v1/camber``,
-or ``{"file": name, "error": {"code": ..., "detail": ...}}``. The output file is appended to
-and the files already in it are skipped, so an interrupted run resumes where it stopped; a
-shard ``i/n`` takes the files whose index in name order is ``i`` modulo ``n``, so that the pods
-of an Indexed Job split a folder without talking to each other.
+or ``{"file": name, "error": problem}``, the problem document the service would send: the
+same lines whether the files are computed here or (``--url``) by a service. The output file
+is appended to and the files already in it are skipped, so an interrupted run resumes where
+it stopped; a shard ``i/n`` takes the files whose index in name order is ``i`` modulo ``n``,
+so that the pods of an Indexed Job split a folder without talking to each other.
 """
 
 from __future__ import annotations
 
-import functools
-import math
-import multiprocessing
+import asyncio
 import sys
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import orjson
 from tqdm import tqdm
 
-from core.errors import CamberError
-
-from ..api.schemas import CamberOptions, CamberRequest
-from ..compute import task as worker
+from ..compute import ComputePool, worker
+from ..compute.task import NO_LIMITS, Options, Section, compute_json
+from ..problems import FAILURES, ServiceError, problem
 
 __all__ = [
-    "NO_LIMITS", "Outcome", "ResultFile", "dat_files", "file_line", "local_outcomes",
-    "parse_shard", "resume",
+    "Outcome", "ResultFile", "compute_locally", "dat_files", "error_line", "parse_shard",
+    "result_line", "resume",
 ]
-
-NO_LIMITS = worker.Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
-"""A local run has no service limits: only the core's own option ranges apply."""
-
-_MAX_CHUNK = 16
-"""Files per pool task at most: ~80 ms of work per round trip, and short enough a last task
-that the workers finish together (measured on the UIUC sample: 2-file tasks lose a quarter
-of the throughput, 8 to 32 are alike)."""
 
 
 class Outcome(NamedTuple):
     """One file's JSON line and whether it holds a result (else an error)."""
 
     ok: bool
-    line: str
+    line: bytes
+
+
+def result_line(name: str, answer: bytes) -> Outcome:
+    """The line of file ``name`` answered with ``answer``, the JSON of ``POST /v1/camber``'s
+    answer, spliced in as it is.
+
+    Examples
+    --------
+    >>> result_line("a.dat", b'{"chord":1.0}').line
+    b'{"file":"a.dat","result":{"chord":1.0}}'
+    """
+    return Outcome(True, b'{"file":' + orjson.dumps(name) + b',"result":' + answer + b"}")
+
+
+def error_line(name: str, document: dict[str, Any]) -> Outcome:
+    """The line of file ``name`` refused with the problem ``document``.
+
+    Examples
+    --------
+    >>> error_line("a.dat", {"code": "parse_error"}).line
+    b'{"file":"a.dat","error":{"code":"parse_error"}}'
+    """
+    return Outcome(False, orjson.dumps({"file": name, "error": document}))
 
 
 def parse_shard(text: str) -> tuple[int, int]:
@@ -55,6 +68,11 @@ def parse_shard(text: str) -> tuple[int, int]:
     ------
     ValueError
         Not two integers with ``0 <= i < n``.
+
+    Examples
+    --------
+    >>> parse_shard("1/4")
+    (1, 4)
     """
     index, _, count = text.partition("/")
     if not (index.isdigit() and count.isdigit() and int(index) < int(count)):
@@ -86,36 +104,46 @@ def resume(out: Path) -> set[str]:
     return {orjson.loads(line)["file"] for line in data[:complete].splitlines() if line.strip()}
 
 
-def file_line(path: str, options: CamberOptions) -> Outcome:
-    """The outcome of one file; runs in a pool worker, so only a short string travels back."""
-    try:
-        # Read as the upload endpoint does: undecodable bytes only occur in text lines.
-        text = Path(path).read_bytes().decode("utf-8", errors="replace")
-        body = {"result": worker.compute(CamberRequest(dat=text, options=options), NO_LIMITS)}
-    except CamberError as error:
-        body = {"error": {"code": error.code, "detail": error.message}}
-    except Exception as error:  # one unreadable file or bug must not stop the whole batch
-        body = {"error": {"code": "internal", "detail": f"{type(error).__name__}: {error}"}}
-    return Outcome("result" in body, orjson.dumps({"file": Path(path).name, **body}).decode())
+async def compute_locally(files: Sequence[Path], options: Options, workers: int,
+                          record: Callable[[Outcome], None]) -> float:
+    """Compute ``files`` on a pool of ``workers`` processes set up as the service's, and
+    ``record`` each outcome as it comes (in completion order).
 
-
-@contextmanager
-def local_outcomes(files: Sequence[Path], options: CamberOptions, workers: int
-                   ) -> Iterator[Iterator[Outcome]]:
-    """The outcomes of ``files`` in completion order, computed by ``workers`` processes.
-
-    The workers are forked on entry: they start with numpy and the core already imported
-    (with BLAS pinned, if the caller pinned it before numpy loaded). Enter this before
-    anything starts a thread (a progress bar does), which a fork would not carry over.
+    Returns
+    -------
+    float
+        Seconds spent starting the workers (their fork server imports the core).
     """
     if not files:
-        yield iter(())
-        return
-    # A few chunks per worker: one round trip per chunk, and the last ones still balance.
-    chunk = min(_MAX_CHUNK, math.ceil(len(files) / (4 * workers)))
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        yield pool.imap_unordered(functools.partial(file_line, options=options),
-                                  [str(path) for path in files], chunk)
+        return 0.0
+    # A second task waits behind each running one: a worker coming free is handed the next
+    # file at once, not when its lane has recorded the last one.
+    started = time.perf_counter()
+    async with ComputePool(workers, capacity=2 * workers, initializer=worker.initialize,
+                           preload=worker.PRELOAD) as pool:
+        startup_s = time.perf_counter() - started
+        queue = iter(files)  # shared: each lane takes the next file
+
+        async def lane() -> None:
+            for path in queue:
+                record(await _outcome(pool, path, options))
+
+        async with pool.reserve(pool.capacity) as lanes, asyncio.TaskGroup() as group:
+            for _ in range(lanes):
+                group.create_task(lane())
+    return startup_s
+
+
+async def _outcome(pool: ComputePool, path: Path, options: Options) -> Outcome:
+    try:
+        # Read as the upload endpoint does: undecodable bytes only occur in text lines.
+        text = path.read_bytes().decode("utf-8", errors="replace")
+        answer = await pool.call(compute_json, Section(dat=text, options=options), NO_LIMITS)
+    except FAILURES as error:
+        return error_line(path.name, problem(error))
+    except Exception as error:  # one unreadable file or bug must not stop the whole batch
+        return error_line(path.name, problem(ServiceError(f"{type(error).__name__}: {error}")))
+    return result_line(path.name, answer)
 
 
 class ResultFile:
@@ -124,12 +152,12 @@ class ResultFile:
 
     def __init__(self, path: Path, total: int) -> None:
         self.results = self.errors = 0
-        self._file = path.open("a", encoding="utf-8")
+        self._file = path.open("ab")
         self._bar = tqdm(total=total, unit="file", file=sys.stderr)
 
     def write(self, outcome: Outcome) -> None:
         """Append one file's line."""
-        self._file.write(outcome.line + "\n")
+        self._file.write(outcome.line + b"\n")
         if outcome.ok:
             self.results += 1
         else:

@@ -2,89 +2,98 @@
 
 ``camber FILE.dat`` prints the section parameters (``--json``: the full answer of
 ``POST /v1/camber``; ``--png``: a picture); ``camber batch DIR --out results.jsonl`` writes one
-JSON line per file, on local processes or (``--url``) through a running service.
+JSON line per file, on the compute pool of the service or (``--url``) through a running one.
+Neither needs FastAPI or pydantic.
 """
 
 from __future__ import annotations
 
 from ..compute.threads import pin_threads
 
-# Before numpy loads (below): OpenBLAS sizes its thread pool then, and batch workers fork
-# from this process.
+# Before numpy loads (below), as in a worker: one file is computed in this process, and
+# OpenBLAS sizes its thread pool when it is loaded.
 pin_threads()
 
 import argparse  # noqa: E402
 import asyncio  # noqa: E402
-import base64  # noqa: E402
 import io  # noqa: E402
 import os  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
-from collections.abc import Sequence  # noqa: E402
+from collections.abc import Mapping, Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
-from typing import Any, get_args  # noqa: E402
 
 import orjson  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from core.errors import CamberError  # noqa: E402
+import core  # noqa: E402
 
-from ..api.schemas import CamberOptions, CamberRequest, Convention, Method  # noqa: E402
-from ..compute import task as worker  # noqa: E402
+from ..answer import camber_answer  # noqa: E402
+from ..compute.task import NO_LIMITS, Options, Section, extract  # noqa: E402
 from . import batch  # noqa: E402
 
-__all__ = ["main"]
+__all__ = ["PICTURE", "main", "picture", "table"]
 
-PICTURE = ("distance", "ridge")
+PICTURE = (core.ImageKind.DISTANCE, core.ImageKind.RIDGE)
 """The images stacked into ``--png``: the distance field, then the outline and camber line
 over the ridge."""
+
+_DEFAULTS = Options()
 
 
 def _add_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("extraction options (as in POST /v1/camber)")
-    group.add_argument("--method", choices=get_args(Method), default="fmm",
-                       help="distance field by fast marching or the heat equation (default fmm)")
+    group.add_argument("--method", choices=list(core.Method), default=_DEFAULTS.method,
+                       help="distance field by fast marching or the heat equation "
+                       f"(default {_DEFAULTS.method})")
     group.add_argument("--resolution", type=int,
-                       help="grid cells along the section (default: from its thickness)")
+                       help=f"grid cells along the section, {core.RESOLUTION_RANGE.lo} to "
+                       f"{core.RESOLUTION_RANGE.hi} (default: from its thickness)")
     group.add_argument("--plain", action="store_true", help="the paper's plain recipe")
-    group.add_argument("--convention", choices=get_args(Convention), default="medial",
+    group.add_argument("--convention", choices=list(core.Convention),
+                       default=_DEFAULTS.convention,
                        help="camber points equidistant from both sides, or midway across "
-                       "each chord normal (default medial)")
+                       f"each chord normal (default {_DEFAULTS.convention})")
 
 
-def _options(args: argparse.Namespace, images: Sequence[str] = ()) -> CamberOptions:
-    return CamberOptions(method=args.method, resolution=args.resolution, plain=args.plain,
-                         convention=args.convention, images=set(images))
+def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) -> Options:
+    return Options(method=core.Method(args.method), resolution=args.resolution,
+                   plain=args.plain, convention=core.Convention(args.convention),
+                   images=frozenset(images))
 
 
-def table(name: str, answer: dict[str, Any]) -> str:
-    """The section parameters of an answer as aligned text lines."""
+def table(name: str, result: core.CamberResult) -> str:
+    """The section parameters of ``result`` as aligned text lines.
+
+    Examples
+    --------
+    >>> print(table("naca4412", core.extract_camber(core.naca("4412"))).splitlines()[4])
+      max thickness  0.1200 at 0.301
+    """
     rows = [
-        ("chord", f"{answer['chord']:.6g}"),
-        ("angle", f"{answer['angle_deg']:.2f} deg"),
-        ("max camber", f"{answer['max_camber']['value']:.4f} at {answer['max_camber']['at']:.3f}"),
-        ("max thickness",
-         f"{answer['max_thickness']['value']:.4f} at {answer['max_thickness']['at']:.3f}"),
-        ("LE radius", f"{answer['le_radius']:.4f}"),
-        ("TE thickness", f"{answer['te_thickness']:.4f}"),
-        ("input", f"{answer['input_kind']}, {answer['points_used']} points"),
+        ("chord", f"{result.chord:.6g}"),
+        ("angle", f"{result.angle_deg:.2f} deg"),
+        ("max camber", f"{result.max_camber:.4f} at {result.max_camber_at:.3f}"),
+        ("max thickness", f"{result.max_thickness:.4f} at {result.max_thickness_at:.3f}"),
+        ("LE radius", f"{result.le_radius:.4f}"),
+        ("TE thickness", f"{result.te_thickness:.4f}"),
+        ("input", f"{result.input_kind}, {result.points_used} points"),
     ]
-    title = (f"{name}: {answer['method']}, {answer['convention']}, {answer['resolution']} cells"
-             + (", plain" if answer["plain"] else "") + " (lengths: fractions of the chord)")
+    title = (f"{name}: {result.method}, {result.convention}, {result.resolution} cells"
+             + (", plain" if result.plain else "") + " (lengths: fractions of the chord)")
     width = max(len(label) for label, _ in rows)
     return "\n".join([title, *(f"  {label:<{width}}  {value}" for label, value in rows)])
 
 
-def picture(answer: dict[str, Any]) -> bytes:
-    """The :data:`PICTURE` images of an answer, stacked on white, as one PNG."""
-    images = [Image.open(io.BytesIO(base64.b64decode(answer["images"][kind].split(",", 1)[1])))
-              .convert("RGBA") for kind in PICTURE]
+def picture(images: Mapping[core.ImageKind, bytes]) -> bytes:
+    """The :data:`PICTURE` images, stacked on white, as one PNG."""
+    pictures = [Image.open(io.BytesIO(images[kind])).convert("RGBA") for kind in PICTURE]
     gap = 8
-    canvas = Image.new("RGBA", (max(image.width for image in images),
-                                sum(image.height for image in images) + gap * (len(images) - 1)),
-                       "white")
+    canvas = Image.new("RGBA", (max(image.width for image in pictures),
+                                sum(image.height for image in pictures)
+                                + gap * (len(pictures) - 1)), "white")
     top = 0
-    for image in images:
+    for image in pictures:
         canvas.alpha_composite(image, (0, top))  # transparent outside the section: white
         top += image.height + gap
     buffer = io.BytesIO()
@@ -108,16 +117,17 @@ def _one(argv: Sequence[str]) -> int:
         text = args.file.read_bytes().decode("utf-8", errors="replace")
     except OSError as error:
         parser.error(f"cannot read {args.file}: {error.strerror}")
-    request = CamberRequest(dat=text, options=_options(args, PICTURE if args.png else ()))
+    section = Section(dat=text, options=_options(args, PICTURE if args.png else ()))
     try:
-        answer = worker.compute(request, batch.NO_LIMITS)
-    except CamberError as error:
+        extraction = extract(section, NO_LIMITS)
+    except core.CamberError as error:
         print(f"camber: {args.file}: {error.code}: {error.message}", file=sys.stderr)
         return 1
     if args.png:
-        args.png.write_bytes(picture(answer))
-    print(orjson.dumps(answer, option=orjson.OPT_INDENT_2).decode() if args.json
-          else table(args.file.name, answer))
+        assert extraction.images is not None
+        args.png.write_bytes(picture(extraction.images))
+    print(orjson.dumps(camber_answer(extraction), option=orjson.OPT_INDENT_2).decode()
+          if args.json else table(args.file.name, extraction.result))
     return 0
 
 
@@ -150,30 +160,34 @@ def _batch(argv: Sequence[str]) -> int:
     done = batch.resume(args.out)
     files = [path for path in shard if path.name not in done]
     options = _options(args)
-    started = time.perf_counter()
-    if args.url:
-        # Imported here: the HTTP client and FastAPI (for its error types) slow a local start.
-        import httpx
+    started, startup_s = time.perf_counter(), 0.0
+    with batch.ResultFile(args.out, len(files)) as sink:
+        if args.url:
+            # Imported here: a local run has no use for the HTTP client.
+            import httpx
 
-        from .fanout import fan_out
+            from .fanout import fan_out
 
-        with batch.ResultFile(args.out, len(files)) as sink:
             try:
                 asyncio.run(fan_out(files, options, args.url, concurrency=args.concurrency,
                                     retries=args.retries, record=sink.write))
             except httpx.TransportError as error:
                 print(f"camber: cannot reach {args.url}: {error!r}", file=sys.stderr)
                 return 1
-    else:
-        with (batch.local_outcomes(files, options, args.workers) as outcomes,
-              batch.ResultFile(args.out, len(files)) as sink):
-            for outcome in outcomes:
-                sink.write(outcome)
+        else:
+            startup_s = asyncio.run(
+                batch.compute_locally(files, options, args.workers, sink.write))
     elapsed = time.perf_counter() - started
     print(f"{len(shard)} files: {sink.results} results, {sink.errors} errors, "
           f"{len(shard) - len(files)} already in {args.out}; {len(files)} done in "
-          f"{elapsed:.2f} s ({len(files) / elapsed if elapsed else 0:.0f} files/s)")
+          f"{elapsed:.2f} s ({_rate(len(files), elapsed)} files/s"
+          + (f"; {_rate(len(files), elapsed - startup_s)} files/s after {startup_s:.2f} s "
+             f"starting {args.workers} workers)" if startup_s else ")"))
     return 0
+
+
+def _rate(count: int, seconds: float) -> str:
+    return f"{count / seconds if seconds > 0 else 0:.0f}"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -186,7 +200,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         # stdout goes to devnull so that the interpreter's last flush stays quiet too.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

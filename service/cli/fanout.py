@@ -8,6 +8,7 @@ times; any other answer, result or problem, is recorded as the service gave it.
 from __future__ import annotations
 
 import asyncio
+import dataclasses
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -15,14 +16,16 @@ from typing import Any
 import httpx
 import orjson
 
-from ..api.errors import PROBLEM_JSON
-from ..api.schemas import CamberOptions
-from .batch import Outcome
+from ..compute.task import Options
+from ..problems import PROBLEM_JSON, problem_document
+from .batch import Outcome, error_line, result_line
 
-__all__ = ["fan_out", "retry_after"]
+__all__ = ["UNEXPECTED_RESPONSE", "fan_out", "retry_after", "sent_options"]
 
 RECONNECT_S = 1.0
 """Wait before trying again after a failed connection (a pod restarting, say)."""
+UNEXPECTED_RESPONSE = "unexpected_response"
+"""The code of an answer that is neither a result nor a problem document."""
 
 
 def retry_after(response: httpx.Response) -> float:
@@ -34,7 +37,21 @@ def retry_after(response: httpx.Response) -> float:
         return 1.0
 
 
-async def fan_out(files: Sequence[Path], options: CamberOptions, url: str, *,
+def sent_options(options: Options) -> dict[str, Any]:
+    """The ``options`` object of a request for ``options``: the fields that differ from their
+    defaults.
+
+    Examples
+    --------
+    >>> from core import ImageKind
+    >>> sent_options(Options(resolution=200, images={ImageKind.RIDGE}))
+    {'resolution': 200, 'images': {<ImageKind.RIDGE: 'ridge'>}}
+    """
+    return {field.name: getattr(options, field.name) for field in dataclasses.fields(options)
+            if getattr(options, field.name) != field.default}
+
+
+async def fan_out(files: Sequence[Path], options: Options, url: str, *,
                   concurrency: int, retries: int, record: Callable[[Outcome], None]) -> None:
     """Send ``files`` to the service at ``url``, ``concurrency`` requests at a time, and
     ``record`` each outcome as it comes.
@@ -45,14 +62,14 @@ async def fan_out(files: Sequence[Path], options: CamberOptions, url: str, *,
         The service could not be reached ``retries + 1`` times for one file. The outcomes
         recorded until then stand: a resumed run goes on from there.
     """
-    sent_options = options.model_dump(mode="json", exclude_defaults=True)
+    sent = sent_options(options)
     limits = httpx.Limits(max_connections=concurrency)
     async with httpx.AsyncClient(base_url=url, timeout=60, limits=limits) as client:
         queue = iter(files)  # shared: each lane takes the next file
 
         async def lane() -> None:
             for path in queue:
-                record(await _send(client, path, sent_options, retries))
+                record(await _send(client, path, sent, retries))
 
         await asyncio.gather(*(lane() for _ in range(concurrency)))
 
@@ -62,10 +79,13 @@ async def _send(client: httpx.AsyncClient, path: Path, options: dict[str, Any],
     body: dict[str, Any] = {"dat": path.read_bytes().decode("utf-8", errors="replace")}
     if options:
         body["options"] = options
+    # orjson writes the enums as their values; sets (the images) as lists.
+    content = orjson.dumps(body, default=sorted)
     attempt = 0
     while True:
         try:
-            response = await client.post("/v1/camber", json=body)
+            response = await client.post("/v1/camber", content=content,
+                                         headers={"content-type": "application/json"})
         except httpx.TransportError:
             if attempt == retries:
                 raise
@@ -80,10 +100,11 @@ async def _send(client: httpx.AsyncClient, path: Path, options: dict[str, Any],
 
 def _outcome(name: str, response: httpx.Response) -> Outcome:
     if response.status_code == 200:
-        return Outcome(True, orjson.dumps({"file": name, "result": response.json()}).decode())
+        # Encoded again rather than spliced: one line whatever the spacing it came with.
+        return result_line(name, orjson.dumps(response.json()))
     if response.headers.get("content-type", "").startswith(PROBLEM_JSON):
-        problem = response.json()
-    else:  # a proxy's error page, say
-        problem = {"code": "unexpected_response",
-                   "detail": f"HTTP {response.status_code} {response.reason_phrase}"}
-    return Outcome(False, orjson.dumps({"file": name, "error": problem}).decode())
+        return error_line(name, response.json())
+    # A proxy's error page, say: a problem of this client's own.
+    return error_line(name, problem_document(
+        UNEXPECTED_RESPONSE, response.status_code, "Unexpected response",
+        f"HTTP {response.status_code} {response.reason_phrase}"))

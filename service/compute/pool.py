@@ -1,14 +1,17 @@
 """The compute pool: bounded admission, a time limit per task, worker failures as errors.
 
-Each worker is a process forked from a fork server that has imported the core once, joined
-to the server by a socket pair: a task goes over as one pickled frame, its answer comes back
-as one. The server's end of each pair is a protocol of the event loop, so the moment an
-answer is read (in the loop's I/O phase, before any other callback runs) the next task in
-line is written to the worker just freed: a worker never idles while a task waits and the
-server is busy with HTTP. A task over its time limit, a cancelled one (its client left) and
-a worker that died (crash, OOM kill) each cost only that worker, which is killed if need be
-and replaced at once. The queue of tasks waiting for a free worker is ours: its depth is
-exact and its order first come, first served.
+Each worker is a process forked from a fork server that has imported the ``preload`` modules
+once, joined to the pool by a socket pair (:mod:`.channel`). The pool's end of each pair is
+a protocol of the event loop, so the moment an answer is read (in the loop's I/O phase,
+before any other callback runs) the next task in line is written to the worker just freed:
+a worker never idles while a task waits and the loop is busy elsewhere. A task over its time
+limit, a cancelled one (its caller left) and a worker that died (crash, OOM kill) each cost
+only that worker, which is killed if need be and replaced at once. The queue of tasks
+waiting for a free worker is the pool's own: its depth is exact and its order first come,
+first served.
+
+The pool knows nothing of its callers: they hand it the worker's initializer and the
+modules to preload, and map its :class:`PoolError` subclasses to answers of their own.
 """
 
 from __future__ import annotations
@@ -16,63 +19,144 @@ from __future__ import annotations
 import asyncio
 import logging
 import multiprocessing
+import multiprocessing.forkserver
 import pickle
 import socket
-import struct
 from collections import deque
-from collections.abc import AsyncIterator, Callable
+from collections.abc import AsyncIterator, Callable, Sequence
 from contextlib import asynccontextmanager, suppress
+from enum import StrEnum
 from multiprocessing.process import BaseProcess
-from typing import Any, TypeVar, cast
+from typing import Any, Protocol, TypeVar, cast
 
-from ..api.errors import OverloadedError, TaskTimeoutError, WorkerLostError
-from ..api.metrics import Metrics
-from ..api.settings import Settings
-from . import task as worker
+from . import channel
 from .threads import pin_threads
 
-__all__ = ["ComputePool"]
+__all__ = [
+    "ComputePool",
+    "OverloadedError",
+    "PoolError",
+    "Restart",
+    "TaskTimeoutError",
+    "WorkerLostError",
+    "start_fork_server",
+]
 
 T = TypeVar("T")
 
-_HEADER = struct.Struct("!Q")  # frame length, then the pickled frame
 _FORKSERVER = multiprocessing.get_context("forkserver")
 _RESTART_DELAY_S = 1.0  # between attempts when a replacement worker cannot be started
 _log = logging.getLogger(__name__)
 
 
-class ComputePool:
-    """``settings.workers`` processes behind an admission bound of ``settings.capacity``.
+def start_fork_server(preload: Sequence[str]) -> None:
+    """Start the process's fork server now, importing ``preload`` (see :class:`ComputePool`).
 
-    Admission never waits: with every slot taken the caller gets :class:`OverloadedError` at once,
-    so latency stays bounded and clients back off instead of piling up. Admitted tasks wait
-    for a free worker in arrival order.
+    A pool starts it anyway; started early, its imports run while the caller's own do.
+    """
+    # Pinned before the fork server starts: BLAS sizes its thread pool when numpy is
+    # imported, which the fork server does once for all workers.
+    pin_threads()
+    _FORKSERVER.set_forkserver_preload([*preload, __name__])
+    multiprocessing.forkserver.ensure_running()
+
+
+class PoolError(Exception):
+    """The pool could not run a task; the task itself never failed."""
+
+
+class OverloadedError(PoolError):
+    """Every slot is taken: refused at once, try again shortly."""
+
+
+class TaskTimeoutError(PoolError):
+    """The task ran past the time limit; its worker was killed and replaced."""
+
+
+class WorkerLostError(PoolError):
+    """The worker died during the task, none could be started, or the pool is closing."""
+
+
+class Restart(StrEnum):
+    """Why a worker was replaced."""
+
+    TIMEOUT = "timeout"
+    """Its task ran past the time limit."""
+    LOST = "lost"
+    """It died during a task."""
+    CANCELLED = "cancelled"
+    """The caller of its task went away."""
+    REBUILT = "rebuilt"
+    """It died while idle, or as it started."""
+
+
+class ComputePool:
+    """``size`` worker processes behind an admission bound of ``capacity`` tasks in flight.
+
+    Admission never waits: with every slot taken the caller gets :class:`OverloadedError` at
+    once, so latency stays bounded and callers back off instead of piling up. Admitted tasks
+    wait for a free worker in arrival order.
+
+    Parameters
+    ----------
+    size : int
+        Worker processes.
+    capacity : int, optional
+        Tasks in flight at most, running or queued; default ``size``.
+    timeout : float, optional
+        Seconds a task may run, from the moment a worker takes it; default no limit.
+    initializer : callable, optional
+        Run once in each new worker, before its first task (a module-level function: it is
+        pickled to the fork server).
+    preload : sequence of str
+        Modules the fork server imports once for every worker: a replacement is then ready
+        in milliseconds. The fork server is the process's own, started by its first pool:
+        the pools of one process preload alike.
+    on_restart : callable, optional
+        Called with the :class:`Restart` reason each time a worker is replaced.
     """
 
-    def __init__(self, settings: Settings, metrics: Metrics) -> None:
-        self.workers = settings.workers
-        self._capacity = settings.capacity
-        self._timeout = settings.task_timeout_s
-        self._metrics = metrics
-        self._slots = asyncio.Semaphore(settings.capacity)
-        # Pinned before the first worker (and the fork server) starts: BLAS sizes its thread
-        # pool when numpy is imported, which the fork server does once for all workers.
-        pin_threads()
-        # Workers fork from a server process that imports numpy, scipy and the core once: a
-        # replacement is ready in milliseconds. Forking this process instead (event loop,
-        # threads) is unsafe, and spawning would re-import everything for every replacement.
-        _FORKSERVER.set_forkserver_preload(["service.compute.task", "service.compute.pool"])
-        self._workers: list[_Worker | None] = [None] * self.workers
+    def __init__(self, size: int, *, capacity: int | None = None,
+                 timeout: float | None = None,
+                 initializer: Callable[[], None] | None = None, preload: Sequence[str] = (),
+                 on_restart: Callable[[Restart], None] | None = None) -> None:
+        self.size = size
+        self.capacity = size if capacity is None else capacity
+        self.timeout = timeout
+        self._initializer = initializer
+        self._on_restart = on_restart
+        self._slots = asyncio.Semaphore(self.capacity)
+        # Forking this process instead (event loop, threads) is unsafe, and spawning would
+        # re-import everything for every replacement.
+        start_fork_server(preload)
+        self._workers: list[_Worker | None] = [None] * size
         self._free: deque[_Worker] = deque()
         self._queue: deque[_Task] = deque()
         self._replacing: set[asyncio.Task[None]] = set()
         self._closed = False
-        metrics.queue_depth.set_function(lambda: len(self._queue))
+        self._events = _Events(self)
+
+    async def __aenter__(self) -> ComputePool:
+        """:meth:`start`, then :meth:`close` on the way out (also if the start fails)."""
+        try:
+            await self.start()
+        except BaseException:
+            await self.close()
+            raise
+        return self
+
+    async def __aexit__(self, *exc_info: object) -> None:
+        await self.close()
+
+    @property
+    def queue_depth(self) -> int:
+        """Admitted tasks waiting for a free worker."""
+        return len(self._queue)
 
     async def start(self) -> None:
         """Start every worker and wait until each has answered once."""
         results = await asyncio.gather(
-            *(self._start(index) for index in range(self.workers)), return_exceptions=True)
+            *(self._start(index) for index in range(self.size)), return_exceptions=True)
         started = [one for one in results if isinstance(one, _Worker)]
         for one in started:
             self._workers[one.index] = one
@@ -82,20 +166,24 @@ class ComputePool:
                 raise failure  # close() stops the workers that did start
         for one in started:
             if one.lost:  # died while the others were starting
-                self._retire(one, "rebuilt")
-        async with self.reserve(self.workers):
-            await asyncio.gather(*(self.call(worker.ping) for _ in range(self.workers)))
+                self._retire(one, Restart.REBUILT)
+        async with self.reserve(self.size):
+            await asyncio.gather(*(self.call(_ping) for _ in range(self.size)))
+
+    async def ping(self) -> None:
+        """Have a worker answer the smallest task, under a slot of its own (see :meth:`run`)."""
+        await self.run(_ping)
 
     async def close(self) -> None:
-        """Stop the workers; tasks still running or queued fail (the server is going away)."""
-        self._closed = True  # nothing started from here on: no worker outlives the server
+        """Stop the workers; tasks still running or queued fail with :class:`WorkerLostError`."""
+        self._closed = True  # nothing started from here on: no worker outlives the pool
         while self._replacing:  # including any retired while we wait
             await asyncio.gather(*self._replacing)
         gone = WorkerLostError("the service is shutting down; retry")
         self._fail_queued(gone)
         self._free.clear()
         running = [one for one in self._workers if one is not None]
-        self._workers = [None] * self.workers
+        self._workers = [None] * self.size
         abandoned = [one.detach() for one in running]
         await asyncio.gather(*(one.stop() for one in running))
         for task in abandoned:
@@ -118,7 +206,7 @@ class ComputePool:
             No slot is free.
         """
         if self._slots.locked():
-            raise OverloadedError(f"all {self._capacity} request slots are busy; retry shortly")
+            raise OverloadedError(f"all {self.capacity} request slots are busy; retry shortly")
         taken = 0
         # acquire() on an unlocked semaphore returns without suspending, so nobody can slip
         # in between the check and the acquisition.
@@ -139,8 +227,9 @@ class ComputePool:
     async def call(self, function: Callable[..., T], *args: Any) -> T:
         """``function(*args)`` in a worker; the caller holds a slot (see :meth:`reserve`).
 
-        Cancelling the caller cancels the task: a queued one is dropped, a running one's
-        worker is killed and replaced.
+        ``function`` and ``args`` are pickled: a module-level function, and its module
+        importable in the workers. Cancelling the caller cancels the task: a queued one is
+        dropped, a running one's worker is killed and replaced.
 
         Raises
         ------
@@ -148,11 +237,13 @@ class ComputePool:
             The task ran past the time limit; its worker was killed and replaced.
         WorkerLostError
             The worker died during the task (crash, OOM kill); it was replaced.
+        Exception
+            Whatever ``function`` raised.
         """
         if self._closed:
             raise WorkerLostError("the service is shutting down; retry")
         # Pickled now, so that a worker coming free is handed this task by a plain write.
-        task = _Task(_frame((function, args)))
+        task = _Task(channel.frame((function, args)))
         self._queue.append(task)
         self._dispatch()
         try:
@@ -162,7 +253,7 @@ class ComputePool:
                 with suppress(ValueError):
                     self._queue.remove(task)
             elif task.worker.task is task:
-                self._retire(task.worker, "cancelled")
+                self._retire(task.worker, Restart.CANCELLED)
             raise
         ok, value = pickle.loads(payload)
         if ok:
@@ -174,9 +265,9 @@ class ComputePool:
         while self._free and self._queue:
             one, task = self._free.popleft(), self._queue[0]
             try:
-                one.run(task, self._timeout)
+                one.run(task, self.timeout)
             except Exception:  # its connection just went (uvloop raises on a closed handle)
-                self._retire(one, "rebuilt")
+                self._retire(one, Restart.REBUILT)
                 continue  # the task stays first in line
             self._queue.popleft()
 
@@ -184,7 +275,7 @@ class ComputePool:
         while self._queue:
             self._queue.popleft().fail(error)
 
-    def _finished(self, one: _Worker, task: _Task, payload: bytes) -> None:
+    def _answered(self, one: _Worker, task: _Task, payload: bytes) -> None:
         if not task.answer.done():
             task.answer.set_result(payload)  # only schedules its caller
         # The next task goes out before any other callback runs: the worker computes while
@@ -193,17 +284,17 @@ class ComputePool:
         self._dispatch()
 
     def _timed_out(self, one: _Worker) -> None:
-        self._retire(one, "timeout", lambda _: TaskTimeoutError(
-            f"the computation ran past {self._timeout:g} s"))
+        self._retire(one, Restart.TIMEOUT, lambda _: TaskTimeoutError(
+            f"the computation ran past {self.timeout:g} s"))
 
     def _lost(self, one: _Worker) -> None:
         if one.task is None:  # died while idle: replaced before anyone is handed it
-            self._retire(one, "rebuilt")
+            self._retire(one, Restart.REBUILT)
         else:
-            self._retire(one, "lost", lambda code: WorkerLostError(
+            self._retire(one, Restart.LOST, lambda code: WorkerLostError(
                 f"the worker computing this request died (exit code {code}); retry"))
 
-    def _retire(self, one: _Worker, reason: str,
+    def _retire(self, one: _Worker, reason: Restart,
                 error: Callable[[int | None], Exception] | None = None) -> None:
         """Take ``one`` out of service; in the background, kill it, fail its task with
         ``error(exit code)`` and start its replacement."""
@@ -212,7 +303,8 @@ class ComputePool:
         self._workers[one.index] = None
         with suppress(ValueError):
             self._free.remove(one)
-        self._metrics.worker_restarts.labels(reason=reason).inc()
+        if self._on_restart is not None:
+            self._on_restart(reason)
         # Detached now, not when the kill comes round: an answer read in between must not
         # hand the dying worker back to the free list.
         job = asyncio.create_task(self._replace(one, one.detach(), error))
@@ -248,14 +340,15 @@ class ComputePool:
 
     async def _start(self, index: int) -> _Worker:
         ours, theirs = socket.socketpair()
-        process = _FORKSERVER.Process(target=_serve, args=(theirs,), daemon=True)
+        process = _FORKSERVER.Process(target=channel.serve, args=(theirs, self._initializer),
+                                      daemon=True)
         try:
             try:
                 await asyncio.to_thread(process.start)  # talks to the fork server
             finally:
                 theirs.close()
             _, one = await asyncio.get_running_loop().create_unix_connection(
-                lambda: _Worker(self, index, process), sock=ours)
+                lambda: _Worker(index, process, self._events), sock=ours)
             if one.lost:
                 raise OSError(f"worker died as it started (exit code {process.exitcode})")
         except BaseException:
@@ -264,6 +357,10 @@ class ComputePool:
                 process.kill()
             raise
         return one
+
+
+def _ping() -> None:
+    """The smallest task: proves a worker answers."""
 
 
 class _Task:
@@ -281,50 +378,69 @@ class _Task:
             self.answer.set_exception(error)
 
 
-class _Worker(asyncio.Protocol):
-    """One compute process and the server's end of the socket pair joining them."""
+class _Listener(Protocol):
+    """What a worker's connection tells its pool."""
 
-    def __init__(self, pool: ComputePool, index: int, process: BaseProcess) -> None:
+    def answered(self, one: _Worker, task: _Task, payload: bytes) -> None:
+        """``one`` answered ``task`` with ``payload`` and is free again."""
+
+    def timed_out(self, one: _Worker) -> None:
+        """``one``'s task ran past the time limit."""
+
+    def lost(self, one: _Worker) -> None:
+        """``one``'s connection closed: the process died or was stopped."""
+
+
+class _Events:
+    """A pool as its workers' :class:`_Listener`: its handlers, and nothing else of it."""
+
+    __slots__ = ("answered", "lost", "timed_out")
+
+    def __init__(self, pool: ComputePool) -> None:
+        self.answered = pool._answered
+        self.timed_out = pool._timed_out
+        self.lost = pool._lost
+
+
+class _Worker(asyncio.Protocol):
+    """One compute process and the pool's end of the socket pair joining them."""
+
+    def __init__(self, index: int, process: BaseProcess, listener: _Listener) -> None:
         self.index, self.process = index, process
         self.task: _Task | None = None
         self.lost = False  # its connection closed: the process died or was stopped
-        self._pool = pool
+        self._listener = listener
         self._transport: asyncio.Transport | None = None
-        self._buffer = bytearray()
+        self._reader = channel.FrameReader()
         self._timer: asyncio.TimerHandle | None = None
 
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
         # A socket stream's transport (uvloop's does not subclass asyncio.Transport).
         self._transport = cast(asyncio.Transport, transport)
 
-    def run(self, task: _Task, timeout: float) -> None:
-        """Send ``task``; its time limit runs from now."""
+    def run(self, task: _Task, timeout: float | None) -> None:
+        """Send ``task``; its time limit, if any, runs from now."""
         assert self._transport is not None
         self._transport.write(task.frame)
         self.task, task.worker = task, self
-        self._timer = asyncio.get_running_loop().call_later(
-            timeout, self._pool._timed_out, self)
+        if timeout is not None:
+            self._timer = asyncio.get_running_loop().call_later(
+                timeout, self._listener.timed_out, self)
 
     def data_received(self, data: bytes) -> None:
         if self.task is None:  # detached: whatever it still sends is nobody's
             return
-        self._buffer += data
-        if len(self._buffer) < _HEADER.size:
+        payload = self._reader.feed(data)
+        if payload is None:
             return
-        (size,) = _HEADER.unpack_from(self._buffer)
-        end = _HEADER.size + size
-        if len(self._buffer) < end:
-            return
-        payload = bytes(self._buffer[_HEADER.size:end])
-        del self._buffer[:end]
         task, self.task = self.task, None
         self._cancel_timer()
-        self._pool._finished(self, task, payload)
+        self._listener.answered(self, task, payload)
 
     def connection_lost(self, exc: Exception | None) -> None:
         self.lost = True
         self._cancel_timer()
-        self._pool._lost(self)
+        self._listener.lost(self)
 
     def detach(self) -> _Task | None:
         """Stop listening to the process at once; returns the task it was running."""
@@ -346,52 +462,3 @@ class _Worker(asyncio.Protocol):
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
-
-
-def _frame(message: object) -> bytes:
-    """``message`` pickled, behind its length."""
-    payload = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
-    return _HEADER.pack(len(payload)) + payload
-
-
-def _answer_frame(answer: tuple[bool, Any]) -> bytes:
-    try:
-        frame = _frame(answer)
-        if not answer[0]:  # an exception must unpickle on the other side too (its __init__)
-            pickle.loads(memoryview(frame)[_HEADER.size:])
-    except Exception as error:  # still an answer, for a bug to surface as one
-        frame = _frame((False, RuntimeError(f"an answer that does not pickle: {error!r}")))
-    return frame
-
-
-def _serve(connection: socket.socket) -> None:
-    """A worker's life: run the tasks that come over ``connection`` until it closes."""
-    worker.initialize()
-    with connection:
-        while (request := _receive(connection)) is not None:
-            function, args = pickle.loads(request)
-            try:
-                answer = (True, function(*args))
-            except Exception as error:  # the caller re-raises it: CamberError, or a bug
-                answer = (False, error)
-            connection.sendall(_answer_frame(answer))
-
-
-def _receive(connection: socket.socket) -> bytes | None:
-    """One frame, or None when the server has gone away."""
-    header = _exactly(connection, _HEADER.size)
-    return None if header is None else _exactly(connection, _HEADER.unpack(header)[0])
-
-
-def _exactly(connection: socket.socket, size: int) -> bytes | None:
-    buffer = bytearray(size)
-    view, got = memoryview(buffer), 0
-    while got < size:
-        try:
-            count = connection.recv_into(view[got:])
-        except ConnectionError:  # the server went away mid-frame
-            return None
-        if count == 0:
-            return None
-        got += count
-    return bytes(buffer)

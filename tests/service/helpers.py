@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import asyncio
 import json
-import os
 import subprocess
 import sys
 import time
@@ -18,9 +17,10 @@ import httpx
 from fastapi import FastAPI
 
 from service.api.app import create_app
-from service.api.errors import PROBLEM_JSON
 from service.api.settings import Settings
-from service.compute.pool import ComputePool
+from service.compute import ComputePool
+from service.problems import PROBLEM_JSON
+from support.processes import pid_after
 
 
 @asynccontextmanager
@@ -47,21 +47,16 @@ def problem(response: httpx.Response, status: int, code: str) -> dict[str, Any]:
     return body
 
 
-def _pid_after(seconds: float) -> int:
-    time.sleep(seconds)
-    return os.getpid()
-
-
 async def worker_pids(pool: ComputePool, within_s: float = 10.0) -> list[int]:
     """Process ids of every worker: one task on each at once, each holding its worker long
     enough for the others to be handed theirs; asked again while a worker is being replaced
     (one worker then answers twice)."""
     deadline = time.monotonic() + within_s
-    async with pool.reserve(pool.workers):
+    async with pool.reserve(pool.size):
         while True:
             pids = await asyncio.gather(
-                *(pool.call(_pid_after, 0.05) for _ in range(pool.workers)))
-            if len(set(pids)) == pool.workers or time.monotonic() > deadline:
+                *(pool.call(pid_after, 0.05) for _ in range(pool.size)))
+            if len(set(pids)) == pool.size or time.monotonic() > deadline:
                 return list(pids)
 
 

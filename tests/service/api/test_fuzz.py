@@ -17,8 +17,8 @@ from hypothesis import HealthCheck, settings
 from schemathesis import Case, CheckContext, Response
 
 from service.api.app import create_app
-from service.api.errors import PROBLEM_JSON
 from service.api.settings import Settings
+from service.problems import PROBLEM_JSON
 
 # Small limits keep every generated case quick: a valid outline is computed on at most 256
 # cells, and anything slower still ends in a documented 504 after 2 s.

@@ -9,7 +9,7 @@ import httpx
 import pytest
 
 from service.api.app import create_app
-from service.api.errors import PROBLEM_JSON
+from service.problems import PROBLEM_JSON
 
 COMMITTED = Path(__file__).resolve().parents[3] / "openapi" / "openapi.json"
 

@@ -1,7 +1,10 @@
+"""The request and response models: strict numbers and options, and answers that match."""
+
 from __future__ import annotations
 
+import dataclasses
 import json
-from typing import Any, get_args
+from typing import Any
 
 import pytest
 from pydantic import ValidationError
@@ -9,15 +12,18 @@ from pydantic import ValidationError
 import core
 from service.api.schemas import (
     BatchRequest,
+    BatchResponse,
     CamberOptions,
     CamberRequest,
-    Convention,
+    CamberResponse,
     FieldError,
-    ImageKind,
-    Method,
+    Status,
     field_errors,
 )
+from service.compute.task import NO_LIMITS, Options, Section, compute
+from service.problems import problem
 from support.sections import naca_points
+from support.truth import DATA
 
 POINTS = naca_points("0012", 20)
 
@@ -28,17 +34,31 @@ def errors_of(payload: Any) -> list[tuple[str, tuple]]:
     return [(e["type"], e["loc"]) for e in caught.value.errors()]
 
 
-def test_literals_match_the_core() -> None:
-    assert get_args(Method) == tuple(core.Method)
-    assert get_args(Convention) == tuple(core.Convention)
-    assert get_args(ImageKind) == tuple(core.ImageKind)
-
-
 def test_defaults() -> None:
     request = CamberRequest.model_validate({"points": POINTS})
     assert request.options == CamberOptions(method="fmm", resolution=None, plain=False,
                                             convention="medial", images=set(), stations=None)
     assert request.points is not None and request.points[0] == tuple(POINTS[0])
+
+
+def test_options_are_the_compute_tasks() -> None:
+    # Same fields, same defaults: a request's options reach the task whole.
+    assert list(CamberOptions.model_fields) == [f.name for f in dataclasses.fields(Options)]
+    assert CamberOptions().to_options() == Options()
+    options = CamberOptions.model_validate({"method": "heat", "images": ["ridge"],
+                                            "convention": "chord-normal"}).to_options()
+    assert (options.method, options.convention, options.images) == (
+        core.Method.HEAT, core.Convention.CHORD_NORMAL, {core.ImageKind.RIDGE})
+    assert type(options.method) is core.Method  # the core's member, not a bare string
+
+
+def test_choices_are_the_cores() -> None:
+    properties = CamberOptions.model_json_schema()["properties"]
+    assert properties["method"]["enum"] == list(core.Method)
+    assert properties["convention"]["enum"] == list(core.Convention)
+    assert properties["images"]["items"]["enum"] == list(core.ImageKind)
+    assert CamberResponse.model_json_schema()["properties"]["input_kind"]["enum"] == list(
+        core.InputKind)
 
 
 @pytest.mark.parametrize("payload", [{}, {"points": POINTS, "dat": "x"}])
@@ -99,8 +119,8 @@ def test_field_errors_never_echo_the_input() -> None:
     with pytest.raises(ValidationError) as caught:
         CamberRequest.model_validate({"points": [[secret, 1.0]], "dat": secret})
     cleaned = field_errors(caught.value.errors())
-    assert all(isinstance(e, FieldError) for e in cleaned)
-    assert secret not in json.dumps([e.model_dump() for e in cleaned])
+    assert [FieldError.model_validate(e).model_dump() for e in cleaned] == cleaned
+    assert secret not in json.dumps(cleaned)
 
 
 def test_field_errors_place_an_unknown_key_at_its_object() -> None:
@@ -108,7 +128,7 @@ def test_field_errors_place_an_unknown_key_at_its_object() -> None:
     with pytest.raises(ValidationError) as caught:
         CamberRequest.model_validate({"points": POINTS, "options": {"<b>s3cr3t</b>": 1}})
     cleaned = field_errors(caught.value.errors())
-    assert [(e.type, e.loc) for e in cleaned] == [("extra_forbidden", ["options"])]
+    assert [(e["type"], e["loc"]) for e in cleaned] == [("extra_forbidden", ["options"])]
 
 
 def test_batch_items_are_validated_one_by_one() -> None:
@@ -117,9 +137,43 @@ def test_batch_items_are_validated_one_by_one() -> None:
     )
     first, second, third = batch.items
     assert isinstance(first, CamberRequest) and isinstance(third, CamberRequest)
-    assert [(e.type, e.loc) for e in second] == [("finite_number", ["points", 0, 0])]
+    assert [(e["type"], e["loc"]) for e in second] == [("finite_number", ["points", 0, 0])]
 
 
 def test_batch_needs_items() -> None:
     with pytest.raises(ValidationError):
         BatchRequest.model_validate({"items": []})
+
+
+ANSWERED = [
+    {},
+    {"stations": [0.0, 0.5, 1.0], "contour": True},
+    {"plain": True, "stations": [0.0, 0.5]},  # a station beyond the plain line: null
+    {"convention": "chord-normal", "images": ["distance", "gradient", "ridge"]},
+    {"method": "heat", "resolution": 200, "images": ["ridge"]},
+]
+
+
+@pytest.mark.parametrize("options", ANSWERED, ids=json.dumps)
+def test_answers_are_what_the_contract_declares(options: dict[str, Any]) -> None:
+    # Strict models: a key served but not declared fails here, and so does one declared but
+    # never served.
+    request = CamberRequest.model_validate({"dat": (DATA / "e694.dat").read_text(),
+                                            "options": options})
+    answer = compute(request.to_section(), NO_LIMITS)
+    assert CamberResponse.model_validate(answer).model_dump(mode="json") == answer
+    assert answer.keys() == CamberResponse.model_fields.keys()
+
+
+def test_a_batch_answer_is_what_the_contract_declares() -> None:
+    answer = compute(Section(points=naca_points()), NO_LIMITS)
+    refused = problem(core.ContourError("parse_error", "no outline"))
+    # What the batch route writes: a result beside a null error, or the reverse.
+    BatchResponse.model_validate({"items": [{"result": answer, "error": None},
+                                            {"result": None, "error": refused}]})
+    for strays in ({"result": answer, "error": None, "warning": "x"},
+                   {"result": {**answer, "max_camber": {"value": 0.0, "at": 0.0, "sign": 1}}}):
+        with pytest.raises(ValidationError, match="Extra inputs are not permitted"):
+            BatchResponse.model_validate({"items": [strays]})
+    with pytest.raises(ValidationError):
+        Status.model_validate({"status": "ok", "uptime": 1})

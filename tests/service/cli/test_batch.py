@@ -1,14 +1,25 @@
-"""The batch building blocks: shards, resuming, one file's line."""
+"""The batch building blocks: shards, resuming, the lines, the local run on the pool."""
 
 from __future__ import annotations
 
+import asyncio
 import json
 from pathlib import Path
 
 import pytest
 
-from service.api.schemas import CamberOptions
-from service.cli.batch import dat_files, file_line, parse_shard, resume
+import core
+from service.api.schemas import CamberResponse, Problem
+from service.cli.batch import (
+    Outcome,
+    compute_locally,
+    dat_files,
+    error_line,
+    parse_shard,
+    result_line,
+    resume,
+)
+from service.compute.task import Options
 from support.truth import DATA
 
 
@@ -40,13 +51,43 @@ def test_resume_cuts_a_torn_line(tmp_path: Path) -> None:
     assert resume(out) == {"a.dat", "b.dat"}
 
 
-def test_file_line_result_and_errors(tmp_path: Path) -> None:
-    ok, line = file_line(str(DATA / "e694.dat"), CamberOptions(convention="chord-normal"))
-    answer = json.loads(line)
-    assert ok and answer["file"] == "e694.dat"
-    assert answer["result"]["convention"] == "chord-normal"
-    ok, line = file_line(str(DATA / "e694.dat"), CamberOptions(resolution=8))
-    assert not ok and json.loads(line)["error"]["code"] == "invalid_option"
-    ok, line = file_line(str(tmp_path), CamberOptions())  # a folder: cannot be read
-    error = json.loads(line)["error"]
-    assert not ok and error["code"] == "internal" and "IsADirectoryError" in error["detail"]
+def test_lines_are_one_json_object_each() -> None:
+    assert json.loads(result_line("a b.dat", b'{"chord":1.0}').line) == {
+        "file": "a b.dat", "result": {"chord": 1.0}}
+    assert json.loads(error_line("c.dat", {"code": "parse_error"}).line) == {
+        "file": "c.dat", "error": {"code": "parse_error"}}
+
+
+def local_run(files: list[Path], options: Options) -> dict[str, tuple[bool, dict]]:
+    outcomes: list[Outcome] = []
+    assert asyncio.run(compute_locally(files, options, 2, outcomes.append)) > 0
+    lines = {line["file"]: (ok, line) for ok, line in
+             ((ok, json.loads(line)) for ok, line in outcomes)}
+    assert len(lines) == len(files)
+    return lines
+
+
+def test_a_local_run_answers_as_the_service_does(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.dat"
+    bad.write_text("not an airfoil\n")
+    lines = local_run([DATA / "e694.dat", bad, tmp_path],  # a folder: cannot be read
+                      Options(convention=core.Convention.CHORD_NORMAL))
+    ok, line = lines["e694.dat"]
+    assert ok and line["result"]["convention"] == "chord-normal"
+    CamberResponse.model_validate(line["result"])
+    ok, line = lines["bad.dat"]
+    assert not ok and Problem.model_validate(line["error"]).model_dump(exclude_none=True) == {
+        "type": "urn:camberline:problem:parse_error", "title": "Invalid airfoil outline",
+        "status": 422, "detail": line["error"]["detail"], "code": "parse_error"}
+    ok, line = lines[tmp_path.name]
+    assert not ok and (line["error"]["status"], line["error"]["code"]) == (500, "internal")
+    assert "IsADirectoryError" in line["error"]["detail"]
+
+
+def test_a_local_run_of_options_out_of_range() -> None:
+    ((ok, line),) = local_run([DATA / "e694.dat"], Options(resolution=8)).values()
+    assert not ok and line["error"]["code"] == "invalid_option"
+
+
+def test_nothing_to_do_starts_no_worker() -> None:
+    assert asyncio.run(compute_locally([], Options(), 2, print)) == 0

@@ -15,10 +15,9 @@ from PIL import Image
 
 import core
 from core import RIDGE_LEGEND
-from service.api.schemas import CamberRequest, CamberResponse
+from service.api.schemas import CamberResponse
 from service.cli import main
-from service.cli.batch import NO_LIMITS
-from service.compute import task as worker
+from service.compute.task import NO_LIMITS, Options, Section, compute
 from support.truth import DATA
 
 from ..helpers import CAMBER, camber, result_lines
@@ -63,8 +62,9 @@ def test_json_is_the_service_answer(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([str(E694), "--json", "--method", "heat", "--resolution", "200"]) == 0
     answer = json.loads(capsys.readouterr().out)
     CamberResponse.model_validate(answer)
-    expected = worker.compute(CamberRequest.model_validate(
-        {"dat": E694.read_text(), "options": {"method": "heat", "resolution": 200}}), NO_LIMITS)
+    expected = compute(Section(dat=E694.read_text(),
+                               options=Options(method=core.Method.HEAT, resolution=200)),
+                       NO_LIMITS)
     assert answer.keys() == expected.keys()
     assert {k: v for k, v in answer.items() if k != "timings_ms"} == {
         k: v for k, v in expected.items() if k != "timings_ms"}
@@ -118,6 +118,7 @@ def test_batch_accounts_for_every_file_and_resumes(folder: Path, tmp_path: Path)
     run = camber("batch", folder, "--out", out, "--workers", "2")
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("9 files: 8 results, 1 errors, 0 already in")
+    assert re.search(r"files/s after \d+\.\d\d s starting 2 workers\)$", run.stdout.strip())
     found = result_lines(out)
     assert sorted(found) == sorted(p.name for p in folder.glob("*.dat"))
     assert found["zz-bad.dat"]["error"]["code"] == "parse_error"

@@ -10,7 +10,9 @@ from pathlib import Path
 import httpx
 import pytest
 
-from service.cli.fanout import retry_after
+import core
+from service.cli.fanout import retry_after, sent_options
+from service.compute.task import Options
 from support.server import Server, camber_service, free_port
 from support.truth import DATA
 
@@ -49,10 +51,11 @@ def test_answers_match_a_local_run_despite_503s(server: Server, folder: Path,
         if "result" in line:
             assert got[name]["result"]["convention"] == "chord-normal"
             assert got[name]["result"]["camber"] == line["result"]["camber"]
-    # The service's problem document, as it gave it.
+    # The service's problem document, as it gave it: the one a local run writes.
     problem = got["zz-bad.dat"]["error"]
     assert (problem["status"], problem["code"]) == (422, "parse_error")
     assert problem["type"] == "urn:camberline:problem:parse_error"
+    assert problem == expected["zz-bad.dat"]["error"]
     metrics = httpx.get(server.url + "/metrics").text
     refused = re.search(r'camber_http_requests_total\{method="POST",route="/v1/camber",'
                         r'status="503"\} (\S+)', metrics)
@@ -66,6 +69,12 @@ def test_unreachable_service_fails_and_records_nothing(folder: Path, tmp_path: P
     assert run.returncode == 1
     assert "cannot reach" in run.stderr
     assert out.read_text() == ""  # a later run does every file
+
+
+def test_only_the_options_that_differ_from_the_defaults_are_sent() -> None:
+    assert sent_options(Options()) == {}
+    assert sent_options(Options(convention=core.Convention.CHORD_NORMAL, stations=[0.5])) == {
+        "convention": "chord-normal", "stations": [0.5]}
 
 
 @pytest.mark.parametrize("headers, seconds", [({"retry-after": "3"}, 3.0), ({}, 1.0),

@@ -1,4 +1,4 @@
-"""The pool wrapper with stdlib tasks: admission, time limit, deaths, healing, cancellation."""
+"""The pool with stdlib tasks: admission, time limit, deaths, healing, cancellation."""
 
 from __future__ import annotations
 
@@ -7,17 +7,21 @@ import functools
 import os
 import signal
 import time
+from collections import Counter
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from typing import Any
 
 import pytest
 
-from service.api.errors import OverloadedError, TaskTimeoutError, WorkerLostError
-from service.api.metrics import Metrics
-from service.api.settings import Settings
-from service.compute import task as worker
-from service.compute.pool import ComputePool
+from service.compute import (
+    ComputePool,
+    OverloadedError,
+    Restart,
+    TaskTimeoutError,
+    WorkerLostError,
+    worker,
+)
 from support.processes import alive, process_state
 
 from ..helpers import worker_pids
@@ -28,52 +32,50 @@ pytestmark = pytest.mark.anyio
 BUSY = functools.partial(sum, range(10**8))
 
 
+def new_pool(size: int, restarts: Counter[Restart], **options: Any) -> ComputePool:
+    """A pool of camber workers, as the service has, its restarts counted in ``restarts``."""
+    return ComputePool(size, initializer=worker.initialize, preload=worker.PRELOAD,
+                       on_restart=lambda reason: restarts.update([reason]), **options)
+
+
 @asynccontextmanager
-async def running(**settings: Any) -> AsyncIterator[tuple[ComputePool, Metrics]]:
-    metrics = Metrics()
-    pool = ComputePool(Settings(**settings), metrics)
-    await pool.start()
-    try:
-        yield pool, metrics
-    finally:
-        await pool.close()
-
-
-def restarts(metrics: Metrics, reason: str) -> float:
-    return metrics.registry.get_sample_value("camber_worker_restarts_total",
-                                             {"reason": reason}) or 0.0
+async def running(size: int, **options: Any
+                  ) -> AsyncIterator[tuple[ComputePool, Counter[Restart]]]:
+    restarts: Counter[Restart] = Counter()
+    async with new_pool(size, restarts, **options) as pool:
+        yield pool, restarts
 
 
 async def test_runs_tasks_in_separate_processes() -> None:
-    async with running(workers=2) as (pool, _):
+    async with running(2) as (pool, _):
         pids = await worker_pids(pool)
         assert len(set(pids)) == 2 and os.getpid() not in pids
         assert await pool.run(sum, [1, 2, 3]) == 6
 
 
 async def test_workers_have_one_thread_per_library() -> None:
-    async with running(workers=1) as (pool, _):
+    async with running(1) as (pool, _):
         assert await pool.run(os.getenv, "OMP_NUM_THREADS") == "1"
         assert await pool.run(os.getenv, "OPENBLAS_NUM_THREADS") == "1"
 
 
 async def test_overload_is_refused_at_once() -> None:
-    async with running(workers=1, queue=1) as (pool, metrics):
+    async with running(1, capacity=2) as (pool, _):
         running_ = asyncio.ensure_future(pool.run(time.sleep, 0.5))
         queued = asyncio.ensure_future(pool.run(time.sleep, 0.01))
         await asyncio.sleep(0.1)
-        assert metrics.queue_depth.collect()[0].samples[0].value == 1
+        assert pool.queue_depth == 1
         started = time.perf_counter()
         with pytest.raises(OverloadedError):
             await pool.run(os.getpid)
         assert time.perf_counter() - started < 0.25  # waiting: >= 0.4 s
         await asyncio.gather(running_, queued)
-        assert metrics.queue_depth.collect()[0].samples[0].value == 0
+        assert pool.queue_depth == 0
         assert await pool.run(sum, [2, 2]) == 4  # slots released
 
 
 async def test_reserve_takes_what_is_free() -> None:
-    async with running(workers=2, queue=1) as (pool, _):
+    async with running(2, capacity=3) as (pool, _):
         async with pool.reserve(5) as taken:
             assert taken == 3
             with pytest.raises(OverloadedError):
@@ -84,7 +86,7 @@ async def test_reserve_takes_what_is_free() -> None:
 
 
 async def test_timeout_kills_and_replaces_the_worker() -> None:
-    async with running(workers=1, task_timeout_s=0.3) as (pool, metrics):
+    async with running(1, timeout=0.3) as (pool, restarts):
         (before,) = await worker_pids(pool)
         started = time.perf_counter()
         with pytest.raises(TaskTimeoutError):
@@ -92,11 +94,11 @@ async def test_timeout_kills_and_replaces_the_worker() -> None:
         assert time.perf_counter() - started < 2.5  # not the 3 s SIGTERM grace period
         assert not alive(before)
         assert await pool.run(os.getpid) != before
-        assert restarts(metrics, "timeout") == 1
+        assert restarts[Restart.TIMEOUT] == 1
 
 
 async def test_a_dead_worker_fails_only_its_task() -> None:
-    async with running(workers=2) as (pool, metrics):
+    async with running(2) as (pool, restarts):
         pids = await worker_pids(pool)
         victim = asyncio.ensure_future(pool.run(BUSY))
         await asyncio.sleep(0.3)
@@ -106,24 +108,24 @@ async def test_a_dead_worker_fails_only_its_task() -> None:
         assert await pool.run(sum, [1, 1]) == 2
         with pytest.raises(WorkerLostError):
             await victim
-        assert restarts(metrics, "lost") == 1
+        assert restarts[Restart.LOST] == 1
         healed = await worker_pids(pool)
         assert len(set(healed)) == 2 and busy not in healed
 
 
 async def test_an_idle_worker_killed_is_replaced() -> None:
     # A worker that dies while it runs nothing is replaced before its next task.
-    async with running(workers=1) as (pool, metrics):
+    async with running(1) as (pool, restarts):
         (idle,) = await worker_pids(pool)
         os.kill(idle, signal.SIGKILL)
         await asyncio.sleep(0.5)  # dead for good before the next task
         assert await pool.run(os.getpid) not in (idle, os.getpid())
-        assert restarts(metrics, "rebuilt") == 1
+        assert restarts[Restart.REBUILT] == 1
 
 
 async def test_an_idle_worker_killed_beside_a_busy_one() -> None:
     # Only the dead worker is replaced: the busy task runs on undisturbed.
-    async with running(workers=2) as (pool, _):
+    async with running(2) as (pool, _):
         pids = await worker_pids(pool)
         busy = asyncio.ensure_future(pool.run(BUSY))
         await asyncio.sleep(0.3)
@@ -135,7 +137,7 @@ async def test_an_idle_worker_killed_beside_a_busy_one() -> None:
 
 
 async def test_cancelling_frees_the_slot_and_the_worker() -> None:
-    async with running(workers=1, queue=0) as (pool, metrics):
+    async with running(1) as (pool, restarts):
         (before,) = await worker_pids(pool)
         task = asyncio.ensure_future(pool.run(time.sleep, 30))
         await asyncio.sleep(0.3)
@@ -146,23 +148,29 @@ async def test_cancelling_frees_the_slot_and_the_worker() -> None:
         after = await pool.run(os.getpid)
         assert time.perf_counter() - started < 2
         assert after != before and not alive(before)
-        assert restarts(metrics, "cancelled") == 1
+        assert restarts[Restart.CANCELLED] == 1
 
 
 async def test_close_stops_every_worker() -> None:
-    async with running(workers=2) as (pool, _):
+    async with running(2) as (pool, _):
         pids = await worker_pids(pool)
     await asyncio.sleep(0.2)
     assert not any(alive(pid) for pid in pids)
 
 
 async def test_workers_run_niced_below_the_server() -> None:
-    async with running(workers=1) as (pool, _):
+    async with running(1) as (pool, _):
         assert await pool.run(os.nice, 0) == min(os.nice(0) + worker.NICENESS, 19)
 
 
+async def test_the_initializer_is_the_callers() -> None:
+    async with ComputePool(1, preload=worker.PRELOAD) as pool:
+        assert await pool.run(os.nice, 0) == os.nice(0)  # none given: not niced
+        await pool.ping()
+
+
 async def test_queued_tasks_run_in_arrival_order() -> None:
-    async with running(workers=1, queue=4) as (pool, _):
+    async with running(1, capacity=5) as (pool, _):
         finished: list[int] = []
 
         async def one(index: int) -> None:
@@ -174,15 +182,15 @@ async def test_queued_tasks_run_in_arrival_order() -> None:
 
 
 async def test_the_time_limit_runs_from_the_start_of_a_task_not_its_queueing() -> None:
-    async with running(workers=1, queue=1, task_timeout_s=0.6) as (pool, metrics):
+    async with running(1, capacity=2, timeout=0.6) as (pool, restarts):
         first = asyncio.ensure_future(pool.run(time.sleep, 0.4))
         second = asyncio.ensure_future(pool.run(time.sleep, 0.4))  # done 0.8 s from now
         await asyncio.gather(first, second)
-        assert restarts(metrics, "timeout") == 0
+        assert restarts[Restart.TIMEOUT] == 0
 
 
 async def test_cancelling_a_queued_task_costs_no_worker() -> None:
-    async with running(workers=1, queue=1) as (pool, metrics):
+    async with running(1, capacity=2) as (pool, restarts):
         (before,) = await worker_pids(pool)
         busy = asyncio.ensure_future(pool.run(time.sleep, 0.3))
         queued = asyncio.ensure_future(pool.run(time.sleep, 30))
@@ -192,12 +200,11 @@ async def test_cancelling_a_queued_task_costs_no_worker() -> None:
         started = time.perf_counter()
         assert await pool.run(os.getpid) == before  # the queued sleep never ran
         assert time.perf_counter() - started < 1
-        assert restarts(metrics, "cancelled") == 0
+        assert restarts[Restart.CANCELLED] == 0
 
 
 async def test_close_fails_what_is_still_queued() -> None:
-    metrics = Metrics()
-    pool = ComputePool(Settings(workers=1, queue=1), metrics)
+    pool = new_pool(1, Counter(), capacity=2)
     await pool.start()
     busy = asyncio.ensure_future(pool.run(time.sleep, 30))
     queued = asyncio.ensure_future(pool.run(os.getpid))
@@ -212,7 +219,7 @@ async def test_close_fails_what_is_still_queued() -> None:
 
 async def test_without_any_worker_tasks_fail_instead_of_waiting(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    async with running(workers=1) as (pool, _):
+    async with running(1) as (pool, _):
         (only,) = await worker_pids(pool)
 
         async def cannot_start(index: int) -> None:
@@ -240,9 +247,8 @@ def _raise_picky() -> None:
 
 
 async def test_an_error_that_cannot_cross_back_still_gets_an_answer() -> None:
-    async with running(workers=1) as (pool, metrics):
+    async with running(1) as (pool, restarts):
         with pytest.raises(RuntimeError, match="does not pickle"):
             await pool.run(_raise_picky)
         assert await pool.run(sum, [4, 4]) == 8  # same worker, still serving
-        assert sum(restarts(metrics, reason) for reason in
-                   ("timeout", "lost", "cancelled", "rebuilt")) == 0
+        assert restarts.total() == 0

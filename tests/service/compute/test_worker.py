@@ -1,173 +1,20 @@
-"""The worker function, called in-process: what it computes and refuses."""
+"""A worker's setup, run in this process."""
 
 from __future__ import annotations
 
-import base64
 import os
 import signal
 
-import numpy as np
 import pytest
 
-import core
-from core.errors import CamberError, ContourError, OptionError
-from service.api.schemas import CamberRequest, CamberResponse
-from service.compute import task as worker
+from service.compute import worker
 from service.compute.threads import THREAD_VARIABLES
-from support.sections import naca_points
-
-LIMITS = worker.Limits(max_points=20_000, max_resolution=4096)
-
-
-def compute(**request: object) -> dict:
-    answer = worker.compute(CamberRequest.model_validate(request), LIMITS)
-    CamberResponse.model_validate(answer)  # the answer honours the response contract
-    return answer
-
-
-def test_naca4412_parameters() -> None:
-    answer = compute(points=naca_points("4412"))
-    assert answer["max_camber"]["value"] == pytest.approx(0.04, abs=5e-4)
-    assert answer["max_camber"]["at"] == pytest.approx(0.4, abs=0.02)
-    assert answer["max_thickness"]["value"] == pytest.approx(0.12, abs=5e-4)
-    assert answer["max_thickness"]["at"] == pytest.approx(0.30, abs=0.01)
-    assert answer["chord"] == pytest.approx(1.0, abs=1e-4)
-    assert answer["angle_deg"] == pytest.approx(0.0, abs=0.01)
-    assert answer["leading_edge"] == pytest.approx([0.0, 0.0], abs=1e-3)
-    assert answer["trailing_edge"] == pytest.approx([1.0, 0.0], abs=1e-3)
-    assert (answer["input_kind"], answer["points_used"]) == ("ordered", 159)
-    assert (answer["method"], answer["resolution"], answer["plain"]) == ("fmm", 128, False)
-    assert answer["convention"] == "medial"
-    assert len(answer["camber"]) == len(answer["thickness"]["thickness"]) == 101
-    assert answer["stations"] is None and answer["images"] is None  # asked for neither
-    assert set(answer["timings_ms"]) >= {"contour", "distance", "ridge", "refine"}
-
-
-def test_chord_normal_convention_is_the_cores() -> None:
-    points = naca_points("4412")
-    answer = compute(points=points, options={"convention": "chord-normal"})
-    expected = core.extract_camber(np.array(points), convention="chord-normal")
-    assert answer["convention"] == "chord-normal"
-    assert answer["max_thickness"]["value"] == pytest.approx(expected.max_thickness, abs=1e-12)
-    np.testing.assert_allclose(answer["camber"], expected.camber, rtol=0, atol=1e-12)
-    # A cut normal to the chord is longer than the inscribed diameter on a cambered section.
-    medial = compute(points=points)
-    assert answer["max_thickness"]["value"] > medial["max_thickness"]["value"] + 1e-4
-    assert answer["max_camber"]["value"] == pytest.approx(0.04, abs=5e-4)
-
-
-def test_contour_on_request() -> None:
-    points = naca_points("4412")
-    assert compute(points=points)["contour"] is None
-    clockwise = points[::-1]
-    answer = compute(points=clockwise, options={"contour": True})
-    expected = core.extract_camber(np.array(clockwise))
-    np.testing.assert_allclose(answer["contour"], expected.contour, rtol=0, atol=1e-12)
-    assert len(answer["contour"]) == answer["points_used"] == 159
-    x, y = np.array(answer["contour"]).T
-    assert np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)) > 0  # counter-clockwise
-
-
-def test_plain_recipe_refuses_chord_normal() -> None:
-    with pytest.raises(OptionError) as caught:
-        compute(points=naca_points("4412"), options={"plain": True, "convention": "chord-normal"})
-    assert caught.value.code == "invalid_option"
-
-
-def test_input_units_are_kept() -> None:
-    # Scaled by 250 and moved: lengths in input units, fractions unchanged.
-    points = [[250 * x + 10, 250 * y - 5] for x, y in naca_points("4412")]
-    answer = compute(points=points)
-    assert answer["chord"] == pytest.approx(250, rel=1e-4)
-    assert answer["leading_edge"] == pytest.approx([10, -5], abs=0.25)
-    assert answer["max_camber"]["value"] == pytest.approx(0.04, abs=5e-4)
-
-
-def test_dat_text_is_parsed_and_timed() -> None:
-    text = "NACA 4412\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in naca_points("4412"))
-    answer = compute(dat=text)
-    assert answer["max_camber"]["value"] == pytest.approx(0.04, abs=5e-4)
-    assert answer["timings_ms"]["parse"] >= 0
-
-
-def test_stations_interpolate_the_line() -> None:
-    answer = compute(points=naca_points("4412"), options={"stations": [0.0, 0.4, 1.0]})
-    stations = answer["stations"]
-    assert stations["chord_fraction"] == [0.0, 0.4, 1.0]
-    # NACA 4412 mean line: 0.04 at 40 % chord; thickness 12 % at 30 % is ~11.6 % at 40 %.
-    assert stations["camber"] == pytest.approx([0.0, 0.04, 0.0], abs=5e-4)
-    assert stations["thickness"][1] == pytest.approx(0.1159, abs=1e-3)
-    assert stations["point"][0] == pytest.approx(answer["leading_edge"], abs=1e-9)
-    assert stations["point"][2] == pytest.approx(answer["trailing_edge"], abs=1e-9)
-
-
-@pytest.mark.parametrize("plain, tolerance", [(False, 1e-4), (True, 2e-3)])
-def test_stations_agree_with_the_extrema(plain: bool, tolerance: float) -> None:
-    # Linear interpolation between samples, against the core's fitted peaks.
-    answer = compute(points=naca_points("4412"), options={"plain": plain})
-    camber, thickness = answer["max_camber"], answer["max_thickness"]
-    stations = compute(points=naca_points("4412"),
-                       options={"plain": plain, "stations": [camber["at"], thickness["at"]]}
-                       )["stations"]
-    assert stations["camber"][0] == pytest.approx(camber["value"], abs=tolerance)
-    assert stations["thickness"][1] == pytest.approx(thickness["value"], abs=tolerance)
-
-
-def test_plain_stations_outside_the_line_are_null() -> None:
-    answer = compute(points=naca_points("4412"), options={"plain": True, "stations": [0.0, 0.5]})
-    assert answer["plain"] is True
-    assert answer["thickness"]["chord_fraction"][0] > 0  # the plain line stops short of the LE
-    stations = answer["stations"]
-    assert (stations["point"][0], stations["camber"][0], stations["thickness"][0]) == (
-        None, None, None)
-    assert None not in (stations["point"][1], stations["camber"][1], stations["thickness"][1])
-
-
-def test_images_are_png_data_urls() -> None:
-    answer = compute(points=naca_points("4412"), options={"images": ["ridge", "distance"]})
-    assert set(answer["images"]) == {"ridge", "distance"}
-    for url in answer["images"].values():
-        prefix, data = url.split(",", 1)
-        assert prefix == "data:image/png;base64"
-        assert base64.b64decode(data)[:8] == b"\x89PNG\r\n\x1a\n"
-    assert answer["timings_ms"]["images"] > 0
-
-
-def test_too_many_points() -> None:
-    with pytest.raises(CamberError) as caught:
-        worker.compute(CamberRequest(points=naca_points("4412", 200)),
-                       worker.Limits(max_points=100, max_resolution=4096))
-    assert caught.value.code == "too_many_points"
-
-
-def test_too_many_points_in_a_dat_file() -> None:
-    text = "\n".join(f"{x} {y}" for x, y in naca_points("4412", 200))
-    with pytest.raises(CamberError) as caught:
-        worker.compute(CamberRequest(dat=text), worker.Limits(max_points=100, max_resolution=64))
-    assert caught.value.code == "too_many_points"
-
-
-def test_resolution_over_the_service_limit() -> None:
-    request = CamberRequest.model_validate({"points": naca_points(),
-                                            "options": {"resolution": 1000}})
-    with pytest.raises(OptionError) as caught:
-        worker.compute(request, worker.Limits(max_points=100, max_resolution=512))
-    assert caught.value.code == "invalid_option"
-
-
-def test_core_refusals_propagate() -> None:
-    with pytest.raises(ContourError) as caught:
-        compute(dat="just a name line\n")
-    assert caught.value.code == "parse_error"
-
-
-def test_ping_names_the_process() -> None:
-    assert worker.ping() == os.getpid()
 
 
 def test_initialize_pins_threads_and_lets_sigterm_kill(monkeypatch: pytest.MonkeyPatch) -> None:
     for name in THREAD_VARIABLES:
         monkeypatch.setenv(name, "8")
+    monkeypatch.setattr(os, "nice", lambda increment: 0)  # not this process: the test's
     previous = signal.getsignal(signal.SIGTERM)
     try:
         worker.initialize()

@@ -1,0 +1,196 @@
+"""Every refusal and failure as an RFC 9457 problem document with a stable ``code``.
+
+The codes are the core's :class:`~core.ErrorCode` (a section the pipeline refuses) and
+:class:`ServiceCode` (the service's own limits and failures), each defined once: the
+contract's description of ``Problem.code``, the README's list and the answers take them from
+there. A document is a plain dict built without any HTTP library, so that ``camber batch``
+writes the very documents the service sends.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Any, ClassVar
+
+from core import CamberError, ContourError, ErrorCode, OptionError
+
+from .compute import OverloadedError, PoolError, TaskTimeoutError, WorkerLostError
+
+__all__ = [
+    "CODES",
+    "FAILURES",
+    "PROBLEM_JSON",
+    "RETRY_AFTER_S",
+    "BodyTooLargeError",
+    "ClientClosedError",
+    "Failure",
+    "InvalidRequestError",
+    "ServiceCode",
+    "ServiceError",
+    "TooManyItemsError",
+    "TooManyPointsError",
+    "problem",
+    "problem_document",
+    "retryable",
+]
+
+PROBLEM_JSON = "application/problem+json"
+TYPE_PREFIX = "urn:camberline:problem:"
+RETRY_AFTER_S = 1
+"""Advised wait before retrying a retryable failure: long enough for a worker to restart."""
+
+_REFUSED = "Cannot extract the camber line"
+
+
+class ServiceCode(StrEnum):
+    """The service's own problem codes: HTTP status, title, a sentence, and whether a retry
+    may succeed (the answer then carries ``Retry-After``).
+
+    Examples
+    --------
+    >>> ServiceCode.OVERLOADED.status, ServiceCode.OVERLOADED.retryable
+    (503, True)
+    """
+
+    status: int
+    title: str
+    description: str
+    retryable: bool
+
+    def __new__(cls, value: str, status: int, title: str, description: str,
+                retryable: bool = False) -> ServiceCode:
+        member = str.__new__(cls, value)
+        member._value_ = value
+        member.status, member.title = status, title
+        member.description, member.retryable = description, retryable
+        return member
+
+    TOO_MANY_POINTS = ("too_many_points", 422, _REFUSED,
+                       "more outline points than the service accepts")
+    TOO_MANY_ITEMS = ("too_many_items", 422, "Too many batch items",
+                      "a batch of more items than the service accepts")
+    INVALID_REQUEST = ("invalid_request", 422, "Invalid request",
+                       "the request does not match the schema; errors says where")
+    BAD_REQUEST = ("bad_request", 400, "Bad Request",
+                   "the body cannot be decoded (not UTF-8, nested too deep, a broken form)")
+    BODY_TOO_LARGE = ("body_too_large", 413, "Request body too large",
+                      "the body is over the service's size limit")
+    OVERLOADED = ("overloaded", 503, "Service overloaded",
+                  "every worker and queue slot is taken", True)
+    TIMEOUT = ("timeout", 504, "Computation timed out",
+               "the computation ran past the service's time limit")
+    WORKER_LOST = ("worker_lost", 503, "Worker lost",
+                   "the worker computing it died, or the service is stopping", True)
+    NOT_FOUND = "not_found", 404, "Not Found", "no such path"
+    METHOD_NOT_ALLOWED = ("method_not_allowed", 405, "Method Not Allowed",
+                          "the path does not take this method (see Allow)")
+    INTERNAL = "internal", 500, "Internal error", "a bug, logged by the server"
+    CLIENT_CLOSED = ("client_closed", 499, "Client closed the request",
+                     "the client left before the answer: counted in the metrics, sent to no one")
+
+
+CODES: tuple[str, ...] = (*ErrorCode, *(code for code in ServiceCode
+                                       if code is not ServiceCode.CLIENT_CLOSED))
+"""Every code a client can receive: the core's refusals, then the service's own."""
+
+
+class ServiceError(Exception):
+    """A failure of the service rather than of the section; a subclass names its code."""
+
+    code: ClassVar[ServiceCode] = ServiceCode.INTERNAL
+
+    def __init__(self, detail: str) -> None:
+        super().__init__(detail)
+        self.detail = detail
+
+
+class InvalidRequestError(ServiceError):
+    """The request does not match the schema; ``errors`` are the field errors."""
+
+    code = ServiceCode.INVALID_REQUEST
+
+    def __init__(self, errors: list[dict[str, Any]]) -> None:
+        super().__init__(f"the request does not match the schema ({len(errors)} error(s))")
+        self.errors = errors
+
+
+class TooManyPointsError(ServiceError):
+    code = ServiceCode.TOO_MANY_POINTS
+
+
+class TooManyItemsError(ServiceError):
+    code = ServiceCode.TOO_MANY_ITEMS
+
+
+class BodyTooLargeError(ServiceError):
+    code = ServiceCode.BODY_TOO_LARGE
+
+
+class ClientClosedError(ServiceError):
+    """The client went away; nobody reads this answer, it only ends the request cleanly."""
+
+    code = ServiceCode.CLIENT_CLOSED
+
+
+Failure = CamberError | ServiceError | PoolError
+"""What a problem document can tell: a refusal of the section, a failure of the service or
+of its pool."""
+FAILURES = (CamberError, ServiceError, PoolError)
+""":data:`Failure`'s classes, for ``except`` clauses."""
+
+_POOL_CODES: dict[type[PoolError], ServiceCode] = {
+    OverloadedError: ServiceCode.OVERLOADED,
+    TaskTimeoutError: ServiceCode.TIMEOUT,
+    WorkerLostError: ServiceCode.WORKER_LOST,
+}
+_CAMBER_TITLES: dict[type[CamberError], str] = {
+    ContourError: "Invalid airfoil outline",
+    OptionError: "Invalid option",
+}
+
+
+def problem_document(code: str, status: int, title: str, detail: str) -> dict[str, Any]:
+    """The members every problem document has, in the contract's order.
+
+    Examples
+    --------
+    >>> problem_document("not_found", 404, "Not Found", "no /v2")["type"]
+    'urn:camberline:problem:not_found'
+    """
+    return {"type": TYPE_PREFIX + code, "title": title, "status": status, "detail": detail,
+            "code": code}
+
+
+def problem(error: Failure) -> dict[str, Any]:
+    """The problem document of ``error``: a pipeline refusal is a 422 with the core's code.
+
+    Examples
+    --------
+    >>> problem(OptionError("resolution must be at least 16"))["title"]
+    'Invalid option'
+    >>> problem(OverloadedError("all 6 request slots are busy"))["status"]
+    503
+    """
+    if isinstance(error, CamberError):
+        return problem_document(error.code, 422, _CAMBER_TITLES.get(type(error), _REFUSED),
+                                error.message)
+    code = _service_code(error)
+    document = problem_document(code, code.status, code.title, str(error))
+    if isinstance(error, InvalidRequestError):
+        document["errors"] = error.errors
+    return document
+
+
+def retryable(error: Failure) -> bool:
+    """Whether trying again later may succeed.
+
+    Examples
+    --------
+    >>> retryable(WorkerLostError("the worker died")), retryable(TaskTimeoutError("10 s"))
+    (True, False)
+    """
+    return not isinstance(error, CamberError) and _service_code(error).retryable
+
+
+def _service_code(error: ServiceError | PoolError) -> ServiceCode:
+    return error.code if isinstance(error, ServiceError) else _POOL_CODES[type(error)]

@@ -1,0 +1,18 @@
+"""The compute package stays free of HTTP: importing it loads no web framework."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+MODULES = ("service.compute", "service.compute.pool", "service.compute.channel",
+           "service.compute.worker", "service.compute.task")
+
+
+def test_no_http_library_is_imported() -> None:
+    script = (f"import sys; import {', '.join(MODULES)}; "
+              "print(sorted({name.split('.')[0] for name in sys.modules} "
+              "& {'fastapi', 'starlette', 'pydantic', 'uvicorn', 'httpx'}))")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True)
+    assert run.stdout.strip() == "[]"

@@ -1,0 +1,81 @@
+"""Problem documents and their codes: one list, in the contract and the answers."""
+
+from __future__ import annotations
+
+import pickle
+from http import HTTPStatus
+
+import pytest
+
+from core import CamberError, ContourError, ErrorCode, OptionError
+from service.api.schemas import Problem
+from service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
+from service.problems import (
+    CODES,
+    BodyTooLargeError,
+    ClientClosedError,
+    InvalidRequestError,
+    ServiceCode,
+    ServiceError,
+    TooManyItemsError,
+    TooManyPointsError,
+    problem,
+)
+
+FAILURES = [
+    ContourError("multiple_loops", "two loops"), OptionError("resolution too small"),
+    CamberError("unresolved", "no ridge"), ServiceError("a bug"),
+    InvalidRequestError([{"loc": ["body", "points"], "msg": "Field required",
+                          "type": "missing"}]),
+    TooManyPointsError("too many"), TooManyItemsError("too many"), BodyTooLargeError("big"),
+    ClientClosedError("gone"), OverloadedError("busy"), TaskTimeoutError("slow"),
+    WorkerLostError("died"),
+]
+
+
+def test_the_codes_are_the_cores_and_the_services() -> None:
+    assert set(CODES) == set(ErrorCode) | set(ServiceCode) - {ServiceCode.CLIENT_CLOSED}
+    assert len(CODES) == len(set(CODES))
+
+
+def test_the_contract_lists_every_code() -> None:
+    description = Problem.model_fields["code"].description or ""
+    assert description.endswith(": " + ", ".join(CODES) + ".")
+
+
+@pytest.mark.parametrize("error", FAILURES, ids=lambda error: type(error).__name__)
+def test_every_document_follows_the_contract(error: Exception) -> None:
+    document = problem(error)  # type: ignore[arg-type]
+    assert Problem.model_validate(document).model_dump(exclude_none=True) == document
+    assert document["type"] == f"urn:camberline:problem:{document['code']}"
+    assert document["detail"] == str(error)
+    if isinstance(error, CamberError):  # a section refused: the core's code
+        assert (document["status"], document["code"]) == (422, error.code)
+    else:
+        code = ServiceCode(document["code"])
+        assert (document["status"], document["title"]) == (code.status, code.title)
+
+
+def test_field_errors_are_listed() -> None:
+    (error,) = [e for e in FAILURES if isinstance(e, InvalidRequestError)]
+    assert problem(error)["errors"] == error.errors
+    assert problem(error)["detail"] == "the request does not match the schema (1 error(s))"
+
+
+def test_core_errors_keep_their_code_across_processes() -> None:
+    document = problem(pickle.loads(pickle.dumps(ContourError("multiple_loops", "two loops"))))
+    assert (document["code"], document["title"], document["detail"]) == (
+        "multiple_loops", "Invalid airfoil outline", "two loops")
+
+
+def test_service_errors_cross_processes() -> None:
+    error = pickle.loads(pickle.dumps(TooManyPointsError("200 points")))
+    assert problem(error) == problem(TooManyPointsError("200 points"))
+
+
+@pytest.mark.parametrize("status", [400, 404, 405])
+def test_framework_codes_are_their_status_phrases(status: int) -> None:
+    # The HTTP layer names the framework's errors after the phrase (api/errors.py).
+    phrase = HTTPStatus(status).phrase
+    code = ServiceCode(phrase.lower().replace(" ", "_"))
+    assert (code.status, code.title) == (status, phrase)
