@@ -8,7 +8,6 @@ from importlib.metadata import version
 
 from fastapi import FastAPI
 from fastapi.middleware.cors import CORSMiddleware
-from fastapi.routing import APIRoute
 
 from ..compute import ComputePool, worker
 from ..problems import ServiceCode
@@ -53,7 +52,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.metrics = metrics
     app.include_router(router)
-    demo.install_demo(app)
+    demo.install_demo(app, settings.max_resolution)
     install_handlers(app)
     install_openapi(app)
     # Added innermost first: metrics see every answer, CORS headers reach the 413s too.
@@ -62,8 +61,5 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins,
                            allow_methods=["GET", "POST"], allow_headers=["*"],
                            expose_headers=["Retry-After"])
-    paths = [route.path for route in (*router.routes, *demo.router.routes)
-             if isinstance(route, APIRoute)]
-    app.add_middleware(MetricsMiddleware, metrics=metrics,
-                       paths=[*paths, app.openapi_url, app.docs_url])
+    app.add_middleware(MetricsMiddleware, metrics=metrics, routes=app.routes)
     return app

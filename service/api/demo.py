@@ -1,37 +1,89 @@
-"""The browser demo at ``/``: a static page that posts to ``/v1/camber`` and draws the answer.
+"""The browser demo at ``/``: a page that posts to ``/v1/camber`` and draws the answer.
 
-The page and its script and style sheet ship in the package (``service/api/static``): no build
-step, and nothing loaded from elsewhere, which its Content-Security-Policy enforces. It is
-kept out of the OpenAPI document, which describes the API only.
+The page's choices (distance field, camber points, images) are rendered into it from the
+core's option vocabularies, so a method, convention or image kind added there appears here
+too. Its script and style sheet ship in the package (``service/api/static``): no build step,
+no inline script, and nothing loaded from elsewhere, which its Content-Security-Policy
+enforces. It is kept out of the OpenAPI document, which describes the API only.
 """
 
 from __future__ import annotations
 
+from enum import StrEnum
+from html import escape
 from pathlib import Path
+from string import Template
 
-from fastapi import APIRouter, FastAPI
-from fastapi.responses import FileResponse
+from fastapi import FastAPI
+from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 
-__all__ = ["STATIC", "install_demo", "router"]
+import core
+
+from .schemas import CamberOptions
+
+__all__ = ["STATIC", "install_demo", "render_page"]
 
 STATIC = Path(__file__).with_name("static")
+_PAGE = Path(__file__).with_name("demo.html")
 
 # Scripts, styles and images from this origin only (the images the API returns are data:
 # URLs): injected markup stays inert and a stray CDN link would fail loudly.
 _POLICY = ("default-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'; "
            "form-action 'self'; frame-ancestors 'none'")
 
-router = APIRouter(include_in_schema=False)
+# How the page names a choice; one without a label here shows its value.
+_LABELS: dict[type[StrEnum], dict[str, str]] = {
+    core.Method: {core.Method.FMM: "fast marching", core.Method.HEAT: "heat equation"},
+    core.Convention: {core.Convention.MEDIAL: "medial axis",
+                      core.Convention.CHORD_NORMAL: "chord-normal midpoints"},
+}
+_CAPTIONS: dict[core.ImageKind, str] = {
+    core.ImageKind.DISTANCE: "Distance field (viridis: 0 on the outline, yellow at the "
+                             "largest inscribed circle)",
+    core.ImageKind.GRADIENT: "Gradient magnitude of the distance field (the ridge shows dark)",
+    core.ImageKind.RIDGE: "Ridge cells with the outline, camber line and edges",
+}
+_ASKED = {core.ImageKind.DISTANCE}
+"""The images the page asks for unless unticked."""
+_INDENT = " " * 12
 
 
-@router.get("/")
-async def index() -> FileResponse:
-    """The demo page."""
-    return FileResponse(STATIC / "index.html", headers={"Content-Security-Policy": _POLICY})
+def render_page(max_resolution: int) -> str:
+    """The demo page, for a service whose resolution limit is ``max_resolution``.
+
+    Examples
+    --------
+    >>> '<option value="heat">heat equation</option>' in render_page(4096)
+    True
+    """
+    defaults = CamberOptions()
+    return Template(_PAGE.read_text()).substitute(
+        method=_options(core.Method, defaults.method),
+        convention=_options(core.Convention, defaults.convention),
+        resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
+                   "empty: chosen from its thickness",
+        images="\n".join(
+            f'{_INDENT}<label class="check"><input type="checkbox" name="image" '
+            f'value="{kind}" data-caption="{escape(_CAPTIONS.get(kind, kind))}"'
+            f'{" checked" if kind in _ASKED else ""}> {escape(kind)}</label>'
+            for kind in core.ImageKind),
+    )
 
 
-def install_demo(app: FastAPI) -> None:
+def _options(vocabulary: type[StrEnum], default: StrEnum) -> str:
+    return "\n".join(
+        f'{_INDENT}<option value="{member}"{" selected" if member == default else ""}>'
+        f"{escape(_LABELS[vocabulary].get(member, member))}</option>" for member in vocabulary)
+
+
+def install_demo(app: FastAPI, max_resolution: int) -> None:
     """Serve the page at ``/`` and its assets under ``/static``."""
-    app.include_router(router)
+    page = render_page(max_resolution)
+
+    async def index() -> HTMLResponse:
+        """The demo page."""
+        return HTMLResponse(page, headers={"Content-Security-Policy": _POLICY})
+
+    app.add_api_route("/", index, methods=["GET"], include_in_schema=False)
     app.mount("/static", StaticFiles(directory=STATIC), name="static")

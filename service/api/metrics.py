@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import re
 import time
-from collections.abc import Collection
+from collections.abc import Sequence
 
+from fastapi.routing import iter_route_contexts
 from prometheus_client import CollectorRegistry, Counter, Gauge, Histogram, generate_latest
+from starlette.routing import BaseRoute
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from ..compute import Restart
@@ -51,15 +54,32 @@ class Metrics:
 class MetricsMiddleware:
     """Count and time every HTTP request, labelled by route.
 
-    ``paths`` are the app's routes; any other path is labelled ``unmatched``, so that
-    scanners cannot blow up the label cardinality. The label comes from the request path
-    rather than from routing, so requests answered before routing (413) keep their route.
+    ``routes`` are the app's, read when the middleware is built, that is when the app starts
+    serving: every router included by then counts. A path none of them matches is labelled
+    ``unmatched``, so that scanners cannot blow up the label cardinality. The label comes
+    from the request path rather than from routing, so requests answered before routing
+    (413) keep their route.
     """
 
-    def __init__(self, app: ASGIApp, metrics: Metrics, paths: Collection[str]) -> None:
+    def __init__(self, app: ASGIApp, metrics: Metrics, routes: Sequence[BaseRoute]) -> None:
         self.app = app
         self.metrics = metrics
-        self.paths = frozenset(paths)
+        self._paths: set[str] = set()
+        # Paths with parameters, and mounted apps: labelled by their template or prefix.
+        self._patterns: list[tuple[re.Pattern[str], str]] = []
+        # FastAPI keeps an included router as one entry; its contexts are the routes in it.
+        for route in iter_route_contexts(routes):
+            if route.param_convertors:
+                self._patterns.append((route.path_regex, route.path))
+            else:
+                self._paths.add(route.path)
+
+    def route(self, path: str) -> str:
+        """The label of a request for ``path``."""
+        if path in self._paths:
+            return path
+        return next((label for pattern, label in self._patterns if pattern.match(path)),
+                    "unmatched")
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -77,7 +97,7 @@ class MetricsMiddleware:
         try:
             await self.app(scope, receive, record_status)
         finally:
-            route = scope["path"] if scope["path"] in self.paths else "unmatched"
+            route = self.route(scope["path"])
             self.metrics.requests.labels(scope["method"], route, str(status)).inc()
             self.metrics.latency.labels(scope["method"], route).observe(
                 time.perf_counter() - started

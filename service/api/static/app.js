@@ -136,15 +136,13 @@ function fillTable(answer) {
 }
 
 function showImages(images) {
-  const captions = {
-    distance: "Distance field (viridis: 0 on the outline, yellow at the largest inscribed circle)",
-    gradient: "Gradient magnitude of the distance field (the ridge shows dark)",
-    ridge: "Ridge cells with the outline, camber line and edges",
-  };
+  // Each kind's caption comes with its checkbox, which the service renders into the page.
+  const caption = (kind) =>
+    document.querySelector(`input[name=image][value="${kind}"]`)?.dataset.caption ?? kind;
   $("images").replaceChildren(...Object.entries(images).map(([kind, url]) => {
     const figure = document.createElement("figure");
-    figure.append(element("img", "", { id: `image-${kind}`, src: url, alt: captions[kind] }),
-                  element("figcaption", captions[kind]));
+    figure.append(element("img", "", { id: `image-${kind}`, src: url, alt: caption(kind) }),
+                  element("figcaption", caption(kind)));
     return figure;
   }));
 }

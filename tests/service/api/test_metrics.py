@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import httpx
 import pytest
+from fastapi import APIRouter
 
+from service.api.app import create_app
 from support.sections import naca_points
 
 from ..helpers import serve
@@ -42,3 +44,25 @@ async def test_each_app_has_its_own_registry() -> None:
         await first.get("/healthz")
         text = (await second.get("/metrics")).text
     assert 'route="/healthz"' not in text
+
+
+async def test_routes_are_read_from_the_app() -> None:
+    # A router included after the app was made, with a path parameter: labelled all the same.
+    app = create_app()
+    extra = APIRouter(prefix="/v2")
+
+    @extra.get("/items/{item}")
+    async def item(item: int) -> int:
+        return item
+
+    app.include_router(extra)
+    transport = httpx.ASGITransport(app=app)
+    async with httpx.AsyncClient(transport=transport, base_url="http://test") as client:
+        assert (await client.get("/v2/items/7")).json() == 7
+        await client.get("/static/style.css")
+        await client.get("/docs")
+        text = (await client.get("/metrics")).text
+    assert 'route="/v2/items/{item}",status="200"' in text
+    assert 'route="/static",status="200"' in text
+    assert 'route="/docs",status="200"' in text
+    assert "unmatched" not in text
