@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from collections.abc import Iterator
 from pathlib import Path
 from types import ModuleType
+from typing import get_args, get_type_hints
 
 import httpx
 import pytest
@@ -81,6 +83,18 @@ def test_503_is_retried_after_retry_after(client_module: ModuleType) -> None:
             pytest.raises(client_module.CamberServiceError) as caught:
         client_module.extract_camber(client, "x", retries=2)
     assert (caught.value.status, caught.value.code) == (503, "overloaded")
+
+
+def test_typed_answer_is_the_contracts(client_module: ModuleType) -> None:
+    # The keys the example reads by hand are the contract's, and so are its choices.
+    schemas = json.loads((ROOT / "openapi" / "openapi.json").read_text())["components"][
+        "schemas"]
+    answer = client_module.CamberAnswer.__annotations__
+    assert set(answer) <= set(schemas["CamberResponse"]["properties"])
+    assert set(client_module.Extremum.__annotations__) == set(
+        schemas["Extremum"]["properties"])
+    hints = get_type_hints(client_module.CamberAnswer, globalns=vars(client_module))
+    assert list(get_args(hints["convention"])) == list(core.Convention)
 
 
 def test_readme_quotes_the_example() -> None:

@@ -1,9 +1,11 @@
-"""Problem documents and their codes: one list, in the contract and the answers."""
+"""Problem documents and their codes: one list, in the contract, the README and the answers."""
 
 from __future__ import annotations
 
 import pickle
+import re
 from http import HTTPStatus
+from pathlib import Path
 
 import pytest
 
@@ -22,6 +24,8 @@ from service.problems import (
     problem,
 )
 
+README = Path(__file__).resolve().parents[2] / "README.md"
+
 FAILURES = [
     ContourError("multiple_loops", "two loops"), OptionError("resolution too small"),
     CamberError("unresolved", "no ridge"), ServiceError("a bug"),
@@ -33,9 +37,21 @@ FAILURES = [
 ]
 
 
+def readme_codes() -> list[tuple[str, int]]:
+    """Code and status of each row of the README's table of problem codes, in its order."""
+    section = README.read_text().split("### Problem codes", 1)[1].split("\n#", 1)[0]
+    return [(code, int(status)) for code, status in
+            re.findall(r"^\| `(\w+)` \| (\d+) \|", section, flags=re.MULTILINE)]
+
+
 def test_the_codes_are_the_cores_and_the_services() -> None:
     assert set(CODES) == set(ErrorCode) | set(ServiceCode) - {ServiceCode.CLIENT_CLOSED}
     assert len(CODES) == len(set(CODES))
+
+
+def test_the_readme_lists_every_code() -> None:
+    assert readme_codes() == [(code, 422 if code in ErrorCode else ServiceCode(code).status)
+                              for code in CODES]
 
 
 def test_the_contract_lists_every_code() -> None:
