@@ -1,0 +1,328 @@
+"""Request and response models: the service's public contract (see ``openapi/openapi.json``).
+
+Numbers are strict: strings are not coerced, and NaN or infinities (which Python's JSON parser
+accepts as ``NaN``/``Infinity`` literals or as overflowing exponents) are rejected. The choices
+are the core's vocabularies (``core.Method``, ...). The answers are built by
+:mod:`service.answer` and :mod:`service.problems`, not by these models, which describe them
+strictly: a key served but not declared here fails the tests.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from enum import StrEnum
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    PlainValidator,
+    StrictBool,
+    ValidationError,
+    model_validator,
+)
+
+import core
+
+from ..compute.task import Options, Section
+from ..problems import CODES
+from .settings import Settings
+
+__all__ = [
+    "BatchItemResult",
+    "BatchRequest",
+    "BatchResponse",
+    "CamberOptions",
+    "CamberRequest",
+    "CamberResponse",
+    "Extremum",
+    "FieldError",
+    "Problem",
+    "Stations",
+    "Status",
+    "ThicknessDistribution",
+    "field_errors",
+]
+
+
+def _choice(kind: type[StrEnum]) -> Any:
+    """A field taking the values of ``kind`` and giving its members.
+
+    A ``Literal`` of the values rather than the enum itself: the contract then lists them
+    inline, as an enum of strings, and a wrong value is a ``literal_error`` naming them.
+    """
+    return Annotated[Literal[tuple(member.value for member in kind)], AfterValidator(kind)]
+
+
+Method = _choice(core.Method)
+Convention = _choice(core.Convention)
+ImageKind = _choice(core.ImageKind)
+InputKind = _choice(core.InputKind)
+
+Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+Point = tuple[Coordinate, Coordinate]
+ChordFraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1.0)]
+XY = tuple[float, float]
+
+# A coarse NACA 0012 for the documented examples.
+_NACA0012 = [
+    [1.0, 0.0013], [0.5, 0.0529], [0.25, 0.0595], [0.1, 0.0468], [0.025, 0.0257], [0.0, 0.0],
+    [0.025, -0.0257], [0.1, -0.0468], [0.25, -0.0595], [0.5, -0.0529], [1.0, -0.0013],
+]
+_NACA0012_DAT = "NACA 0012\n" + "".join(f"{x:.4f} {y:.4f}\n" for x, y in _NACA0012)
+
+
+class _Answer(BaseModel):
+    """A part of an answer: every key the service sends is declared, and only those."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class FieldError(_Answer):
+    """One schema violation; the offending value is deliberately not echoed."""
+
+    loc: list[str | int] = Field(description="Path to the offending field.",
+                                 examples=[["body", "points", 3, 0]])
+    msg: str = Field(description="What is wrong.", examples=["Input should be a finite number"])
+    type: str = Field(description="Pydantic error type.", examples=["finite_number"])
+
+
+def _repeats_allowed(schema: dict[str, Any]) -> None:
+    """Drop the ``uniqueItems`` that pydantic gives a set: repeats are merged, not refused."""
+    schema.pop("uniqueItems")
+
+
+def field_errors(errors: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Pydantic error dicts as :class:`FieldError` documents without the client's data: no
+    ``input``, no ``ctx``, and an unknown field reported at the object that holds it, without
+    its name."""
+    return [{"loc": _known_path(e), "msg": e["msg"], "type": e["type"]} for e in errors]
+
+
+def _known_path(error: Mapping[str, Any]) -> list[str | int]:
+    # Every other loc is made of the schema's own names and of indices; an unknown key is
+    # whatever the client wrote (markup, secrets, megabytes).
+    loc = list(error["loc"])
+    return loc[:-1] if error["type"] == "extra_forbidden" else loc
+
+
+class Problem(_Answer):
+    """An error, as RFC 9457 ``application/problem+json``, with a stable ``code``."""
+
+    type: str = Field(description="URI identifying the problem type.",
+                      examples=["urn:camberline:problem:self_intersecting"])
+    title: str = Field(description="Short summary of the problem type.",
+                       examples=["Invalid airfoil geometry"])
+    status: int = Field(description="HTTP status code.", examples=[422])
+    detail: str = Field(description="Explanation of this occurrence.",
+                        examples=["the outline crosses itself"])
+    code: str = Field(
+        description=f"Stable machine-readable code: {', '.join(CODES)}.",
+        examples=["self_intersecting"],
+    )
+    errors: list[FieldError] | None = Field(
+        None, description="Schema violations, for code invalid_request only."
+    )
+
+
+class CamberOptions(BaseModel):
+    """How to extract the camber line."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    method: Method = Field(
+        core.Method.FMM,
+        description="Distance field solver: fast marching (fmm) or heat equation (heat).",
+    )
+    resolution: Annotated[int, Field(strict=True)] | None = Field(
+        None,
+        description="Grid cells along the section's oriented box, from "
+        f"{core.RESOLUTION_RANGE.lo} to the service's limit "
+        f"({Settings.model_fields['max_resolution'].default} by default); null chooses from "
+        "the section's thickness (at least 128).",
+        examples=[None, 512],
+    )
+    plain: StrictBool = Field(
+        False,
+        description="The paper's plain recipe: ridge cell centres as the camber line, without "
+        "sub-cell refinement or extension to the edges.",
+    )
+    convention: Convention = Field(
+        core.Convention.MEDIAL,
+        description="medial: points equidistant from both sides, thickness twice the inscribed "
+        "radius (the American definition). chord-normal: the midpoint of the outline's cut "
+        "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
+        "plain.",
+    )
+    images: set[ImageKind] = Field(
+        default_factory=set,
+        description="Diagnostic PNG images to return as data URLs: the distance field, its "
+        "gradient magnitude, the ridge with the camber line. A repeated kind counts once.",
+        examples=[["ridge"]],
+        json_schema_extra=_repeats_allowed,
+    )
+    stations: list[ChordFraction] | None = Field(
+        None,
+        max_length=1000,
+        description="Chord fractions in [0, 1] at which to also report camber and thickness.",
+        examples=[[0.25, 0.5, 0.75]],
+    )
+    contour: StrictBool = Field(
+        False,
+        description="Also return the outline as it was used: ordered (a point cloud's order "
+        "recovered), duplicates dropped, input coordinates; for drawing the answer.",
+    )
+
+    def to_options(self) -> Options:
+        """The compute task's options: the same fields, validated."""
+        return Options(**dict(self))
+
+
+class CamberRequest(BaseModel):
+    """One airfoil section: exactly one of ``points`` and ``dat``, and options."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            # The "exactly one" rule of _one_source, in the contract: a null counts as absent.
+            "oneOf": [{"required": ["points"], "properties": {"points": {"type": "array"}}},
+                      {"required": ["dat"], "properties": {"dat": {"type": "string"}}}],
+            "examples": [
+                {"dat": _NACA0012_DAT, "options": {"stations": [0.25, 0.5]}},
+                {"points": _NACA0012, "options": {"method": "heat", "images": ["ridge"]}},
+            ],
+        },
+    )
+
+    points: list[Point] | None = Field(
+        None,
+        description="Outline coordinates [[x, y], ...] in any units: an ordered outline (either "
+        "direction, any start, closed or open trailing edge) or an unordered point cloud.",
+    )
+    dat: str | None = Field(None, description="Text of a Selig or Lednicer .dat file.")
+    options: CamberOptions = Field(default_factory=CamberOptions)
+
+    @model_validator(mode="after")
+    def _one_source(self) -> CamberRequest:
+        if (self.points is None) == (self.dat is None):
+            raise ValueError("give exactly one of 'points' and 'dat'")
+        return self
+
+    def to_section(self) -> Section:
+        """The compute task's input."""
+        return Section(points=self.points, dat=self.dat, options=self.options.to_options())
+
+
+class Extremum(_Answer):
+    """A largest value along the chord and where it occurs."""
+
+    value: float = Field(description="Fraction of the chord.")
+    at: float = Field(description="Chord fraction where it occurs.")
+
+
+class ThicknessDistribution(_Answer):
+    """Local thickness at each camber point (parallel arrays, leading to trailing edge)."""
+
+    chord_fraction: list[float] = Field(description="Position of each camber point on the chord.")
+    thickness: list[float] = Field(
+        description="Twice the inscribed circle's radius there, fraction of chord."
+    )
+
+
+class Stations(_Answer):
+    """Camber and thickness interpolated at the requested chord fractions (parallel arrays).
+
+    A station outside the span of the camber line (possible with ``plain``) is null.
+    """
+
+    chord_fraction: list[float] = Field(description="The requested chord fractions.")
+    point: list[XY | None] = Field(description="Camber line point there, input coordinates.")
+    camber: list[float | None] = Field(
+        description="Camber line height above the chord, signed like max_camber, fraction of "
+        "chord."
+    )
+    thickness: list[float | None] = Field(description="Local thickness, fraction of chord.")
+
+
+class CamberResponse(_Answer):
+    """The mean camber line and section parameters of one airfoil."""
+
+    camber: list[XY] = Field(
+        description="Camber line points [[x, y], ...], leading to trailing edge, input units."
+    )
+    leading_edge: XY = Field(description="Input coordinates.")
+    trailing_edge: XY = Field(description="Input coordinates.")
+    chord: float = Field(description="Leading to trailing edge distance, input units.")
+    angle_deg: float = Field(description="Chord direction, leading to trailing edge, against +x.")
+    max_camber: Extremum = Field(
+        description="Largest distance of the camber line from the chord, positive on the left "
+        "of the leading -> trailing edge direction."
+    )
+    max_thickness: Extremum = Field(description="Largest thickness.")
+    thickness: ThicknessDistribution
+    le_radius: float = Field(description="Leading edge radius, fraction of chord.")
+    te_thickness: float = Field(description="Trailing edge thickness, fraction of chord.")
+    input_kind: InputKind = Field(
+        description="How the points were read: an ordered outline or an unordered cloud."
+    )
+    points_used: int = Field(description="Distinct outline points used.")
+    method: Method
+    resolution: int = Field(description="Grid cells along the oriented box actually used.")
+    plain: bool
+    convention: Convention
+    stations: Stations | None = Field(None, description="Present when stations were asked.")
+    images: dict[ImageKind, str] | None = Field(
+        None, description="data:image/png;base64 URLs, when images were asked."
+    )
+    contour: list[XY] | None = Field(
+        None, description="The outline used [[x, y], ...], counter-clockwise, closing point not "
+        "repeated, input units; when asked."
+    )
+    timings_ms: dict[str, float] = Field(
+        description="Wall time per stage in the worker: parse (dat input), contour, frame, "
+        "grid, distance, ridge, chain, edges, refine, parameters, images."
+    )
+
+
+def _item_or_errors(value: Any) -> CamberRequest | list[dict[str, Any]]:
+    # Each batch item is validated on its own so that one malformed item is reported in its
+    # place instead of rejecting the whole batch.
+    try:
+        return CamberRequest.model_validate(value)
+    except ValidationError as error:
+        return field_errors(error.errors())
+
+
+class BatchRequest(BaseModel):
+    """Several sections, computed independently."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    items: list[
+        Annotated[
+            CamberRequest | list[dict[str, Any]],
+            PlainValidator(_item_or_errors, json_schema_input_type=CamberRequest),
+        ]
+    ] = Field(min_length=1, description="Requests, at most the service's batch limit (100 by "
+              "default).")
+
+
+class BatchItemResult(_Answer):
+    """Outcome of one batch item: exactly one of ``result`` and ``error`` is set."""
+
+    result: CamberResponse | None = None
+    error: Problem | None = None
+
+
+class BatchResponse(_Answer):
+    """One outcome per request item, in the same order."""
+
+    items: list[BatchItemResult]
+
+
+class Status(_Answer):
+    """Liveness or readiness."""
+
+    status: Literal["ok", "ready"]

@@ -1,0 +1,173 @@
+"""``camber batch``: every ``.dat`` file of a folder to one JSON line, on the service's pool.
+
+A line is ``{"file": name, "result": answer}``, the answer being that of ``POST /v1/camber``,
+or ``{"file": name, "error": problem}``, the problem document the service would send: the
+same lines whether the files are computed here or (``--url``) by a service. The output file
+is appended to and the files already in it are skipped, so an interrupted run resumes where
+it stopped; a shard ``i/n`` takes the files whose index in name order is ``i`` modulo ``n``,
+so that the pods of an Indexed Job split a folder without talking to each other.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import sys
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from types import TracebackType
+from typing import Any, NamedTuple
+
+import orjson
+from tqdm import tqdm
+
+from ..compute import ComputePool, worker
+from ..compute.task import NO_LIMITS, Options, Section, compute_json
+from ..problems import FAILURES, ServiceError, problem
+
+__all__ = [
+    "Outcome", "ResultFile", "compute_locally", "dat_files", "error_line", "parse_shard",
+    "result_line", "resume",
+]
+
+
+class Outcome(NamedTuple):
+    """One file's JSON line and whether it holds a result (else an error)."""
+
+    ok: bool
+    line: bytes
+
+
+def result_line(name: str, answer: bytes) -> Outcome:
+    """The line of file ``name`` answered with ``answer``, the JSON of ``POST /v1/camber``'s
+    answer, spliced in as it is.
+
+    Examples
+    --------
+    >>> result_line("a.dat", b'{"chord":1.0}').line
+    b'{"file":"a.dat","result":{"chord":1.0}}'
+    """
+    return Outcome(True, b'{"file":' + orjson.dumps(name) + b',"result":' + answer + b"}")
+
+
+def error_line(name: str, document: dict[str, Any]) -> Outcome:
+    """The line of file ``name`` refused with the problem ``document``.
+
+    Examples
+    --------
+    >>> error_line("a.dat", {"code": "parse_error"}).line
+    b'{"file":"a.dat","error":{"code":"parse_error"}}'
+    """
+    return Outcome(False, orjson.dumps({"file": name, "error": document}))
+
+
+def parse_shard(text: str) -> tuple[int, int]:
+    """``"i/n"`` as ``(i, n)``.
+
+    Raises
+    ------
+    ValueError
+        Not two integers with ``0 <= i < n``.
+
+    Examples
+    --------
+    >>> parse_shard("1/4")
+    (1, 4)
+    """
+    index, _, count = text.partition("/")
+    if not (index.isdigit() and count.isdigit() and int(index) < int(count)):
+        raise ValueError(f"a shard is i/n with 0 <= i < n, not {text!r}")
+    return int(index), int(count)
+
+
+def dat_files(folder: Path, shard: tuple[int, int] = (0, 1)) -> list[Path]:
+    """The ``.dat`` files of ``folder`` (any case of the suffix) in this shard, in name order."""
+    files = sorted((path for path in folder.iterdir()
+                    if path.suffix.lower() == ".dat" and path.is_file()), key=lambda p: p.name)
+    index, count = shard
+    return files[index::count]
+
+
+def resume(out: Path) -> set[str]:
+    """Names of the files already recorded in ``out``, ready to be appended to.
+
+    A last line without its newline was torn by an interrupted run: it is cut off, and its
+    file is done again.
+    """
+    if not out.exists():
+        return set()
+    data = out.read_bytes()
+    complete = data.rfind(b"\n") + 1
+    if complete < len(data):
+        with out.open("r+b") as file:
+            file.truncate(complete)
+    return {orjson.loads(line)["file"] for line in data[:complete].splitlines() if line.strip()}
+
+
+async def compute_locally(files: Sequence[Path], options: Options, workers: int,
+                          record: Callable[[Outcome], None]) -> float:
+    """Compute ``files`` on a pool of ``workers`` processes set up as the service's, and
+    ``record`` each outcome as it comes (in completion order).
+
+    Returns
+    -------
+    float
+        Seconds spent starting the workers (their fork server imports the core).
+    """
+    if not files:
+        return 0.0
+    # A second task waits behind each running one: a worker coming free is handed the next
+    # file at once, not when its lane has recorded the last one.
+    started = time.perf_counter()
+    async with ComputePool(workers, capacity=2 * workers, initializer=worker.initialize,
+                           preload=worker.PRELOAD) as pool:
+        startup_s = time.perf_counter() - started
+        queue = iter(files)  # shared: each lane takes the next file
+
+        async def lane() -> None:
+            for path in queue:
+                record(await _outcome(pool, path, options))
+
+        async with pool.reserve(pool.capacity) as lanes, asyncio.TaskGroup() as group:
+            for _ in range(lanes):
+                group.create_task(lane())
+    return startup_s
+
+
+async def _outcome(pool: ComputePool, path: Path, options: Options) -> Outcome:
+    try:
+        # Read as the upload endpoint does: undecodable bytes only occur in text lines.
+        text = path.read_bytes().decode("utf-8", errors="replace")
+        answer = await pool.call(compute_json, Section(dat=text, options=options), NO_LIMITS)
+    except FAILURES as error:
+        return error_line(path.name, problem(error))
+    except Exception as error:  # one unreadable file or bug must not stop the whole batch
+        return error_line(path.name, problem(ServiceError(f"{type(error).__name__}: {error}")))
+    return result_line(path.name, answer)
+
+
+class ResultFile:
+    """The output JSON Lines file, appended to line by line, with counts and a progress bar
+    on stderr."""
+
+    def __init__(self, path: Path, total: int) -> None:
+        self.results = self.errors = 0
+        self._file = path.open("ab")
+        self._bar = tqdm(total=total, unit="file", file=sys.stderr)
+
+    def write(self, outcome: Outcome) -> None:
+        """Append one file's line."""
+        self._file.write(outcome.line + b"\n")
+        if outcome.ok:
+            self.results += 1
+        else:
+            self.errors += 1
+        self._bar.update()
+
+    def __enter__(self) -> ResultFile:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
+                 trace: TracebackType | None) -> None:
+        self._bar.close()
+        self._file.close()

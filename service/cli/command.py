@@ -1,0 +1,202 @@
+"""``camber``: the camber line of a .dat file, or of a folder of them, from the command line.
+
+``camber FILE.dat`` prints the section parameters (``--json``: the full answer of
+``POST /v1/camber``; ``--png``: a picture); ``camber batch DIR --out results.jsonl`` writes one
+JSON line per file, on the compute pool of the service or (``--url``) through a running one.
+Neither needs FastAPI or pydantic.
+"""
+
+from __future__ import annotations
+
+from ..compute.threads import pin_threads
+
+# Before numpy loads (below), as in a worker: one file is computed in this process, and
+# OpenBLAS sizes its thread pool when it is loaded.
+pin_threads()
+
+import argparse  # noqa: E402
+import asyncio  # noqa: E402
+import io  # noqa: E402
+import os  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Mapping, Sequence  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import orjson  # noqa: E402
+from PIL import Image  # noqa: E402
+
+import core  # noqa: E402
+
+from ..answer import camber_answer  # noqa: E402
+from ..compute.task import NO_LIMITS, Options, Section, extract  # noqa: E402
+from . import batch  # noqa: E402
+
+__all__ = ["PICTURE", "main", "picture", "table"]
+
+PICTURE = (core.ImageKind.DISTANCE, core.ImageKind.RIDGE)
+"""The images stacked into ``--png``: the distance field, then the outline and camber line
+over the ridge."""
+
+_DEFAULTS = Options()
+
+
+def _add_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("extraction options (as in POST /v1/camber)")
+    group.add_argument("--method", choices=list(core.Method), default=_DEFAULTS.method,
+                       help="distance field by fast marching or the heat equation "
+                       f"(default {_DEFAULTS.method})")
+    group.add_argument("--resolution", type=int,
+                       help=f"grid cells along the section, {core.RESOLUTION_RANGE.lo} to "
+                       f"{core.RESOLUTION_RANGE.hi} (default: from its thickness)")
+    group.add_argument("--plain", action="store_true", help="the paper's plain recipe")
+    group.add_argument("--convention", choices=list(core.Convention),
+                       default=_DEFAULTS.convention,
+                       help="camber points equidistant from both sides, or midway across "
+                       f"each chord normal (default {_DEFAULTS.convention})")
+
+
+def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) -> Options:
+    return Options(method=core.Method(args.method), resolution=args.resolution,
+                   plain=args.plain, convention=core.Convention(args.convention),
+                   images=frozenset(images))
+
+
+def table(name: str, result: core.CamberResult) -> str:
+    """The section parameters of ``result`` as aligned text lines.
+
+    Examples
+    --------
+    >>> print(table("naca4412", core.extract_camber(core.naca("4412"))).splitlines()[4])
+      max thickness  0.1200 at 0.301
+    """
+    rows = [
+        ("chord", f"{result.chord:.6g}"),
+        ("angle", f"{result.angle_deg:.2f} deg"),
+        ("max camber", f"{result.max_camber:.4f} at {result.max_camber_at:.3f}"),
+        ("max thickness", f"{result.max_thickness:.4f} at {result.max_thickness_at:.3f}"),
+        ("LE radius", f"{result.le_radius:.4f}"),
+        ("TE thickness", f"{result.te_thickness:.4f}"),
+        ("input", f"{result.input_kind}, {result.points_used} points"),
+    ]
+    title = (f"{name}: {result.method}, {result.convention}, {result.resolution} cells"
+             + (", plain" if result.plain else "") + " (lengths: fractions of the chord)")
+    width = max(len(label) for label, _ in rows)
+    return "\n".join([title, *(f"  {label:<{width}}  {value}" for label, value in rows)])
+
+
+def picture(images: Mapping[core.ImageKind, bytes]) -> bytes:
+    """The :data:`PICTURE` images, stacked on white, as one PNG."""
+    pictures = [Image.open(io.BytesIO(images[kind])).convert("RGBA") for kind in PICTURE]
+    gap = 8
+    canvas = Image.new("RGBA", (max(image.width for image in pictures),
+                                sum(image.height for image in pictures)
+                                + gap * (len(pictures) - 1)), "white")
+    top = 0
+    for image in pictures:
+        canvas.alpha_composite(image, (0, top))  # transparent outside the section: white
+        top += image.height + gap
+    buffer = io.BytesIO()
+    canvas.convert("RGB").save(buffer, format="PNG", optimize=True)
+    return buffer.getvalue()
+
+
+def _one(argv: Sequence[str]) -> int:
+    parser = argparse.ArgumentParser(
+        prog="camber", description="Mean camber line and section parameters of a .dat file.",
+        epilog="A folder of files: camber batch DIR --out results.jsonl (see camber batch -h).",
+    )
+    parser.add_argument("file", type=Path, help="a Selig or Lednicer .dat file")
+    parser.add_argument("--json", action="store_true",
+                        help="print the full answer, as POST /v1/camber gives it")
+    parser.add_argument("--png", type=Path, metavar="OUT.png",
+                        help="write a picture of the distance field, outline and camber line")
+    _add_options(parser)
+    args = parser.parse_args(argv)
+    try:
+        text = args.file.read_bytes().decode("utf-8", errors="replace")
+    except OSError as error:
+        parser.error(f"cannot read {args.file}: {error.strerror}")
+    section = Section(dat=text, options=_options(args, PICTURE if args.png else ()))
+    try:
+        extraction = extract(section, NO_LIMITS)
+    except core.CamberError as error:
+        print(f"camber: {args.file}: {error.code}: {error.message}", file=sys.stderr)
+        return 1
+    if args.png:
+        assert extraction.images is not None
+        args.png.write_bytes(picture(extraction.images))
+    print(orjson.dumps(camber_answer(extraction), option=orjson.OPT_INDENT_2).decode()
+          if args.json else table(args.file.name, extraction.result))
+    return 0
+
+
+def _batch(argv: Sequence[str]) -> int:
+    parser = argparse.ArgumentParser(
+        prog="camber batch",
+        description="One JSON line per .dat file of a folder, appended to --out; files "
+        "already in it are skipped, so a run that stopped resumes.",
+    )
+    parser.add_argument("folder", type=Path, help="folder of .dat files")
+    parser.add_argument("--out", type=Path, required=True, help="JSON Lines file to append to")
+    parser.add_argument("--shard", type=batch.parse_shard, default=(0, 1), metavar="I/N",
+                        help="only the files whose index in name order is I modulo N")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="local processes (default: one per CPU)")
+    parser.add_argument("--url", help="send the files to the service at this URL instead")
+    parser.add_argument("--concurrency", type=int, default=8,
+                        help="requests in flight with --url (default 8)")
+    parser.add_argument("--retries", type=int, default=5,
+                        help="tries again per file after a 503 or no connection (default 5)")
+    _add_options(parser)
+    args = parser.parse_args(argv)
+    if not args.folder.is_dir():
+        parser.error(f"{args.folder} is not a folder")
+    if min(args.workers, args.concurrency) < 1 or args.retries < 0:
+        parser.error("--workers and --concurrency must be at least 1, --retries at least 0")
+
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    shard = batch.dat_files(args.folder, args.shard)
+    done = batch.resume(args.out)
+    files = [path for path in shard if path.name not in done]
+    options = _options(args)
+    started, startup_s = time.perf_counter(), 0.0
+    with batch.ResultFile(args.out, len(files)) as sink:
+        if args.url:
+            # Imported here: a local run has no use for the HTTP client.
+            import httpx
+
+            from .fanout import fan_out
+
+            try:
+                asyncio.run(fan_out(files, options, args.url, concurrency=args.concurrency,
+                                    retries=args.retries, record=sink.write))
+            except httpx.TransportError as error:
+                print(f"camber: cannot reach {args.url}: {error!r}", file=sys.stderr)
+                return 1
+        else:
+            startup_s = asyncio.run(
+                batch.compute_locally(files, options, args.workers, sink.write))
+    elapsed = time.perf_counter() - started
+    print(f"{len(shard)} files: {sink.results} results, {sink.errors} errors, "
+          f"{len(shard) - len(files)} already in {args.out}; {len(files)} done in "
+          f"{elapsed:.2f} s ({_rate(len(files), elapsed)} files/s"
+          + (f"; {_rate(len(files), elapsed - startup_s)} files/s after {startup_s:.2f} s "
+             f"starting {args.workers} workers)" if startup_s else ")"))
+    return 0
+
+
+def _rate(count: int, seconds: float) -> str:
+    return f"{count / seconds if seconds > 0 else 0:.0f}"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``camber`` with ``argv`` (default: the command line); returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        return _batch(argv[1:]) if argv[:1] == ["batch"] else _one(argv)
+    except BrokenPipeError:
+        # Whoever read the output left early (``camber f.dat --json | head``): no traceback.
+        # stdout goes to devnull so that the interpreter's last flush stays quiet too.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1

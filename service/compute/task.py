@@ -1,0 +1,135 @@
+"""The compute task: one section in, its answer out; what a worker runs, and ``camber FILE``
+in its own process.
+
+Pipeline refusals propagate as the core's :class:`~core.CamberError` and the service's limits
+as :class:`~service.problems.ServiceError`, both of which pickle across the process boundary;
+anything else is a bug.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Collection, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import orjson
+
+import core
+from core import Convention, ImageKind, Method, OptionError
+
+from ..answer import Extraction, camber_answer
+from ..problems import TooManyPointsError
+
+__all__ = ["NO_LIMITS", "Limits", "Options", "Section", "compute", "compute_json", "extract"]
+
+
+@dataclass(frozen=True)
+class Options:
+    """How to extract the camber line: the ``options`` of ``POST /v1/camber``, already
+    validated (the contract's ``CamberOptions`` documents each; a test keeps the two alike).
+
+    Examples
+    --------
+    >>> Options(method=Method.HEAT).convention
+    <Convention.MEDIAL: 'medial'>
+    """
+
+    method: Method = Method.FMM
+    resolution: int | None = None
+    plain: bool = False
+    convention: Convention = Convention.MEDIAL
+    images: Collection[ImageKind] = frozenset()
+    stations: Sequence[float] | None = None
+    contour: bool = False
+
+
+@dataclass(frozen=True)
+class Section:
+    """One section to compute: its outline, as coordinates or as the text of a ``.dat``
+    file, and the options."""
+
+    points: Sequence[Sequence[float]] | None = None
+    dat: str | None = None
+    options: Options = field(default_factory=Options)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The service's limits that can only be checked once the input is parsed."""
+
+    max_points: int
+    max_resolution: int
+
+
+NO_LIMITS = Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
+"""A local run has no service limits: only the core's own option ranges apply."""
+
+
+def extract(section: Section, limits: Limits) -> Extraction:
+    """Extract the camber line of ``section``, with what its options ask for besides.
+
+    Raises
+    ------
+    CamberError
+        The core's refusals, and ``invalid_option`` for a resolution above the limit.
+    TooManyPointsError
+        More distinct points than the limit.
+
+    Examples
+    --------
+    >>> text = "NACA 0012\\n" + "\\n".join(f"{x} {y}" for x, y in core.naca("0012"))
+    >>> found = extract(Section(dat=text, options=Options(stations=[0.3])), NO_LIMITS)
+    >>> round(float(found.stations.thickness[0]), 2), sorted(found.timings_ms)[-2:]
+    (0.12, ['refine', 'ridge'])
+    """
+    options = section.options
+    if options.resolution is not None and options.resolution > limits.max_resolution:
+        raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
+    timings: dict[str, float] = {}
+    started = time.perf_counter()
+    if section.dat is not None:
+        points = core.read_dat(section.dat)
+        timings["parse"] = _ms_since(started)
+    else:
+        points = np.asarray(section.points, dtype=float).reshape(-1, 2)
+    if len(points) > limits.max_points:
+        raise TooManyPointsError(
+            f"{len(points)} points; this service accepts at most {limits.max_points}")
+
+    result = core.extract_camber(points, method=options.method, resolution=options.resolution,
+                                 plain=options.plain, convention=options.convention)
+    stations = (None if options.stations is None
+                else core.sample_stations(result, options.stations))
+    images = None
+    if options.images:
+        started = time.perf_counter()
+        images = core.render_images(result, sorted(options.images))
+        timings["images"] = _ms_since(started)
+    return Extraction(result, {**result.timings_ms, **timings}, stations=stations,
+                      images=images, contour=options.contour)
+
+
+def compute(section: Section, limits: Limits) -> dict[str, Any]:
+    """:func:`extract`'s answer, as ``POST /v1/camber`` gives it.
+
+    Examples
+    --------
+    >>> answer = compute(Section(points=core.naca("4412").tolist()), NO_LIMITS)
+    >>> round(answer["max_camber"]["value"], 3), answer["stations"]
+    (0.04, None)
+    """
+    return camber_answer(extract(section, limits))
+
+
+def compute_json(section: Section, limits: Limits) -> bytes:
+    """:func:`compute`, serialised here: the answer crosses the process boundary as JSON
+    bytes the server sends unchanged, so the one server process neither re-validates nor
+    re-encodes it, and workers, not the event loop, pay for the encoding."""
+    return orjson.dumps(compute(section, limits))
+
+
+def _ms_since(started: float) -> float:
+    return 1e3 * (time.perf_counter() - started)
