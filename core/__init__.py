@@ -17,6 +17,7 @@ from .grid import Grid
 from .images import RIDGE_LEGEND, render_images
 from .naca import naca, naca_surfaces
 from .options import (
+    AUTO_RESOLUTION,
     DEFAULT_N_POINTS,
     N_POINTS_RANGE,
     RESOLUTION_RANGE,
@@ -33,6 +34,7 @@ from .stations import Stations, sample_stations
 from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
 
 __all__ = [
+    "AUTO_RESOLUTION",
     "DEFAULT_N_POINTS",
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",

@@ -141,7 +141,7 @@ class CamberOptions(BaseModel):
         description="Grid cells along the section's oriented box, from "
         f"{core.RESOLUTION_RANGE.lo} to the service's limit "
         f"({Settings.model_fields['max_resolution'].default} by default); null chooses from "
-        "the section's thickness (at least 128).",
+        f"the section's thickness (at least {core.AUTO_RESOLUTION.lo}).",
         examples=[None, 512],
     )
     plain: StrictBool = Field(
