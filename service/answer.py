@@ -39,6 +39,8 @@ class Extraction:
         The PNG images asked for, if any were.
     contour : bool
         Whether the answer carries the outline used.
+    blade : core.BladeParameters or None
+        The blade parameters, if they were asked for.
     """
 
     result: core.CamberResult
@@ -46,6 +48,7 @@ class Extraction:
     stations: core.Stations | None = None
     images: Mapping[core.ImageKind, bytes] | None = None
     contour: bool = False
+    blade: core.BladeParameters | None = None
 
 
 def camber_answer(extraction: Extraction) -> dict[str, Any]:
@@ -57,6 +60,10 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
     >>> answer = camber_answer(Extraction(result, result.timings_ms))
     >>> answer["max_camber"]["value"] == result.max_camber, answer["contour"]
     (True, None)
+    >>> blade = core.blade_parameters(result, pitch=0.8)
+    >>> answer = camber_answer(Extraction(result, result.timings_ms, blade=blade))
+    >>> answer["blade"]["te_circle"], round(answer["blade"]["solidity"], 2)
+    (None, 1.25)
     """
     result = extraction.result
     return {
@@ -82,6 +89,7 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
             kind.value: PNG_DATA_URL + base64.b64encode(png).decode("ascii")
             for kind, png in extraction.images.items()},
         "contour": result.contour.tolist() if extraction.contour else None,
+        "blade": None if extraction.blade is None else _blade(extraction.blade),
         "timings_ms": dict(extraction.timings_ms),
     }
 
@@ -94,6 +102,40 @@ def _stations(found: core.Stations) -> dict[str, list[Any]]:
         "camber": _nullable(found.height),
         "thickness": _nullable(found.thickness),
     }
+
+
+def _blade(blade: core.BladeParameters) -> dict[str, Any]:
+    # The field names of core.BladeParameters, one for one.
+    return {
+        "inlet_angle_deg": blade.inlet_angle_deg,
+        "outlet_angle_deg": blade.outlet_angle_deg,
+        "camber_angle_deg": blade.camber_angle_deg,
+        "stagger_deg": blade.stagger_deg,
+        "le_circle": _circle(blade.le_circle),
+        "te_circle": _circle(blade.te_circle),
+        "le_wedge_deg": blade.le_wedge_deg,
+        "te_wedge_deg": blade.te_wedge_deg,
+        "chord": blade.chord,
+        "axial_chord": blade.axial_chord,
+        "camber_length": blade.camber_length,
+        "max_thickness": blade.max_thickness,
+        "max_thickness_at": blade.max_thickness_at,
+        "area": blade.area,
+        "centroid": blade.centroid.tolist(),
+        "ixx": blade.ixx,
+        "iyy": blade.iyy,
+        "ixy": blade.ixy,
+        "throat": blade.throat,
+        "throat_points": None if blade.throat_points is None else blade.throat_points.tolist(),
+        "solidity": blade.solidity,
+    }
+
+
+def _circle(circle: core.EdgeCircle | None) -> dict[str, Any] | None:
+    if circle is None:
+        return None
+    return {"centre": circle.centre.tolist(), "radius": circle.radius,
+            "residual": circle.residual}
 
 
 def _nullable(values: np.ndarray) -> list[float | None]:

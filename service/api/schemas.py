@@ -26,7 +26,7 @@ from pydantic import (
 
 import core
 
-from ..compute.task import Options, Section
+from ..compute.task import Blade, Options, Section
 from ..problems import CODES
 from .settings import Settings
 
@@ -34,9 +34,12 @@ __all__ = [
     "BatchItemResult",
     "BatchRequest",
     "BatchResponse",
+    "BladeOptions",
+    "BladeParameters",
     "CamberOptions",
     "CamberRequest",
     "CamberResponse",
+    "EdgeCircle",
     "Extremum",
     "FieldError",
     "Problem",
@@ -64,6 +67,7 @@ InputKind = _choice(core.InputKind)
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Point = tuple[Coordinate, Coordinate]
 ChordFraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1.0)]
+Length = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0)]
 XY = tuple[float, float]
 
 # A coarse NACA 0012 for the documented examples.
@@ -127,6 +131,32 @@ class Problem(_Answer):
     )
 
 
+class BladeOptions(BaseModel):
+    """Read the section as a turbomachinery blade: the direction its angles are measured
+    from and, for a cascade, the spacing of its blades."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    axial: Point = Field(
+        (1.0, 0.0),
+        description="The axial direction [ax, ay], of any non-zero length: angles are "
+        "measured counter-clockwise from it and the cascade is stacked normal to it.",
+        examples=[[1.0, 0.0], [0.0, -1.0]],
+    )
+    pitch: Length | None = Field(
+        None,
+        description="Spacing of the cascade normal to axial, input units: the neighbours are "
+        "the section moved by +-pitch along axial turned 90 degrees counter-clockwise. Gives "
+        "throat and solidity; one at which the section overlaps a neighbour is refused "
+        "(invalid_option).",
+        examples=[None, 0.8],
+    )
+
+    def to_blade(self) -> Blade:
+        """The compute task's blade option."""
+        return Blade(axial=self.axial, pitch=self.pitch)
+
+
 class CamberOptions(BaseModel):
     """How to extract the camber line."""
 
@@ -174,10 +204,17 @@ class CamberOptions(BaseModel):
         description="Also return the outline as it was used: ordered (a point cloud's order "
         "recovered), duplicates dropped, input coordinates; for drawing the answer.",
     )
+    blade: BladeOptions | None = Field(
+        None,
+        description="Also return the blade parameters (metal angles, edge circles, wedges, "
+        "area properties; with a pitch, the cascade's throat); null: not computed.",
+        examples=[None, {"axial": [1.0, 0.0], "pitch": 0.8}],
+    )
 
     def to_options(self) -> Options:
         """The compute task's options: the same fields, validated."""
-        return Options(**dict(self))
+        blade = None if self.blade is None else self.blade.to_blade()
+        return Options(**{**dict(self), "blade": blade})
 
 
 class CamberRequest(BaseModel):
@@ -246,6 +283,88 @@ class Stations(_Answer):
     thickness: list[float | None] = Field(description="Local thickness, fraction of chord.")
 
 
+class EdgeCircle(_Answer):
+    """The circle fitted (Taubin's least squares) to the arc of a rounded edge."""
+
+    centre: XY = Field(description="Input coordinates.")
+    radius: float = Field(description="Input units.")
+    residual: float = Field(
+        description="Root-mean-square distance of the arc's outline points from the circle, "
+        "input units."
+    )
+
+
+_ANGLE = "degrees, counter-clockwise from axial, in (-180, 180]"
+
+
+class BladeParameters(_Answer):
+    """What a blade designer reads off the section (the fields of core.BladeParameters).
+
+    Angles are in degrees, signed, counter-clockwise from the ``axial`` direction; lengths
+    are in the input's units (not fractions of the chord), areas in its units squared and
+    second moments in its fourth power.
+    """
+
+    inlet_angle_deg: float = Field(
+        description="Inlet metal angle: the camber line's direction (leading -> trailing "
+        f"edge) where it leaves the leading-edge circle, at its centre (at the edge itself for "
+        f"a sharp or square one); {_ANGLE}."
+    )
+    outlet_angle_deg: float = Field(
+        description="Outlet metal angle: the camber line's direction where it enters the "
+        f"trailing-edge circle, at its centre (at a sharp or square edge itself); {_ANGLE}."
+    )
+    camber_angle_deg: float = Field(
+        description="inlet_angle_deg - outlet_angle_deg, degrees, within +-180."
+    )
+    stagger_deg: float = Field(
+        description=f"Direction of the chord line, leading -> trailing edge; {_ANGLE}."
+    )
+    le_circle: EdgeCircle | None = Field(
+        description="Circle of the rounded leading edge; null for a sharp or square edge."
+    )
+    te_circle: EdgeCircle | None = Field(
+        description="Circle of the rounded trailing edge; null for a sharp or square edge."
+    )
+    le_wedge_deg: float = Field(
+        description="Angle between the two surfaces where they leave the leading-edge circle "
+        "(where they meet at a sharp edge; at the corners of a square one), degrees."
+    )
+    te_wedge_deg: float = Field(
+        description="The same at the trailing edge, degrees."
+    )
+    chord: float = Field(
+        description="Length of the chord line between the edge points (where the camber line, "
+        "continued along its metal angle, meets each edge circle), input units."
+    )
+    axial_chord: float = Field(description="Extent of the outline along axial, input units.")
+    camber_length: float = Field(description="Arc length of the camber line, input units.")
+    max_thickness: float = Field(
+        description="Largest thickness (twice the largest inscribed radius), input units."
+    )
+    max_thickness_at: float = Field(
+        description="Where it occurs, fraction of the chord from the leading edge."
+    )
+    area: float = Field(description="Area of the section, input units squared.")
+    centroid: XY = Field(description="Centroid of the area, input coordinates.")
+    ixx: float = Field(
+        description="Second moment of area about the centroid, int y^2 dA, with x along axial "
+        "and y along axial turned 90 degrees counter-clockwise; input units to the fourth."
+    )
+    iyy: float = Field(description="int x^2 dA, as ixx.")
+    ixy: float = Field(description="Product of area int x y dA, as ixx.")
+    throat: float | None = Field(
+        description="With a pitch: the shortest distance from the trailing-edge circle (or "
+        "the trailing edge of a sharp or square section) to the outlines of the two "
+        "neighbours, input units; else null."
+    )
+    throat_points: tuple[XY, XY] | None = Field(
+        description="The throat's ends [[x, y], [x, y]]: on the trailing edge, then on the "
+        "neighbour, input coordinates; null without a pitch."
+    )
+    solidity: float | None = Field(description="chord / pitch; null without a pitch.")
+
+
 class CamberResponse(_Answer):
     """The mean camber line and section parameters of one airfoil."""
 
@@ -280,9 +399,12 @@ class CamberResponse(_Answer):
         None, description="The outline used [[x, y], ...], counter-clockwise, closing point not "
         "repeated, input units; when asked."
     )
+    blade: BladeParameters | None = Field(
+        None, description="The blade parameters, when blade was asked."
+    )
     timings_ms: dict[str, float] = Field(
         description="Wall time per stage in the worker: parse (dat input), contour, frame, "
-        "grid, distance, ridge, chain, edges, refine, parameters, images."
+        "grid, distance, ridge, chain, edges, refine, parameters, blade, images."
     )
 
 

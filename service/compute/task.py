@@ -23,7 +23,23 @@ from core import Convention, ImageKind, Method, OptionError
 from ..answer import Extraction, camber_answer
 from ..problems import TooManyPointsError
 
-__all__ = ["NO_LIMITS", "Limits", "Options", "Section", "compute", "compute_json", "extract"]
+__all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "compute", "compute_json",
+           "extract"]
+
+
+@dataclass(frozen=True)
+class Blade:
+    """What :func:`core.blade_parameters` is asked with: the ``blade`` option (the contract's
+    ``BladeOptions``); checked by the core.
+
+    Examples
+    --------
+    >>> Blade(pitch=0.8)
+    Blade(axial=(1.0, 0.0), pitch=0.8)
+    """
+
+    axial: tuple[float, float] = (1.0, 0.0)
+    pitch: float | None = None
 
 
 @dataclass(frozen=True)
@@ -44,6 +60,7 @@ class Options:
     images: Collection[ImageKind] = frozenset()
     stations: Sequence[float] | None = None
     contour: bool = False
+    blade: Blade | None = None
 
 
 @dataclass(frozen=True)
@@ -74,7 +91,8 @@ def extract(section: Section, limits: Limits) -> Extraction:
     Raises
     ------
     CamberError
-        The core's refusals, and ``invalid_option`` for a resolution above the limit.
+        The core's refusals, and ``invalid_option`` for a resolution above the limit (or a
+        blade option the core refuses).
     TooManyPointsError
         More distinct points than the limit.
 
@@ -103,13 +121,19 @@ def extract(section: Section, limits: Limits) -> Extraction:
                                  plain=options.plain, convention=options.convention)
     stations = (None if options.stations is None
                 else core.sample_stations(result, options.stations))
+    blade = None
+    if options.blade is not None:
+        started = time.perf_counter()
+        blade = core.blade_parameters(result, axial=options.blade.axial,
+                                      pitch=options.blade.pitch)
+        timings["blade"] = _ms_since(started)
     images = None
     if options.images:
         started = time.perf_counter()
         images = core.render_images(result, sorted(options.images))
         timings["images"] = _ms_since(started)
     return Extraction(result, {**result.timings_ms, **timings}, stations=stations,
-                      images=images, contour=options.contour)
+                      images=images, contour=options.contour, blade=blade)
 
 
 def compute(section: Section, limits: Limits) -> dict[str, Any]:
