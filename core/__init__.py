@@ -31,7 +31,17 @@ from .options import (
     Method,
 )
 from .stations import Stations, sample_stations
-from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
+from .surface import (
+    CamberSurface,
+    SurfaceCut,
+    SurfaceError,
+    SurfaceStation,
+    assemble_surface,
+    camber_station,
+    camber_surface,
+    cut_surface,
+    read_mesh,
+)
 
 __all__ = [
     "AUTO_RESOLUTION",
@@ -60,9 +70,14 @@ __all__ = [
     "Method",
     "OptionError",
     "Stations",
+    "SurfaceCut",
     "SurfaceError",
+    "SurfaceStation",
+    "assemble_surface",
     "blade_parameters",
+    "camber_station",
     "camber_surface",
+    "cut_surface",
     "extract_camber",
     "naca",
     "naca_surfaces",

@@ -8,6 +8,7 @@ exact outline's medial axis and continues the line to the leading and trailing e
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -119,7 +120,8 @@ class CamberResult:
     plain : bool
         The paper's plain recipe: cell-snapped mask, ridge cells, no refinement.
     convention : Convention
-    fields : Fields
+    fields : Fields or None
+        The grid stages' arrays, for pictures; None in a result :meth:`without_fields`.
     timings_ms : Mapping of str to float
         Wall time per stage.
     """
@@ -144,8 +146,31 @@ class CamberResult:
     resolution: int
     plain: bool
     convention: Convention
-    fields: Fields
+    fields: Fields | None
     timings_ms: Mapping[str, float]
+
+    def without_fields(self) -> CamberResult:
+        """The same result without its grid arrays: small enough to keep many of or to send
+        to another process (the arrays are megabytes at fine resolutions).
+
+        Examples
+        --------
+        >>> import pickle, core
+        >>> result = core.extract_camber(core.naca("4412"))
+        >>> light = pickle.loads(pickle.dumps(result.without_fields()))
+        >>> light.fields is None, light.max_camber == result.max_camber
+        (True, True)
+        >>> dict(light.timings_ms) == dict(result.timings_ms), type(light.timings_ms).__name__
+        (True, 'mappingproxy')
+        """
+        return dataclasses.replace(self, fields=None)
+
+    def __getstate__(self) -> dict[str, object]:
+        # The timings are a read-only view, which does not pickle: they travel as a dict.
+        return {**self.__dict__, "timings_ms": dict(self.timings_ms)}
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state, timings_ms=MappingProxyType(state["timings_ms"]))
 
 
 class _Stopwatch:

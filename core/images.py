@@ -231,6 +231,8 @@ def render_images(result: CamberResult, kinds: Sequence[ImageKind | str]
     ------
     OptionError
         If a kind is not an :class:`~core.ImageKind`.
+    ValueError
+        If the result's fields were dropped (:meth:`~core.CamberResult.without_fields`).
 
     Examples
     --------
@@ -244,5 +246,7 @@ def render_images(result: CamberResult, kinds: Sequence[ImageKind | str]
         raise OptionError(
             f"unknown image kind {unknown[0]!r}; expected one of {', '.join(ImageKind)}"
         )
+    if result.fields is None:
+        raise ValueError("the result's grid fields were dropped: images need them")
     view = _view(result)
     return {ImageKind(kind): _png(_RENDERERS[ImageKind(kind)](result, view)) for kind in kinds}

@@ -9,7 +9,9 @@ connectivity (each crossed edge is a node, each crossed triangle joins two), so 
 tolerance decides what is connected, and a hole in the mesh shows up as an open chain.
 
 Each station's outline, drawn in a 2D frame shared by all stations, goes through
-:func:`core.extract_camber`; the results come back in 3D with the spanwise parameters.
+:func:`core.extract_camber`; the results come back in 3D with the spanwise parameters. The
+three steps (cut, stations, assembly) are public too, so that the stations of one surface can
+be computed in parallel by other processes.
 """
 
 from __future__ import annotations
@@ -37,8 +39,13 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_STATIONS",
     "CamberSurface",
+    "SurfaceCut",
     "SurfaceError",
+    "SurfaceStation",
+    "assemble_surface",
+    "camber_station",
     "camber_surface",
+    "cut_surface",
     "read_mesh",
 ]
 
@@ -172,6 +179,53 @@ class CamberSurface:
 
 
 @dataclass(frozen=True, eq=False)
+class SurfaceCut:
+    """A wing or blade cut into its stations' outlines, before any camber line.
+
+    :func:`camber_surface` runs its three steps in one go: :func:`cut_surface` gives this,
+    :func:`camber_station` computes each outline and :func:`assemble_surface` puts the results
+    together; run apart, the stations can be computed in other processes (everything here,
+    as in :class:`SurfaceStation`, pickles).
+
+    Attributes
+    ----------
+    cut : Cut
+    span_axis, axis_point, reference_axis : ndarray, shape (3,)
+        As in :class:`CamberSurface`.
+    stations : ndarray, shape (k,)
+        Ascending span positions.
+    outlines : tuple of (ndarray, shape (n, 2), or CamberError)
+        Each station's outline in its 2D frame (see :class:`CamberSurface`), or why the cut
+        gives none there.
+    """
+
+    cut: Cut
+    span_axis: np.ndarray
+    axis_point: np.ndarray
+    reference_axis: np.ndarray
+    stations: np.ndarray
+    outlines: tuple[np.ndarray | CamberError, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class SurfaceStation:
+    """One station's 2D run (:func:`camber_station`): its result or why it has none.
+
+    Attributes
+    ----------
+    section : CamberResult or None
+    blade : BladeParameters or None
+        When blade options were given and the station has a result.
+    error : CamberError or None
+        Why the station has no result.
+    """
+
+    section: CamberResult | None = None
+    blade: BladeParameters | None = None
+    error: CamberError | None = None
+
+
+@dataclass(frozen=True, eq=False)
 class _SpanFrame:
     """Where the stations are and how each is drawn in 2D (see :class:`CamberSurface`)."""
 
@@ -279,6 +333,10 @@ def camber_surface(
 ) -> CamberSurface:
     """Camber lines and section parameters along a wing or blade.
 
+    The stations are computed one after the other, here; :func:`cut_surface`,
+    :func:`camber_station` and :func:`assemble_surface` are its three steps, to run the
+    stations elsewhere (in other processes, say).
+
     Parameters
     ----------
     source : trimesh.Trimesh or sequence of array_like, shape (n, 3)
@@ -332,6 +390,46 @@ def camber_surface(
     >>> surface.camber.shape, np.round(surface.max_camber, 3).tolist()
     ((3, 101, 3), [0.02, 0.02, 0.02])
     """
+    found = cut_surface(source, stations=stations, span_axis=span_axis, cut=cut,
+                        axis_point=axis_point)
+    computed = [camber_station(outline, blade=blade, **extract_options)
+                for outline in found.outlines]
+    return assemble_surface(found, computed,
+                            n_points=extract_options.get("n_points", DEFAULT_N_POINTS))
+
+
+def cut_surface(
+    source: trimesh.Trimesh | Sequence[np.ndarray],
+    *,
+    stations: int | Sequence[float] | None = None,
+    span_axis: Sequence[float] | None = None,
+    cut: Cut | str = Cut.PLANE,
+    axis_point: Sequence[float] | None = None,
+) -> SurfaceCut:
+    """A wing or blade cut into its stations' 2D outlines: the first step of
+    :func:`camber_surface`, whose parameters it takes (but the extraction's).
+
+    Returns
+    -------
+    SurfaceCut
+
+    Raises
+    ------
+    SurfaceError, OptionError, ContourError
+        As :func:`camber_surface`.
+
+    Examples
+    --------
+    A box 4 long in z, cut at three stations: each outline is its 1 x 2 rectangle.
+
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 2.0, 4.0))
+    >>> found = cut_surface(box, stations=3, span_axis=(0.0, 0.0, 1.0))
+    >>> np.round(found.stations, 3).tolist(), found.reference_axis.tolist()
+    ([-1.333, 0.0, 1.333], [1.0, 0.0, 0.0])
+    >>> [np.ptp(outline, axis=0).tolist() for outline in found.outlines]
+    [[1.0, 2.0], [1.0, 2.0], [1.0, 2.0]]
+    """
     try:
         cut = Cut(cut)
     except ValueError:
@@ -355,11 +453,122 @@ def camber_surface(
         axis = _axis(span_axis, cut, lambda: _mean_normal(points))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels, outlines = _section_outlines(points, frame)
-    results = [_station(outline, extract_options) for outline in outlines]
-    blades = tuple(None if blade is None or isinstance(result, CamberError)
-                   else blade_parameters(result, **blade) for result in results)
-    return _assemble(frame, levels, results, blades,
-                     extract_options.get("n_points", DEFAULT_N_POINTS))
+    for array in (levels, frame.axis, frame.point, frame.across):
+        array.flags.writeable = False
+    return SurfaceCut(cut=cut, span_axis=frame.axis, axis_point=frame.point,
+                      reference_axis=frame.across, stations=levels, outlines=tuple(outlines))
+
+
+def camber_station(outline: np.ndarray | CamberError, *, blade: Mapping[str, Any] | None = None,
+                   **extract_options: Any) -> SurfaceStation:
+    """One station of a :class:`SurfaceCut` through the 2D pipeline: the second step of
+    :func:`camber_surface`, station by station.
+
+    Parameters
+    ----------
+    outline : ndarray, shape (n, 2), or CamberError
+        One of :attr:`SurfaceCut.outlines`.
+    blade : mapping, optional
+        Also compute the blade parameters (see :func:`camber_surface`).
+    **extract_options
+        Passed to :func:`core.extract_camber`.
+
+    Returns
+    -------
+    SurfaceStation
+        The result, or why there is none: the cut's reason, or the 2D pipeline's refusal.
+
+    Raises
+    ------
+    OptionError
+        An option is out of range: no station could be computed with it.
+
+    Examples
+    --------
+    >>> import core
+    >>> station = camber_station(core.naca("2412", 120), blade={"pitch": 1.0})
+    >>> round(station.section.max_camber, 3), round(station.blade.solidity, 2), station.error
+    (0.02, 1.0, None)
+    >>> camber_station(core.naca("2412")[:2]).error.code == "too_few_points"
+    True
+    """
+    if isinstance(outline, CamberError):
+        return SurfaceStation(error=outline)
+    try:
+        result = extract_camber(outline, **extract_options)
+    except OptionError:
+        raise
+    except CamberError as error:
+        return SurfaceStation(error=error.with_traceback(None))
+    return SurfaceStation(section=result,
+                          blade=None if blade is None else blade_parameters(result, **blade))
+
+
+def assemble_surface(cut: SurfaceCut, stations: Sequence[SurfaceStation], *,
+                     n_points: int = DEFAULT_N_POINTS) -> CamberSurface:
+    """The camber surface of a cut from its stations' results: the last step of
+    :func:`camber_surface`.
+
+    Parameters
+    ----------
+    cut : SurfaceCut
+    stations : sequence of SurfaceStation
+        One per station of the cut, in its order (:func:`camber_station` of each outline).
+    n_points : int
+        Camber points per station in 3D, at cosine-spaced chord fractions.
+
+    Returns
+    -------
+    CamberSurface
+
+    Examples
+    --------
+    The three steps, as :func:`camber_surface` runs them:
+
+    >>> import core
+    >>> sections = [np.column_stack([core.naca("2412", 120) * c, np.full(120, z)])
+    ...             for z, c in ((0.0, 1.0), (1.0, 0.5))]
+    >>> found = cut_surface(sections)
+    >>> surface = assemble_surface(found, [camber_station(o) for o in found.outlines])
+    >>> np.round(surface.chord, 4).tolist(), surface.camber.shape
+    ([1.0, 0.5], (2, 101, 3))
+    """
+    if len(stations) != len(cut.stations):
+        raise ValueError(f"{len(stations)} stations' results for a cut of "
+                         f"{len(cut.stations)}")
+    frame = _SpanFrame(cut.cut, cut.span_axis, cut.axis_point, cut.reference_axis)
+    levels = cut.stations
+    fractions = cosine_spacing(n_points)
+    n = len(levels)
+    flat = np.full((n, n_points, 2), np.nan)
+    edges = np.full((n, 2, 2), np.nan)
+    scalars = np.full((6, n), np.nan)
+    for k, result in enumerate(station.section for station in stations):
+        if result is None:
+            continue
+        # A refined line already sits at these fractions unless points were dropped.
+        same = np.array_equal(result.chord_fraction, fractions)
+        flat[k] = result.camber if same else sample_stations(result, fractions).camber
+        edges[k] = result.leading_edge, result.trailing_edge
+        scalars[:, k] = (result.chord, result.angle_deg, result.max_camber,
+                         result.max_camber_at, result.max_thickness, result.max_thickness_at)
+    camber = frame.space(flat, levels[:, None])
+    leading, trailing = frame.space(edges, levels[:, None]).transpose(1, 0, 2)
+    scalars.flags.writeable = False
+    chord, twist, max_camber, max_camber_at, max_thickness, max_thickness_at = scalars
+    # A cut sent from another process arrives with its arrays writeable again.
+    for array in (camber, leading, trailing, levels, cut.span_axis, cut.axis_point,
+                  cut.reference_axis):
+        array.flags.writeable = False
+    return CamberSurface(
+        cut=cut.cut, span_axis=cut.span_axis, axis_point=cut.axis_point,
+        reference_axis=cut.reference_axis, stations=levels,
+        sections=tuple(station.section for station in stations),
+        blades=tuple(station.blade for station in stations),
+        errors=tuple(station.error for station in stations),
+        camber=camber, leading_edge=leading, trailing_edge=trailing, chord=chord,
+        twist_deg=twist, max_camber=max_camber, max_camber_at=max_camber_at,
+        max_thickness=max_thickness, max_thickness_at=max_thickness_at)
 
 
 def _vector(values: Sequence[float], name: str) -> np.ndarray:
@@ -653,50 +862,3 @@ def _crossing_points(frame: _SpanFrame, ends: np.ndarray, field: np.ndarray,
         with np.errstate(divide="ignore", invalid="ignore"):
             t = np.where(b >= 0, 2 * c / (-b - root), (root - b) / (2 * a))
     return start + np.clip(t, 0.0, 1.0)[:, None] * step
-
-
-def _station(outline: np.ndarray | CamberError, options: Mapping[str, Any]
-             ) -> CamberResult | CamberError:
-    """One station's 2D run, or why it has none."""
-    if isinstance(outline, CamberError):
-        return outline
-    try:
-        return extract_camber(outline, **options)
-    except OptionError:
-        raise
-    except CamberError as error:
-        return error.with_traceback(None)
-
-
-def _assemble(frame: _SpanFrame, levels: np.ndarray,
-              results: list[CamberResult | CamberError],
-              blades: tuple[BladeParameters | None, ...], n_points: int) -> CamberSurface:
-    fractions = cosine_spacing(n_points)
-    n = len(levels)
-    flat = np.full((n, n_points, 2), np.nan)
-    edges = np.full((n, 2, 2), np.nan)
-    scalars = np.full((6, n), np.nan)
-    for k, result in enumerate(results):
-        if isinstance(result, CamberError):
-            continue
-        # A refined line already sits at these fractions unless points were dropped.
-        same = np.array_equal(result.chord_fraction, fractions)
-        flat[k] = result.camber if same else sample_stations(result, fractions).camber
-        edges[k] = result.leading_edge, result.trailing_edge
-        scalars[:, k] = (result.chord, result.angle_deg, result.max_camber,
-                         result.max_camber_at, result.max_thickness, result.max_thickness_at)
-    sections = tuple(None if isinstance(r, CamberError) else r for r in results)
-    errors = tuple(r if isinstance(r, CamberError) else None for r in results)
-    camber = frame.space(flat, levels[:, None])
-    leading, trailing = frame.space(edges, levels[:, None]).transpose(1, 0, 2)
-    scalars.flags.writeable = False
-    chord, twist, max_camber, max_camber_at, max_thickness, max_thickness_at = scalars
-    for array in (levels, camber, leading, trailing, frame.axis, frame.point, frame.across):
-        array.flags.writeable = False
-    return CamberSurface(
-        cut=frame.cut, span_axis=frame.axis, axis_point=frame.point,
-        reference_axis=frame.across, stations=levels, sections=sections, blades=blades,
-        errors=errors,
-        camber=camber, leading_edge=leading, trailing_edge=trailing, chord=chord,
-        twist_deg=twist, max_camber=max_camber, max_camber_at=max_camber_at,
-        max_thickness=max_thickness, max_thickness_at=max_thickness_at)

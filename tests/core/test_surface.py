@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import io
+import pickle
 
 import numpy as np
 import pytest
@@ -303,3 +305,37 @@ def test_options_reach_every_station_and_results_are_frozen() -> None:
     with pytest.raises(core.SurfaceError) as refused:
         core.camber_surface(trimesh.Trimesh())
     assert refused.value.code == "not_a_mesh"
+
+
+def test_the_three_steps_run_apart_give_the_same_surface(wing_mesh: trimesh.Trimesh) -> None:
+    # What a process pool does: the cut and each station cross a process boundary (pickled),
+    # the results without their grid arrays, and come back together.
+    holed = wing_mesh.copy()
+    centres = holed.triangles_center
+    holed.update_faces(~((np.abs(centres[:, 2] - 2.5) < 0.1)
+                         & (centres[:, 1] > WING.quarter_chord(2.5)[1])))
+    span = {"stations": [0.5, 1.5, 2.5, 3.5, 4.5, 6.0], "span_axis": Z_AXIS}
+    options = {"blade": {"pitch": 1.5}, "method": "fmm", "n_points": 51}
+    whole = core.camber_surface(holed, **span, **options)
+    cut = pickle.loads(pickle.dumps(core.cut_surface(holed, **span)))
+    stations = []
+    for outline in cut.outlines:
+        station = core.camber_station(outline, **options)
+        if station.section is not None:
+            station = dataclasses.replace(station, section=station.section.without_fields())
+        stations.append(pickle.loads(pickle.dumps(station)))
+    apart = core.assemble_surface(cut, stations, n_points=51)
+    codes = [None, None, "open_section", None, None, "no_section"]
+    assert [e and e.code for e in apart.errors] == [e and e.code for e in whole.errors] == codes
+    for name in ("stations", "camber", "leading_edge", "trailing_edge", "chord", "twist_deg",
+                 "max_camber", "max_camber_at", "max_thickness", "max_thickness_at"):
+        np.testing.assert_array_equal(getattr(apart, name), getattr(whole, name), err_msg=name)
+    assert [b is None for b in apart.blades] == [b is None for b in whole.blades]
+    assert [b.throat for b in apart.blades if b] == [b.throat for b in whole.blades if b]
+    assert all(s is None or s.fields is None for s in apart.sections)
+    assert not apart.camber.flags.writeable and not apart.stations.flags.writeable
+    assert len(apart.to_mesh().faces) == len(whole.to_mesh().faces)
+    with pytest.raises(ValueError, match="3 stations' results for a cut of 6"):
+        core.assemble_surface(cut, stations[:3])
+    with pytest.raises(ValueError, match="fields were dropped"):
+        core.render_images(stations[0].section, ["ridge"])
