@@ -32,6 +32,7 @@ from .options import (
 )
 from .stations import Stations, sample_stations
 from .surface import (
+    DEFAULT_STATIONS,
     CamberSurface,
     SurfaceCut,
     SurfaceError,
@@ -46,6 +47,7 @@ from .surface import (
 __all__ = [
     "AUTO_RESOLUTION",
     "DEFAULT_N_POINTS",
+    "DEFAULT_STATIONS",
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",
     "RIDGE_LEGEND",

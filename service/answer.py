@@ -1,9 +1,10 @@
-"""The JSON answer for one section, built from the core's types: the one place its keys are
-spelled.
+"""The JSON answers for one section and for one surface, built from the core's types: the one
+place their keys are spelled.
 
-``POST /v1/camber`` serves it (the contract's ``CamberResponse`` describes it, and a test
-holds each to the other), ``camber FILE --json`` prints it and ``camber batch`` writes one a
-line. Plain dicts, lists and numbers, ready for orjson.
+``POST /v1/camber`` serves the first (the contract's ``CamberResponse`` describes it, and a
+test holds each to the other), ``camber FILE --json`` prints it and ``camber batch`` writes
+one a line; ``POST /v1/camber/surface`` serves the second (``SurfaceResponse``) and ``camber
+surface --json`` writes it. Plain dicts, lists and numbers, ready for orjson.
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ import numpy as np
 
 import core
 
-__all__ = ["PNG_DATA_URL", "Extraction", "camber_answer"]
+__all__ = ["PNG_DATA_URL", "Extraction", "MeshFile", "SurfaceExtraction", "camber_answer",
+           "surface_answer"]
 
 PNG_DATA_URL = "data:image/png;base64,"
 """How an image starts in the answer."""
@@ -94,6 +96,87 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
     }
 
 
+@dataclass(frozen=True)
+class MeshFile:
+    """A mesh written in a file format.
+
+    Attributes
+    ----------
+    format : core.MeshFormat
+    data : bytes
+        The file's content.
+    vertices, faces : int
+        How many the mesh has.
+    """
+
+    format: core.MeshFormat
+    data: bytes
+    vertices: int
+    faces: int
+
+
+@dataclass(frozen=True)
+class SurfaceExtraction:
+    """One surface's computation as the core gave it: what a surface answer is made of.
+
+    Attributes
+    ----------
+    surface : core.CamberSurface
+    timings_ms : mapping of str to float
+        Wall time per phase of the computation.
+    blade : bool
+        Whether blade parameters were asked for (the answer's ``blades`` is then a list).
+    mesh : MeshFile or None
+        The camber surface's mesh, if it was asked for.
+    """
+
+    surface: core.CamberSurface
+    timings_ms: Mapping[str, float]
+    blade: bool = False
+    mesh: MeshFile | None = None
+
+
+def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
+    """The answer of ``POST /v1/camber/surface`` for ``extraction``: the spanwise arrays of
+    :class:`core.CamberSurface` under its names, null at failed stations.
+
+    Examples
+    --------
+    >>> sections = [np.column_stack([core.naca("2412", 80), np.full(80, z)]) for z in (0, 1)]
+    >>> answer = surface_answer(SurfaceExtraction(core.camber_surface(sections), {}))
+    >>> answer["stations"], [round(c, 4) for c in answer["chord"]], answer["errors"]
+    ([0.0, 1.0], [1.0, 1.0], [None, None])
+    >>> len(answer["camber"][0]), answer["camber"][0][0], answer["blades"]
+    (101, [0.0, 0.0, 0.0], None)
+    """
+    surface, mesh = extraction.surface, extraction.mesh
+    return {
+        "cut": surface.cut,
+        "span_axis": surface.span_axis.tolist(),
+        "axis_point": surface.axis_point.tolist(),
+        "reference_axis": surface.reference_axis.tolist(),
+        "stations": surface.stations.tolist(),
+        "chord": _nullable(surface.chord),
+        "twist_deg": _nullable(surface.twist_deg),
+        "max_camber": _nullable(surface.max_camber),
+        "max_camber_at": _nullable(surface.max_camber_at),
+        "max_thickness": _nullable(surface.max_thickness),
+        "max_thickness_at": _nullable(surface.max_thickness_at),
+        "leading_edge": _nullable_points(surface.leading_edge),
+        "trailing_edge": _nullable_points(surface.trailing_edge),
+        "camber": [_nullable_points(line) if ok else None
+                   for line, ok in zip(surface.camber, surface.ok, strict=True)],
+        "errors": [None if error is None else {"code": error.code, "detail": error.message}
+                   for error in surface.errors],
+        "blades": [None if blade is None else _blade(blade) for blade in surface.blades]
+        if extraction.blade else None,
+        "mesh": None if mesh is None else {
+            "format": mesh.format, "data": base64.b64encode(mesh.data).decode("ascii"),
+            "vertices": mesh.vertices, "faces": mesh.faces},
+        "timings_ms": dict(extraction.timings_ms),
+    }
+
+
 def _stations(found: core.Stations) -> dict[str, list[Any]]:
     # NaN (a station beyond the plain line's ends) is null: JSON has no NaN.
     return {
@@ -140,3 +223,9 @@ def _circle(circle: core.EdgeCircle | None) -> dict[str, Any] | None:
 
 def _nullable(values: np.ndarray) -> list[float | None]:
     return [None if math.isnan(v) else v for v in values.tolist()]
+
+
+def _nullable_points(points: np.ndarray) -> list[list[float] | None]:
+    # A point with a NaN (a failed station, the ends of a plain line) is null.
+    finite = np.isfinite(points).all(axis=-1)
+    return [point if ok else None for point, ok in zip(points.tolist(), finite, strict=True)]

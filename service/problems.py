@@ -29,6 +29,7 @@ __all__ = [
     "ServiceError",
     "TooManyItemsError",
     "TooManyPointsError",
+    "TooManyTrianglesError",
     "problem",
     "problem_document",
     "retryable",
@@ -69,6 +70,8 @@ class ServiceCode(StrEnum):
                        "more outline points than the service accepts")
     TOO_MANY_ITEMS = ("too_many_items", 422, "Too many batch items",
                       "a batch of more items than the service accepts")
+    TOO_MANY_TRIANGLES = ("too_many_triangles", 422, "Mesh too large",
+                          "a mesh of more triangles than the service accepts")
     INVALID_REQUEST = ("invalid_request", 422, "Invalid request",
                        "the request does not match the schema; errors says where")
     BAD_REQUEST = ("bad_request", 400, "Bad Request",
@@ -120,6 +123,10 @@ class TooManyPointsError(ServiceError):
 
 class TooManyItemsError(ServiceError):
     code = ServiceCode.TOO_MANY_ITEMS
+
+
+class TooManyTrianglesError(ServiceError):
+    code = ServiceCode.TOO_MANY_TRIANGLES
 
 
 class BodyTooLargeError(ServiceError):

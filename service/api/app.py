@@ -18,6 +18,9 @@ from .metrics import Metrics, MetricsMiddleware
 from .openapi import install_openapi
 from .routes import router
 from .settings import Settings
+from .surface_page import install_surface_page
+from .surface_routes import SURFACE_PATH
+from .surface_routes import router as surface_router
 
 __all__ = ["create_app"]
 
@@ -25,7 +28,9 @@ _RETRYABLE = ", ".join(f"`{code}`" for code in ServiceCode if code.retryable)
 DESCRIPTION = f"""\
 Mean camber line (medial axis) of an airfoil by the distance-field method, with its section
 parameters: chord, maximum camber and thickness and where they occur, thickness
-distribution, leading edge radius and trailing edge thickness.
+distribution, leading edge radius and trailing edge thickness; and for a wing or blade
+(stacked sections or a triangle mesh) the camber surface, with the section parameters along
+the span.
 
 Errors are `application/problem+json` (RFC 9457) with a stable `code`. Codes 503
 ({_RETRYABLE}) carry `Retry-After` and may be retried.
@@ -52,11 +57,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.metrics = metrics
     app.include_router(router)
+    app.include_router(surface_router)
     demo.install_demo(app, settings.max_resolution)
+    install_surface_page(app, settings.max_resolution)
     install_handlers(app)
     install_openapi(app)
     # Added innermost first: metrics see every answer, CORS headers reach the 413s too.
-    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
+    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes,
+                       path_limits={SURFACE_PATH: settings.max_mesh_bytes})
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins,
                            allow_methods=["GET", "POST"], allow_headers=["*"],

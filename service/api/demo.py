@@ -22,14 +22,14 @@ import core
 
 from .schemas import CamberOptions
 
-__all__ = ["STATIC", "install_demo", "render_page"]
+__all__ = ["POLICY", "STATIC", "install_demo", "option_tags", "render_page"]
 
 STATIC = Path(__file__).with_name("static")
 _PAGE = Path(__file__).with_name("demo.html")
 
 # Scripts, styles and images from this origin only (the images the API returns are data:
 # URLs): injected markup stays inert and a stray CDN link would fail loudly.
-_POLICY = ("default-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'; "
+POLICY = ("default-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'; "
            "form-action 'self'; frame-ancestors 'none'")
 
 # How the page names a choice; one without a label here shows its value.
@@ -37,6 +37,8 @@ _LABELS: dict[type[StrEnum], dict[str, str]] = {
     core.Method: {core.Method.FMM: "fast marching", core.Method.HEAT: "heat equation"},
     core.Convention: {core.Convention.MEDIAL: "medial axis",
                       core.Convention.CHORD_NORMAL: "chord-normal midpoints"},
+    core.Cut: {core.Cut.PLANE: "planes normal to the span axis",
+               core.Cut.CYLINDER: "cylinders about the axis (a rotor blade)"},
 }
 _CAPTIONS: dict[core.ImageKind, str] = {
     core.ImageKind.DISTANCE: "Distance field (viridis: 0 on the outline, yellow at the "
@@ -59,8 +61,8 @@ def render_page(max_resolution: int) -> str:
     """
     defaults = CamberOptions()
     return Template(_PAGE.read_text()).substitute(
-        method=_options(core.Method, defaults.method),
-        convention=_options(core.Convention, defaults.convention),
+        method=option_tags(core.Method, defaults.method),
+        convention=option_tags(core.Convention, defaults.convention),
         resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
                    "empty: chosen from its thickness",
         images="\n".join(
@@ -71,10 +73,18 @@ def render_page(max_resolution: int) -> str:
     )
 
 
-def _options(vocabulary: type[StrEnum], default: StrEnum) -> str:
+def option_tags(vocabulary: type[StrEnum], default: StrEnum | None) -> str:
+    """The ``<option>`` lines of a ``<select>`` offering ``vocabulary``, ``default`` selected.
+
+    Examples
+    --------
+    >>> option_tags(core.Cut, core.Cut.PLANE).splitlines()[0].strip()
+    '<option value="plane" selected>planes normal to the span axis</option>'
+    """
+    labels = _LABELS.get(vocabulary, {})
     return "\n".join(
         f'{_INDENT}<option value="{member}"{" selected" if member == default else ""}>'
-        f"{escape(_LABELS[vocabulary].get(member, member))}</option>" for member in vocabulary)
+        f"{escape(labels.get(member, member))}</option>" for member in vocabulary)
 
 
 def install_demo(app: FastAPI, max_resolution: int) -> None:
@@ -83,7 +93,7 @@ def install_demo(app: FastAPI, max_resolution: int) -> None:
 
     async def index() -> HTMLResponse:
         """The demo page."""
-        return HTMLResponse(page, headers={"Content-Security-Policy": _POLICY})
+        return HTMLResponse(page, headers={"Content-Security-Policy": POLICY})
 
     app.add_api_route("/", index, methods=["GET"], include_in_schema=False)
     app.mount("/static", StaticFiles(directory=STATIC), name="static")

@@ -43,7 +43,8 @@ def _declare_json_parts(form: dict[str, Any], schemas: dict[str, Any]) -> None:
     string would fit. OpenAPI's own description of a JSON part is the model's schema itself
     with an ``encoding`` of ``application/json``, which is also what clients then send.
     """
-    body = schemas[form["schema"]["$ref"].rsplit("/", 1)[1]]
+    schema = form["schema"]
+    body = schemas[schema["$ref"].rsplit("/", 1)[1]] if "$ref" in schema else schema
     for name, field in body["properties"].items():
         if field.get("contentMediaType") == "application/json" and "contentSchema" in field:
             extra = {k: v for k, v in field.items()

@@ -43,6 +43,7 @@ __all__ = [
     "Extremum",
     "FieldError",
     "Problem",
+    "SectionOptions",
     "Stations",
     "Status",
     "ThicknessDistribution",
@@ -157,8 +158,9 @@ class BladeOptions(BaseModel):
         return Blade(axial=self.axial, pitch=self.pitch)
 
 
-class CamberOptions(BaseModel):
-    """How to extract the camber line."""
+class SectionOptions(BaseModel):
+    """How each section's camber line is extracted: the options that ``/v1/camber`` and
+    ``/v1/camber/surface`` share."""
 
     model_config = ConfigDict(extra="forbid")
 
@@ -186,6 +188,11 @@ class CamberOptions(BaseModel):
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
         "plain.",
     )
+
+
+class CamberOptions(SectionOptions):
+    """How to extract the camber line."""
+
     images: set[ImageKind] = Field(
         default_factory=set,
         description="Diagnostic PNG images to return as data URLs: the distance field, its "

@@ -7,7 +7,7 @@ from typing import Annotated
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
-from core import RESOLUTION_RANGE
+from core import RESOLUTION_RANGE, STATIONS_RANGE
 
 __all__ = ["Settings"]
 
@@ -38,6 +38,15 @@ class Settings(BaseSettings):
     )
     max_body_bytes: int = Field(2 * 1024 * 1024, ge=1, description="Largest request body.")
     batch_limit: int = Field(100, ge=1, description="Most items in one batch request.")
+    max_mesh_bytes: int = Field(
+        32 * 1024 * 1024, ge=1,
+        description="Largest request body of POST /v1/camber/surface (a mesh file, or "
+        "sections as JSON), instead of max_body_bytes.",
+    )
+    max_triangles: int = Field(1_000_000, ge=1, description="Most triangles of a mesh.")
+    max_stations: int = Field(
+        200, ge=1, le=STATIONS_RANGE.hi, description="Most span stations of one surface."
+    )
     cors_origins: Annotated[list[str], NoDecode] = Field(
         default_factory=list, description="Origins allowed by CORS; empty disables CORS."
     )

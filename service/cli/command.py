@@ -2,8 +2,9 @@
 
 ``camber FILE.dat`` prints the section parameters (``--json``: the full answer of
 ``POST /v1/camber``; ``--png``: a picture); ``camber batch DIR --out results.jsonl`` writes one
-JSON line per file, on the compute pool of the service or (``--url``) through a running one.
-Neither needs FastAPI or pydantic.
+JSON line per file, on the compute pool of the service or (``--url``) through a running one;
+``camber surface MESH`` computes the camber surface of a wing or blade on that pool. None
+needs FastAPI or pydantic.
 """
 
 from __future__ import annotations
@@ -29,8 +30,9 @@ from PIL import Image  # noqa: E402
 import core  # noqa: E402
 
 from ..answer import camber_answer  # noqa: E402
-from ..compute.task import NO_LIMITS, Options, Section, extract  # noqa: E402
-from . import batch  # noqa: E402
+from ..compute.surface import SurfaceOptions  # noqa: E402
+from ..compute.task import NO_LIMITS, Blade, Options, Section, extract  # noqa: E402
+from . import batch, surface  # noqa: E402
 
 __all__ = ["PICTURE", "main", "picture", "table"]
 
@@ -104,7 +106,8 @@ def picture(images: Mapping[core.ImageKind, bytes]) -> bytes:
 def _one(argv: Sequence[str]) -> int:
     parser = argparse.ArgumentParser(
         prog="camber", description="Mean camber line and section parameters of a .dat file.",
-        epilog="A folder of files: camber batch DIR --out results.jsonl (see camber batch -h).",
+        epilog="A folder of files: camber batch DIR --out results.jsonl (see camber batch -h). "
+        "A wing or blade: camber surface MESH.stl --out surface.obj (see camber surface -h).",
     )
     parser.add_argument("file", type=Path, help="a Selig or Lednicer .dat file")
     parser.add_argument("--json", action="store_true",
@@ -186,6 +189,56 @@ def _batch(argv: Sequence[str]) -> int:
     return 0
 
 
+def _surface(argv: Sequence[str]) -> int:
+    parser = argparse.ArgumentParser(
+        prog="camber surface",
+        description="The camber surface of a wing or blade, and its section parameters along "
+        "the span, as POST /v1/camber/surface gives them; the stations are computed in "
+        "parallel, with a progress bar on stderr.",
+    )
+    parser.add_argument("file", type=Path,
+                        help=f"a mesh file ({', '.join(f'.{kind}' for kind in core.MeshFormat)})"
+                        " or sections as JSON (.json)")
+    parser.add_argument("--stations", type=surface.parse_stations, metavar="N|S1,S2,...",
+                        help="a count spread over the span, or span positions (a mesh only; "
+                        f"default {core.DEFAULT_STATIONS})")
+    parser.add_argument("--cut", choices=list(core.Cut), default=core.Cut.PLANE,
+                        help="planes normal to the span axis, or cylinders about it (a rotor "
+                        "blade's sections)")
+    parser.add_argument("--axis", type=surface.parse_vector, metavar="X,Y,Z",
+                        help="the span direction, or the cylinders' axis (required there); "
+                        "default: the mesh's longest principal axis")
+    parser.add_argument("--axis-point", type=surface.parse_vector, metavar="X,Y,Z",
+                        help="a point of the axis, where span positions start (default 0,0,0)")
+    parser.add_argument("--blade", action="store_true",
+                        help="also the blade parameters of each station")
+    parser.add_argument("--axial", type=surface.parse_vector, metavar="AX,AY",
+                        help="with --blade: the axial direction in each station's 2D frame "
+                        "(default 1,0)")
+    parser.add_argument("--pitch", type=float, help="with --blade: the cascade's pitch")
+    parser.add_argument("--out", type=Path, metavar="SURFACE.obj",
+                        help="write the camber surface as a mesh, its format by the suffix")
+    parser.add_argument("--json", type=Path, metavar="SPANWISE.json",
+                        help="write the answer of POST /v1/camber/surface (its mesh in --out)")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="local processes (default: one per CPU)")
+    _add_options(parser)
+    args = parser.parse_args(argv)
+    if args.out is not None and args.out.suffix.lower()[1:] not in tuple(core.MeshFormat):
+        parser.error(f"--out: a mesh file {', '.join(f'.{kind}' for kind in core.MeshFormat)}")
+    if args.workers < 1:
+        parser.error("--workers must be at least 1")
+    blade = None
+    if args.blade or args.axial is not None or args.pitch is not None:
+        blade = Blade(pitch=args.pitch) if args.axial is None else Blade(args.axial, args.pitch)
+    options = SurfaceOptions(
+        method=core.Method(args.method), resolution=args.resolution, plain=args.plain,
+        convention=core.Convention(args.convention), stations=args.stations,
+        span_axis=args.axis, cut=core.Cut(args.cut), axis_point=args.axis_point, blade=blade)
+    return surface.run(args.file, options, workers=args.workers, out=args.out,
+                       json_out=args.json)
+
+
 def _rate(count: int, seconds: float) -> str:
     return f"{count / seconds if seconds > 0 else 0:.0f}"
 
@@ -194,6 +247,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``camber`` with ``argv`` (default: the command line); returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
+        if argv[:1] == ["surface"]:
+            return _surface(argv[1:])
         return _batch(argv[1:]) if argv[:1] == ["batch"] else _one(argv)
     except BrokenPipeError:
         # Whoever read the output left early (``camber f.dat --json | head``): no traceback.

@@ -32,6 +32,7 @@ def test_operation_ids(spec: dict) -> None:
         "/v1/camber": {"post": "extract_camber"},
         "/v1/camber/file": {"post": "extract_camber_file"},
         "/v1/camber/batch": {"post": "extract_camber_batch"},
+        "/v1/camber/surface": {"post": "camber_surface"},
         "/healthz": {"get": "healthz"},
         "/readyz": {"get": "readyz"},
         "/metrics": {"get": "metrics"},
@@ -43,6 +44,7 @@ def test_errors_are_declared_as_problems(spec: dict) -> None:
     for path, statuses in {"/v1/camber": {"400", "413", "422", "503", "504"},
                            "/v1/camber/file": {"400", "413", "422", "503", "504"},
                            "/v1/camber/batch": {"400", "413", "422", "503"},
+                           "/v1/camber/surface": {"400", "413", "422", "503", "504"},
                            "/readyz": {"503", "504"}}.items():
         responses = next(iter(spec["paths"][path].values()))["responses"]
         assert {s for s in responses if s >= "400"} == statuses
@@ -85,3 +87,18 @@ async def test_served_at_openapi_json_and_docs() -> None:
         assert (await client.get("/openapi.json")).json() == app.openapi()
         docs = await client.get("/docs")
     assert docs.status_code == 200 and "swagger" in docs.text.lower()
+
+
+def test_a_surface_takes_sections_as_json_or_a_mesh_file(spec: dict) -> None:
+    content = spec["paths"]["/v1/camber/surface"]["post"]["requestBody"]["content"]
+    assert content["application/json"] == {
+        "schema": {"$ref": "#/components/schemas/SurfaceRequest"}}
+    form = content["multipart/form-data"]
+    assert form["encoding"] == {"options": {"contentType": "application/json"}}
+    assert form["schema"]["required"] == ["file"]
+    assert form["schema"]["properties"]["file"]["format"] == "binary"
+    assert form["schema"]["properties"]["options"]["$ref"] == (
+        "#/components/schemas/SurfaceOptions")
+    answer = spec["paths"]["/v1/camber/surface"]["post"]["responses"]["200"]["content"]
+    assert answer["application/json"]["schema"] == {
+        "$ref": "#/components/schemas/SurfaceResponse"}

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
 
 from support.truth import DATA
+from support.wings import Wing
 
 # Any import of these fails, as where they are not installed; then the command runs.
 SCRIPT = """
@@ -45,3 +47,11 @@ def test_a_batch_without_the_web_stack(tmp_path: Path) -> None:
     done = run("batch", folder, "--out", tmp_path / "out.jsonl", "--workers", "1")
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("2 files: 2 results, 0 errors")
+
+
+def test_a_surface_without_the_web_stack(tmp_path: Path) -> None:
+    sections = tmp_path / "wing.json"
+    sections.write_text(json.dumps([section.tolist() for section in Wing().sections()[::10]]))
+    done = run("surface", sections, "--workers", "1", "--out", tmp_path / "surface.obj")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("wing.json: 3 stations (3 with a camber line)")

@@ -6,7 +6,7 @@ import subprocess
 import sys
 
 MODULES = ("service.compute", "service.compute.pool", "service.compute.channel",
-           "service.compute.worker", "service.compute.task")
+           "service.compute.worker", "service.compute.task", "service.compute.surface")
 
 
 def test_no_http_library_is_imported() -> None:

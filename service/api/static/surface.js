@@ -1,0 +1,457 @@
+// The surface page: send a mesh or a sections file to POST /v1/camber/surface, then draw the
+// camber surface on a canvas (turned with the mouse) and the section parameters along the span.
+// No geometry here beyond drawing: every point and number drawn is the service's.
+"use strict";
+
+const SVG_NS = "http://www.w3.org/2000/svg";
+const PLOT = { width: 360, height: 220, left: 52, right: 14, top: 26, bottom: 34 };
+const COLOURS = { surface: [230, 159, 0], le: "#009e73", te: "#cc79a7", axis: "#56b4e9" };
+const TURN_PER_PIXEL = 0.01; // radians
+const TILT = -0.75; // the first view: from above the surface and behind it, radians
+
+const $ = (id) => document.getElementById(id);
+
+// Numbers as typed, separated by commas or spaces; the service says what is out of range.
+function numbers(text) {
+  return text.split(/[\s,;]+/).filter((part) => part !== "").map(Number);
+}
+
+function optionalVector(id) {
+  const text = $(id).value.trim();
+  return text === "" ? null : numbers(text);
+}
+
+function readStations() {
+  const text = $("stations").value.trim();
+  if (text === "") return null;
+  return /^\d+$/.test(text) ? Number(text) : numbers(text);
+}
+
+function readOptions() {
+  const resolution = $("resolution").value.trim();
+  const pitch = $("pitch").value.trim();
+  return {
+    method: $("method").value,
+    convention: $("convention").value,
+    resolution: resolution === "" ? null : Number(resolution),
+    plain: $("plain").checked,
+    stations: readStations(),
+    cut: $("cut").value,
+    span_axis: optionalVector("span-axis"),
+    axis_point: optionalVector("axis-point"),
+    blade: $("blade").checked
+      ? { axial: optionalVector("axial") || [1, 0], pitch: pitch === "" ? null : Number(pitch) }
+      : null,
+    export: $("export").value || null,
+  };
+}
+
+// A sections file is JSON: {"sections": [...]} or the list itself; anything else is a mesh.
+async function requestFor(file) {
+  const options = readOptions();
+  if (!file.name.toLowerCase().endsWith(".json")) {
+    const form = new FormData();
+    form.append("file", file);
+    form.append("options", JSON.stringify(options));
+    return { body: form, headers: {} };
+  }
+  const parsed = JSON.parse(await file.text());
+  const sections = Array.isArray(parsed) ? parsed : parsed.sections;
+  return {
+    body: JSON.stringify({ sections, options }),
+    headers: { "Content-Type": "application/json" },
+  };
+}
+
+async function compute(event) {
+  event.preventDefault();
+  const file = $("file").files[0];
+  if (!file) return;
+  const started = performance.now();
+  $("submit").disabled = true;
+  $("status").textContent = "Computing…";
+  try {
+    let request;
+    try {
+      request = await requestFor(file);
+    } catch (error) {
+      showProblem(null, { code: "not_json", title: "Not a sections file",
+                          detail: `${file.name}: ${error.message}` });
+      $("status").textContent = "";
+      return;
+    }
+    const response = await fetch("v1/camber/surface", {
+      method: "POST",
+      headers: { Accept: "application/json", ...request.headers },
+      body: request.body,
+    });
+    const body = await response.json().catch(() => null);
+    if (response.ok) {
+      showAnswer(body, file.name);
+      $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
+    } else {
+      showProblem(response, body);
+      $("status").textContent = "";
+    }
+  } catch (error) {
+    showProblem(null, { code: "network_error", title: "No answer", detail: String(error) });
+    $("status").textContent = "";
+  } finally {
+    $("submit").disabled = false;
+  }
+}
+
+function element(tag, text, attributes = {}) {
+  const node = document.createElement(tag);
+  node.textContent = text;
+  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
+  return node;
+}
+
+function svg(tag, attributes = {}, text = null) {
+  const node = document.createElementNS(SVG_NS, tag);
+  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
+  if (text !== null) node.textContent = text;
+  return node;
+}
+
+function showProblem(response, problem) {
+  // Errors are application/problem+json with a stable code; anything else is shown as HTTP.
+  const known = problem && typeof problem.code === "string";
+  $("result").hidden = true;
+  $("error-title").textContent = known ? problem.title : "Unexpected answer";
+  $("error-code").textContent = known ? problem.code : `http_${response.status}`;
+  $("error-detail").textContent = known ? problem.detail : response.statusText;
+  $("error-fields").replaceChildren(...(known && problem.errors ? problem.errors : []).map(
+    (field) => element("li", `${field.loc.join(".")}: ${field.msg}`)));
+  $("error").hidden = false;
+}
+
+function showAnswer(answer, name) {
+  $("error").hidden = true;
+  $("result").hidden = false;
+  const ok = answer.errors.filter((error) => error === null).length;
+  $("result-title").textContent = `${name}: ${ok} of ${answer.stations.length} stations, ` +
+    `${answer.cut} cuts`;
+  view.show(answer);
+  drawPlots(answer);
+  fillTable(answer);
+  offerMesh(answer.mesh);
+}
+
+// ---- Spanwise plots ------------------------------------------------------------------------
+
+function niceTicks(lo, hi, count = 5) {
+  const step = 10 ** Math.floor(Math.log10((hi - lo) / count));
+  const factor = [1, 2, 5, 10].find((f) => (hi - lo) / (f * step) <= count);
+  const size = factor * step;
+  const ticks = [];
+  for (let tick = Math.ceil(lo / size) * size; tick <= hi + size * 1e-9; tick += size) {
+    ticks.push(Math.abs(tick) < size * 1e-9 ? 0 : tick);
+  }
+  return ticks;
+}
+
+function padded(values) {
+  let lo = Math.min(...values);
+  let hi = Math.max(...values);
+  if (hi - lo < 1e-12 * Math.max(1, Math.abs(hi))) {
+    const half = Math.abs(hi) * 0.05 || 0.5;
+    lo -= half;
+    hi += half;
+  }
+  const margin = (hi - lo) * 0.08;
+  return [lo - margin, hi + margin];
+}
+
+function tickLabel(value) {
+  return Math.abs(value) >= 1e4 || (value !== 0 && Math.abs(value) < 1e-3)
+    ? value.toExponential(1) : String(Number(value.toPrecision(4)));
+}
+
+// One plot of some series against the span; a station without a value leaves a gap.
+function plot(key, title, stations, series, failed) {
+  const { width, height, left, right, top, bottom } = PLOT;
+  const root = svg("svg", { id: `plot-${key}`, class: "plot", viewBox: `0 0 ${width} ${height}`,
+                            role: "img", "aria-label": `${title} against the span` });
+  const values = series.flatMap((one) => one.values.filter((v) => v !== null));
+  root.dataset.points = String(values.length);
+  root.append(svg("text", { x: left, y: 16, class: "title" }, title));
+  if (values.length === 0) {
+    root.append(svg("text", { x: width / 2, y: height / 2, "text-anchor": "middle" },
+                    "no station has a value"));
+    return root;
+  }
+  const [xLo, xHi] = padded(stations);
+  const [yLo, yHi] = padded(values);
+  const px = (x) => left + (x - xLo) / (xHi - xLo) * (width - left - right);
+  const py = (y) => height - bottom - (y - yLo) / (yHi - yLo) * (height - top - bottom);
+  for (const tick of niceTicks(yLo, yHi)) {
+    root.append(svg("line", { x1: left, x2: width - right, y1: py(tick), y2: py(tick),
+                              class: "grid" }));
+    root.append(svg("text", { x: left - 6, y: py(tick) + 4, "text-anchor": "end" },
+                    tickLabel(tick)));
+  }
+  for (const tick of niceTicks(xLo, xHi)) {
+    root.append(svg("text", { x: px(tick), y: height - bottom + 16, "text-anchor": "middle" },
+                    tickLabel(tick)));
+  }
+  root.append(svg("text", { x: width - right, y: height - 4, "text-anchor": "end" }, "span"));
+  root.append(svg("rect", { x: left, y: top, width: width - left - right,
+                            height: height - top - bottom, class: "frame" }));
+  for (const [index, one] of series.entries()) {
+    const second = index > 0 ? " second" : "";
+    let path = "";
+    let pen = "M";
+    one.values.forEach((value, k) => {
+      if (value === null) {
+        pen = "M";
+        return;
+      }
+      path += `${pen}${px(stations[k]).toFixed(2)},${py(value).toFixed(2)} `;
+      pen = "L";
+      root.append(svg("circle", { cx: px(stations[k]), cy: py(value), r: 2.5,
+                                  class: `dot${second}` }));
+    });
+    const line = svg("path", { d: path.trim(), class: `series${second}` });
+    line.append(svg("title", {}, one.label));
+    root.append(line);
+  }
+  failed.forEach((k) => root.append(svg("circle", {
+    cx: px(stations[k]), cy: height - bottom, r: 3.5, class: "failed" })));
+  return root;
+}
+
+function drawPlots(answer) {
+  const failed = answer.errors.flatMap((error, k) => (error === null ? [] : [k]));
+  const plots = [
+    plot("chord", "Chord", answer.stations, [{ values: answer.chord, label: "chord" }], failed),
+    plot("twist_deg", "Twist (degrees)", answer.stations,
+         [{ values: answer.twist_deg, label: "twist" }], failed),
+    plot("max_camber", "Max camber (fraction of chord)", answer.stations,
+         [{ values: answer.max_camber, label: "max camber" }], failed),
+    plot("max_thickness", "Max thickness (fraction of chord)", answer.stations,
+         [{ values: answer.max_thickness, label: "max thickness" }], failed),
+  ];
+  if (answer.blades) {
+    const angle = (name) => answer.blades.map((blade) => (blade === null ? null : blade[name]));
+    plots.push(plot("metal_angles", "Metal angles, inlet and outlet (degrees)",
+                    answer.stations, [{ values: angle("inlet_angle_deg"), label: "inlet" },
+                                      { values: angle("outlet_angle_deg"), label: "outlet" }],
+                    failed));
+  }
+  $("plots").replaceChildren(...plots);
+}
+
+function fillTable(answer) {
+  const fixed = (value, digits) => (value === null ? "–" : value.toFixed(digits));
+  $("stations-table").tBodies[0].replaceChildren(...answer.stations.map((station, k) => {
+    const row = document.createElement("tr");
+    const error = answer.errors[k];
+    row.append(
+      element("td", Number(station.toPrecision(6)).toString()),
+      element("td", answer.chord[k] === null ? "–" : Number(answer.chord[k].toPrecision(5))),
+      element("td", fixed(answer.twist_deg[k], 2)),
+      element("td", fixed(answer.max_camber[k], 4)),
+      element("td", fixed(answer.max_camber_at[k], 3)),
+      element("td", fixed(answer.max_thickness[k], 4)),
+      element("td", fixed(answer.max_thickness_at[k], 3)),
+      element("td", error === null ? "" : `${error.code}: ${error.detail}`,
+              error === null ? {} : { class: "error" }),
+    );
+    return row;
+  }));
+}
+
+function offerMesh(mesh) {
+  const link = $("download");
+  if (link.href) URL.revokeObjectURL(link.href);
+  link.hidden = mesh === null;
+  if (mesh === null) {
+    link.removeAttribute("href");
+    return;
+  }
+  const bytes = Uint8Array.from(atob(mesh.data), (char) => char.charCodeAt(0));
+  link.href = URL.createObjectURL(new Blob([bytes], { type: "application/octet-stream" }));
+  link.download = `camber-surface.${mesh.format}`;
+  link.textContent = `Download the mesh (${mesh.format}, ${mesh.faces} triangles)`;
+}
+
+// ---- The 3D view: an orthographic projection, turned by dragging -------------------------
+
+function multiply(a, b) {
+  return a.map((row) => [0, 1, 2].map((j) => row[0] * b[0][j] + row[1] * b[1][j] +
+                                             row[2] * b[2][j]));
+}
+
+function turn(axis, angle) {
+  const c = Math.cos(angle);
+  const s = Math.sin(angle);
+  return axis === "x" ? [[1, 0, 0], [0, c, -s], [0, s, c]] : [[c, 0, s], [0, 1, 0], [-s, 0, c]];
+}
+
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                         a[0] * b[1] - a[1] * b[0]];
+
+class SurfaceView {
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.context = canvas.getContext("2d");
+    this.answer = null;
+    this.pending = false;
+    let last = null;
+    canvas.addEventListener("pointerdown", (event) => {
+      last = [event.clientX, event.clientY];
+      canvas.setPointerCapture(event.pointerId);
+      canvas.classList.add("turning");
+    });
+    canvas.addEventListener("pointermove", (event) => {
+      if (last === null) return;
+      this.turnBy(event.clientX - last[0], event.clientY - last[1]);
+      last = [event.clientX, event.clientY];
+    });
+    const release = () => {
+      last = null;
+      canvas.classList.remove("turning");
+    };
+    canvas.addEventListener("pointerup", release);
+    canvas.addEventListener("pointercancel", release);
+    canvas.addEventListener("wheel", (event) => {
+      event.preventDefault();
+      this.zoom *= Math.exp(-event.deltaY * 0.001);
+      this.redraw();
+    }, { passive: false });
+    canvas.addEventListener("dblclick", () => this.reset());
+    canvas.addEventListener("keydown", (event) => {
+      const step = { ArrowLeft: [-10, 0], ArrowRight: [10, 0], ArrowUp: [0, -10],
+                     ArrowDown: [0, 10] }[event.key];
+      if (step) {
+        event.preventDefault();
+        this.turnBy(...step);
+      }
+    });
+  }
+
+  show(answer) {
+    this.answer = answer;
+    // The model frame: span to the right, the stations' first 2D axis up, the third toward
+    // the viewer (right-handed), so that the first view looks down on the surface.
+    const first = answer.reference_axis;
+    const span = answer.span_axis;
+    this.axes = [span, first, cross(span, first)];
+    const points = answer.camber.flat().filter((point) => point !== null);
+    const lo = [0, 1, 2].map((i) => Math.min(...points.map((p) => p[i])));
+    const hi = [0, 1, 2].map((i) => Math.max(...points.map((p) => p[i])));
+    this.centre = lo.map((value, i) => (value + hi[i]) / 2);
+    this.radius = Math.max(1e-12, Math.hypot(...hi.map((value, i) => value - lo[i])) / 2);
+    this.reset();
+  }
+
+  reset() {
+    this.rotation = turn("x", TILT);
+    this.zoom = 1;
+    this.redraw();
+  }
+
+  turnBy(dx, dy) {
+    this.rotation = multiply(multiply(turn("y", dx * TURN_PER_PIXEL),
+                                      turn("x", dy * TURN_PER_PIXEL)), this.rotation);
+    this.redraw();
+  }
+
+  redraw() {
+    if (this.pending || this.answer === null) return;
+    this.pending = true;
+    requestAnimationFrame(() => {
+      this.pending = false;
+      this.draw();
+    });
+  }
+
+  // Screen coordinates (pixels, y down) and depth (toward the viewer) of a 3D point.
+  project(point) {
+    const relative = [0, 1, 2].map((i) => point[i] - this.centre[i]);
+    const model = this.axes.map((axis) => dot(axis, relative));
+    const [x, y, z] = this.rotation.map((row) => dot(row, model));
+    const scale = 0.46 * Math.min(this.canvas.width, this.canvas.height) / this.radius *
+      this.zoom;
+    return [this.canvas.width / 2 + x * scale, this.canvas.height / 2 - y * scale, z];
+  }
+
+  draw() {
+    const { canvas, context, answer } = this;
+    context.clearRect(0, 0, canvas.width, canvas.height);
+    const lines = answer.camber.map((line) => (line === null ? null : line.map(
+      (point) => (point === null ? null : this.project(point)))));
+    const quads = [];
+    for (let k = 0; k + 1 < lines.length; k += 1) {
+      const [a, b] = [lines[k], lines[k + 1]];
+      if (a === null || b === null) continue;
+      for (let j = 0; j + 1 < a.length; j += 1) {
+        const corners = [a[j], a[j + 1], b[j + 1], b[j]];
+        if (corners.every((corner) => corner !== null)) quads.push(corners);
+      }
+    }
+    // Painter's algorithm: the farthest first. Shade by how squarely a quad faces the viewer.
+    quads.sort((p, q) => p.reduce((sum, c) => sum + c[2], 0) - q.reduce((sum, c) => sum + c[2], 0));
+    for (const [p0, p1, p2, p3] of quads) {
+      const u = [p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]];
+      const v = [p3[0] - p1[0], p3[1] - p1[1], p3[2] - p1[2]];
+      const normal = cross(u, v);
+      const facing = Math.abs(normal[2]) / (Math.hypot(...normal) || 1);
+      const shade = 0.35 + 0.65 * facing;
+      const colour = `rgb(${COLOURS.surface.map((c) => Math.round(c * shade)).join(" ")})`;
+      context.fillStyle = colour;
+      context.strokeStyle = colour;
+      context.lineWidth = 0.6;
+      context.beginPath();
+      context.moveTo(p0[0], p0[1]);
+      context.lineTo(p1[0], p1[1]);
+      context.lineTo(p2[0], p2[1]);
+      context.lineTo(p3[0], p3[1]);
+      context.closePath();
+      context.fill();
+      context.stroke();
+    }
+    this.polyline(answer.leading_edge, COLOURS.le, 2.5);
+    this.polyline(answer.trailing_edge, COLOURS.te, 2.5);
+    this.drawAxis();
+    canvas.dataset.quads = String(quads.length);
+    canvas.dataset.rotation = JSON.stringify(this.rotation.map(
+      (row) => row.map((value) => Number(value.toFixed(6)))));
+  }
+
+  polyline(points, colour, width) {
+    const { context } = this;
+    context.strokeStyle = colour;
+    context.lineWidth = width;
+    context.beginPath();
+    let pen = "moveTo";
+    for (const point of points) {
+      if (point === null) {
+        pen = "moveTo";
+        continue;
+      }
+      const [x, y] = this.project(point);
+      context[pen](x, y);
+      pen = "lineTo";
+    }
+    context.stroke();
+  }
+
+  // The span axis through the axis point, across the surface's extent along it.
+  drawAxis() {
+    const { answer } = this;
+    const along = answer.camber.flat().filter((p) => p !== null).map(
+      (p) => dot(answer.span_axis, p.map((value, i) => value - answer.axis_point[i])));
+    const ends = [Math.min(...along), Math.max(...along)].map(
+      (t) => answer.axis_point.map((value, i) => value + t * answer.span_axis[i]));
+    this.context.setLineDash([6, 4]);
+    this.polyline(ends, COLOURS.axis, 1.5);
+    this.context.setLineDash([]);
+  }
+}
+
+const view = new SurfaceView($("view"));
+$("form").addEventListener("submit", compute);

@@ -1,0 +1,244 @@
+"""The camber surface of a wing or blade on the compute pool, in parallel: one worker reads and
+cuts the mesh (or the given sections), the stations are spread over every worker the caller
+holds, and one worker assembles the answer. ``POST /v1/camber/surface`` and ``camber surface``
+run it.
+
+The tasks are the core's three steps of :func:`core.camber_surface` (:func:`core.cut_surface`,
+:func:`core.camber_station`, :func:`core.assemble_surface`); what crosses between the processes
+is small: the stations' outlines, their results without the grid arrays, the answer's JSON.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import orjson
+
+import core
+from core import Convention, Cut, MeshFormat, Method, OptionError
+
+from ..answer import MeshFile, SurfaceExtraction, surface_answer
+from ..problems import TooManyPointsError, TooManyTrianglesError
+from .pool import ComputePool
+from .task import Blade, Limits
+
+__all__ = [
+    "NO_SURFACE_LIMITS",
+    "Surface",
+    "SurfaceLimits",
+    "SurfaceOptions",
+    "assemble",
+    "compute_station",
+    "compute_surface",
+    "cut",
+]
+
+
+@dataclass(frozen=True)
+class SurfaceOptions:
+    """How to cut and extract a surface: the ``options`` of ``POST /v1/camber/surface``,
+    already validated (the contract's ``SurfaceOptions`` documents each; a test keeps the two
+    alike).
+
+    Examples
+    --------
+    >>> SurfaceOptions(stations=20).cut
+    <Cut.PLANE: 'plane'>
+    """
+
+    method: Method = Method.FMM
+    resolution: int | None = None
+    plain: bool = False
+    convention: Convention = Convention.MEDIAL
+    stations: int | Sequence[float] | None = None
+    span_axis: Sequence[float] | None = None
+    cut: Cut = Cut.PLANE
+    axis_point: Sequence[float] | None = None
+    blade: Blade | None = None
+    export: MeshFormat | None = None
+
+
+@dataclass(frozen=True)
+class Surface:
+    """One surface to compute: the bytes of a mesh file and its format, or the sections'
+    points, and the options."""
+
+    mesh: bytes | None = None
+    file_type: str | None = None
+    sections: Sequence[Sequence[Sequence[float]]] | None = None
+    options: SurfaceOptions = field(default_factory=SurfaceOptions)
+
+    @property
+    def station_count(self) -> int:
+        """How many stations it asks for.
+
+        Examples
+        --------
+        >>> Surface(mesh=b"", options=SurfaceOptions(stations=[0.5, 1.0])).station_count
+        2
+        """
+        if self.sections is not None:
+            return len(self.sections)
+        stations = self.options.stations
+        if stations is None:
+            return core.DEFAULT_STATIONS
+        return stations if isinstance(stations, int) else len(stations)
+
+
+@dataclass(frozen=True)
+class SurfaceLimits(Limits):
+    """The service's limits on a surface, besides those on each section."""
+
+    max_stations: int
+    max_triangles: int
+
+
+NO_SURFACE_LIMITS = SurfaceLimits(max_points=sys.maxsize, max_resolution=sys.maxsize,
+                                  max_stations=sys.maxsize, max_triangles=sys.maxsize)
+"""A local run has no service limits: only the core's own ranges apply."""
+
+
+async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLimits,
+                          lanes: int, on_station: Callable[[], None] | None = None) -> bytes:
+    """The answer of ``POST /v1/camber/surface`` for ``surface``, as JSON, computed on
+    ``pool`` with up to ``lanes`` tasks at once: the caller holds that many of its slots
+    (:meth:`ComputePool.reserve`).
+
+    Parameters
+    ----------
+    on_station : callable, optional
+        Called as each station is done (a progress bar's update).
+
+    Raises
+    ------
+    CamberError
+        The core's refusals of the whole surface (``not_a_mesh``, ``invalid_option``...);
+        ``too_many_stations`` and ``invalid_option`` also past the service's limits.
+    TooManyPointsError, TooManyTrianglesError
+        A section or the mesh over the service's limits.
+    PoolError
+        A task timed out or lost its worker.
+    """
+    _check(surface, limits)
+    found, timings = await pool.call(cut, surface, limits)
+    started = time.perf_counter()
+    stations = await _stations(pool, lanes, found.outlines, surface.options, on_station)
+    timings["stations"] = _ms_since(started)
+    return await pool.call(assemble, found, stations, surface.options, timings)
+
+
+def _check(surface: Surface, limits: SurfaceLimits) -> None:
+    """The limits that the request itself shows, before any work."""
+    options = surface.options
+    if options.resolution is not None and options.resolution > limits.max_resolution:
+        raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
+    count = surface.station_count
+    if count > limits.max_stations:
+        raise core.SurfaceError(core.ErrorCode.TOO_MANY_STATIONS,
+                                f"{count} stations; this service computes at most "
+                                f"{limits.max_stations} at once")
+    for index, points in enumerate(surface.sections or ()):
+        if len(points) > limits.max_points:
+            raise TooManyPointsError(f"section {index}: {len(points)} points; this service "
+                                     f"accepts at most {limits.max_points}")
+
+
+async def _stations(pool: ComputePool, lanes: int,
+                    outlines: Sequence[np.ndarray | core.CamberError],
+                    options: SurfaceOptions, on_station: Callable[[], None] | None
+                    ) -> list[core.SurfaceStation]:
+    """Each outline's station, ``lanes`` of them computing at once, in the outlines' order."""
+    done: list[core.SurfaceStation | None] = [None] * len(outlines)
+    queue = iter(enumerate(outlines))  # shared: each lane takes the next outline
+
+    async def lane() -> None:
+        for index, outline in queue:
+            done[index] = (core.SurfaceStation(error=outline)
+                           if isinstance(outline, core.CamberError)
+                           else await pool.call(compute_station, outline, options))
+            if on_station is not None:
+                on_station()
+
+    try:
+        async with asyncio.TaskGroup() as group:
+            for _ in range(max(1, lanes)):
+                group.create_task(lane())
+    except ExceptionGroup as failed:
+        # The first failure says why (an option every station refuses, a pool failure): the
+        # other lanes were stopped.
+        raise failed.exceptions[0] from None
+    return [station for station in done if station is not None]  # every one, by now
+
+
+def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[str, float]]:
+    """Task: the surface's stations cut into outlines (the mesh read first), with the time
+    each phase took.
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> box = trimesh.creation.box(extents=(1.0, 2.0, 4.0)).export(file_type="stl")
+    >>> found, timings = cut(Surface(mesh=box, file_type="stl"), NO_SURFACE_LIMITS)
+    >>> len(found.stations), sorted(timings)
+    (20, ['cut', 'read'])
+    """
+    options, timings = surface.options, {}
+    started = time.perf_counter()
+    if surface.mesh is not None:
+        source = core.read_mesh(surface.mesh, surface.file_type or "")
+        if len(source.faces) > limits.max_triangles:
+            raise TooManyTrianglesError(f"{len(source.faces)} triangles; this service accepts "
+                                        f"at most {limits.max_triangles}")
+        timings["read"] = _ms_since(started)
+        started = time.perf_counter()
+    else:
+        source = surface.sections
+    found = core.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
+                             cut=options.cut, axis_point=options.axis_point)
+    timings["cut"] = _ms_since(started)
+    return found, timings
+
+
+def compute_station(outline: np.ndarray, options: SurfaceOptions) -> core.SurfaceStation:
+    """Task: one station's camber line (and blade parameters), its result without the grid
+    arrays, which only pictures need."""
+    blade = None if options.blade is None else {"axial": options.blade.axial,
+                                                "pitch": options.blade.pitch}
+    station = core.camber_station(outline, blade=blade, method=options.method,
+                                  resolution=options.resolution, plain=options.plain,
+                                  convention=options.convention)
+    if station.section is None:
+        return station
+    return replace(station, section=station.section.without_fields())
+
+
+def assemble(found: core.SurfaceCut, stations: Sequence[core.SurfaceStation],
+             options: SurfaceOptions, timings: dict[str, float]) -> bytes:
+    """Task: the surface from its stations, with its mesh if asked for, as the answer's JSON
+    (encoded here, in a worker, as the section tasks do)."""
+    started = time.perf_counter()
+    surface = core.assemble_surface(found, stations)
+    timings["assemble"] = _ms_since(started)
+    mesh = None
+    if options.export is not None:
+        started = time.perf_counter()
+        mesh = _mesh_file(surface, options.export)
+        timings["export"] = _ms_since(started)
+    return orjson.dumps(surface_answer(SurfaceExtraction(
+        surface, timings, blade=options.blade is not None, mesh=mesh)))
+
+
+def _mesh_file(surface: core.CamberSurface, file_type: MeshFormat) -> MeshFile:
+    mesh = surface.to_mesh()
+    data = mesh.export(file_type=file_type)
+    return MeshFile(format=file_type, data=data.encode() if isinstance(data, str) else data,
+                    vertices=len(mesh.vertices), faces=len(mesh.faces))
+
+
+def _ms_since(started: float) -> float:
+    return 1e3 * (time.perf_counter() - started)
