@@ -416,7 +416,7 @@ def cut_surface(
     Raises
     ------
     SurfaceError, OptionError, ContourError
-        As :func:`camber_surface`.
+        As :func:`camber_surface`; ``non_finite`` if the span positions overflow.
 
     Examples
     --------
@@ -453,6 +453,9 @@ def cut_surface(
         axis = _axis(span_axis, cut, lambda: _mean_normal(points))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels, outlines = _section_outlines(points, frame)
+    if not np.all(np.isfinite(levels)):  # finite coordinates, but past what a float squares
+        raise ContourError(ErrorCode.NON_FINITE, "the span positions overflow: coordinates "
+                           "too large")
     for array in (levels, frame.axis, frame.point, frame.across):
         array.flags.writeable = False
     return SurfaceCut(cut=cut, span_axis=frame.axis, axis_point=frame.point,

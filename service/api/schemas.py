@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     PlainValidator,
@@ -65,6 +66,20 @@ Convention = _choice(core.Convention)
 ImageKind = _choice(core.ImageKind)
 InputKind = _choice(core.InputKind)
 
+def _integral(value: Any) -> Any:
+    """A float with no fractional part as its integer: JSON Schema counts 2.0 an integer (a
+    generated client may send it so); any other value goes on as it is, to be refused."""
+    return int(value) if isinstance(value, float) and value.is_integer() else value
+
+
+def integer(**bounds: int) -> Any:
+    """A strict integer within ``bounds`` (``ge``, ``le``...), 2.0 taken for 2 (strings and
+    booleans refused). The bounds come before the validator, so that the contract states them
+    (``minimum``...)."""
+    return Annotated[int, Field(strict=True, **bounds), BeforeValidator(_integral)]
+
+
+Integer = integer()
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Point = tuple[Coordinate, Coordinate]
 ChordFraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1.0)]
@@ -168,7 +183,7 @@ class SectionOptions(BaseModel):
         core.Method.FMM,
         description="Distance field solver: fast marching (fmm) or heat equation (heat).",
     )
-    resolution: Annotated[int, Field(strict=True)] | None = Field(
+    resolution: Integer | None = Field(
         None,
         description="Grid cells along the section's oriented box, from "
         f"{core.RESOLUTION_RANGE.lo} to the service's limit "

@@ -18,6 +18,7 @@ from .schemas import (
     SectionOptions,
     _Answer,
     _choice,
+    integer,
 )
 from .settings import Settings
 
@@ -36,7 +37,7 @@ Point3 = tuple[Coordinate, Coordinate, Coordinate]
 XYZ = tuple[float, float, float]
 
 Stations = Annotated[
-    Annotated[Annotated[int, Field(strict=True, ge=1)], Tag("count")]
+    Annotated[integer(ge=1), Tag("count")]
     | Annotated[Annotated[list[Coordinate], Field(min_length=1)], Tag("positions")],
     # A list is positions, anything else must be a count: one error, named after either.
     Discriminator(lambda value: "positions" if isinstance(value, list) else "count"),

@@ -339,3 +339,12 @@ def test_the_three_steps_run_apart_give_the_same_surface(wing_mesh: trimesh.Trim
         core.assemble_surface(cut, stations[:3])
     with pytest.raises(ValueError, match="fields were dropped"):
         core.render_images(stations[0].section, ["ridge"])
+
+
+@pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning", "ignore:invalid value:RuntimeWarning")
+def test_span_positions_that_overflow_are_refused() -> None:
+    huge = [np.column_stack([core.naca("2412", 40) * 1e200, np.full(40, z * 1e200)])
+            for z in (0.0, 1.0)]
+    with pytest.raises(core.ContourError) as refused:
+        core.cut_surface(huge, cut="cylinder", span_axis=(0.0, 1.0, 0.0))
+    assert refused.value.code == "non_finite"
