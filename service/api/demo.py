@@ -37,8 +37,8 @@ _LABELS: dict[type[StrEnum], dict[str, str]] = {
     core.Method: {core.Method.FMM: "fast marching", core.Method.HEAT: "heat equation"},
     core.Convention: {core.Convention.MEDIAL: "medial axis",
                       core.Convention.CHORD_NORMAL: "chord-normal midpoints"},
-    core.Cut: {core.Cut.PLANE: "planes normal to the span axis",
-               core.Cut.CYLINDER: "cylinders about the axis (a rotor blade)"},
+    core.Cut: {core.Cut.PLANE: "planes across the span",
+               core.Cut.CYLINDER: "cylinders about the axis"},
 }
 _CAPTIONS: dict[core.ImageKind, str] = {
     core.ImageKind.DISTANCE: "Distance field (viridis: 0 on the outline, yellow at the "
@@ -79,7 +79,7 @@ def option_tags(vocabulary: type[StrEnum], default: StrEnum | None) -> str:
     Examples
     --------
     >>> option_tags(core.Cut, core.Cut.PLANE).splitlines()[0].strip()
-    '<option value="plane" selected>planes normal to the span axis</option>'
+    '<option value="plane" selected>planes across the span</option>'
     """
     labels = _LABELS.get(vocabulary, {})
     return "\n".join(

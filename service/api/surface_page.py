@@ -30,7 +30,7 @@ def render_surface_page(max_resolution: int) -> str:
 
     Examples
     --------
-    >>> '<option value="cylinder">cylinders about the axis' in render_surface_page(4096)
+    >>> '<option value="cylinder">cylinders about the axis</option>' in render_surface_page(4096)
     True
     """
     defaults = SurfaceOptions()

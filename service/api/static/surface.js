@@ -7,7 +7,10 @@ const SVG_NS = "http://www.w3.org/2000/svg";
 const PLOT = { width: 360, height: 220, left: 52, right: 14, top: 26, bottom: 34 };
 const COLOURS = { surface: [230, 159, 0], le: "#009e73", te: "#cc79a7", axis: "#56b4e9" };
 const TURN_PER_PIXEL = 0.01; // radians
-const TILT = -0.75; // the first view: from above the surface and behind it, radians
+// The first view, radians: the plan view turned about the normal to the surface, then tilted
+// back, so that the surface is seen obliquely from above the leading edge.
+const FIRST_VIEW = { spin: -0.3, tilt: -0.55 };
+const LIGHT = normalised([-0.4, 0.6, 0.7]); // in the view's frame: from above, left, front
 
 const $ = (id) => document.getElementById(id);
 
@@ -201,6 +204,10 @@ function plot(key, title, stations, series, failed) {
                             height: height - top - bottom, class: "frame" }));
   for (const [index, one] of series.entries()) {
     const second = index > 0 ? " second" : "";
+    if (series.length > 1) {
+      root.append(svg("text", { x: width - right - 60 * (series.length - 1 - index), y: 16,
+                                "text-anchor": "end", class: `key${second}` }, one.label));
+    }
     let path = "";
     let pen = "M";
     one.values.forEach((value, k) => {
@@ -235,7 +242,7 @@ function drawPlots(answer) {
   ];
   if (answer.blades) {
     const angle = (name) => answer.blades.map((blade) => (blade === null ? null : blade[name]));
-    plots.push(plot("metal_angles", "Metal angles, inlet and outlet (degrees)",
+    plots.push(plot("metal_angles", "Metal angles (degrees)",
                     answer.stations, [{ values: angle("inlet_angle_deg"), label: "inlet" },
                                       { values: angle("outlet_angle_deg"), label: "outlet" }],
                     failed));
@@ -287,12 +294,25 @@ function multiply(a, b) {
 function turn(axis, angle) {
   const c = Math.cos(angle);
   const s = Math.sin(angle);
-  return axis === "x" ? [[1, 0, 0], [0, c, -s], [0, s, c]] : [[c, 0, s], [0, 1, 0], [-s, 0, c]];
+  return {
+    x: [[1, 0, 0], [0, c, -s], [0, s, c]],
+    y: [[c, 0, s], [0, 1, 0], [-s, 0, c]],
+    z: [[c, -s, 0], [s, c, 0], [0, 0, 1]],
+  }[axis];
 }
 
-const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                         a[0] * b[1] - a[1] * b[0]];
+function dot(a, b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+function cross(a, b) {
+  return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+}
+
+function normalised(vector) {
+  const length = Math.hypot(...vector);
+  return vector.map((value) => value / length);
+}
 
 class SurfaceView {
   constructor(canvas) {
@@ -349,7 +369,7 @@ class SurfaceView {
   }
 
   reset() {
-    this.rotation = turn("x", TILT);
+    this.rotation = multiply(turn("x", FIRST_VIEW.tilt), turn("z", FIRST_VIEW.spin));
     this.zoom = 1;
     this.redraw();
   }
@@ -369,14 +389,14 @@ class SurfaceView {
     });
   }
 
-  // Screen coordinates (pixels, y down) and depth (toward the viewer) of a 3D point.
+  // Screen coordinates (pixels, y down) and depth (toward the viewer, pixels) of a 3D point.
   project(point) {
     const relative = [0, 1, 2].map((i) => point[i] - this.centre[i]);
     const model = this.axes.map((axis) => dot(axis, relative));
     const [x, y, z] = this.rotation.map((row) => dot(row, model));
     const scale = 0.46 * Math.min(this.canvas.width, this.canvas.height) / this.radius *
       this.zoom;
-    return [this.canvas.width / 2 + x * scale, this.canvas.height / 2 - y * scale, z];
+    return [this.canvas.width / 2 + x * scale, this.canvas.height / 2 - y * scale, z * scale];
   }
 
   draw() {
@@ -393,14 +413,14 @@ class SurfaceView {
         if (corners.every((corner) => corner !== null)) quads.push(corners);
       }
     }
-    // Painter's algorithm: the farthest first. Shade by how squarely a quad faces the viewer.
+    // Painter's algorithm: the farthest first. Both faces lit alike, by one light.
     quads.sort((p, q) => p.reduce((sum, c) => sum + c[2], 0) - q.reduce((sum, c) => sum + c[2], 0));
     for (const [p0, p1, p2, p3] of quads) {
-      const u = [p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]];
-      const v = [p3[0] - p1[0], p3[1] - p1[1], p3[2] - p1[2]];
+      // Screen y runs down: flipped back to the view's frame before lighting.
+      const u = [p2[0] - p0[0], p0[1] - p2[1], p2[2] - p0[2]];
+      const v = [p3[0] - p1[0], p1[1] - p3[1], p3[2] - p1[2]];
       const normal = cross(u, v);
-      const facing = Math.abs(normal[2]) / (Math.hypot(...normal) || 1);
-      const shade = 0.35 + 0.65 * facing;
+      const shade = 0.3 + 0.7 * Math.abs(dot(normal, LIGHT)) / (Math.hypot(...normal) || 1);
       const colour = `rgb(${COLOURS.surface.map((c) => Math.round(c * shade)).join(" ")})`;
       context.fillStyle = colour;
       context.strokeStyle = colour;

@@ -1,0 +1,173 @@
+"""The surface page in headless Chromium, against a real server: a generated wing's STL and
+sections file uploaded, the spanwise plots and the turned camber surface drawn.
+
+Needs Debian's ``chromium`` and the ``playwright`` package, as the demo page's test. Each test
+leaves a screenshot in its temporary folder (``--basetemp`` to keep them).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from support.server import Server, camber_service
+from support.wings import RotorBlade, Wing
+
+from .test_demo_page import ARGS, CHROMIUM
+
+sync_api = pytest.importorskip("playwright.sync_api")
+
+pytestmark = pytest.mark.skipif(not CHROMIUM.exists(), reason=f"{CHROMIUM} is absent")
+
+WING = Wing()
+PLOTS = ("chord", "twist_deg", "max_camber", "max_thickness")
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[Server]:
+    with camber_service("--workers", "2") as running:
+        yield running
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[sync_api.Browser]:
+    with sync_api.sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        yield browser
+        browser.close()
+
+
+@pytest.fixture
+def page(browser: sync_api.Browser, server: Server) -> Iterator[sync_api.Page]:
+    """The surface page, loaded; fails the test on a script error or a request elsewhere."""
+    page = browser.new_page(viewport={"width": 1280, "height": 1200})
+    errors: list[str] = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    page.on("console", lambda message: message.type == "error"
+            and not message.text.startswith("Failed to load resource")
+            and errors.append(message.text))
+    requests: list[str] = []
+    page.on("request", lambda request: requests.append(request.url))
+    response = page.goto(server.url + "/surface")
+    assert response is not None and response.ok
+    assert "default-src 'self'" in response.headers["content-security-policy"]
+    yield page
+    page.close()
+    assert errors == []
+    assert [url for url in requests
+            if not url.startswith((server.url + "/", "data:", "blob:"))] == []
+
+
+def submit(page: sync_api.Page) -> dict:
+    """Click the button; the API's answer (or problem) once the page has shown it."""
+    with page.expect_response(lambda r: r.url.endswith("/v1/camber/surface")) as sent:
+        page.click("#submit")
+    sync_api.expect(page.locator("#submit")).to_be_enabled()
+    return sent.value.json()
+
+
+def canvas_pixels(page: sync_api.Page) -> tuple[int, int]:
+    """How many pixels of the canvas are painted, and a checksum of them (the drawing is
+    requested on the next animation frame)."""
+    return tuple(page.locator("#view").evaluate("""canvas => new Promise(resolve =>
+        requestAnimationFrame(() => requestAnimationFrame(() => {
+            const data = canvas.getContext("2d").getImageData(
+                0, 0, canvas.width, canvas.height).data;
+            let painted = 0, sum = 0;
+            for (let i = 0; i < data.length; i += 4) {
+                if (data[i + 3]) painted += 1;
+                sum = (sum * 31 + data[i] + 7 * data[i + 1] + 13 * data[i + 2]) % 1000000007;
+            }
+            resolve([painted, sum]);
+        })))"""))
+
+
+def test_a_wing_mesh_is_plotted_and_turned(page: sync_api.Page, tmp_path: Path) -> None:
+    path = tmp_path / "wing.stl"
+    WING.mesh().export(path)
+    page.set_input_files("#file", str(path))
+    page.fill("#stations", "16")
+    page.fill("#span-axis", "0, 0, 1")
+    page.select_option("#export", "obj")
+    answer = submit(page)
+    assert page.is_visible("#result") and page.is_hidden("#error")
+    assert page.text_content("#result-title") == "wing.stl: 16 of 16 stations, plane cuts"
+
+    for key in PLOTS:  # one point a station in each spanwise plot
+        plot = page.locator(f"#plot-{key}")
+        assert plot.get_attribute("data-points") == "16"
+        assert len(plot.locator("circle.dot").all()) == 16
+        assert plot.locator("path.series").get_attribute("d").count("L") == 15
+    rows = page.locator("#stations-table tbody tr").all()
+    assert len(rows) == 16
+    span, chord, twist = map(float, rows[0].locator("td").all_text_contents()[:3])
+    assert (span, chord, twist) == pytest.approx(
+        (answer["stations"][0], answer["chord"][0], answer["twist_deg"][0]), rel=1e-4, abs=6e-3)
+
+    view = page.locator("#view")
+    assert view.get_attribute("data-quads") == str(15 * 100)
+    view.screenshot(path=str(tmp_path / "surface-view.png"))
+    before = canvas_pixels(page)
+    assert before[0] > 15_000  # the surface is drawn
+    rotation = view.get_attribute("data-rotation")
+    box = view.bounding_box()
+    assert box is not None
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(box["x"] + box["width"] / 2 + 120, box["y"] + box["height"] / 2 + 40,
+                    steps=6)
+    page.mouse.up()
+    sync_api.expect(view).not_to_have_attribute("data-rotation", rotation)
+    assert canvas_pixels(page) != before
+    assert json.loads(view.get_attribute("data-rotation"))[0][0] < 0.99  # turned about y
+
+    link = page.locator("#download")
+    assert link.is_visible() and link.get_attribute("download") == "camber-surface.obj"
+    assert link.get_attribute("href").startswith("blob:")
+    page.screenshot(path=str(tmp_path / "surface-wing.png"), full_page=True)
+
+
+def test_a_blade_sections_file_with_a_failed_station(page: sync_api.Page,
+                                                     tmp_path: Path) -> None:
+    blade = RotorBlade()
+    sections = [section.tolist() for section in blade.sections()]
+    sections[3] = [[1.1 * x, 1.1 * y, z] if i % 2 else [x, y, z]  # off its cylinder
+                   for i, (x, y, z) in enumerate(sections[3])]
+    path = tmp_path / "blade.json"
+    path.write_text(json.dumps({"sections": sections}))
+    page.set_input_files("#file", str(path))
+    page.select_option("#cut", "cylinder")
+    page.fill("#span-axis", "0,0,1")
+    page.check("#blade")
+    answer = submit(page)
+    assert [error and error["code"] for error in answer["errors"]] == [
+        None, None, None, "not_on_cylinder", *[None] * 7]
+    assert page.text_content("#result-title") == "blade.json: 10 of 11 stations, cylinder cuts"
+    assert page.locator("#plot-chord").get_attribute("data-points") == "10"
+    assert len(page.locator("#plot-chord circle.failed").all()) == 1
+    assert page.locator("#plot-metal_angles").get_attribute("data-points") == "20"
+    (failed,) = page.locator("#stations-table td.error").all()
+    assert failed.text_content().startswith(answer["errors"][3]["code"] + ": ")
+    assert page.is_hidden("#download")
+    page.screenshot(path=str(tmp_path / "surface-blade.png"), full_page=True)
+
+
+def test_a_file_that_is_not_a_mesh_shows_its_code(page: sync_api.Page, tmp_path: Path) -> None:
+    path = tmp_path / "notes.stl"
+    path.write_text("not a mesh")
+    page.set_input_files("#file", str(path))
+    assert submit(page)["code"] == "not_a_mesh"
+    assert page.is_visible("#error") and page.is_hidden("#result")
+    assert page.text_content("#error-code") == "not_a_mesh"
+
+
+def test_the_main_page_links_here(browser: sync_api.Browser, server: Server) -> None:
+    page = browser.new_page()
+    page.goto(server.url + "/")
+    page.click("#surface-link")
+    page.wait_for_url(server.url + "/surface")
+    assert page.text_content("h1") == "Camber surface"
+    page.close()
