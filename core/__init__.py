@@ -9,7 +9,7 @@ The public API is what this module exports; the stage modules behind it are priv
 """
 
 from .camber import CamberResult, Fields, extract_camber
-from .contour import Contour, prepare_contour, read_dat
+from .contour import Contour, decode_text, prepare_contour, read_dat
 from .errors import CamberError, ContourError, ErrorCode, OptionError
 from .frame import Frame
 from .grid import Grid
@@ -45,6 +45,7 @@ __all__ = [
     "Method",
     "OptionError",
     "Stations",
+    "decode_text",
     "extract_camber",
     "naca",
     "naca_surfaces",

@@ -17,7 +17,7 @@ from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .options import InputKind
 
-__all__ = ["MIN_POINTS", "Contour", "prepare_contour", "read_dat"]
+__all__ = ["MIN_POINTS", "Contour", "decode_text", "prepare_contour", "read_dat"]
 
 MIN_POINTS = 10
 """Fewest distinct points accepted: fewer cannot describe a leading edge and two surfaces."""
@@ -31,9 +31,22 @@ _MIN_AREA = 1e-7
 _CLOUD_PATH_RATIO = 3.0
 _CONCAVE_RATIOS = (0.0, 0.02, 0.05, 0.1, 0.2)
 
-_SEPARATORS = re.compile(r"[\s,;]+")
 _FORTRAN_EXPONENT = re.compile(r"(?<=[\d.])[dD](?=[+-]?\d)")
 _COMMENT_PREFIXES = ("#", "!", "%", "//")
+_MINUS_SIGNS = dict.fromkeys(map(ord, "\u2010\u2011\u2012\u2013\u2014\u2015\u2212\ufe63\uff0d"),
+                             "-")
+"""Dashes and minus signs that text copied from PDFs and word processors puts for ``-``."""
+_INVISIBLE = dict.fromkeys(map(ord, "\u200b\u200c\u200d\u2060\ufeff"))
+"""Zero-width characters (and a byte-order mark left in the text): removed."""
+_SEPARATOR_COMMA = re.compile(r"\s*,\s+|\s+,\s*|^,|,$")
+_TOKEN_SPLIT = re.compile(r"[\s;]+")
+_DECIMAL_COMMA = re.compile(r"[+-]?\d*,\d+(?:[eE][+-]?\d+)?")
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|nan|inf(?:inity)?)",
+                     re.IGNORECASE)
+"""A number as ``float`` reads it (NaN and infinities too: refused later as ``non_finite``)."""
+_BOMS = ((b"\x00\x00\xfe\xff", "utf-32-be"), (b"\xff\xfe\x00\x00", "utf-32-le"),
+         (b"\xef\xbb\xbf", "utf-8-sig"), (b"\xfe\xff", "utf-16-be"), (b"\xff\xfe", "utf-16-le"))
+"""Byte-order marks, UTF-32's before UTF-16's (whose little-endian mark begins UTF-32's)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +63,8 @@ class Contour:
         How the input was read.
     open_gap : bool
         True when an ordered input did not return to its first point: the closing edge
-        ``ring[-1] -> ring[0]`` is then an opening of the outline (an open trailing edge).
+        ``ring[-1] -> ring[0]`` was not drawn in the input (it may be an open trailing edge,
+        or just the ring's last edge when the closing vertex was left out).
     """
 
     ring: np.ndarray
@@ -59,20 +73,66 @@ class Contour:
     open_gap: bool
 
 
-def _numbers(line: str) -> list[float] | None:
-    tokens = [t for t in _SEPARATORS.split(_FORTRAN_EXPONENT.sub("e", line.strip())) if t]
+def decode_text(data: bytes) -> str:
+    """The text of a coordinate file from its bytes.
+
+    A byte-order mark says the encoding (UTF-8, UTF-16 or UTF-32, either byte order);
+    without one the bytes are UTF-8, or else Windows-1252 (the other encoding such files
+    come in), where an undefined byte becomes U+FFFD and its line cannot be read.
+
+    Parameters
+    ----------
+    data : bytes
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> decode_text("1.0 \u22120.5".encode("utf-16"))
+    '1.0 \u22120.5'
+    >>> decode_text(b"0.5 0.06\\r\\n")
+    '0.5 0.06\\r\\n'
+    """
+    for bom, encoding in _BOMS:
+        if data.startswith(bom):
+            return data.decode(encoding, errors="replace").removeprefix("\ufeff")
     try:
-        return [float(t) for t in tokens]
-    except ValueError:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("cp1252", errors="replace")
+
+
+def _tokens(line: str) -> list[str]:
+    """Number-like tokens of a line: whitespace, semicolons and commas next to whitespace
+    separate; a line of one token splits at its commas; a comma inside a token without a
+    point is a decimal comma."""
+    tokens = [t for t in _TOKEN_SPLIT.split(_SEPARATOR_COMMA.sub(" ", line)) if t]
+    if len(tokens) == 1 and "," in tokens[0]:
+        tokens = tokens[0].split(",")
+    return [t.replace(",", ".") if _DECIMAL_COMMA.fullmatch(t) else t for t in tokens]
+
+
+def _numbers(line: str) -> list[float] | None:
+    """The numbers on a line, or None when it holds anything but numbers (text)."""
+    line = _FORTRAN_EXPONENT.sub("e", line.translate(_MINUS_SIGNS))
+    tokens = _tokens(line)
+    if not tokens or not all(_NUMBER.fullmatch(t) for t in tokens):
         return None
+    return [float(t) for t in tokens]
 
 
 def read_dat(text: str) -> np.ndarray:
     """Read airfoil coordinates from the text of a Selig or Lednicer ``.dat`` file.
 
     Name and header lines, an ISES domain line (four numbers) before the coordinates,
-    comment lines (``#``, ``!``, ``%``, ``//``), blank lines, tabs, commas, Fortran ``D``
-    exponents, footers after the last coordinate and a constant z column are all handled.
+    comment lines (``#``, ``!``, ``%``, ``//``), blank lines, tabs, commas or semicolons
+    between numbers, decimal commas, Unicode minus signs and dashes, non-breaking and other
+    Unicode spaces, Fortran ``D`` exponents, text footers after the last coordinate and a
+    constant z column are all handled. No line of numbers is ever dropped: one that is not
+    a coordinate pair (or triple) inside or after the coordinates is an error that names it.
+    Bytes are turned into text by :func:`decode_text`.
 
     Parameters
     ----------
@@ -82,32 +142,34 @@ def read_dat(text: str) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n, 2)
-        The points in file order; a Lednicer file is rewritten in Selig order (upper surface
-        trailing edge -> leading edge, then lower surface leading edge -> trailing edge).
+        The points in file order; a Lednicer file (a line of the two surfaces' point
+        counts, then each surface from the leading edge) is rewritten in Selig order (upper
+        surface trailing edge -> leading edge, then lower surface leading edge -> trailing
+        edge).
 
     Raises
     ------
     ContourError
-        ``parse_error`` when there are no coordinates, or when a line inside the coordinate
-        block is not a coordinate line; the message names the line.
+        ``parse_error`` when there are no coordinates, when a line inside the coordinate
+        block is not a coordinate line, when a line of numbers after it is not one either, or
+        when a Lednicer file's counts do not match the lines that follow; the message names
+        the line.
 
     Examples
     --------
-    >>> text = '''NACA 0012 (coarse)
+    >>> text = \'\'\'NACA 0012 (coarse)
     ... 1.0 0.0013
     ... 0.5 0.0529
     ... 0.0 0.0
-    ... 0.5 -0.0529
-    ... 1.0 -0.0013'''
-    >>> read_dat(text).shape
-    (5, 2)
+    ... 0.5 \u22120.0529
+    ... 1,0 \u20130,0013\'\'\'
+    >>> read_dat(text)[3:].tolist()
+    [[0.5, -0.0529], [1.0, -0.0013]]
     """
     rows: list[tuple[int, list[float] | None]] = []  # (line number, numbers or None for text)
-    for number, raw in enumerate(text.splitlines(), start=1):
+    for number, raw in enumerate(text.translate(_INVISIBLE).splitlines(), start=1):
         line = raw.strip()
-        if not line:
-            continue
-        if line.startswith(_COMMENT_PREFIXES):
+        if not line or line.startswith(_COMMENT_PREFIXES):
             continue
         rows.append((number, _numbers(line)))
     coordinate = [i for i, (_, v) in enumerate(rows) if v is not None and len(v) in (2, 3)]
@@ -121,6 +183,12 @@ def read_dat(text: str) -> np.ndarray:
             raise ContourError(
                 ErrorCode.PARSE_ERROR, f"line {number}: {what} inside the coordinate block"
             )
+    for number, values in rows[last + 1 :]:
+        if values is not None:  # text footers go; numbers never do
+            raise ContourError(
+                ErrorCode.PARSE_ERROR,
+                f"line {number}: {len(values)} numbers after the coordinates, not a pair",
+            )
     values = [rows[i][1] for i in range(first, last + 1)]
     widths = {len(v) for v in values}
     if len(widths) > 1:
@@ -128,7 +196,7 @@ def read_dat(text: str) -> np.ndarray:
     points = np.array(values, dtype=float)
     if points.shape[1] == 3:
         points = _drop_constant_column(points)
-    return _from_lednicer(points)
+    return _from_lednicer(points, rows[first][0])
 
 
 def _drop_constant_column(xyz: np.ndarray) -> np.ndarray:
@@ -142,16 +210,26 @@ def _drop_constant_column(xyz: np.ndarray) -> np.ndarray:
     return np.delete(xyz, constant[0], axis=1)
 
 
-def _from_lednicer(points: np.ndarray) -> np.ndarray:
-    """Rewrite a Lednicer file (counts line, upper LE->TE, lower LE->TE) in Selig order."""
-    counts = points[0]
-    if not (np.all(counts >= 2) and np.all(counts == np.round(counts))):
+def _from_lednicer(points: np.ndarray, line: int) -> np.ndarray:
+    """Rewrite a Lednicer file (counts line, upper LE->TE, lower LE->TE) in Selig order.
+
+    The first row is a counts line when both its numbers are whole, at least 2 and larger
+    than every coordinate after it (counts of points, not a point of the outline); then the
+    counts must add up to the rows that follow.
+    """
+    counts, rest = points[0], points[1:]
+    if not (len(rest) and np.all(counts >= 2) and np.all(counts == np.round(counts))
+            and counts.min() > np.abs(rest).max()):
         return points
     n_upper, n_lower = (int(c) for c in counts)
-    if n_upper + n_lower != len(points) - 1:
-        return points
-    upper = points[1 : 1 + n_upper]
-    lower = points[1 + n_upper :]
+    if n_upper + n_lower != len(rest):
+        raise ContourError(
+            ErrorCode.PARSE_ERROR,
+            f"line {line}: Lednicer counts {n_upper} + {n_lower} = {n_upper + n_lower} points, "
+            f"but {len(rest)} coordinate lines follow",
+        )
+    upper = rest[:n_upper]
+    lower = rest[n_upper:]
     return np.concatenate([upper[::-1], lower])
 
 

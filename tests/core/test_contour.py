@@ -161,3 +161,74 @@ def test_shuffled_points_are_read_as_a_cloud_and_reordered() -> None:
     if np.hypot(*(rolled[1] - points[1])) > 1e-12:
         rolled = np.roll(rolled[::-1], 1, axis=0)
     assert rolled == pytest.approx(points, abs=1e-12)
+
+
+NACA_LINES = [(1.0, 0.0013), (0.5, 0.0529), (0.0, 0.0), (0.5, -0.0529), (1.0, -0.0013)]
+
+
+def _dat(lines: list[str]) -> str:
+    return "NACA 0012 (coarse)\n" + "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("minus", ["\u2212", "\u2013", "\u2014", "\u2012", "\u2010", "\uff0d"])
+def test_unicode_minus_signs_and_dashes_are_minus(minus: str) -> None:
+    """Text copied from a PDF writes the lower surface with a minus sign or a dash: it is
+    read, not dropped as a footer (which left the upper surface alone)."""
+    lines = [f"{x}\u00a0\u00a0{y}".replace("-", minus) for x, y in NACA_LINES]  # NBSP too
+    assert core.read_dat(_dat(lines)).tolist() == [list(p) for p in NACA_LINES]
+
+
+def test_decimal_commas_on_one_side() -> None:
+    lines = [f"{x} {y}" for x, y in NACA_LINES[:3]]
+    lines += [f"{x} {y}".replace(".", ",") for x, y in NACA_LINES[3:]]
+    assert core.read_dat(_dat(lines)).tolist() == [list(p) for p in NACA_LINES]
+
+
+@pytest.mark.parametrize("encoding", ["utf-8-sig", "utf-16", "utf-16-be", "utf-32",
+                                      "utf-32-be", "cp1252"])
+def test_decode_text_reads_byte_order_marks(encoding: str) -> None:
+    text = _dat([f"{x}\u00a0{y}".replace("-", "\u2013") for x, y in NACA_LINES])
+    data = text.encode(encoding)
+    if encoding.endswith("-be"):  # the codec writes no mark of its own
+        data = ("\ufeff" + text).encode(encoding)
+    decoded = core.decode_text(data)
+    assert decoded == text
+    assert core.read_dat(decoded).tolist() == [list(p) for p in NACA_LINES]
+
+
+def test_decode_text_keeps_undecodable_bytes_visible() -> None:
+    """A byte that no encoding tried defines becomes U+FFFD: its line is named, not lost."""
+    data = _dat([f"{x} {y}" for x, y in NACA_LINES]).encode().replace(b"0.0529", b"0.0\x81529")
+    with pytest.raises(core.ContourError, match="line 3") as info:
+        core.read_dat(core.decode_text(data))
+    assert info.value.code == "parse_error"
+
+
+def test_lednicer_counts_must_match_the_lines_that_follow() -> None:
+    text = ("NACA 0012 LEDNICER\n3.  4.\n\n0.0 0.0\n0.5 0.06\n1.0 0.0\n\n"
+            "0.0 0.0\n0.5 -0.06\n1.0 0.0\n")
+    with pytest.raises(core.ContourError, match=r"line 2: Lednicer counts 3 \+ 4") as info:
+        core.read_dat(text)
+    assert info.value.code == "parse_error"
+    # Whole numbers that are coordinates (an outline in millimetres) are a point, not counts.
+    millimetres = "mm\n100 2\n50 6\n0 0\n50 -6\n100 -2\n"
+    assert core.read_dat(millimetres)[0].tolist() == [100.0, 2.0]
+
+
+@pytest.mark.parametrize(
+    ("footer", "line"),
+    [("0.25 0.03 0.01 0.2", "line 7"), ("0.5", "line 7"),
+     ("0.5 0.0529\nCL 0.3\n1 2 3 4", "line 9")],
+)
+def test_numbers_after_the_coordinates_are_never_dropped(footer: str, line: str) -> None:
+    text = _dat([f"{x} {y}" for x, y in NACA_LINES]) + footer + "\n"
+    with pytest.raises(core.ContourError, match=line) as info:
+        core.read_dat(text)
+    assert info.value.code == "parse_error"
+
+
+def test_text_footers_with_numbers_in_them_are_footers() -> None:
+    footers = ["0.00000     0.00102 -> 0.00001     0.00102", "28/12/2005", "Re 100000",
+               "Profildicke(d): 8,05 %", "p= 8 alfa0= -4.8 Cm0= -0.12"]
+    text = _dat([f"{x} {y}" for x, y in NACA_LINES]) + "\n".join(footers) + "\n"
+    assert len(core.read_dat(text)) == len(NACA_LINES)
