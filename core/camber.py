@@ -8,6 +8,7 @@ exact outline's medial axis and continues the line to the leading and trailing e
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -20,14 +21,15 @@ from .chain import chain_points
 from .contour import prepare_contour
 from .distance import fast_marching, heat
 from .edges import (
+    EndKind,
+    SectionEnd,
     TrailingEdge,
-    end_direction,
     farthest_vertex,
     le_radius,
     leading_edge,
+    section_ends,
     split_sides,
     trailing_edge,
-    trailing_end_first,
 )
 from .errors import ContourError, ErrorCode, OptionError
 from .frame import Frame, chord_frame, oriented_frame
@@ -39,9 +41,11 @@ from .options import (
     Convention,
     InputKind,
     Method,
+    Outline,
 )
+from .outline import Curve, find_corners, read_outline
 from .parameters import extremum
-from .refine import chord_normal_points, medial_points, ridge_guess
+from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
 from .spacing import cosine_spacing
 
@@ -50,6 +54,11 @@ __all__ = ["CamberResult", "Fields", "extract_camber"]
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
 _MIN_CHAIN_CELLS = 4
+_CAP_MARGIN_CELLS = 3
+"""The ridge chain stops a cell or two short of the section's ends: an end's cap reaches
+this many cells farther."""
+_FIRST_STATIONS = 65
+"""Cosine stations solved first when the count is automatic; more are added where needed."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -199,6 +208,16 @@ class _Ridge:
     distance: np.ndarray
     """Distance-field value at each chain point, oriented-box units."""
 
+    @property
+    def radius(self) -> np.ndarray:
+        """Inscribed radius at each chain point, normalised frame."""
+        return self.distance * self.oriented.scale
+
+    @property
+    def spacing(self) -> float:
+        """Grid cell, normalised frame."""
+        return self.fields.grid.spacing * self.oriented.scale
+
 
 @dataclass(frozen=True, eq=False)
 class _Line:
@@ -214,7 +233,7 @@ class _Line:
     """Fraction of the chord."""
 
 
-def _check_options(method: str, resolution: int | None, n_points: int, convention: str,
+def _check_options(method: str, resolution: int | None, n_points: int | None, convention: str,
                    plain: bool) -> tuple[Method, Convention]:
     try:
         method = Method(method)
@@ -246,8 +265,9 @@ def extract_camber(
     method: Method | str = Method.FMM,
     resolution: int | None = None,
     plain: bool = False,
-    n_points: int = 101,
+    n_points: int | None = None,
     convention: Convention | str = Convention.MEDIAL,
+    outline: Outline | str = Outline.SMOOTH,
 ) -> CamberResult:
     """Mean camber line of an airfoil by the distance-field method.
 
@@ -297,15 +317,20 @@ def extract_camber(
     (0.12, <Method.FMM: 'fmm'>)
     """
     method, convention = _check_options(method, resolution, n_points, convention, plain)
+    outline = Outline(outline)
     watch = _Stopwatch()
     contour = prepare_contour(points)
     watch.lap("contour")
     ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, watch)
-    te = trailing_edge(contour.ring, end_direction(ridge.points), contour.open_gap)
+    nose, tail = section_ends(contour.ring, find_corners(contour.ring), ridge.points,
+                              ridge.radius, _CAP_MARGIN_CELLS * ridge.spacing)
+    ridge = _nose_first(ridge, nose)
+    te = trailing_edge(contour.ring, tail)
     if plain:
         line = _plain_line(contour.ring, te, ridge, watch)
     else:
-        line = _refined_line(contour.ring, te, ridge, n_points, convention, watch)
+        curve = read_outline(contour.ring, outline)
+        line = _refined_line(curve, nose, te, ridge, n_points, convention, watch)
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
@@ -361,21 +386,31 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     chain, chain_distance = chain_points(grid, distance, mask, offset)
     if len(chain) < _MIN_CHAIN_CELLS:
         raise _unresolved(cells)
-    if trailing_end_first(ring_g, chain):
-        chain, chain_distance = chain[::-1], chain_distance[::-1]
     watch.lap("chain")
     fields = Fields(grid=grid, distance=distance, gradient=gradient, ridge_mask=mask,
                     ridge=chain)
-    return _Ridge(oriented=oriented, cells=cells, fields=_freeze_fields(fields),
+    return _Ridge(oriented=oriented, cells=cells, fields=fields,
                   points=oriented.to_input(chain), distance=chain_distance)
+
+
+def _nose_first(ridge: _Ridge, nose: SectionEnd) -> _Ridge:
+    """The ridge chain ordered from the nose, its fields frozen."""
+    if np.array_equal(nose.point, ridge.points[-1]):
+        chain = ridge.fields.ridge[::-1].copy()
+        fields = dataclasses.replace(ridge.fields, ridge=chain)
+        ridge = dataclasses.replace(ridge, fields=fields, points=ridge.points[::-1],
+                                    distance=ridge.distance[::-1])
+    _freeze_fields(ridge.fields)
+    return ridge
 
 
 def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
                 watch: _Stopwatch) -> _Line:
-    """The paper's answer: the ridge cells themselves, thickness from the grid's distance."""
+    """The paper's answer: the ridge cells themselves, thickness from the grid's distance;
+    the leading edge is the vertex farthest from the trailing edge."""
     leading = farthest_vertex(ring, te.point, te.corners)
     chord = chord_frame(ring[leading], te.point)
-    nose = le_radius(ring, leading, te.point - ring[leading])
+    nose, _ = le_radius(read_outline(ring, Outline.POLYGON), leading)
     watch.lap("edges")
     thickness = 2.0 * ridge.distance * ridge.oriented.scale / chord.scale
     line = _Line(chord=chord, points=chord.to_local(ridge.points), thickness=thickness,
@@ -384,32 +419,41 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
     return line
 
 
-def _refined_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge, n_points: int,
-                  convention: Convention, watch: _Stopwatch) -> _Line:
-    """Camber points at cosine stations, with the edges: equidistant from both sides
-    (medial), or midway across the outline on each chord normal (chord-normal)."""
-    leading = farthest_vertex(ring, te.point, te.corners)
-    leading, tangent = leading_edge(ring, leading, te.corners, te.point, ridge.points)
-    chord = chord_frame(ring[leading], te.point)
-    nose = le_radius(ring, leading, tangent)
+def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
+                  n_points: int | None, convention: Convention, watch: _Stopwatch) -> _Line:
+    """Camber points with the edges, as many as keep the polyline on the line to
+    :data:`core.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
+    both sides (medial), or midway across the outline on each chord normal (chord-normal)."""
+    ring = curve.vertices
+    nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
+    chord = chord_frame(leading, te.point)
+    radius = le_radius(curve, nose[0])[0] if nose_end.kind is EndKind.ROUND else 0.0
     watch.lap("edges")
 
     ring_c = chord.to_local(ring)
-    stations = cosine_spacing(n_points)[1:-1]
-    guess = ridge_guess(chord.to_local(ridge.points), stations)
-    if convention is Convention.MEDIAL:
-        sides = split_sides(ring_c, leading, te.corners)
-        medial = medial_points(stations, guess, ring_c, *sides)
-        height, thickness = medial.y, 2.0 * medial.radius
-    else:
-        height, thickness = chord_normal_points(stations, guess, ring_c)
-    ok = np.isfinite(height)
+    ridge_c = chord.to_local(ridge.points)
     te_thickness = _gap(ring_c, te.corners)
-    points = np.concatenate([[[0.0, 0.0]], np.column_stack([stations[ok], height[ok]]),
-                             [[1.0, 0.0]]])
-    thickness = np.concatenate([[0.0], thickness[ok], [te_thickness]])
+    if convention is Convention.MEDIAL:
+        sides = split_sides(curve.moved(chord), nose, te.corners)
+
+        def solve(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            medial = medial_points(xs, ridge_guess(ridge_c, xs), ring_c, *sides)
+            return medial.y, 2.0 * medial.radius
+    else:
+
+        def solve(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return chord_normal_points(xs, ridge_guess(ridge_c, xs), ring_c)
+
+    ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
+    if n_points is None:
+        x, height, thickness = until_straight(solve, cosine_spacing(_FIRST_STATIONS)[1:-1],
+                                              ends, N_POINTS_RANGE.hi)
+    else:
+        x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
+                                              n_points)
+    points = np.column_stack([x, height])
     watch.lap("refine")
-    return _Line(chord=chord, points=points, thickness=thickness, le_radius=nose,
+    return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
                  te_thickness=te_thickness)
 
 

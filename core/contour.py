@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+from scipy.spatial import cKDTree
 
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
@@ -328,8 +329,10 @@ def _counter_clockwise(ring: np.ndarray) -> np.ndarray:
 
 
 def _concave_outline(cloud: np.ndarray) -> np.ndarray:
-    """The tightest concave hull that passes through every point of the cloud."""
-    points = np.unique(cloud, axis=0)
+    """The tightest concave hull that passes through every point of the cloud (points that
+    coincide to round-off counted once)."""
+    twins = np.array(sorted(cKDTree(cloud).query_pairs(_DUPLICATE)), dtype=int).reshape(-1, 2)
+    points = np.delete(cloud, twins[:, 1], axis=0)
     multipoint = shapely.MultiPoint(points)
     for ratio in _CONCAVE_RATIOS:
         hull = shapely.concave_hull(multipoint, ratio=ratio)

@@ -1,38 +1,104 @@
-"""Leading and trailing edge of the section, on the exact outline.
+"""Leading and trailing edge of the section, decided from the outline's geometry.
 
-The trailing edge is the tip of a sharp edge, or the middle of a blunt or open one; the
-leading edge is where the camber line, continued forward, meets the outline.
+The ridge chain's two ends point at the section's two ends, and each is read from the outline
+there: a *base* (a flat stretch between two corners: a blunt, flatback or open trailing edge,
+a square end), a *sharp* corner (a closed trailing edge, a wedge nose) or a *round* cap (a
+nose, a round trailing edge). The trailing edge is the end of the bluntest kind (base, then
+sharp, then round); between two of a kind, the narrower base, the sharper corner or the
+smaller cap; and where even that cannot tell (a symmetric plate, a biconvex lens), the end
+farther along the input's x axis. The leading edge is where the camber line, continued
+forward, meets the nose: the point of a round nose whose normal is the camber line's
+direction there, the tip of a sharp one, the middle of a base.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 import shapely
 
 from .frame import chord_frame
-from .polyline import ring_segments, vertical_crossings
+from .outline import SHARP_TURN, Curve, Side, turn_angles
 from .refine import medial_points, ridge_guess
 
 __all__ = [
+    "EndKind",
+    "SectionEnd",
     "TrailingEdge",
     "circle_fit",
     "end_direction",
     "farthest_vertex",
     "le_radius",
     "leading_edge",
-    "nose_radius",
+    "section_ends",
     "split_sides",
     "trailing_edge",
-    "trailing_end_first",
 ]
 
 _STEEP = np.cos(np.radians(60.0))
 """Edges turned more than 60 degrees from the camber direction belong to a blunt base (a
 sharp edge of even an 80 % thick section closes at about 45 degrees each side)."""
 _AFT_REGION = 0.05
-"""A base lies within this distance (outline units) of the aftmost point."""
+"""A round cap's base lies within this distance (outline units) of the aftmost point."""
+_CAP_REACH = 2.5
+"""An end's cap: the outline ahead of the chain's end, within this many inscribed radii of
+its line (the chain stops well short of a thin trailing edge)."""
+_BASE_ACROSS = 0.5
+"""Two corners make a base when the line between them is within 60 degrees of square to the
+camber direction (|cos| below this)."""
+_SHARPER = np.radians(10.0)
+"""Two sharp ends whose included angles differ by less than this are alike."""
+_ALIKE = 1.25
+"""Two round caps (or bases) whose radii (widths) differ by less than this factor are alike."""
+_NOSE_FIT = 0.15
+"""The camber line's forward tangent is fitted over this much chord behind the nose."""
+_RADIUS_WINDOW = 0.5
+"""The leading-edge circle is fitted to the outline within this many nose radii (arc
+length) of the leading edge: a NACA nose's radius to 4 %."""
+
+
+class EndKind(StrEnum):
+    """What an end of the section is."""
+
+    ROUND = "round"
+    SHARP = "sharp"
+    BASE = "base"
+
+
+_BLUNTNESS = {EndKind.ROUND: 0, EndKind.SHARP: 1, EndKind.BASE: 2}
+
+
+@dataclass(frozen=True, eq=False)
+class SectionEnd:
+    """One end of the section as the outline shows it.
+
+    Attributes
+    ----------
+    kind : EndKind
+    corners : tuple of int
+        A base's first and last vertex, walked forward; a sharp end's corner twice; ``(-1,
+        -1)`` for a round cap.
+    point : ndarray, shape (2,)
+        The ridge chain's end.
+    direction : ndarray, shape (2,)
+        The chain's direction there, out of the section.
+    radius : float
+        Inscribed radius at the chain's end.
+    angle : float
+        A sharp end's included angle (radians); pi for a round cap, 0 for a base.
+    width : float
+        A base's width (0 otherwise).
+    """
+
+    kind: EndKind
+    corners: tuple[int, int]
+    point: np.ndarray
+    direction: np.ndarray
+    radius: float
+    angle: float
+    width: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,30 +117,120 @@ class TrailingEdge:
     corners: tuple[int, int]
 
 
-def trailing_edge(ring: np.ndarray, direction: np.ndarray, open_gap: bool) -> TrailingEdge:
-    """Locate the trailing edge of a ring.
+def end_direction(ridge: np.ndarray) -> np.ndarray:
+    """Unit direction of the chain's last stretch (its last 15 %), towards its end."""
+    tail = ridge[min(int(0.85 * len(ridge)), len(ridge) - 2)]
+    direction = ridge[-1] - tail
+    return direction / np.hypot(*direction)
 
-    The base is grown from the aftmost vertex (or from the closing edge of an outline that
-    was open there) over neighbouring edges turned more than 60 degrees from the camber
-    direction: nothing for a sharp edge, the flat back of a blunt one, the cap of a round one.
+
+def _read_end(ring: np.ndarray, corners: np.ndarray, point: np.ndarray, direction: np.ndarray,
+              radius: float, margin: float) -> SectionEnd:
+    """Classify the outline's cap ahead of a chain end."""
+    n = len(ring)
+    offset = ring - point
+    across = offset[:, 0] * direction[1] - offset[:, 1] * direction[0]
+    cap = (offset @ direction >= 0) & (np.abs(across) <= _CAP_REACH * radius + margin)
+    turn = turn_angles(ring)
+    tip = int(np.argmax(offset @ direction))
+    cap[tip] = True
+    # The contiguous stretch of the cap round its tip, in ring order.
+    ahead = np.flatnonzero(~cap[(tip + np.arange(n)) % n])
+    behind = np.flatnonzero(~cap[(tip - np.arange(n)) % n])
+    forward = int(ahead[0]) if len(ahead) else n
+    backward = int(behind[0]) if len(behind) else n
+    run = (tip + np.arange(-backward + 1, forward)) % n
+    found = run[corners[run] & (turn[run] > 0)]
+    if len(found) >= 2:
+        first, last = int(found[0]), int(found[-1])
+        chord = ring[last] - ring[first]
+        width = float(np.hypot(*chord))
+        if abs(chord @ direction) < _BASE_ACROSS * width and min(turn[first], turn[last]) >= (
+                SHARP_TURN):
+            return SectionEnd(EndKind.BASE, (first, last), point, direction, radius, 0.0, width)
+        found = found[[int(np.argmax(offset[found] @ direction))]]
+    if len(found):
+        corner = int(found[0])
+        return SectionEnd(EndKind.SHARP, (corner, corner), point, direction, radius,
+                          float(np.pi - turn[corner]), 0.0)
+    return SectionEnd(EndKind.ROUND, (-1, -1), point, direction, radius, float(np.pi), 0.0)
+
+
+def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
+                 chain_radius: np.ndarray, margin: float) -> tuple[SectionEnd, SectionEnd]:
+    """The section's nose and tail, read at the ridge chain's two ends.
 
     Parameters
     ----------
     ring : ndarray, shape (n, 2)
-        Outline, closing edge implied.
-    direction : ndarray, shape (2,)
-        Unit vector along the camber line towards the trailing edge.
-    open_gap : bool
-        The closing edge ``ring[-1] -> ring[0]`` is an opening in the input; when it lies at
-        the aft end it is part of the base.
+        Counter-clockwise outline, normalised frame (the input's axes, shifted and scaled).
+    corners : ndarray of bool, shape (n,)
+        The ring's corners (:func:`core.outline.find_corners`).
+    chain : ndarray, shape (k, 2)
+        The ridge chain, in either order.
+    chain_radius : ndarray, shape (k,)
+        Inscribed radius at each chain point.
+    margin : float
+        Extra reach of each end's cap (a grid cell or two: the chain stops short of the end).
+
+    Returns
+    -------
+    nose, tail : SectionEnd
+
+    Examples
+    --------
+    >>> from core.outline import find_corners
+    >>> t = np.linspace(0.0, 2 * np.pi, 40, endpoint=False)
+    >>> round_nosed = np.column_stack([np.cos(t), 0.1 * np.sin(t) * (1 - np.cos(t))])
+    >>> chain = np.column_stack([np.linspace(0.9, -0.9, 9), np.zeros(9)])  # tail first
+    >>> nose, tail = section_ends(round_nosed, find_corners(round_nosed), chain,
+    ...                           np.full(9, 0.01), 0.05)
+    >>> nose.kind, tail.kind, nose.point.tolist()
+    (<EndKind.ROUND: 'round'>, <EndKind.SHARP: 'sharp'>, [-0.9, 0.0])
     """
+    first = _read_end(ring, corners, chain[0], end_direction(chain[::-1]), chain_radius[0],
+                      margin)
+    last = _read_end(ring, corners, chain[-1], end_direction(chain), chain_radius[-1], margin)
+    if _BLUNTNESS[first.kind] != _BLUNTNESS[last.kind]:
+        first_is_tail = _BLUNTNESS[first.kind] > _BLUNTNESS[last.kind]
+    elif first.kind is EndKind.SHARP and abs(first.angle - last.angle) > _SHARPER:
+        first_is_tail = first.angle < last.angle
+    elif first.kind is EndKind.ROUND and max(first.radius, last.radius) > _ALIKE * min(
+            first.radius, last.radius):
+        first_is_tail = first.radius < last.radius
+    elif first.kind is EndKind.BASE and max(first.width, last.width) > _ALIKE * min(
+            first.width, last.width):
+        first_is_tail = first.width < last.width
+    else:  # alike ends: the nose is the one first along the input's x (then y) axis
+        first_is_tail = bool(tuple(first.point) > tuple(last.point))
+    return (last, first) if first_is_tail else (first, last)
+
+
+def trailing_edge(ring: np.ndarray, tail: SectionEnd) -> TrailingEdge:
+    """The trailing edge at the section's tail.
+
+    A sharp tail's corner; the middle of a base (where the camber direction through the
+    corners' midpoint meets it); for a round cap, the base grown from the aftmost vertex over
+    neighbouring edges turned more than 60 degrees from the camber direction, and its middle
+    likewise.
+
+    Examples
+    --------
+    >>> ring = np.array([[0.0, 0.0], [1.0, -0.05], [1.0, 0.05]])
+    >>> tail = SectionEnd(EndKind.BASE, (1, 2), np.array([0.9, 0.0]), np.array([1.0, 0.0]),
+    ...                   0.04, 0.0, 0.1)
+    >>> trailing_edge(ring, tail).point.tolist()
+    [1.0, 0.0]
+    """
+    if tail.kind is EndKind.SHARP:
+        return TrailingEdge(point=ring[tail.corners[0]].copy(), corners=tail.corners)
+    if tail.kind is EndKind.BASE:
+        return _midpoint_edge(ring, tail.corners, tail.direction)
     n = len(ring)
+    direction = tail.direction
     along = ring @ direction
     aft_region = along > along.max() - _AFT_REGION
-    if open_gap and aft_region[0] and aft_region[-1]:
-        first, last = n - 1, 0
-    else:
-        first = last = int(np.argmax(along))
+    first = last = int(np.argmax(along))
     edges = np.roll(ring, -1, axis=0) - ring  # edge k runs from vertex k to vertex k + 1
     lengths = np.hypot(edges[:, 0], edges[:, 1])
     steep = (np.abs(edges @ direction) < _STEEP * lengths) & aft_region & np.roll(aft_region, -1)
@@ -113,123 +269,196 @@ def farthest_vertex(ring: np.ndarray, point: np.ndarray, exclude: tuple[int, int
 
 
 def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
-    """Least-squares circle through points (Kasa's algebraic fit): centre and radius."""
-    a = np.column_stack([2 * points, np.ones(len(points))])
-    b = (points**2).sum(axis=1)
-    (cx, cy, c), *_ = np.linalg.lstsq(a, b, rcond=None)
-    return np.array([cx, cy]), float(np.sqrt(max(c + cx * cx + cy * cy, 0.0)))
+    """Least-squares circle through points (Taubin's algebraic fit): centre and radius.
 
+    Taubin's normalisation makes the fit nearly unbiased on short arcs, where Kasa's simpler
+    one shrinks the circle.
 
-def split_sides(ring: np.ndarray, leading: int, corners: tuple[int, int]
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """The two sides of a ring from its leading-edge vertex to the base corners.
-
-    Returns the side walked forward from the leading edge (to the base's first corner) and
-    the side walked backward (to its last corner), each starting at the leading edge.
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 0.5, 7)
+    >>> centre, radius = circle_fit(np.column_stack([2 + 3 * np.cos(t), 1 + 3 * np.sin(t)]))
+    >>> centre.round(9).tolist(), round(radius, 9)
+    ([2.0, 1.0], 3.0)
     """
-    n = len(ring)
-    first, last = corners
-    ahead = (first - leading) % n
-    behind = (leading - last) % n
-    forward = ring[(leading + np.arange(ahead + 1)) % n]
-    backward = ring[(leading - np.arange(behind + 1)) % n]
+    centroid = points.mean(axis=0)
+    x, y = (points - centroid).T
+    z = x * x + y * y
+    z_mean = z.mean()
+    scaled = (z - z_mean) / (2 * np.sqrt(z_mean))
+    _, _, vt = np.linalg.svd(np.column_stack([scaled, x, y]), full_matrices=False)
+    a, b, c = vt[2]
+    a /= 2 * np.sqrt(z_mean)
+    centre = centroid - np.array([b, c]) / (2 * a)
+    radius = np.sqrt(b * b + c * c + 4 * a * a * z_mean) / (2 * abs(a))
+    return centre, float(radius)
+
+
+def split_sides(curve: Curve, nose: tuple[float, float], corners: tuple[int, int]
+                ) -> tuple[Side, Side]:
+    """The two sides of an outline from the nose to the trailing edge's corners.
+
+    Parameters
+    ----------
+    curve : Curve
+    nose : tuple of float
+        Parameters where the sides leave the nose: the end of the side walked backward and
+        the start of the side walked forward (the leading edge's parameter twice, but for a
+        base at the nose, its first and last corner).
+    corners : tuple of int
+        The trailing edge's first and last vertex, walked forward (the same for a sharp edge).
+
+    Returns
+    -------
+    Side, Side
+        The side walked forward from the nose (to the trailing edge's first corner) and the
+        side walked backward (from its last corner).
+    """
+    period = curve.length
+    first, last = curve.knots[corners[0]], curve.knots[corners[1]]
+    forward = Side(curve, nose[1], nose[1] + (first - nose[1]) % period)
+    backward = Side(curve, last, last + (nose[0] - last) % period)
     return forward, backward
 
 
-def trailing_end_first(ring: np.ndarray, chain: np.ndarray) -> bool:
-    """Whether the chain starts at the trailing edge: the outline is thinner one tenth of
-    its length in from the chain's first end than from its last (a round nose is fuller
-    than a tapering tail, whatever the distance field's scale)."""
-    along = chain[-1] - chain[0]
-    local = ring @ np.array([[along[0], -along[1]], [along[1], along[0]]]) / np.hypot(*along)
-    lo, hi = local[:, 0].min(), local[:, 0].max()
-    cuts = np.array([lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo)])
-    crossings = vertical_crossings(*ring_segments(local), cuts)
-    finite = np.isfinite(crossings)
-    top = np.where(finite, crossings, -np.inf).max(axis=1)
-    bottom = np.where(finite, crossings, np.inf).min(axis=1)
-    first_width, last_width = top - bottom
-    return bool(first_width < last_width)
+def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: np.ndarray
+                 ) -> tuple[tuple[float, float], np.ndarray, np.ndarray]:
+    """Where the camber line meets the nose, and its forward tangent there.
 
+    A sharp nose: its tip. A base: its middle. A round nose: the point whose normal is the
+    camber line's direction at the nose, the tangent of a cubic fitted to the medial axis
+    over :data:`_NOSE_FIT` chord from two nose radii behind the nose (closer in, the medial
+    axis bends away from the line it continues). The point is sought no farther from the
+    point farthest from the trailing edge than the camber line's turn round a round nose
+    moves it (theta nose radii for a tangent theta off the chord, at least half a radius):
+    beyond, the nose is flat or drooped, not a circle on the camber line. On a polygon the
+    point is a vertex.
 
-def end_direction(ridge: np.ndarray) -> np.ndarray:
-    """Unit direction of the chain's last stretch (its last 15 %), towards its end."""
-    tail = ridge[min(int(0.85 * len(ridge)), len(ridge) - 2)]
-    direction = ridge[-1] - tail
-    return direction / np.hypot(*direction)
-
-
-def nose_radius(ring: np.ndarray, leading: int) -> float:
-    """First estimate of the leading-edge radius: the circle through the leading-edge vertex
-    and its two neighbours."""
-    n = len(ring)
-    _, radius = circle_fit(ring[[(leading - 1) % n, leading, (leading + 1) % n]])
-    return radius
-
-
-def le_radius(ring: np.ndarray, leading: int, tangent: np.ndarray) -> float:
-    """Radius of curvature of the nose at the leading edge.
-
-    The nose is written as ``u(v)`` (``u`` along the camber line's forward tangent, ``v``
-    across it) and fitted with a polynomial of degree up to four through the vertices
-    within one first-estimate radius of the leading edge (at least the two neighbours on
-    each side); the radius is that of the polynomial's curvature at the leading edge.
+    Returns
+    -------
+    nose : tuple of float
+        Where the sides leave the nose (see :func:`split_sides`): the leading edge's
+        parameter twice, or a base's corners.
+    tangent : ndarray, shape (2,)
+        Unit vector, normalised frame, from the leading edge into the section.
+    point : ndarray, shape (2,)
+        The leading edge.
     """
-    n = len(ring)
-    along = tangent / np.hypot(*tangent)
-    across = np.array([-along[1], along[0]])
-    local = ring - ring[leading]
-    near = np.flatnonzero(np.hypot(*local.T) <= nose_radius(ring, leading))
-    window = np.union1d(near, (leading + np.arange(-2, 3)) % n)
-    u, v = local[window] @ along, local[window] @ across
-    poly = np.polyfit(v, u, min(4, len(window) - 1))
-    slope, bend = np.polyval(np.polyder(poly), 0.0), np.polyval(np.polyder(poly, 2), 0.0)
-    return float((1 + slope * slope) ** 1.5 / abs(bend)) if bend else float("inf")
+    ring = curve.vertices
+    if nose.kind is EndKind.SHARP:
+        s = float(curve.knots[nose.corners[0]])
+        tip = ring[nose.corners[0]].copy()
+        return (s, s), _unit(trailing.point - tip), tip
+    if nose.kind is EndKind.BASE:
+        first, last = nose.corners
+        middle = _midpoint_edge(ring, nose.corners, nose.direction).point
+        return (float(curve.knots[first]), float(curve.knots[last])), -nose.direction, middle
+    anchor = _farthest_point(curve, trailing.point, farthest_vertex(
+        ring, trailing.point, trailing.corners))
+    s, tangent = anchor, _unit(trailing.point - curve.at(np.array(anchor)))
+    for _ in range(2):
+        frame = chord_frame(curve.at(np.array(s)), trailing.point)
+        radius = _radius_estimate(curve, s) / frame.scale
+        start = min(max(2.0 * radius, 0.015), 0.5)
+        xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), 12)
+        moved = curve.moved(frame)
+        sides = split_sides(moved, (s, s), trailing.corners)
+        medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs),
+                               frame.to_local(ring), *sides)
+        ok = np.isfinite(medial.y)
+        if ok.sum() < 4:
+            break
+        slope = np.polyder(np.polyfit(xs[ok], medial.y[ok], 3 if ok.sum() >= 6 else 2))[-1]
+        tangent = _unit(frame.axes.T @ np.array([1.0, slope]))
+        allowed = max(0.5, abs(np.arctan(slope))) * radius * frame.scale
+        s = _extreme_point(curve, tangent, anchor, allowed)
+    return (s, s), tangent, curve.at(np.array(s))
 
 
-def leading_edge(
-    ring: np.ndarray,
-    leading: int,
-    corners: tuple[int, int],
-    trailing: np.ndarray,
-    ridge: np.ndarray,
-) -> tuple[int, np.ndarray]:
-    """The leading edge: the nose vertex the camber line runs into, and the line's forward
-    tangent there.
+def _unit(vector: np.ndarray) -> np.ndarray:
+    return vector / np.hypot(*vector)
 
-    A round nose is a circle centred on the camber line, so the camber line meets it where
-    the outline's normal is the camber direction: at the outline's extreme vertex against
-    the camber line's forward tangent. The tangent is that of a quadratic fitted to refined
-    camber points over a tenth of the chord just behind the nose's centre of curvature (about
-    one leading-edge radius behind the nose), where the medial axis starts: shorter fits
-    follow the wobble a sparse nose gives the medial axis. The vertex, not a point between two,
-    is taken: outlines carry a point at their leading edge, and between sparse nose points
-    the tangent is too uncertain to place a better one.
+
+def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
+    """The parameter, near a vertex, of the curve point farthest from ``point``."""
+    s = float(curve.knots[vertex])
+    if curve.reading == "polygon":
+        return s
+    for _ in range(8):  # Newton on (c - p) . c' = 0, a maximum of the distance
+        away = curve.at(np.array(s)) - point
+        d1, d2 = curve.at(np.array(s), 1), curve.at(np.array(s), 2)
+        slope, bend = away @ d1, d1 @ d1 + away @ d2
+        if bend >= 0:
+            break
+        s -= slope / bend
+    return s
+
+
+def _offsets(curve: Curve, s: float) -> np.ndarray:
+    """Each vertex's parameter less ``s``, wrapped into half a period either side."""
+    period = curve.length
+    return np.mod(curve.knots[:-1] - s + period / 2, period) - period / 2
+
+
+def _radius_estimate(curve: Curve, s: float) -> float:
+    """First estimate of the radius of curvature at ``s``: the curve's own on a smooth curve,
+    the circle through the nearest vertex and its neighbours on a polygon."""
+    if curve.reading != "polygon":
+        return 1.0 / max(abs(float(curve.curvature(np.array(s)))), 1e-12)
+    n = len(curve.vertices)
+    nearest = int(np.argmin(np.abs(_offsets(curve, s))))
+    return circle_fit(curve.vertices[[(nearest - 1) % n, nearest, (nearest + 1) % n]])[1]
+
+
+def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: float) -> float:
+    """The parameter within ``allowed`` (arc length) of ``anchor`` of the curve point least
+    far along ``tangent``: a vertex of a polygon (the next vertex either side is always
+    allowed: a sparse nose may place it farther), a point where the curve's tangent is
+    normal to ``tangent`` on a smooth curve."""
+    offset = _offsets(curve, anchor)
+    if curve.reading == "polygon":
+        ahead, behind = offset[offset > 0], offset[offset < 0]
+        after = max(allowed, float(ahead.min())) if len(ahead) else allowed
+        before = min(-allowed, float(behind.max())) if len(behind) else -allowed
+        near = offset[(offset >= before) & (offset <= after)]
+        s = anchor + near
+        return float(s[np.argmin(curve.at(s) @ tangent)])
+    s = anchor + np.union1d(np.linspace(-allowed, allowed, 65), offset[np.abs(offset) <= allowed])
+    best = float(s[np.argmin(curve.at(s) @ tangent)])
+    for _ in range(6):  # Newton on c' . t = 0, kept within the allowed stretch
+        slope = curve.at(np.array(best), 1) @ tangent
+        bend = curve.at(np.array(best), 2) @ tangent
+        if bend <= 0:
+            break
+        best = float(np.clip(best - slope / bend, anchor - allowed, anchor + allowed))
+    return best
+
+
+def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
+    """Radius of the nose: a circle (:func:`circle_fit`) fitted to the outline within
+    :data:`_RADIUS_WINDOW` nose radii (the radius of curvature there, first) of the leading
+    edge, and the number of the outline's own points in that window.
+
+    On a polygon the vertices in the window are fitted (at least two either side).
+
+    Examples
+    --------
+    >>> from core.outline import read_outline
+    >>> from core.options import Outline
+    >>> t = np.linspace(0.0, 2 * np.pi, 60, endpoint=False)
+    >>> ellipse = np.column_stack([np.cos(t), 0.3 * np.sin(t)])  # nose radius b^2 / a
+    >>> radius, points = le_radius(read_outline(ellipse, Outline.SMOOTH), 0.0)
+    >>> round(radius, 2), points
+    (0.09, 3)
     """
-    frame = chord_frame(ring[leading], trailing)
-    ring_c = frame.to_local(ring)
-    first_radius = nose_radius(ring, leading)
-    start = max(1.5 * first_radius / frame.scale, 0.015)
-    xs = np.linspace(start, start + 0.1, 10)
-    sides = split_sides(ring_c, leading, corners)
-    medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs), ring_c, *sides)
-    ok = np.isfinite(medial.y)
-    if ok.sum() < 3:
-        return leading, frame.axes[0]
-    slope = np.polyder(np.polyfit(xs[ok], medial.y[ok], 2))[-1]  # at the leading edge
-    tangent = frame.axes.T @ np.array([1.0, slope])  # normalised frame
-    along = ring @ tangent
-    nose = int(np.argmin(np.where(np.hypot(*ring_c.T) < 0.1, along, np.inf)))
-    # Walk from the vertex farthest from the trailing edge towards that one, no farther than
-    # the camber line's turn round a round nose: a tangent at angle theta to the chord moves
-    # the leading edge about theta nose radii (at least half a radius is allowed, and always
-    # the next vertex, which a sparse nose may place farther). Beyond, the nose is flat or
-    # drooped, not a circle on the camber line, and the farthest vertex is the safer one.
-    n = len(ring)
-    step = 1 if (nose - leading) % n <= n // 2 else -1
-    path = (leading + step * np.arange(((nose - leading) * step) % n + 1)) % n
-    away = np.hypot(*(ring[path] - ring[leading]).T)
-    allowed = max(0.5, abs(np.arctan(slope))) * first_radius
-    reach = (away <= allowed) | (np.arange(len(path)) <= 1)
-    stop = len(path) if reach.all() else int(np.argmin(reach))
-    return int(path[stop - 1]), tangent
+    first = _radius_estimate(curve, leading)
+    reach = min(_RADIUS_WINDOW * first, 0.25 * curve.length)
+    offset = _offsets(curve, leading)
+    inside = int(np.sum(np.abs(offset) <= reach))
+    if curve.reading == "polygon":
+        n = len(curve.vertices)
+        nearest = int(np.argmin(np.abs(offset)))
+        window = np.union1d(np.flatnonzero(np.abs(offset) <= reach),
+                            (nearest + np.arange(-2, 3)) % n)
+        return circle_fit(curve.vertices[window])[1], inside
+    return circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1], inside

@@ -19,6 +19,7 @@ __all__ = [
     "InputKind",
     "IntRange",
     "Method",
+    "Outline",
 ]
 
 
@@ -39,6 +40,15 @@ class Convention(StrEnum):
     CHORD_NORMAL = "chord-normal"
     """The midpoint of the outline's cut normal to the chord, the cut's length as thickness
     (as XFOIL and AeroSandbox report them)."""
+
+
+class Outline(StrEnum):
+    """How the outline's points are read."""
+
+    SMOOTH = "smooth"
+    """Samples of a smooth curve: arc-length cubic splines through them, broken at corners."""
+    POLYGON = "polygon"
+    """The vertices of a polygon: straight edges between them."""
 
 
 class ImageKind(StrEnum):

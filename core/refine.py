@@ -7,17 +7,27 @@ the outline are equal. That is the medial axis exactly, whatever the grid spacin
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from .polyline import project_onto_segments, ring_segments, vertical_crossings
+from .outline import Side
+from .polyline import ring_segments, vertical_crossings
 
-__all__ = ["MedialPoints", "chord_normal_points", "medial_points", "ridge_guess"]
+__all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
+           "ridge_guess", "until_straight"]
+
+LINE_TOLERANCE = 2e-6
+"""Largest gap (chords) left between a returned polyline's segment and the line it stands for,
+checked at each segment's middle station."""
+_MAX_ROUNDS = 12
 
 TOLERANCE = 1e-12
 """Converged when the two distances agree to this (chord-frame units, i.e. chords)."""
 MAX_ITERATIONS = 64
+_JOINT_ITERATIONS = 8
+"""Newton steps on height and feet together before the bracketed iteration takes over."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,14 +74,9 @@ def chord_normal_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray
     return 0.5 * (lo + hi), hi - lo
 
 
-def medial_points(
-    xs: np.ndarray,
-    guess: np.ndarray,
-    ring: np.ndarray,
-    side_a: np.ndarray,
-    side_b: np.ndarray,
-) -> MedialPoints:
-    """Points on the lines ``x = xs`` equidistant from two polylines.
+def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: Side,
+                  side_b: Side) -> MedialPoints:
+    """Points on the lines ``x = xs`` equidistant from two sides of an outline.
 
     Safeguarded Newton iteration inside the interior interval of each line: the difference
     of the two distances changes sign across the interval, and its derivative along the line
@@ -84,33 +89,90 @@ def medial_points(
     guess : ndarray, shape (m,)
         First estimate of each point's height (from the ridge).
     ring : ndarray, shape (n, 2)
-        The closed outline, chord frame, for the interior intervals.
-    side_a, side_b : ndarray, shape (k, 2)
-        The outline's two sides between leading and trailing edge, as polylines.
+        The closed outline's vertices, chord frame, for the interior intervals.
+    side_a, side_b : Side
+        The outline's two sides between leading and trailing edge, chord frame: ``side_a``
+        starts at the leading edge and ``side_b`` ends there (:func:`core.edges.split_sides`).
 
     Returns
     -------
     MedialPoints
+
+    Examples
+    --------
+    >>> from core.options import Outline
+    >>> from core.outline import Side, read_outline
+    >>> t = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    >>> ellipse = np.column_stack([0.5 + 0.5 * np.cos(t), 0.1 * np.sin(t)])
+    >>> curve = read_outline(ellipse, Outline.SMOOTH)
+    >>> half = curve.knots[32]  # the vertex at (0, 0): the sides meet there and at (1, 0)
+    >>> # radius b sqrt(1 - x0^2 / (a^2 - b^2)), x0 from the centre
+    >>> medial = medial_points(np.array([0.3, 0.5]), np.zeros(2), ellipse,
+    ...                        Side(curve, 0.0, half), Side(curve, half, curve.length))
+    >>> bool(np.abs(medial.y).max() < 1e-12), medial.radius.round(4).tolist()
+    (True, [0.0913, 0.1])
     """
     lo, hi = _interval(ring, xs, guess)
     valid = np.isfinite(lo)
     lo, hi = np.where(valid, lo, 0.0), np.where(valid, hi, 0.0)
     y = np.where((guess > lo) & (guess < hi), guess, 0.5 * (lo + hi))
-    sides = _Sides(side_a, side_b)
+    radius = np.full(len(xs), np.nan)
+    nose = _on_leading_normal(xs, y, radius, valid, side_a, side_b)
+    rest = np.flatnonzero(valid & ~nose)
+    y[rest], radius[rest], found = _equidistant(xs[rest], y[rest], lo[rest], hi[rest], side_a,
+                                                side_b)
+    # Newton's feet are nearest points of their pieces: check that they are the sides'
+    # nearest points, and bracket the root afresh where they are not or did not settle.
+    points = np.column_stack([xs[rest], y[rest]])
+    nearest = np.minimum(side_a.nearest(points).distance, side_b.nearest(points).distance)
+    again = rest[~found | ~(nearest >= radius[rest] - 1e3 * TOLERANCE)]
+    y[again], radius[again] = _bracketed(xs[again], y[again], lo[again], hi[again],
+                                         _Sides(side_a, side_b))
+    found = np.isfinite(radius)
+    return MedialPoints(y=np.where(found, y, np.nan), radius=radius)
+
+
+def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid: np.ndarray,
+                       side_a: Side, side_b: Side) -> np.ndarray:
+    """Stations ahead of the nose's centre of curvature, on which the equidistant point lies
+    on the outline's normal at the leading edge (both sides' nearest point is the leading
+    edge itself: a double root of ``d_a - d_b`` that Newton's method would only creep up
+    to). Sets their height and radius; returns which they are, of the ``valid`` ones."""
+    position, leaving, _ = side_a.evaluate(np.zeros(1, dtype=int), side_a.t_lo[:1])
+    other, arriving, _ = side_b.evaluate(np.array([len(side_b.t_hi) - 1]), side_b.t_hi[-1:])
+    position, other = position[0], other[0]
+    # The outline's tangent there; at a polygon's vertex, the middle of its two edges'.
+    tangent = leaving[0] / np.hypot(*leaving[0]) + arriving[0] / np.hypot(*arriving[0])
+    if abs(tangent[1]) <= 1e-12 * np.hypot(*tangent) or np.hypot(*(other - position)) > 1e-9:
+        return np.zeros(len(xs), dtype=bool)  # no shared leading edge (a base at the nose)
+    height = position[1] - (xs - position[0]) * tangent[0] / tangent[1]
+    points = np.column_stack([xs, height])
+    reach = np.hypot(*(points - position).T)
+    nose = valid & ((side_a.nearest(points).distance >= reach - 1e3 * TOLERANCE)
+                    & (side_b.nearest(points).distance >= reach - 1e3 * TOLERANCE))
+    y[nose], radius[nose] = height[nose], reach[nose]
+    return nose
+
+
+def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, sides: _Sides
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """The equidistant point by safeguarded Newton iteration on the height alone, the
+    distances measured afresh each step: slower, but it keeps a bracket on the root."""
+    y = np.where((y > lo) & (y < hi), y, 0.5 * (lo + hi))
     # Orient f = d_a - d_b per line to be positive at the bottom of its interval: there the
     # bottom side is at distance zero and the other one is not.
     sign = np.where(sides.difference(xs, lo)[0] > 0, 1.0, -1.0)
-    below, above = lo, hi  # f > 0 at `below`, < 0 at `above`
+    below, above = lo.copy(), hi.copy()  # f > 0 at `below`, < 0 at `above`
     f = np.full(len(xs), np.inf)
     radius = np.full(len(xs), np.nan)
-    active = np.flatnonzero(valid)
+    active = np.arange(len(xs))
     for _ in range(MAX_ITERATIONS):
+        if not len(active):
+            break
         f_now, slope, radius[active] = sides.difference(xs[active], y[active])
         f[active], slope = sign[active] * f_now, sign[active] * slope
         converged = np.abs(f[active]) <= TOLERANCE
         active, slope = active[~converged], slope[~converged]
-        if not len(active):
-            break
         positive = f[active] > 0
         below[active] = np.where(positive, y[active], below[active])
         above[active] = np.where(positive, above[active], y[active])
@@ -118,29 +180,116 @@ def medial_points(
             newton = y[active] - f[active] / slope
         usable = (slope < 0) & (newton > below[active]) & (newton < above[active])
         y[active] = np.where(usable, newton, 0.5 * (below[active] + above[active]))
-    found = valid & (np.abs(f) <= 1e3 * TOLERANCE)
-    return MedialPoints(y=np.where(found, y, np.nan), radius=np.where(found, radius, np.nan))
+    found = np.abs(f) <= 1e3 * TOLERANCE
+    return y, np.where(found, radius, np.nan)
 
 
 class _Sides:
-    """The two sides' segments, stacked so that one pass measures both."""
+    """The two sides, measured together."""
 
-    def __init__(self, side_a: np.ndarray, side_b: np.ndarray) -> None:
-        self.split = len(side_a) - 1
-        self.starts = np.concatenate([side_a[:-1], side_b[:-1]])
-        self.ends = np.concatenate([side_a[1:], side_b[1:]])
+    def __init__(self, side_a: Side, side_b: Side) -> None:
+        self.sides = (side_a, side_b)
 
     def difference(self, xs: np.ndarray, y: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``d_a - d_b`` at ``(xs, y)``, its derivative in y, and the smaller distance."""
-        dist2, _, foot_y = project_onto_segments(xs[:, None], y[:, None], self.starts, self.ends)
-        rows = np.arange(len(xs))
-        best_a = np.argmin(dist2[:, : self.split], axis=1)
-        best_b = np.argmin(dist2[:, self.split :], axis=1) + self.split
-        d_a, d_b = np.sqrt(dist2[rows, best_a]), np.sqrt(dist2[rows, best_b])
+        points = np.column_stack([xs, y])
+        a, b = (side.nearest(points) for side in self.sides)
         with np.errstate(divide="ignore", invalid="ignore"):
-            slope = (y - foot_y[rows, best_a]) / d_a - (y - foot_y[rows, best_b]) / d_b
-        return d_a - d_b, np.nan_to_num(slope), np.minimum(d_a, d_b)
+            slope = (y - a.foot[:, 1]) / a.distance - (y - b.foot[:, 1]) / b.distance
+        return (a.distance - b.distance, np.nan_to_num(slope),
+                np.minimum(a.distance, b.distance))
+
+
+@dataclass(eq=False)
+class _Feet:
+    """Where the nearest point of a side to each query point is being sought: its piece and
+    the offset in it."""
+
+    side: Side
+    piece: np.ndarray
+    t: np.ndarray
+
+    def measure(self, points: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, ...]:
+        """For the feet of ``rows``: offset from the query point to the foot, the curve's
+        tangent there, ``g`` (half the squared distance's derivative along the curve), its
+        derivative ``g'``, and whether the foot is held at a piece's end it cannot leave (a
+        corner or the side's end). A foot at a smooth join moves to the next piece first."""
+        side, count = self.side, len(self.side.t_lo)
+        piece, t = self.piece[rows], self.t[rows]
+        position, d1, d2 = side.evaluate(piece, t)
+        away = position - points
+        g = (away * d1).sum(axis=-1)
+        held = np.zeros(len(rows), dtype=bool)
+        for step, here, there in ((-1, side.t_lo, side.t_hi), (1, side.t_hi, side.t_lo)):
+            k = np.flatnonzero((t == here[piece]) & (step * g < 0))
+            neighbour = piece[k] + step
+            inside = (neighbour >= 0) & (neighbour < count)
+            held[k[~inside]] = True
+            k, neighbour = k[inside], neighbour[inside]
+            _, n1, _ = side.evaluate(neighbour, there[neighbour])
+            moves = step * (away[k] * n1).sum(axis=-1) < 0  # descends into the neighbour
+            held[k[~moves]] = True
+            piece[k[moves]], t[k[moves]] = neighbour[moves], there[neighbour[moves]]
+        self.piece[rows], self.t[rows] = piece, t
+        position, d1, d2 = side.evaluate(piece, t)
+        away = position - points
+        g = (away * d1).sum(axis=-1)
+        g_prime = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
+        return away, d1, g, g_prime, held
+
+    def move(self, rows: np.ndarray, step: np.ndarray) -> None:
+        piece = self.piece[rows]
+        self.t[rows] = np.clip(self.t[rows] + step, self.side.t_lo[piece],
+                               self.side.t_hi[piece])
+
+
+def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, side_a: Side,
+                 side_b: Side) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Newton's method on the height and both feet at once: each foot makes the distance
+    stationary along its side (``g = 0``, unless held at a corner or an end), the two
+    squared distances are equal, and the height stays inside the interior interval."""
+    y = y.copy()
+    start = np.column_stack([xs, y])
+    feet = [_Feet(side, found.piece, found.t)
+            for side, found in ((side, side.nearest(start)) for side in (side_a, side_b))]
+    radius = np.full(len(xs), np.nan)
+    done = np.zeros(len(xs), dtype=bool)
+    active = np.arange(len(xs))
+    for _ in range(_JOINT_ITERATIONS):
+        if not len(active):
+            break
+        points = np.column_stack([xs[active], y[active]])
+        measured = [foot.measure(points, active) for foot in feet]
+        (away_a, d1_a, g_a, gp_a, held_a), (away_b, d1_b, g_b, gp_b, held_b) = measured
+        d2_a, d2_b = (away_a * away_a).sum(axis=1), (away_b * away_b).sum(axis=1)
+        free_a, free_b = ~held_a & (gp_a > 0), ~held_b & (gp_b > 0)
+        # Each free foot steps dt = -(g - tangent_y dy) / g'; eliminated from the
+        # equidistance equation h + h_y dy + 2 g_a dt_a - 2 g_b dt_b = 0, it leaves dy.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r_a, r_b = np.where(free_a, g_a / gp_a, 0.0), np.where(free_b, g_b / gp_b, 0.0)
+            q_a = np.where(free_a, d1_a[:, 1] / gp_a, 0.0)
+            q_b = np.where(free_b, d1_b[:, 1] / gp_b, 0.0)
+            h_y = -2.0 * (away_a[:, 1] - away_b[:, 1]) - 2 * g_a * q_a + 2 * g_b * q_b
+            dy = (-(d2_a - d2_b) + 2 * g_a * r_a - 2 * g_b * r_b) / h_y
+        dy = np.where(np.isfinite(dy), dy, 0.0)
+        new_y = np.clip(y[active] + dy, lo[active], hi[active])
+        dy = new_y - y[active]
+        y[active] = new_y
+        for foot, free, held, r, q, g, d1 in ((feet[0], free_a, held_a, r_a, q_a, g_a, d1_a),
+                                              (feet[1], free_b, held_b, r_b, q_b, g_b, d1_b)):
+            # A foot with g' <= 0 is past its centre of curvature: it slides downhill.
+            slide = -g / np.maximum((d1 * d1).sum(axis=1), 1e-300)
+            foot.move(active, np.where(free, -(r - q * dy), np.where(held, 0.0, slide)))
+        distance_a, distance_b = np.sqrt(d2_a), np.sqrt(d2_b)
+        radius[active] = np.minimum(distance_a, distance_b)
+        speed_a, speed_b = np.sqrt((d1_a * d1_a).sum(axis=1)), np.sqrt((d1_b * d1_b).sum(axis=1))
+        settled = ((np.abs(distance_a - distance_b) <= TOLERANCE) & (np.abs(dy) <= TOLERANCE)
+                   & (held_a | (np.abs(g_a) <= TOLERANCE * speed_a * (distance_a + 1.0)))
+                   & (held_b | (np.abs(g_b) <= TOLERANCE * speed_b * (distance_b + 1.0))))
+        done[active[settled]] = True
+        active = active[~settled]
+    return y, radius, done
 
 
 def ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
@@ -154,3 +303,63 @@ def ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
     x = np.concatenate([[0.0], x[advancing], [1.0]])
     y = np.concatenate([[0.0], y[advancing], [0.0]])
     return np.interp(xs, x, y)
+
+
+def until_straight(solve: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+                   stations: np.ndarray, ends: tuple[np.ndarray, np.ndarray],
+                   max_points: int, tolerance: float = LINE_TOLERANCE
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stations where a line is solved, added until the polyline through them is straight to
+    ``tolerance``: every segment whose middle station's point is farther than that from the
+    segment is halved, and the halves are checked in turn.
+
+    Parameters
+    ----------
+    solve : callable
+        ``xs -> (height, value)``: the line's height and a quantity carried along (NaN where
+        there is no point).
+    stations : ndarray, shape (m,)
+        First stations, increasing, strictly between the ends.
+    ends : tuple of ndarray
+        ``(x, height, value)`` rows of the two end points, each shape (3,).
+    max_points : int
+        Stop adding once the line has this many points.
+
+    Returns
+    -------
+    x, height, value : ndarray
+        The line's points, ends included, in station order.
+
+    Examples
+    --------
+    >>> def parabola(xs):
+    ...     return xs * (1 - xs), np.ones_like(xs)
+    >>> x, y, _ = until_straight(parabola, np.array([0.5]), (np.zeros(3), np.array([1.0, 0, 1])),
+    ...                          1000, tolerance=1e-4)
+    >>> len(x), bool(np.all(np.diff(x) ** 2 / 4 <= 1e-4))  # the gap is |y''| h^2 / 8
+    (65, True)
+    """
+    height, value = solve(stations)
+    ok = np.isfinite(height)
+    x = np.concatenate([[ends[0][0]], stations[ok], [ends[1][0]]])
+    y = np.concatenate([[ends[0][1]], height[ok], [ends[1][1]]])
+    v = np.concatenate([[ends[0][2]], value[ok], [ends[1][2]]])
+    unchecked = np.ones(len(x) - 1, dtype=bool)
+    for _ in range(_MAX_ROUNDS):
+        if not unchecked.any() or len(x) >= max_points:
+            break
+        segment = np.flatnonzero(unchecked)
+        middle = 0.5 * (x[segment] + x[segment + 1])
+        height, value = solve(middle)
+        bent = np.isfinite(height) & (
+            np.abs(height - 0.5 * (y[segment] + y[segment + 1])) > tolerance)
+        bent &= np.cumsum(bent) <= max_points - len(x)
+        split = segment[bent]
+        x = np.insert(x, split + 1, middle[bent])
+        y = np.insert(y, split + 1, height[bent])
+        v = np.insert(v, split + 1, value[bent])
+        # The two halves of every split segment are checked next round.
+        unchecked = np.zeros(len(x) - 1, dtype=bool)
+        first_half = split + np.arange(len(split))
+        unchecked[first_half] = unchecked[first_half + 1] = True
+    return x, y, v

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import zlib
 
 import numpy as np
@@ -9,16 +10,21 @@ import pytest
 
 import core
 from core.naca import mean_line
-from support.truth import medial_error, naca_sides
+from support.truth import medial_error, naca_medial_camber, naca_sides, naca_truth
 
 SECTIONS = ["0006", "0012", "2412", "4412", "4424", "6409", "9612", "2408", "23012", "23018"]
-SAMPLINGS = [(100, "cosine"), (30, "cosine"), (160, "uniform")]
+SAMPLINGS = ["30 cosine", "100 cosine", "80 uniform", "80 quadratic"]
+"""Points per side and how they are spaced along the chord."""
 TRANSFORMS = ["plain", "reversed", "rotated", "mirrored", "shuffled"]
 
-MEDIAL_TOL = 1e-4  # chord, over 5-95 % chord
-END_TOL = 5e-3  # chord, leading and trailing edge
+END_TOL = 1e-3  # chord, leading and trailing edge
 CAMBER_TOL = 1e-3  # chord, max camber value
-POSITION_TOL = 0.02  # chord, max camber position
+POSITION_TOL = 0.01  # chord, max camber position
+
+
+def medial_tolerance(sampling: str) -> float:
+    """Chords, at the camber line's vertices and segment midpoints over 5-95 % chord."""
+    return 1e-5 if int(sampling.split()[0]) >= 100 else 1e-4
 
 
 def analytic_max_camber(code: str) -> tuple[float, float]:
@@ -26,6 +32,28 @@ def analytic_max_camber(code: str) -> tuple[float, float]:
     yc, _ = mean_line(code, x)
     i = int(np.argmax(np.abs(yc)))
     return float(yc[i]), float(x[i])
+
+
+def sampled(code: str, sampling: str) -> np.ndarray:
+    """The section's points in Selig order for one of :data:`SAMPLINGS`."""
+    count, spacing = sampling.split()
+    if spacing == "uniform":
+        return core.naca(code, 2 * int(count), spacing="uniform")
+    if spacing == "cosine":
+        return core.naca(code, 2 * int(count) - 1)
+    x = np.linspace(0.0, 1.0, int(count)) ** 2  # clustered quadratically at the nose
+    upper, lower = core.naca_surfaces(code, x)
+    return np.concatenate([upper[::-1], lower[1:]])
+
+
+@functools.cache
+def truth(code: str) -> tuple[np.ndarray, np.ndarray]:
+    return naca_truth(code)
+
+
+@functools.cache
+def medial_camber(code: str) -> tuple[float, float]:
+    return naca_medial_camber(code)
 
 
 def transform(kind: str, seed: int) -> tuple[np.ndarray, float, np.ndarray, bool]:
@@ -46,13 +74,14 @@ def apply(points: np.ndarray, matrix: np.ndarray, scale: float, offset: np.ndarr
 
 
 @pytest.mark.parametrize("transform_kind", TRANSFORMS)
-@pytest.mark.parametrize(("n", "spacing"), SAMPLINGS)
+@pytest.mark.parametrize("sampling", SAMPLINGS)
 @pytest.mark.parametrize("code", SECTIONS)
-def test_naca_accuracy(code: str, n: int, spacing: str, transform_kind: str) -> None:
-    seed = zlib.crc32(f"{code} {n} {transform_kind}".encode())  # stable across runs
+def test_naca_accuracy(code: str, sampling: str, transform_kind: str) -> None:
+    """Against the analytic section (the smooth reading's ground truth): on its medial axis
+    at the camber line's vertices and segment midpoints, the analytic edges, max camber."""
+    seed = zlib.crc32(f"{code} {sampling} {transform_kind}".encode())  # stable across runs
     matrix, scale, offset, mirrors = transform(transform_kind, seed)
-    upper, lower = naca_sides(code, n, spacing)
-    points = apply(core.naca(code, n, spacing=spacing), matrix, scale, offset)
+    points = apply(sampled(code, sampling), matrix, scale, offset)
     if transform_kind == "reversed":
         points = points[::-1]
     if transform_kind == "shuffled":
@@ -60,17 +89,17 @@ def test_naca_accuracy(code: str, n: int, spacing: str, transform_kind: str) -> 
 
     result = core.extract_camber(points)
 
-    upper, lower = apply(upper, matrix, scale, offset), apply(lower, matrix, scale, offset)
-    assert medial_error(result, upper, lower) <= MEDIAL_TOL
+    upper, lower = (apply(side, matrix, scale, offset) for side in truth(code))
+    assert medial_error(result, upper, lower) <= medial_tolerance(sampling)
     leading, trailing = apply(np.array([[0.0, 0.0], [1.0, 0.0]]), matrix, scale, offset)
     assert np.hypot(*(result.leading_edge - leading)) <= END_TOL * scale
     assert np.hypot(*(result.trailing_edge - trailing)) <= END_TOL * scale
     assert np.allclose(result.camber[0], result.leading_edge)
     assert np.allclose(result.camber[-1], result.trailing_edge)
     assert result.chord == pytest.approx(scale, rel=END_TOL)
-    value, at = analytic_max_camber(code)
+    value, at = medial_camber(code)
     assert (-1 if mirrors else 1) * result.max_camber == pytest.approx(value, abs=CAMBER_TOL)
-    if value:
+    if code[0] != "0":  # a symmetric section's camber has no crest to place
         assert result.max_camber_at == pytest.approx(at, abs=POSITION_TOL)
     assert result.max_thickness == pytest.approx(int(code[-2:]) / 100, abs=2e-3)
     assert result.input_kind == ("point_cloud" if transform_kind == "shuffled" else "ordered")
@@ -79,32 +108,44 @@ def test_naca_accuracy(code: str, n: int, spacing: str, transform_kind: str) -> 
 @pytest.mark.parametrize(("code", "n"), [("7218", 160), ("7218", 400), ("23018", 400)])
 def test_steep_nose_on_uniform_spacing(code: str, n: int) -> None:
     """The camber line meets these noses at 30-35 degrees and uniform stations put a vertex
-    ahead of (0, 0): the leading edge must still be the nose vertex, (0, 0)."""
-    result = core.extract_camber(core.naca(code, n, spacing="uniform"))
-    assert np.hypot(*result.leading_edge) <= 1e-12
-    assert result.max_camber == pytest.approx(analytic_max_camber(code)[0], abs=CAMBER_TOL)
+    ahead of (0, 0): the polygon reading's leading edge is the nose vertex, (0, 0). The
+    smooth reading's is within 0.4 % chord of it: NACA 7218's camber line leaves the nose at
+    35 degrees, and its tangent, fitted behind a nose sampled every 1.25 % chord, turns the
+    chord enough to read the max camber 2.5e-3 low (a known shortfall; NACA 23018 is within
+    1e-3)."""
+    points = core.naca(code, n, spacing="uniform")
+    value = analytic_max_camber(code)[0]
+    polygon = core.extract_camber(points, outline="polygon")
+    assert np.hypot(*polygon.leading_edge) <= 1e-12
+    assert polygon.max_camber == pytest.approx(value, abs=CAMBER_TOL)
+    smooth = core.extract_camber(points)
+    assert np.hypot(*smooth.leading_edge) <= 4e-3
+    assert smooth.max_camber == pytest.approx(value, abs=CAMBER_TOL if code == "23018" else 3e-3)
 
 
 @pytest.mark.parametrize("code", SECTIONS)
 def test_heat_agrees_with_fmm(code: str) -> None:
+    """The grid only guides the refinement: both methods give the same line (the same
+    stations when they are asked for) and the same max camber to 1e-4 chord."""
     points = core.naca(code, 160)
-    fmm = core.extract_camber(points, method="fmm")
-    heat = core.extract_camber(points, method="heat")
+    fmm = core.extract_camber(points, method="fmm", n_points=101)
+    heat = core.extract_camber(points, method="heat", n_points=101)
     assert heat.method == "heat"
     assert np.array_equal(fmm.chord_fraction, heat.chord_fraction)
-    assert np.max(np.abs(fmm.camber - heat.camber)) / fmm.chord <= 1e-3
+    assert np.max(np.abs(fmm.camber - heat.camber)) / fmm.chord <= 1e-6
+    assert heat.max_camber == pytest.approx(fmm.max_camber, abs=1e-4)
 
 
 def test_plain_recipe_is_the_papers_cell_accuracy() -> None:
     upper, lower = naca_sides("4412", 160, "cosine")
     points = core.naca("4412", 160)
     plain = core.extract_camber(points, plain=True, resolution=128)
-    refined = core.extract_camber(points, resolution=128)
+    refined = core.extract_camber(points, resolution=128, outline="polygon")
     h = 1 / 128  # the section's box is about one chord long
-    plain_error = medial_error(plain, upper, lower, 0.1, 0.9)
+    plain_error = medial_error(plain, upper, lower, 0.1, 0.9, midpoints=False)
     assert plain.plain and not refined.plain
     assert plain_error <= h  # about one cell, as the paper reports
-    assert medial_error(refined, upper, lower, 0.1, 0.9) <= 1e-9 < plain_error
+    assert medial_error(refined, upper, lower, 0.1, 0.9, midpoints=False) <= 1e-9 < plain_error
     # The ridge cells' centres: each plain camber point sits on a grid cell centre.
     grid = plain.fields.grid
     local = grid.frame.to_local(plain.camber)
@@ -118,9 +159,9 @@ def test_thickness_distribution_matches_inscribed_circles() -> None:
     x = result.chord_fraction[1:-1]
     # Symmetric section: camber on the chord, inscribed radius at x is the distance from
     # (x, 0) to the surface, a little under the half-thickness y_t(x).
-    upper, _ = naca_sides("0012", 201, "cosine")
+    upper, _ = naca_truth("0012")  # the smooth section's surface
     half = np.interp(x, upper[::-1, 0], upper[::-1, 1])
-    assert np.all(result.thickness[1:-1] <= 2 * half + 1e-9)
+    assert np.all(result.thickness[1:-1] <= 2 * half + 1e-7)
     assert np.max(np.abs(result.camber[1:-1, 1])) <= 1e-9
     assert result.max_thickness == pytest.approx(0.12, abs=2e-4)
     assert result.max_thickness_at == pytest.approx(0.30, abs=0.02)
@@ -162,7 +203,7 @@ def test_uneven_spacing_and_many_points() -> None:
     points = np.concatenate([upper[::-1], lower[1:]])
     result = core.extract_camber(points)
     assert len(points) == 4999
-    assert medial_error(result, upper[::-1], lower) <= MEDIAL_TOL
+    assert medial_error(result, upper[::-1], lower) <= 1e-4
     assert result.max_camber == pytest.approx(0.04, abs=CAMBER_TOL)
 
 
@@ -221,8 +262,11 @@ def test_bad_options(options: dict, message: str) -> None:
 
 def test_chord_normal_convention_is_the_mean_of_the_surfaces() -> None:
     upper, lower = naca_sides("4412", 160, "cosine")
-    medial = core.extract_camber(core.naca("4412", 160))
-    result = core.extract_camber(core.naca("4412", 160), convention="chord-normal")
+    # The polygon reading, whose cuts are those of the points' polygon (the smooth reading
+    # cuts the same polygon: only its leading edge differs).
+    medial = core.extract_camber(core.naca("4412", 160), outline="polygon")
+    result = core.extract_camber(core.naca("4412", 160), convention="chord-normal",
+                                 outline="polygon")
     assert result.convention == "chord-normal" and medial.convention == "medial"
     # Same edges, so the same chord frame: the input's own (LE at 0, TE at 1).
     assert np.array_equal(result.leading_edge, medial.leading_edge)

@@ -5,7 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.edges import circle_fit, farthest_vertex, split_sides, trailing_edge
+from core.edges import (
+    EndKind,
+    SectionEnd,
+    circle_fit,
+    farthest_vertex,
+    section_ends,
+    split_sides,
+    trailing_edge,
+)
+from core.options import Outline
+from core.outline import find_corners, read_outline
 
 ALONG = np.array([1.0, 0.0])  # camber direction towards the trailing edge
 EXACT = 1e-12  # O(1) coordinates, a few operations each
@@ -25,6 +35,17 @@ def section(base: np.ndarray, y_upper: float = 0.03, y_lower: float = -0.02) -> 
     return np.concatenate([[[0.0, 0.0]], lower, base, upper])
 
 
+def tail(ring: np.ndarray, direction: np.ndarray = ALONG) -> SectionEnd:
+    """The tail as :func:`section_ends` reads it, from a chain ending at x = 0.9."""
+    chain = np.column_stack([np.linspace(0.1, 0.9, 9), np.full(9, 0.005)])
+    return section_ends(ring, find_corners(ring), chain, np.full(9, 0.02), 0.05)[1]
+
+
+def tilted(end: SectionEnd, direction: np.ndarray) -> SectionEnd:
+    return SectionEnd(end.kind, end.corners, end.point, direction, end.radius, end.angle,
+                      end.width)
+
+
 def flat_back() -> tuple[np.ndarray, int, int]:
     """Section with a flat vertical base of five vertices at x = 1; its corner indices."""
     base = np.column_stack([np.ones(5), np.linspace(-0.02, 0.03, 5)])
@@ -36,9 +57,11 @@ def flat_back() -> tuple[np.ndarray, int, int]:
 def test_sharp_wedge_tip() -> None:
     ring = section(np.array([[1.0, 0.0]]), y_upper=0.0, y_lower=0.0)
     tip = SIDE_POINTS
+    end = tail(ring)
+    assert end.kind is EndKind.SHARP
     for angle in (0.0, 10.0, -15.0):  # any direction within the wedge finds the tip
         t = np.radians(angle)
-        te = trailing_edge(ring, np.array([np.cos(t), np.sin(t)]), open_gap=False)
+        te = trailing_edge(ring, tilted(end, np.array([np.cos(t), np.sin(t)])))
         assert te.corners == (tip, tip)
         np.testing.assert_array_equal(te.point, [1.0, 0.0])
     te.point[0] = 5.0  # the point is a copy, not a view of the ring
@@ -49,15 +72,17 @@ def test_flat_back_base() -> None:
     """A blunt base: the steep edges at the aft end from corner to corner; the point is the
     midpoint of the corners, which lies on the flat base."""
     ring, first, last = flat_back()
-    te = trailing_edge(ring, ALONG, open_gap=False)
+    end = tail(ring)
+    assert end.kind is EndKind.BASE and end.width == pytest.approx(0.05)
+    te = trailing_edge(ring, end)
     assert te.corners == (first, last)
     np.testing.assert_allclose(te.point, [1.0, 0.005], rtol=0, atol=EXACT)
-    # Tilting the camber direction (less than 45 - slope of the sides) keeps the same base.
+    # Tilting the camber direction keeps the same base and its middle.
     for angle in (-20.0, -5.0, 5.0, 20.0):
         t = np.radians(angle)
-        tilted = trailing_edge(ring, np.array([np.cos(t), np.sin(t)]), open_gap=False)
-        assert tilted.corners == (first, last)
-        np.testing.assert_allclose(tilted.point, [1.0, 0.005], rtol=0, atol=EXACT)
+        other = trailing_edge(ring, tilted(end, np.array([np.cos(t), np.sin(t)])))
+        assert other.corners == (first, last)
+        np.testing.assert_allclose(other.point, [1.0, 0.005], rtol=0, atol=EXACT)
 
 
 def test_flat_back_any_start_vertex() -> None:
@@ -67,28 +92,22 @@ def test_flat_back_any_start_vertex() -> None:
     n = len(ring)
     for k in range(n):
         rolled = np.roll(ring, -k, axis=0)
-        te = trailing_edge(rolled, ALONG, open_gap=False)
+        te = trailing_edge(rolled, tail(rolled))
         assert te.corners == ((first - k) % n, (last - k) % n)
         np.testing.assert_allclose(te.point, [1.0, 0.005], rtol=0, atol=EXACT)
 
 
 def test_open_gap() -> None:
     """Selig order from the upper trailing edge: the closing edge ring[-1] -> ring[0] is
-    the opening, and its midpoint the trailing edge."""
+    the opening; its ends are corners, it is the base, and its midpoint the trailing edge."""
     upper, lower = side(0.03, 0.07)[::-1], side(-0.02, -0.05)
     ring = np.concatenate([[[1.0, 0.03]], upper, [[0.0, 0.0]], lower, [[1.0, -0.02]]])
     n = len(ring)
-    te = trailing_edge(ring, ALONG, open_gap=True)
+    end = tail(ring)
+    assert end.kind is EndKind.BASE
+    te = trailing_edge(ring, end)
     assert te.corners == (n - 1, 0)
     np.testing.assert_allclose(te.point, [1.0, 0.005], rtol=0, atol=EXACT)
-    # An opening that is not at the aft end is no base: a sharp section whose closing edge
-    # is at the nose still finds its tip.
-    sharp = section(np.array([[1.0, 0.0]]), y_upper=0.0, y_lower=0.0)
-    shifted = np.roll(sharp, -3, axis=0)
-    te = trailing_edge(shifted, ALONG, open_gap=True)
-    tip = (SIDE_POINTS - 3) % len(sharp)
-    assert te.corners == (tip, tip)
-    np.testing.assert_array_equal(te.point, [1.0, 0.0])
 
 
 @pytest.mark.parametrize("count", [18, 19])
@@ -104,7 +123,9 @@ def test_rounded_cap(count: int) -> None:
     lower = np.column_stack([x, -r * x / (1 - r)])
     upper = np.column_stack([x, r * x / (1 - r)])[::-1]
     ring = np.concatenate([[[0.0, 0.0]], lower, cap, upper])
-    te = trailing_edge(ring, ALONG, open_gap=False)
+    end = SectionEnd(EndKind.ROUND, (-1, -1), np.array([0.9, 0.0]), ALONG, r, np.pi, 0.0)
+    assert find_corners(ring)[1 + len(lower): 1 + len(lower) + count].sum() == 0
+    te = trailing_edge(ring, end)
     # An edge of the cap from theta_k to theta_k+1 is turned 90 deg - |its mid-angle| from
     # the camber direction: steep (more than 60 deg) when |mid-angle| < 30 deg.
     middle = (theta[:-1] + theta[1:]) / 2
@@ -118,7 +139,7 @@ def test_rounded_cap(count: int) -> None:
 
 def test_farthest_vertex() -> None:
     ring, first, last = flat_back()
-    te = trailing_edge(ring, ALONG, open_gap=False)
+    te = trailing_edge(ring, tail(ring))
     assert farthest_vertex(ring, te.point, te.corners) == 0  # the leading edge
     # From the nose the farthest vertices are on the base; excluded, the farthest other one
     # is chosen -- also when the base wraps round index 0.
@@ -174,23 +195,19 @@ def test_circle_fit_noisy_arc(seed: int) -> None:
 
 def test_split_sides() -> None:
     """Both sides start at the leading edge; the one walked forward ends at the base's first
-    corner, the other at its last; together with the base interior they cover the ring."""
+    corner, the other at its last; together with the base they cover the ring."""
     ring, first, last = flat_back()
     n = len(ring)
     for k in (0, 7, first + 2):  # base wraps round index 0 for the last roll
         rolled = np.roll(ring, -k, axis=0)
+        curve = read_outline(rolled, Outline.POLYGON)
         leading, corners = (-k) % n, ((first - k) % n, (last - k) % n)
-        forward, backward = split_sides(rolled, leading, corners)
-        np.testing.assert_array_equal(forward[0], [0.0, 0.0])
-        np.testing.assert_array_equal(backward[0], [0.0, 0.0])
-        np.testing.assert_array_equal(forward[-1], [1.0, -0.02])  # lower corner
-        np.testing.assert_array_equal(backward[-1], [1.0, 0.03])  # upper corner
-        np.testing.assert_array_equal(forward, ring[: first + 1])
-        np.testing.assert_array_equal(backward, np.concatenate([ring[:1], ring[:last - 1:-1]]))
-        assert len(forward) + len(backward) - 1 + 3 == n  # 3 base vertices between corners
-    # Sharp edge: both sides end at the tip.
-    sharp = section(np.array([[1.0, 0.0]]), y_upper=0.0, y_lower=0.0)
-    tip = SIDE_POINTS
-    forward, backward = split_sides(sharp, 0, (tip, tip))
-    np.testing.assert_array_equal(forward[-1], backward[-1])
-    assert len(forward) + len(backward) == len(sharp) + 2  # LE and tip in both
+        s = curve.knots[leading]
+        forward, backward = split_sides(curve, (s, s), corners)
+        for points, end in ((forward, [1.0, -0.02]), (backward, [1.0, 0.03])):
+            start = points.evaluate(np.array([0]), points.t_lo[:1])[0][0]
+            stop = points.evaluate(np.array([len(points.t_hi) - 1]), points.t_hi[-1:])[0][0]
+            ends = (start, stop) if points is forward else (stop, start)
+            np.testing.assert_allclose(ends[0], [0.0, 0.0], atol=EXACT)
+            np.testing.assert_allclose(ends[1], end, atol=EXACT)
+        assert len(forward.t_lo) + len(backward.t_lo) + 4 == n  # 4 base edges between

@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 import shapely
 
+from core.edges import split_sides
 from core.naca import naca_surfaces
+from core.options import Outline
+from core.outline import Side, read_outline
 from core.refine import TOLERANCE, medial_points
 from core.spacing import cosine_spacing
 
@@ -14,6 +17,16 @@ from core.spacing import cosine_spacing
 # |d/dy (d_a - d_b)| ~ 2 cos(angle of the sides) ~ 2 near y = 0, so the height is within
 # TOLERANCE / 2 of the root (less for a symmetric shape, whose root is y = 0 exactly).
 HEIGHT_TOL = 1e-12
+
+
+def polygon_sides(upper: np.ndarray, lower: np.ndarray) -> tuple[Side, Side]:
+    """The two sides (LE -> TE polylines sharing both ends) as the pipeline hands them to
+    :func:`medial_points`: the polygon reading of the ring they bound, split at the leading
+    and trailing edge."""
+    ring = np.concatenate([upper[::-1], lower[1:-1]])
+    curve = read_outline(ring, Outline.POLYGON)
+    leading = curve.knots[len(upper) - 1]
+    return split_sides(curve, (leading, leading), (0, 0))
 
 
 def lens(thickness: float, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
@@ -37,7 +50,7 @@ def test_lens_medial_axis_and_inscribed_radius() -> None:
     most the sagitta rho (1 - cos(dtheta / 2)) ~ 1.3e-8."""
     upper, lower, ring, rho, a = lens(0.1, 2001)
     xs = np.linspace(0.02, 0.98, 49)
-    medial = medial_points(xs, np.full_like(xs, 0.01), ring, upper, lower)
+    medial = medial_points(xs, np.full_like(xs, 0.01), ring, *polygon_sides(upper, lower))
     assert np.max(np.abs(medial.y)) <= HEIGHT_TOL
     exact = rho - np.hypot(xs - 0.5, a)
     dtheta = 2 * np.arcsin(0.5 / rho) / 2000
@@ -62,7 +75,7 @@ def test_ellipse_inscribed_radius() -> None:
     lower = upper * [1.0, -1.0]
     ring = np.concatenate([upper[::-1], lower[1:-1]])
     xs = np.linspace(0.05, 0.95, 37)  # |x0| <= 0.45 < 0.48: on the medial axis
-    medial = medial_points(xs, np.zeros_like(xs), ring, upper, lower)
+    medial = medial_points(xs, np.zeros_like(xs), ring, *polygon_sides(upper, lower))
     assert np.max(np.abs(medial.y)) <= HEIGHT_TOL
     x0 = xs - 0.5
     exact = b * np.sqrt(1 - x0**2 / (a * a - b * b))
@@ -100,15 +113,12 @@ def assert_equidistant(xs: np.ndarray, y: np.ndarray, radius: np.ndarray,
 def test_naca_4412_equidistant() -> None:
     upper, lower, ring = naca_4412()
     xs = cosine_spacing(41)[1:-1]
-    medial = medial_points(xs, np.zeros_like(xs), ring, upper, lower)
+    medial = medial_points(xs, np.zeros_like(xs), ring, *polygon_sides(upper, lower))
     assert np.all(np.isfinite(medial.y))
     assert_equidistant(xs, medial.y, medial.radius, upper, lower)
     assert np.all(shapely.contains_xy(shapely.Polygon(ring), xs, medial.y))
     # Cambered: the medial axis rises well above the chord mid-section (max camber 4 %).
     assert medial.y.max() == pytest.approx(0.04, abs=2e-3)
-    # Side order does not matter.
-    swapped = medial_points(xs, np.zeros_like(xs), ring, lower, upper)
-    np.testing.assert_allclose(swapped.y, medial.y, rtol=0, atol=2 * HEIGHT_TOL)
 
 
 @pytest.mark.parametrize("guess", [1.0, -3.0, 0.2])
@@ -117,8 +127,8 @@ def test_guess_outside_outline_converges(guess: float) -> None:
     interior interval and reaches the same points."""
     upper, lower, ring = naca_4412()
     xs = cosine_spacing(41)[1:-1]
-    reference = medial_points(xs, np.zeros_like(xs), ring, upper, lower)
-    medial = medial_points(xs, np.full_like(xs, guess), ring, upper, lower)
+    reference = medial_points(xs, np.zeros_like(xs), ring, *polygon_sides(upper, lower))
+    medial = medial_points(xs, np.full_like(xs, guess), ring, *polygon_sides(upper, lower))
     assert_equidistant(xs, medial.y, medial.radius, upper, lower)
     # Both are roots within TOLERANCE / slope of the same equidistant point.
     np.testing.assert_allclose(medial.y, reference.y, rtol=0, atol=2 * TOLERANCE)
@@ -127,7 +137,7 @@ def test_guess_outside_outline_converges(guess: float) -> None:
 def test_station_outside_outline_is_nan() -> None:
     upper, lower, ring = naca_4412()
     xs = np.array([-0.1, 0.3, 1.2, 5.0])
-    medial = medial_points(xs, np.zeros_like(xs), ring, upper, lower)
+    medial = medial_points(xs, np.zeros_like(xs), ring, *polygon_sides(upper, lower))
     assert np.isnan(medial.y[[0, 2, 3]]).all() and np.isnan(medial.radius[[0, 2, 3]]).all()
     assert np.isfinite(medial.y[1]) and np.isfinite(medial.radius[1])
     assert_equidistant(xs[1:2], medial.y[1:2], medial.radius[1:2], upper, lower)
@@ -149,6 +159,6 @@ def test_orientation_independent_of_vertex_density() -> None:
     ring = np.concatenate([upper[::-1], lower[1:-1]])
     assert shapely.Polygon(ring).is_valid
     xs = np.array([0.25, 0.5, 0.75])
-    medial = medial_points(xs, 0.2 * np.sin(np.pi * xs), ring, upper, lower)
+    medial = medial_points(xs, 0.2 * np.sin(np.pi * xs), ring, *polygon_sides(upper, lower))
     assert np.all(np.isfinite(medial.y))
     assert_equidistant(xs, medial.y, medial.radius, upper, lower)

@@ -1,4 +1,5 @@
-"""Every real file of the UIUC sample: answered, and on the medial axis."""
+"""Every real file of the UIUC sample: answered or refused, and on the smooth section's
+medial axis."""
 
 from __future__ import annotations
 
@@ -6,28 +7,34 @@ import numpy as np
 import pytest
 
 import core
-from support.truth import SAMPLE, medial_error, selig_sides
+from support.truth import SAMPLE, checked_points, medial_errors, spline_truth
 
 FILES = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
 pytestmark = pytest.mark.skipif(not FILES, reason=f"{SAMPLE} is absent")
 
 
 @pytest.fixture(scope="module")
-def outcomes() -> dict[str, tuple[float, float, float]]:
-    """Per file: medial error over 5-95 % chord, leading- and trailing-edge offsets (chords).
+def outcomes() -> dict[str, tuple[np.ndarray, float, float] | str]:
+    """Per file: the medial errors (chords) at the camber line's vertices and segment
+    midpoints over 5-95 % chord, against a dense arc-length spline through the file's
+    points, and the leading- and trailing-edge offsets (chords); or the refusal's code.
 
     The reference edges are the file's own: its smallest-x point, and the midpoint of its
     first and last points (Selig files start and end at the trailing edge).
     """
-    found = {}
+    found: dict[str, tuple[np.ndarray, float, float] | str] = {}
     for path in FILES:
-        points = core.read_dat(path.read_text(errors="replace"))
-        result = core.extract_camber(points)
-        upper, lower = selig_sides(points)
+        points = core.read_dat(core.decode_text(path.read_bytes()))
+        try:
+            result = core.extract_camber(points)
+        except core.ContourError as error:
+            found[path.name] = error.code
+            continue
+        upper, lower = spline_truth(points)
         leading = points[np.argmin(points[:, 0])]
         trailing = (points[0] + points[-1]) / 2
         found[path.name] = (
-            medial_error(result, upper, lower),
+            medial_errors(checked_points(result), upper, lower, result.chord),
             np.hypot(*(result.leading_edge - leading)) / result.chord,
             np.hypot(*(result.trailing_edge - trailing)) / result.chord,
         )
@@ -36,20 +43,28 @@ def outcomes() -> dict[str, tuple[float, float, float]]:
 
 def test_every_file_is_answered(outcomes: dict) -> None:
     assert len(outcomes) == len(FILES) == 250
+    assert [name for name, outcome in outcomes.items() if isinstance(outcome, str)] == []
 
 
 def test_accuracy_distribution(outcomes: dict) -> None:
-    """At least 97 % of files within 1e-4 chord over 5-95 % chord with both ends within 1 %
-    chord of the file's own edges; every file within 5 % (a few drooped, flat-fronted noses
-    put the file's smallest-x point and the camber line's end a little apart)."""
-    errors = np.array([e for e, _, _ in outcomes.values()])
-    ends = np.array([max(le, te) for _, le, te in outcomes.values()])
-    good = np.mean((errors <= 1e-4) & (ends <= 0.01))
-    worst = sorted(outcomes, key=lambda name: -outcomes[name][0])[:5]
+    """At least 99.5 % of the checked points within 1e-4 chord of the smooth reading's
+    medial axis; the trailing edge within 1 % chord on every file, the leading edge on at
+    least 96 % (highly cambered Goettingen sections, whose camber line meets the nose 1.2-1.8
+    % chord down the lower surface from the file's smallest-x point, are the rest) and
+    within 2 % on all."""
+    answered = [o for o in outcomes.values() if not isinstance(o, str)]
+    errors = np.concatenate([e for e, _, _ in answered])
+    worst = np.array([e.max() for e, _, _ in answered])
+    leading = np.array([le for _, le, _ in answered])
+    trailing = np.array([te for _, _, te in answered])
     summary = (
-        f"good {good:.1%}; within 1e-4 {np.mean(errors <= 1e-4):.1%} (median "
-        f"{np.median(errors):.1e}, p99 {np.percentile(errors, 99):.1e}, worst {worst}); ends "
-        f"within 1 % {np.mean(ends <= 0.01):.1%} (p99 {np.percentile(ends, 99):.1e})"
+        f"points within 1e-4 {np.mean(errors <= 1e-4):.2%}; files wholly within "
+        f"{np.mean(worst <= 1e-4):.1%} (median worst {np.median(worst):.1e}, p95 "
+        f"{np.percentile(worst, 95):.1e}); LE within 1 % {np.mean(leading <= 0.01):.1%} "
+        f"(max {leading.max():.3f}), TE within 1 % {np.mean(trailing <= 0.01):.1%}"
     )
-    assert good >= 0.97, summary
-    assert ends.max() <= 0.05, summary
+    assert np.mean(errors <= 1e-4) >= 0.995, summary
+    assert np.mean(worst <= 1e-4) >= 0.99, summary
+    assert trailing.max() <= 0.01, summary
+    assert np.mean(leading <= 0.01) >= 0.96, summary
+    assert leading.max() <= 0.02, summary

@@ -1,0 +1,290 @@
+"""Stage 1b: the outline read as a curve, smooth or polygonal.
+
+An airfoil file samples a smooth section. The smooth reading passes an arc-length
+parameterised cubic spline through the points (as XFOIL splines a section), broken at the
+real corners: vertices where the outline turns sharply against its neighbours (a sharp or
+blunt trailing edge, a wedge nose, a flap hinge). The polygon reading takes the straight
+segments between the points, for outlines that are true polygons. Both are one
+:class:`Curve`: a closed, piecewise cubic curve of its length parameter, so that everything
+downstream measures distances to the same kind of object.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.spatial import cKDTree
+
+from .frame import Frame
+from .options import Outline
+
+__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "read_outline", "turn_angles"]
+
+CORNER_TURN = np.radians(30.0)
+"""A corner turns the outline by at least this much at one vertex..."""
+CORNER_RATIO = 3.0
+"""...and this many times more than its neighbours do."""
+SHARP_TURN = np.radians(60.0)
+"""Turns this sharp are corners if they stand out against their gentler neighbours."""
+_SAMPLES_PER_PIECE = 4
+"""Samples of each piece kept for the nearest-point searches."""
+_MAX_SAMPLE_SPACING = 0.01
+"""...and at most this far apart (normalised frame, section length 1), for long edges."""
+_NEWTON_STEPS = 4
+
+
+def turn_angles(ring: np.ndarray) -> np.ndarray:
+    """Signed turn of a counter-clockwise ring at each vertex (positive where convex).
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> np.degrees(turn_angles(square)).tolist()
+    [90.0, 90.0, 90.0, 90.0]
+    """
+    incoming = ring - np.roll(ring, 1, axis=0)
+    outgoing = np.roll(ring, -1, axis=0) - ring
+    cross = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
+    dot = (incoming * outgoing).sum(axis=1)
+    return np.arctan2(cross, dot)
+
+
+def find_corners(ring: np.ndarray) -> np.ndarray:
+    """Vertices where a counter-clockwise ring has a corner, as a boolean mask.
+
+    A corner turns the outline by at least :data:`CORNER_TURN` and :data:`CORNER_RATIO`
+    times more than either neighbour; a sharp corner (:data:`SHARP_TURN` or more) need only
+    stand out against the neighbours that are not sharp themselves (the two corners of a
+    blunt trailing edge sit side by side). A sparsely sampled round nose turns by similar
+    amounts at consecutive vertices, and has none.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
+    >>> ellipse = np.column_stack([np.cos(t), 0.2 * np.sin(t)])
+    >>> bool(find_corners(ellipse).any())
+    False
+    >>> wedge = np.array([[0.0, 0.0], [0.5, -0.05], [1.0, -0.1], [1.0, 0.1], [0.5, 0.05]])
+    >>> np.flatnonzero(find_corners(wedge)).tolist()
+    [0, 2, 3]
+    """
+    turn = np.abs(turn_angles(ring))
+    sharp = turn >= SHARP_TURN
+    neighbours = np.stack([np.roll(turn, 1), np.roll(turn, -1)])
+    louder = np.where(sharp & np.stack([np.roll(sharp, 1), np.roll(sharp, -1)]), 0.0, neighbours)
+    return (turn >= CORNER_TURN) & (turn >= CORNER_RATIO * louder.max(axis=0))
+
+
+@dataclass(frozen=True, eq=False)
+class Curve:
+    """A closed curve through a ring's vertices, cubic between consecutive vertices.
+
+    Piece ``k`` runs from vertex ``k`` to vertex ``k + 1`` (the last back to vertex 0) over
+    the parameter interval ``knots[k] <= s <= knots[k + 1]``, the parameter being the
+    cumulative length of the ring's edges; on it the curve is
+    ``((c[k, 0] t + c[k, 1]) t + c[k, 2]) t + c[k, 3]`` with ``t = s - knots[k]``.
+
+    Attributes
+    ----------
+    vertices : ndarray, shape (n, 2)
+    knots : ndarray, shape (n + 1,)
+    coefficients : ndarray, shape (n, 4, 2)
+    corners : ndarray of bool, shape (n,)
+        Vertices where the curve's tangent may jump (every vertex of a polygon).
+    reading : Outline
+    """
+
+    vertices: np.ndarray
+    knots: np.ndarray
+    coefficients: np.ndarray
+    corners: np.ndarray
+    reading: Outline
+
+    @property
+    def length(self) -> float:
+        """The parameter's period."""
+        return float(self.knots[-1])
+
+    def piece(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The piece holding each parameter (taken modulo the period) and the offset in it."""
+        s = np.mod(s, self.length)
+        k = np.clip(np.searchsorted(self.knots, s, side="right") - 1, 0, len(self.vertices) - 1)
+        return k, s - self.knots[k]
+
+    def at(self, s: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Points (or their first or second derivative) at parameters ``s``, shape (..., 2).
+
+        Examples
+        --------
+        >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+        >>> curve = read_outline(square, Outline.POLYGON)
+        >>> curve.at(np.array([0.5, 2.25, 4.0])).tolist()
+        [[0.5, 0.0], [0.75, 1.0], [0.0, 0.0]]
+        """
+        k, t = self.piece(np.asarray(s, dtype=float))
+        c = self.coefficients[k]
+        t = t[..., None]
+        if derivative == 0:
+            return ((c[..., 0, :] * t + c[..., 1, :]) * t + c[..., 2, :]) * t + c[..., 3, :]
+        if derivative == 1:
+            return (3 * c[..., 0, :] * t + 2 * c[..., 1, :]) * t + c[..., 2, :]
+        return 6 * c[..., 0, :] * t + 2 * c[..., 1, :]
+
+    def curvature(self, s: np.ndarray) -> np.ndarray:
+        """Signed curvature at parameters ``s`` (positive where the outline is convex)."""
+        d1, d2 = self.at(s, 1), self.at(s, 2)
+        cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
+        return cross / np.hypot(d1[..., 0], d1[..., 1]) ** 3
+
+    def moved(self, frame: Frame) -> Curve:
+        """The same curve in ``frame``'s local coordinates (the parameter unchanged)."""
+        coefficients = self.coefficients @ frame.axes.T / frame.scale
+        coefficients[:, 3] = frame.to_local(self.coefficients[:, 3])
+        return Curve(frame.to_local(self.vertices), self.knots, coefficients, self.corners,
+                     self.reading)
+
+
+def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
+    """The outline through a ring's vertices, as the chosen reading.
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+        Counter-clockwise vertices, closing edge implied.
+    reading : Outline
+        ``smooth``: arc-length cubic splines through the vertices between the corners
+        (:func:`find_corners`; one periodic spline when there is none). ``polygon``: the
+        straight edges.
+
+    Returns
+    -------
+    Curve
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 2 * np.pi, 16, endpoint=False)
+    >>> circle = np.column_stack([np.cos(t), np.sin(t)])
+    >>> curve = read_outline(circle, Outline.SMOOTH)
+    >>> halfway = 0.5 * (curve.knots[:-1] + curve.knots[1:])
+    >>> float(np.abs(np.hypot(*curve.at(halfway).T) - 1.0).max()) < 1e-4
+    True
+    >>> polygon = read_outline(circle, Outline.POLYGON)
+    >>> float(np.hypot(*polygon.at(halfway).T).max()) < 0.99
+    True
+    """
+    n = len(ring)
+    ends = np.roll(ring, -1, axis=0)
+    lengths = np.hypot(*(ends - ring).T)
+    knots = np.concatenate([[0.0], np.cumsum(lengths)])
+    coefficients = np.zeros((n, 4, 2))
+    coefficients[:, 2] = (ends - ring) / lengths[:, None]
+    coefficients[:, 3] = ring
+    if reading is Outline.POLYGON:
+        return Curve(ring, knots, coefficients, np.ones(n, dtype=bool), reading)
+    corners = find_corners(ring)
+    if not corners.any():
+        spline = CubicSpline(knots, np.concatenate([ring, ring[:1]]), bc_type="periodic")
+        coefficients = np.moveaxis(spline.c, 0, 1)
+    else:
+        starts = np.flatnonzero(corners)
+        for first, last in zip(starts, np.roll(starts, -1), strict=True):
+            pieces = (first + np.arange((last - first - 1) % n + 1)) % n
+            if len(pieces) < 2:
+                continue  # one straight edge between two corners
+            s = knots[pieces[0]] + np.concatenate([[0.0], np.cumsum(lengths[pieces])])
+            points = ring[np.append(pieces, (pieces[-1] + 1) % n)]
+            spline = CubicSpline(s - s[0], points, bc_type="not-a-knot")
+            coefficients[pieces] = np.moveaxis(spline.c, 0, 1)
+    return Curve(ring, knots, coefficients, corners, reading)
+
+
+@dataclass(frozen=True, eq=False)
+class NearestPoints:
+    """Nearest points of a side to query points.
+
+    Attributes
+    ----------
+    distance : ndarray, shape (m,)
+    foot : ndarray, shape (m, 2)
+    piece, t : ndarray, shape (m,)
+        Where the foot is: the side's piece and the offset in it.
+    """
+
+    distance: np.ndarray
+    foot: np.ndarray
+    piece: np.ndarray
+    t: np.ndarray
+
+
+class Side:
+    """A stretch ``[lo, hi]`` of a curve's parameter (``hi`` may pass the period) as a list
+    of pieces, ready for nearest-point queries.
+
+    Attributes
+    ----------
+    coefficients : ndarray, shape (p, 4, 2)
+        The side's pieces in order, as :attr:`Curve.coefficients`.
+    t_lo, t_hi : ndarray, shape (p,)
+        The stretch of each piece on the side (the whole piece, but at the side's ends).
+    start : ndarray, shape (p,)
+        The curve parameter where each piece's offset is zero.
+    """
+
+    def __init__(self, curve: Curve, lo: float, hi: float) -> None:
+        period = curve.length
+        laps = np.arange(np.floor(lo / period), np.floor(hi / period) + 1)
+        knots = (curve.knots[:-1][None, :] + period * laps[:, None]).ravel()
+        snap = 1e-12 * period  # a knot that round-off puts a hair inside an end is that end
+        edges = np.concatenate([[lo], knots[(knots > lo + snap) & (knots < hi - snap)], [hi]])
+        middle = 0.5 * (edges[:-1] + edges[1:])
+        pieces, _ = curve.piece(middle)
+        self.start = curve.knots[pieces] + period * np.floor(middle / period)
+        self.coefficients = curve.coefficients[pieces]
+        self._columns = tuple(np.ascontiguousarray(self.coefficients[:, j]) for j in range(4))
+        self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
+        lengths = self.t_hi - self.t_lo
+        count = np.maximum(_SAMPLES_PER_PIECE, np.ceil(lengths / _MAX_SAMPLE_SPACING)).astype(int)
+        self._sample_piece = np.append(np.repeat(np.arange(len(pieces)), count), len(pieces) - 1)
+        offset = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+        self._sample_t = np.append(np.repeat(self.t_lo, count) + offset * np.repeat(
+            lengths / count, count), self.t_hi[-1])
+        self._tree = cKDTree(self.evaluate(self._sample_piece, self._sample_t)[0])
+
+    def evaluate(self, piece: np.ndarray, t: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Point, first and second derivative at offsets ``t`` of the side's pieces."""
+        c0, c1, c2, c3 = (c[piece] for c in self._columns)
+        t = t[..., None]
+        cubic = 3 * c0 * t
+        return (((c0 * t + c1) * t + c2) * t + c3, (cubic + 2 * c1) * t + c2,
+                2 * (cubic + c1))
+
+    def nearest(self, points: np.ndarray) -> NearestPoints:
+        """Nearest points of the side to ``points``, shape (m, 2): the nearest dense sample,
+        then Newton's method on the sample intervals either side of it."""
+        _, q = self._tree.query(points)
+        last = len(self._sample_t) - 1
+        first = np.stack([np.maximum(q - 1, 0), q])  # the intervals starting at q - 1 and q
+        piece = self._sample_piece[first]
+        lo = self._sample_t[first]
+        following = np.minimum(first + 1, last)
+        hi = np.where(self._sample_piece[following] == piece, self._sample_t[following],
+                      self.t_hi[piece])
+        t = 0.5 * (lo + hi)
+        target = points[None]
+        for _ in range(_NEWTON_STEPS):
+            position, d1, d2 = self.evaluate(piece, t)
+            away = position - target
+            slope = (away * d1).sum(axis=-1)
+            bend = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
+            t = np.clip(t - step, lo, hi)
+        foot = self.evaluate(piece, t)[0]
+        distance = np.hypot(*(foot - target).transpose(2, 0, 1))
+        best = np.argmin(distance, axis=0)
+        rows = np.arange(len(points))
+        return NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
+                             t[best, rows])
