@@ -10,7 +10,14 @@ The public API is what this module exports; the stage modules behind it are priv
 
 from .camber import CamberResult, Fields, extract_camber
 from .contour import Contour, decode_text, prepare_contour, read_dat
-from .errors import CamberError, ContourError, ErrorCode, OptionError
+from .errors import (
+    AnswerWarning,
+    CamberError,
+    ContourError,
+    ErrorCode,
+    OptionError,
+    WarningCode,
+)
 from .frame import Frame
 from .grid import Grid
 from .images import RIDGE_LEGEND, render_images
@@ -23,6 +30,7 @@ from .options import (
     InputKind,
     IntRange,
     Method,
+    Outline,
 )
 from .stations import Stations, sample_stations
 
@@ -30,6 +38,7 @@ __all__ = [
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",
     "RIDGE_LEGEND",
+    "AnswerWarning",
     "CamberError",
     "CamberResult",
     "Contour",
@@ -44,7 +53,9 @@ __all__ = [
     "IntRange",
     "Method",
     "OptionError",
+    "Outline",
     "Stations",
+    "WarningCode",
     "decode_text",
     "extract_camber",
     "naca",

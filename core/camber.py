@@ -18,7 +18,7 @@ import numpy as np
 import shapely
 
 from .chain import chain_points
-from .contour import prepare_contour
+from .contour import Contour, prepare_contour
 from .distance import fast_marching, heat
 from .edges import (
     EndKind,
@@ -31,7 +31,7 @@ from .edges import (
     split_sides,
     trailing_edge,
 )
-from .errors import ContourError, ErrorCode, OptionError
+from .errors import AnswerWarning, ContourError, ErrorCode, OptionError, WarningCode
 from .frame import Frame, chord_frame, oriented_frame
 from .grid import Grid, cartesian_grid, inside_mask, signed_level_set
 from .options import (
@@ -43,7 +43,7 @@ from .options import (
     Method,
     Outline,
 )
-from .outline import Curve, find_corners, read_outline
+from .outline import Curve, find_corners, find_spikes, read_outline
 from .parameters import extremum
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
@@ -54,6 +54,23 @@ __all__ = ["CamberResult", "Fields", "extract_camber"]
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
 _MIN_CHAIN_CELLS = 4
+_NO_CHORD_THICKNESS = 0.85
+"""An outline whose largest inscribed circle spans more than this share of its length has no
+chord (NACA 0080, 80 % thick, has one)."""
+_OPENING_EDGES = 3.0
+"""An open input's closing edge this many times longer than the median edge is an opening,
+not the last edge of a ring given without its closing vertex..."""
+_OPENING_THICKNESS = 1.2
+"""...and one wider than this many times the section's thickness is no trailing edge."""
+_NOSE_POINTS = 3
+"""Fewer outline points than this within a nose radius of the leading edge: a sparse nose."""
+_BLUNT_CORNER = np.radians(45.0)
+"""A corner nose this blunt (included angle) is likelier a round nose sampled too sparsely."""
+_READINGS_TOLERANCE = 5e-4
+"""Chords: the smooth and polygon readings' lines may differ by this much unflagged (five
+times the accuracy goal: files of 60 points differ by 1e-4 routinely, a sagitta's worth)."""
+_TE_GAP_WARNING = 0.5
+"""A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
 """The ridge chain stops a cell or two short of the section's ends: an end's cap reaches
 this many cells farther."""
@@ -128,6 +145,11 @@ class CamberResult:
         The paper's plain recipe: cell-snapped mask, ridge cells, no refinement.
     convention : Convention
     fields : Fields
+    warnings : tuple of AnswerWarning
+        What looks wrong in this answer (code and detail): a spike, a sparse nose, a very
+        large trailing-edge gap, readings of the points that disagree.
+    outline : Outline
+        How the points were read (the plain recipe reads a polygon).
     timings_ms : Mapping of str to float
         Wall time per stage.
     """
@@ -153,6 +175,8 @@ class CamberResult:
     plain: bool
     convention: Convention
     fields: Fields
+    warnings: tuple[AnswerWarning, ...]
+    outline: Outline
     timings_ms: Mapping[str, float]
 
 
@@ -231,6 +255,7 @@ class _Line:
     """Outline units (normalised frame)."""
     te_thickness: float
     """Fraction of the chord."""
+    warnings: tuple[AnswerWarning, ...] = ()
 
 
 def _check_options(method: str, resolution: int | None, n_points: int | None, convention: str,
@@ -326,6 +351,7 @@ def extract_camber(
                               ridge.radius, _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
     te = trailing_edge(contour.ring, tail)
+    _check_whole(contour, te, ridge)
     if plain:
         line = _plain_line(contour.ring, te, ridge, watch)
     else:
@@ -336,6 +362,11 @@ def extract_camber(
     camber_c = line.points
     max_camber, max_camber_at = extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
     max_thickness, max_thickness_at = extremum(camber_c[:, 0], line.thickness, signed=False)
+    notes = [*_spikes(contour), *line.warnings]
+    if line.te_thickness > _TE_GAP_WARNING * max_thickness:
+        notes.append(AnswerWarning(WarningCode.LARGE_TE_GAP, (
+            f"the trailing edge is {line.te_thickness:.3f} chord wide, "
+            f"{line.te_thickness / max_thickness:.0%} of the max thickness")))
     watch.lap("parameters")
     return CamberResult(
         camber=_frozen(to_input.to_input(camber_c)),
@@ -359,6 +390,8 @@ def extract_camber(
         plain=plain,
         convention=convention,
         fields=ridge.fields,
+        warnings=tuple(notes),
+        outline=Outline.POLYGON if plain else outline,
         timings_ms=MappingProxyType(watch.laps),
     )
 def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
@@ -378,6 +411,12 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     watch.lap("grid")
     distance = solver.distance(phi, grid.spacing)
     watch.lap("distance")
+    if 2.0 * float(distance.max()) > _NO_CHORD_THICKNESS:  # the box has length 1
+        raise ContourError(
+            ErrorCode.NO_CHORD,
+            f"the outline is {2 * float(distance.max()):.0%} as thick as it is long: it has no "
+            "chord (a circle, a square or another shape without a leading and a trailing edge)",
+        )
 
     gradient = central_gradient(distance, grid.spacing)
     mask, offset = ridge_cells(distance, gradient, inside, subcell=not plain)
@@ -427,7 +466,20 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     ring = curve.vertices
     nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
     chord = chord_frame(leading, te.point)
-    radius = le_radius(curve, nose[0])[0] if nose_end.kind is EndKind.ROUND else 0.0
+    notes = []
+    radius = 0.0
+    if nose_end.kind is EndKind.ROUND:
+        radius, nose_points = le_radius(curve, nose[0])
+        if nose_points < _NOSE_POINTS:
+            notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
+                f"{nose_points} of the outline's points within a nose radius of the leading "
+                f"edge (fewer than {_NOSE_POINTS}): the leading-edge radius, "
+                f"{radius / chord.scale:.4f} chord, is the spline's between them")))
+    elif nose_end.kind is EndKind.SHARP and nose_end.angle >= _BLUNT_CORNER:
+        notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
+            f"the nose is one point where the outline turns by "
+            f"{180 - np.degrees(nose_end.angle):.0f} degrees: read as a corner (leading-edge "
+            "radius 0); a round nose needs more points round it")))
     watch.lap("edges")
 
     ring_c = chord.to_local(ring)
@@ -452,9 +504,65 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
         x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
                                               n_points)
     points = np.column_stack([x, height])
+    if convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
+        notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points))
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
-                 te_thickness=te_thickness)
+                 te_thickness=te_thickness, warnings=tuple(notes))
+
+
+def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,
+                       ring_c: np.ndarray, points: np.ndarray) -> list[AnswerWarning]:
+    """Compare the smooth reading's line with the polygon reading's at the same stations
+    (5-95 % chord, the same edges): a warning when they differ by more than
+    :data:`_READINGS_TOLERANCE`."""
+    polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
+    sides = split_sides(polygon.moved(chord), nose, te.corners)
+    keep = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
+    other = medial_points(points[keep, 0], points[keep, 1], ring_c, *sides).y
+    gap = np.abs(other - points[keep, 1])
+    if not len(gap) or not np.nanmax(gap, initial=0.0) > _READINGS_TOLERANCE:
+        return []
+    worst = int(np.nanargmax(gap))
+    return [AnswerWarning(WarningCode.READINGS_DISAGREE, (
+        f"the polygon through the points puts the camber line up to {gap[worst]:.1e} chord "
+        f"from the smooth reading's (at {points[keep, 0][worst]:.2f} chord): the points are "
+        f"too sparse for the line to be known to {_READINGS_TOLERANCE:.0e} chord"))]
+
+
+def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
+    """Refuse an open input whose opening is no trailing edge: one surface alone, a file cut
+    short (the opening runs along the section, or spans more than its thickness)."""
+    ring, n = contour.ring, len(contour.ring)
+    if not contour.open_gap:
+        return
+    edges = np.hypot(*(np.roll(ring, -1, axis=0) - ring).T)
+    opening = float(edges[-1])
+    if opening <= _OPENING_EDGES * float(np.median(edges)):
+        return  # a ring given without its closing vertex: its last edge is an edge
+    thickness = 2.0 * float(ridge.radius.max())
+    at_base = te.corners in ((n - 1, 0), (0, n - 1)) or (
+        set(te.corners) <= {n - 1, 0} and te.corners[0] != te.corners[1])
+    if at_base and opening <= _OPENING_THICKNESS * thickness:
+        return
+    where = "" if at_base else ", not across its trailing edge"
+    raise ContourError(
+        ErrorCode.INCOMPLETE_OUTLINE,
+        f"the outline is open between its last and first point by {opening:.3g} of its length "
+        f"({opening / thickness:.1f} times its thickness){where}: one surface only, or a file "
+        "cut short",
+    )
+
+
+def _spikes(contour: Contour) -> list[AnswerWarning]:
+    found = find_spikes(contour.ring)
+    if not len(found):
+        return []
+    where = contour.frame.to_input(contour.ring[found])
+    listed = ", ".join(f"({x:.4g}, {y:.4g})" for x, y in where[:3])
+    return [AnswerWarning(WarningCode.SPIKE, (
+        f"{len(found)} point{'s' if len(found) > 1 else ''} far off the curve through "
+        f"{'their' if len(found) > 1 else 'its'} neighbours: {listed}"))]
 
 
 def _gap(ring_c: np.ndarray, corners: tuple[int, int]) -> float:

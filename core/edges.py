@@ -437,7 +437,7 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
 def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
     """Radius of the nose: a circle (:func:`circle_fit`) fitted to the outline within
     :data:`_RADIUS_WINDOW` nose radii (the radius of curvature there, first) of the leading
-    edge, and the number of the outline's own points in that window.
+    edge, and the number of the outline's own points within one nose radius.
 
     On a polygon the vertices in the window are fitted (at least two either side).
 
@@ -449,12 +449,12 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
     >>> ellipse = np.column_stack([np.cos(t), 0.3 * np.sin(t)])  # nose radius b^2 / a
     >>> radius, points = le_radius(read_outline(ellipse, Outline.SMOOTH), 0.0)
     >>> round(radius, 2), points
-    (0.09, 3)
+    (0.09, 5)
     """
     first = _radius_estimate(curve, leading)
     reach = min(_RADIUS_WINDOW * first, 0.25 * curve.length)
     offset = _offsets(curve, leading)
-    inside = int(np.sum(np.abs(offset) <= reach))
+    inside = int(np.sum(np.abs(offset) <= min(first, 0.25 * curve.length)))
     if curve.reading == "polygon":
         n = len(curve.vertices)
         nearest = int(np.argmin(np.abs(offset)))

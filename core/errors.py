@@ -6,9 +6,11 @@ its OpenAPI contract and the README list them from this enum.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import StrEnum
 
-__all__ = ["CamberError", "ContourError", "ErrorCode", "OptionError"]
+__all__ = ["AnswerWarning", "CamberError", "ContourError", "ErrorCode", "OptionError",
+           "WarningCode"]
 
 
 class ErrorCode(StrEnum):
@@ -38,7 +40,50 @@ class ErrorCode(StrEnum):
     MULTIPLE_LOOPS = "multiple_loops", "the points describe more than one closed outline"
     CLOUD_AMBIGUOUS = "cloud_ambiguous", "an unordered cloud that is not one closed outline"
     UNRESOLVED = "unresolved", "the grid resolves no ridge: raise the resolution"
+    INCOMPLETE_OUTLINE = ("incomplete_outline", "the points are not a whole section: one "
+                          "surface only, a file cut short, an opening that spans the chord")
+    NO_CHORD = "no_chord", "the outline has no chord: a circle or another shape as thick as long"
     INVALID_OPTION = "invalid_option", "an option is outside its documented range"
+
+
+class WarningCode(StrEnum):
+    """What looks wrong in an answer that was given; ``description`` says it in a sentence.
+
+    Examples
+    --------
+    >>> WarningCode.SPIKE.description
+    'a point lies far off the curve through its neighbours'
+    """
+
+    description: str
+
+    def __new__(cls, value: str, description: str) -> WarningCode:
+        member = str.__new__(cls, value)
+        member._value_ = value
+        member.description = description
+        return member
+
+    SPIKE = "spike", "a point lies far off the curve through its neighbours"
+    SPARSE_NOSE = ("sparse_nose", "too few points round the nose: the leading-edge radius is "
+                   "read from the spline between them")
+    LARGE_TE_GAP = ("large_te_gap", "the trailing edge is open or blunt by more than half the "
+                    "section's thickness")
+    READINGS_DISAGREE = ("readings_disagree", "the smooth and the polygon reading of the points "
+                         "give camber lines farther apart than the tolerance")
+
+
+@dataclass(frozen=True)
+class AnswerWarning:
+    """Something that looks wrong in an answer: a stable code and a sentence about this case.
+
+    Examples
+    --------
+    >>> AnswerWarning(WarningCode.LARGE_TE_GAP, "gap 0.21 chord").code
+    <WarningCode.LARGE_TE_GAP: 'large_te_gap'>
+    """
+
+    code: WarningCode
+    detail: str
 
 
 class CamberError(Exception):

@@ -20,7 +20,8 @@ from scipy.spatial import cKDTree
 from .frame import Frame
 from .options import Outline
 
-__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "read_outline", "turn_angles"]
+__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "read_outline",
+           "turn_angles"]
 
 CORNER_TURN = np.radians(30.0)
 """A corner turns the outline by at least this much at one vertex..."""
@@ -75,6 +76,26 @@ def find_corners(ring: np.ndarray) -> np.ndarray:
     neighbours = np.stack([np.roll(turn, 1), np.roll(turn, -1)])
     louder = np.where(sharp & np.stack([np.roll(sharp, 1), np.roll(sharp, -1)]), 0.0, neighbours)
     return (turn >= CORNER_TURN) & (turn >= CORNER_RATIO * louder.max(axis=0))
+
+
+def find_spikes(ring: np.ndarray) -> np.ndarray:
+    """Vertices far off the curve through their neighbours: the outline turns sharply there
+    (:data:`SHARP_TURN` or more) and back at both neighbours (by a quarter as much or more),
+    as it does round a point that does not belong to it. A corner's neighbours turn with it.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 2 * np.pi, 40, endpoint=False)
+    >>> ring = np.column_stack([np.cos(t), 0.2 * np.sin(t)])
+    >>> ring[10] = [0.0, 0.6]
+    >>> find_spikes(ring).tolist(), find_spikes(ring[::-1].copy()).tolist()
+    ([10], [29])
+    """
+    turn = turn_angles(ring)
+    before, after = np.roll(turn, 1), np.roll(turn, -1)
+    back = (np.sign(before) == -np.sign(turn)) & (np.sign(after) == -np.sign(turn))
+    strong = np.minimum(np.abs(before), np.abs(after)) >= 0.25 * np.abs(turn)
+    return np.flatnonzero((np.abs(turn) >= SHARP_TURN) & back & strong)
 
 
 @dataclass(frozen=True, eq=False)
