@@ -488,13 +488,15 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     if convention is Convention.MEDIAL:
         sides = split_sides(curve.moved(chord), nose, te.corners)
 
-        def solve(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            medial = medial_points(xs, ridge_guess(ridge_c, xs), ring_c, *sides)
+        def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+            guess = ridge_guess(ridge_c, xs) if guess is None else guess
+            medial = medial_points(xs, guess, ring_c, *sides)
             return medial.y, 2.0 * medial.radius
     else:
 
-        def solve(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            return chord_normal_points(xs, ridge_guess(ridge_c, xs), ring_c)
+        def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+            guess = ridge_guess(ridge_c, xs) if guess is None else guess
+            return chord_normal_points(xs, guess, ring_c)
 
     ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
     if n_points is None:
@@ -519,6 +521,7 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
     polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
     sides = split_sides(polygon.moved(chord), nose, te.corners)
     keep = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
+    keep[np.flatnonzero(keep)[1::2]] = False  # every other point: the gap is smooth
     other = medial_points(points[keep, 0], points[keep, 1], ring_c, *sides).y
     gap = np.abs(other - points[keep, 1])
     if not len(gap) or not np.nanmax(gap, initial=0.0) > _READINGS_TOLERANCE:

@@ -33,7 +33,9 @@ _SAMPLES_PER_PIECE = 4
 """Samples of each piece kept for the nearest-point searches."""
 _MAX_SAMPLE_SPACING = 0.01
 """...and at most this far apart (normalised frame, section length 1), for long edges."""
-_NEWTON_STEPS = 4
+_NEWTON_STEPS = 2
+"""Newton steps from a sample interval's chord to the nearest point (cubic convergence of
+the distance: 1e-12 from intervals a quarter piece long)."""
 
 
 def turn_angles(ring: np.ndarray) -> np.ndarray:
@@ -293,8 +295,14 @@ class Side:
         following = np.minimum(first + 1, last)
         hi = np.where(self._sample_piece[following] == piece, self._sample_t[following],
                       self.t_hi[piece])
-        t = 0.5 * (lo + hi)
         target = points[None]
+        # Start at the projection onto the interval's chord: exact on a straight piece.
+        start = self.evaluate(piece, lo)[0]
+        chord = self.evaluate(piece, hi)[0] - start
+        length2 = (chord * chord).sum(axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            share = np.clip(((target - start) * chord).sum(axis=-1) / length2, 0.0, 1.0)
+        t = lo + np.nan_to_num(share) * (hi - lo)
         for _ in range(_NEWTON_STEPS):
             position, d1, d2 = self.evaluate(piece, t)
             away = position - target

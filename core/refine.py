@@ -26,6 +26,9 @@ _MAX_ROUNDS = 12
 TOLERANCE = 1e-12
 """Converged when the two distances agree to this (chord-frame units, i.e. chords)."""
 MAX_ITERATIONS = 64
+_NOSE_REACH = 0.4
+"""Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
+radius is 0.40 chord)."""
 _JOINT_ITERATIONS = 8
 """Newton steps on height and feet together before the bracketed iteration takes over."""
 
@@ -148,8 +151,11 @@ def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid:
     height = position[1] - (xs - position[0]) * tangent[0] / tangent[1]
     points = np.column_stack([xs, height])
     reach = np.hypot(*(points - position).T)
-    nose = valid & ((side_a.nearest(points).distance >= reach - 1e3 * TOLERANCE)
-                    & (side_b.nearest(points).distance >= reach - 1e3 * TOLERANCE))
+    near = np.flatnonzero(valid & (reach <= _NOSE_REACH))
+    nose = np.zeros(len(xs), dtype=bool)
+    if len(near):
+        nose[near] = ((side_a.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE)
+                      & (side_b.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE))
     y[nose], radius[nose] = height[nose], reach[nose]
     return nose
 
@@ -305,7 +311,8 @@ def ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
     return np.interp(xs, x, y)
 
 
-def until_straight(solve: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
+                                   tuple[np.ndarray, np.ndarray]],
                    stations: np.ndarray, ends: tuple[np.ndarray, np.ndarray],
                    max_points: int, tolerance: float = LINE_TOLERANCE
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -316,8 +323,9 @@ def until_straight(solve: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     Parameters
     ----------
     solve : callable
-        ``xs -> (height, value)``: the line's height and a quantity carried along (NaN where
-        there is no point).
+        ``(xs, guess) -> (height, value)``: the line's height and a quantity carried along
+        (NaN where there is no point), from a guess of the height (None at first; then the
+        polyline so far, which is close).
     stations : ndarray, shape (m,)
         First stations, increasing, strictly between the ends.
     ends : tuple of ndarray
@@ -332,14 +340,14 @@ def until_straight(solve: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
 
     Examples
     --------
-    >>> def parabola(xs):
+    >>> def parabola(xs, guess):
     ...     return xs * (1 - xs), np.ones_like(xs)
     >>> x, y, _ = until_straight(parabola, np.array([0.5]), (np.zeros(3), np.array([1.0, 0, 1])),
     ...                          1000, tolerance=1e-4)
     >>> len(x), bool(np.all(np.diff(x) ** 2 / 4 <= 1e-4))  # the gap is |y''| h^2 / 8
     (65, True)
     """
-    height, value = solve(stations)
+    height, value = solve(stations, None)
     ok = np.isfinite(height)
     x = np.concatenate([[ends[0][0]], stations[ok], [ends[1][0]]])
     y = np.concatenate([[ends[0][1]], height[ok], [ends[1][1]]])
@@ -350,7 +358,7 @@ def until_straight(solve: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
             break
         segment = np.flatnonzero(unchecked)
         middle = 0.5 * (x[segment] + x[segment + 1])
-        height, value = solve(middle)
+        height, value = solve(middle, 0.5 * (y[segment] + y[segment + 1]))
         bent = np.isfinite(height) & (
             np.abs(height - 0.5 * (y[segment] + y[segment + 1])) > tolerance)
         bent &= np.cumsum(bent) <= max_points - len(x)
