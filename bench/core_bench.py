@@ -1,10 +1,21 @@
-"""Benchmark of the core pipeline over the UIUC sample (a script, not a test).
+"""Benchmark of the core pipeline over the UIUC sample, side by side with engeom (a script).
 
-Prints the time per airfoil at default options (median, p95; one process, one thread), the
-share of files on the medial axis within 1e-4 chord over 5-95 % chord, and the accuracy/time
-table by grid resolution for fast marching, the heat equation and the paper's plain recipe.
+Prints, on the same files and interleaved file by file:
 
-    python bench/core_bench.py [--files DIR] [--resolutions 64 128 256] [--repeat 3]
+- the time per airfoil at default options (smooth reading) and engeom's (compiled Rust,
+  inscribed circles; ``pip install -e '.[bench]'``), their median ratio, the share of files
+  each answers, and both camber lines' accuracy on one metric: the medial error at the
+  line's vertices and segment midpoints over 5-95 % chord against a dense arc-length spline
+  through the file's points (the smooth section);
+- the accuracy table by reading (smooth, polygon): share of checked points and of files
+  within 1e-4 chord, median and p95 of each file's worst error, ends within 1 % chord;
+- the time by number of points (NACA 4412 at 200, 2,000 and 20,000 points);
+- whether the heat equation and fast marching agree on max camber to 1e-4 chord on every
+  file.
+
+engeom runs in a child process with a time limit per file: it panics or hangs on some files.
+
+    python bench/core_bench.py [--files DIR] [--repeat 3] [--timeout 5] [--skip-engeom]
 """
 
 from __future__ import annotations
@@ -15,69 +26,203 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+import json  # noqa: E402
+import select  # noqa: E402
+import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core  # noqa: E402
-from support.truth import SAMPLE, medial_error, selig_sides  # noqa: E402
+from support.truth import SAMPLE, medial_errors, spline_truth  # noqa: E402
+
+
+@dataclass
+class Answer:
+    """One tool's answer on one file: time, camber line, edges; None fields if refused."""
+
+    seconds: float = float("nan")
+    camber: np.ndarray | None = None
+    leading: np.ndarray | None = None
+    trailing: np.ndarray | None = None
+    refused: str = ""
 
 
 def load(folder: Path) -> list[tuple[str, np.ndarray]]:
-    return [(p.name, core.read_dat(p.read_text(errors="replace")))
+    return [(p.name, core.read_dat(core.decode_text(p.read_bytes())))
             for p in sorted(folder.glob("*.dat"))]
 
 
-def run(airfoils: list[tuple[str, np.ndarray]], repeat: int, **options) -> dict[str, np.ndarray]:
-    """Best-of-``repeat`` time and medial error per airfoil (NaN where it was refused)."""
-    times, errors = [], []
-    for _, points in airfoils:
-        best, error = np.inf, np.nan
+def ours(points: np.ndarray, repeat: int, **options) -> Answer:
+    best = np.inf
+    try:
+        for _ in range(repeat):
+            start = time.perf_counter()
+            result = core.extract_camber(points, **options)
+            best = min(best, time.perf_counter() - start)
+    except core.CamberError as error:
+        return Answer(refused=error.code)
+    return Answer(best, result.camber, result.leading_edge, result.trailing_edge)
+
+
+def errors_of(answer: Answer, points: np.ndarray) -> np.ndarray:
+    """Medial errors (chords) at an answer's vertices and segment midpoints, 5-95 % chord."""
+    camber, leading, trailing = answer.camber, answer.leading, answer.trailing
+    chord = float(np.hypot(*(trailing - leading)))
+    along = (camber - leading) @ (trailing - leading) / chord**2
+    checked = np.concatenate([camber, 0.5 * (camber[1:] + camber[:-1])])
+    at = np.concatenate([along, 0.5 * (along[1:] + along[:-1])])
+    keep = (at >= 0.05) & (at <= 0.95)
+    return medial_errors(checked[keep], *spline_truth(points), chord)
+
+
+def ends_of(answer: Answer, points: np.ndarray) -> float:
+    """The farther of the two edges from the file's own (smallest-x point; midpoint of the
+    first and last), in chords."""
+    chord = float(np.hypot(*(answer.trailing - answer.leading)))
+    leading = points[np.argmin(points[:, 0])]
+    trailing = 0.5 * (points[0] + points[-1])
+    return max(np.hypot(*(answer.leading - leading)),
+               np.hypot(*(answer.trailing - trailing))) / chord
+
+
+class Engeom:
+    """engeom in a child process, one file at a time, restarted after a panic or a hang."""
+
+    def __init__(self, timeout: float) -> None:
+        self.timeout = timeout
+        self.child: subprocess.Popen | None = None
+
+    def _start(self) -> subprocess.Popen:
+        return subprocess.Popen([sys.executable, __file__, "--engeom-worker"],
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL, text=True)  # panics print traces
+
+    def solve(self, points: np.ndarray) -> Answer:
+        if self.child is None or self.child.poll() is not None:
+            self.child = self._start()
+        self.child.stdin.write(json.dumps(points.tolist()) + "\n")
+        self.child.stdin.flush()
+        ready, _, _ = select.select([self.child.stdout], [], [], self.timeout)
+        line = self.child.stdout.readline() if ready else ""
+        if not line:
+            self.close()
+            return Answer(refused="timeout" if not ready else "crashed")
+        found = json.loads(line)
+        if "error" in found:
+            return Answer(refused=found["error"])
+        return Answer(found["seconds"], np.array(found["camber"]), np.array(found["leading"]),
+                      np.array(found["trailing"]))
+
+    def close(self) -> None:
+        if self.child is not None:
+            self.child.kill()
+            self.child.wait()
+            self.child = None
+
+
+def engeom_worker() -> None:
+    """The child: points as a JSON line in, engeom's answer (or its error) as a line out."""
+    from engeom.airfoil2 import AfGeometry, OrientFwdAft, OrientUpperLower
+    from engeom.geom2 import Curve2
+
+    for line in sys.stdin:
+        points = np.array(json.loads(line), dtype=float)
         try:
-            for _ in range(repeat):
-                start = time.perf_counter()
-                result = core.extract_camber(points, **options)
-                best = min(best, time.perf_counter() - start)
-            error = medial_error(result, *selig_sides(points))
-        except core.ContourError:
-            best = np.nan
-        times.append(best)
-        errors.append(error)
-    return {"time": np.array(times), "error": np.array(errors)}
+            start = time.perf_counter()
+            geometry = AfGeometry.from_geometric_analysis(
+                Curve2(points), 1e-4, OrientFwdAft.tmax_fwd(), OrientUpperLower.curvature(),
+                "auto", "auto")
+            camber = np.asarray(geometry.camber.points)
+            seconds = time.perf_counter() - start
+            answer = {"seconds": seconds, "camber": camber.tolist(),
+                      "leading": camber[0].tolist(), "trailing": camber[-1].tolist()}
+        except BaseException as error:  # a Rust panic arrives as a BaseException
+            answer = {"error": type(error).__name__}
+        print(json.dumps(answer), flush=True)
+
+
+def summary(name: str, answers: list[Answer], airfoils: list) -> str:
+    answered = [(a, p) for a, (_, p) in zip(answers, airfoils, strict=True) if not a.refused]
+    per_file = [errors_of(a, p) for a, p in answered]
+    points = np.concatenate(per_file)
+    worst = np.array([e.max() for e in per_file])
+    ends = np.array([ends_of(a, p) for a, p in answered])
+    return (f"{name:<16}{len(answered) / len(answers):>9.1%}{np.mean(points <= 1e-4):>11.2%}"
+            f"{np.mean(worst <= 1e-4):>10.1%}{np.median(worst):>11.1e}"
+            f"{np.percentile(worst, 95):>9.1e}{np.mean(ends <= 0.01):>10.1%}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--files", type=Path, default=SAMPLE)
-    parser.add_argument("--resolutions", type=int, nargs="+", default=[64, 96, 128, 192, 256])
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--timeout", type=float, default=5.0)
+    parser.add_argument("--skip-engeom", action="store_true")
+    parser.add_argument("--engeom-worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.engeom_worker:
+        engeom_worker()
+        return
     airfoils = load(args.files)
     print(f"{len(airfoils)} airfoils from {args.files}")
 
-    default = run(airfoils, args.repeat)
-    ms = 1e3 * default["time"]
-    print(f"default options (fmm, automatic resolution, refined): median {np.median(ms):.2f} ms,"
-          f" p95 {np.percentile(ms, 95):.2f} ms per airfoil; within 1e-4 chord: "
-          f"{np.mean(default['error'] <= 1e-4):.1%} (median error "
-          f"{np.median(default['error']):.1e}, max {default['error'].max():.1e})")
+    engeom = None if args.skip_engeom else Engeom(args.timeout)
+    smooth, theirs = [], []
+    for _, points in airfoils:  # interleaved, file by file
+        smooth.append(ours(points, args.repeat))
+        if engeom is not None:
+            theirs.append(min((engeom.solve(points) for _ in range(args.repeat)),
+                              key=lambda a: a.seconds if not a.refused else np.inf))
+    if engeom is not None:
+        engeom.close()
+    polygon = [ours(points, 1, outline="polygon") for _, points in airfoils]
 
-    print("\nby resolution (cells along the section's box)")
-    print(f"{'recipe':<8}{'cells':>7}{'median ms':>11}{'p95 ms':>9}{'within 1e-4':>13}"
-          f"{'median err':>12}{'p95 err':>10}{'refused':>9}")
-    recipes = {"fmm": {"method": "fmm"}, "heat": {"method": "heat"},
-               "plain": {"method": "fmm", "plain": True}}
-    for name, options in recipes.items():
-        for cells in args.resolutions:
-            found = run(airfoils, 1 if name == "heat" else args.repeat, resolution=cells,
-                        **options)
-            ms, err = 1e3 * found["time"], found["error"]
-            print(f"{name:<8}{cells:>7}{np.nanmedian(ms):>11.2f}{np.nanpercentile(ms, 95):>9.2f}"
-                  f"{np.mean(err <= 1e-4):>13.1%}{np.nanmedian(err):>12.1e}"
-                  f"{np.nanpercentile(err, 95):>10.1e}{np.isnan(err).sum():>9d}")
+    mine = np.array([a.seconds for a in smooth])
+    print(f"\ncore (smooth, defaults): median {1e3 * np.nanmedian(mine):.2f} ms, p95 "
+          f"{1e3 * np.nanpercentile(mine, 95):.2f} ms per airfoil")
+    if theirs:
+        other = np.array([a.seconds for a in theirs])
+        both = np.isfinite(mine) & np.isfinite(other)
+        refusals = sorted({a.refused for a in theirs if a.refused})
+        print(f"engeom: median {1e3 * np.nanmedian(other):.2f} ms; answered "
+              f"{np.mean(np.isfinite(other)):.1%} ({', '.join(refusals) or 'all'}); median "
+              f"time ratio core / engeom {np.median(mine[both] / other[both]):.2f} on the "
+              f"{both.sum()} files both answer (goal: 0.5)")
+
+    print("\naccuracy: medial error at vertices and segment midpoints, 5-95 % chord, against "
+          "the file's spline")
+    print(f"{'':<16}{'answered':>9}{'pts 1e-4':>11}{'files':>10}{'median':>11}{'p95':>9}"
+          f"{'ends 1%':>10}")
+    print(summary("core smooth", smooth, airfoils))
+    print(summary("core polygon", polygon, airfoils))
+    if theirs:
+        print(summary("engeom", theirs, airfoils))
+
+    print("\ntime by number of points (NACA 4412, cosine):")
+    base = None
+    for count in (200, 2000, 20000):
+        answer = ours(core.naca("4412", count), args.repeat)
+        base = base or answer.seconds
+        print(f"  {count:>6} points: {1e3 * answer.seconds:8.2f} ms "
+              f"({answer.seconds / base:.1f}x the 200-point time; goal at 20,000: 10x)")
+
+    print("\nheat against fast marching, max camber on every file:")
+    gaps = []
+    for _, points in airfoils:
+        try:
+            fmm = core.extract_camber(points, method="fmm").max_camber
+            heat = core.extract_camber(points, method="heat").max_camber
+            gaps.append(abs(fmm - heat))
+        except core.CamberError:
+            gaps.append(np.nan)
+    gaps = np.array(gaps)
+    print(f"  within 1e-4 chord: {np.mean(gaps <= 1e-4):.1%} of files (largest gap "
+          f"{np.nanmax(gaps):.1e})")
 
 
 if __name__ == "__main__":
