@@ -10,8 +10,15 @@ The public API is what this module exports; the stage modules behind it are priv
 
 from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber
-from .contour import Contour, prepare_contour, read_dat
-from .errors import CamberError, ContourError, ErrorCode, OptionError
+from .contour import Contour, decode_text, prepare_contour, read_dat
+from .errors import (
+    AnswerWarning,
+    CamberError,
+    ContourError,
+    ErrorCode,
+    OptionError,
+    WarningCode,
+)
 from .frame import Frame
 from .grid import Grid
 from .images import RIDGE_LEGEND, render_images
@@ -29,6 +36,7 @@ from .options import (
     IntRange,
     MeshFormat,
     Method,
+    Outline,
 )
 from .stations import Stations, sample_stations
 from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
@@ -40,6 +48,7 @@ __all__ = [
     "RESOLUTION_RANGE",
     "RIDGE_LEGEND",
     "STATIONS_RANGE",
+    "AnswerWarning",
     "BladeParameters",
     "CamberError",
     "CamberResult",
@@ -59,10 +68,13 @@ __all__ = [
     "MeshFormat",
     "Method",
     "OptionError",
+    "Outline",
     "Stations",
     "SurfaceError",
+    "WarningCode",
     "blade_parameters",
     "camber_surface",
+    "decode_text",
     "extract_camber",
     "naca",
     "naca_surfaces",

@@ -8,6 +8,7 @@ exact outline's medial axis and continues the line to the leading and trailing e
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -17,32 +18,34 @@ import numpy as np
 import shapely
 
 from .chain import chain_points
-from .contour import prepare_contour
+from .contour import Contour, prepare_contour
 from .distance import fast_marching, heat
 from .edges import (
+    EndKind,
+    SectionEnd,
     TrailingEdge,
-    end_direction,
     farthest_vertex,
     le_radius,
     leading_edge,
+    section_ends,
     split_sides,
     trailing_edge,
-    trailing_end_first,
 )
-from .errors import ContourError, ErrorCode, OptionError
+from .errors import AnswerWarning, ContourError, ErrorCode, OptionError, WarningCode
 from .frame import Frame, chord_frame, oriented_frame
 from .grid import Grid, cartesian_grid, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
-    DEFAULT_N_POINTS,
     N_POINTS_RANGE,
     RESOLUTION_RANGE,
     Convention,
     InputKind,
     Method,
+    Outline,
 )
+from .outline import Curve, find_corners, find_spikes, read_outline
 from .parameters import extremum
-from .refine import chord_normal_points, medial_points, ridge_guess
+from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
 from .spacing import cosine_spacing
 
@@ -51,6 +54,28 @@ __all__ = ["CamberResult", "Fields", "extract_camber"]
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
 _MIN_CHAIN_CELLS = 4
+_NO_CHORD_THICKNESS = 0.85
+"""An outline whose largest inscribed circle spans more than this share of its length has no
+chord (NACA 0080, 80 % thick, has one)."""
+_OPENING_EDGES = 3.0
+"""An open input's closing edge this many times longer than the median edge is an opening,
+not the last edge of a ring given without its closing vertex..."""
+_OPENING_THICKNESS = 1.2
+"""...and one wider than this many times the section's thickness is no trailing edge."""
+_NOSE_POINTS = 3
+"""Fewer outline points than this within a nose radius of the leading edge: a sparse nose."""
+_BLUNT_CORNER = np.radians(45.0)
+"""A corner nose this blunt (included angle) is likelier a round nose sampled too sparsely."""
+_READINGS_TOLERANCE = 5e-4
+"""Chords: the smooth and polygon readings' lines may differ by this much unflagged (five
+times the accuracy goal: files of 60 points differ by 1e-4 routinely, a sagitta's worth)."""
+_TE_GAP_WARNING = 0.5
+"""A trailing-edge gap over this share of the max thickness is flagged."""
+_CAP_MARGIN_CELLS = 3
+"""The ridge chain stops a cell or two short of the section's ends: an end's cap reaches
+this many cells farther."""
+_FIRST_STATIONS = 65
+"""Cosine stations solved first when the count is automatic; more are added where needed."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,6 +145,11 @@ class CamberResult:
         The paper's plain recipe: cell-snapped mask, ridge cells, no refinement.
     convention : Convention
     fields : Fields
+    warnings : tuple of AnswerWarning
+        What looks wrong in this answer (code and detail): a spike, a sparse nose, a very
+        large trailing-edge gap, readings of the points that disagree.
+    outline : Outline
+        How the points were read (the plain recipe reads a polygon).
     timings_ms : Mapping of str to float
         Wall time per stage.
     """
@@ -145,6 +175,8 @@ class CamberResult:
     plain: bool
     convention: Convention
     fields: Fields
+    warnings: tuple[AnswerWarning, ...]
+    outline: Outline
     timings_ms: Mapping[str, float]
 
 
@@ -200,6 +232,16 @@ class _Ridge:
     distance: np.ndarray
     """Distance-field value at each chain point, oriented-box units."""
 
+    @property
+    def radius(self) -> np.ndarray:
+        """Inscribed radius at each chain point, normalised frame."""
+        return self.distance * self.oriented.scale
+
+    @property
+    def spacing(self) -> float:
+        """Grid cell, normalised frame."""
+        return self.fields.grid.spacing * self.oriented.scale
+
 
 @dataclass(frozen=True, eq=False)
 class _Line:
@@ -213,9 +255,10 @@ class _Line:
     """Outline units (normalised frame)."""
     te_thickness: float
     """Fraction of the chord."""
+    warnings: tuple[AnswerWarning, ...] = ()
 
 
-def _check_options(method: str, resolution: int | None, n_points: int, convention: str,
+def _check_options(method: str, resolution: int | None, n_points: int | None, convention: str,
                    plain: bool) -> tuple[Method, Convention]:
     try:
         method = Method(method)
@@ -247,8 +290,9 @@ def extract_camber(
     method: Method | str = Method.FMM,
     resolution: int | None = None,
     plain: bool = False,
-    n_points: int = DEFAULT_N_POINTS,
+    n_points: int | None = None,
     convention: Convention | str = Convention.MEDIAL,
+    outline: Outline | str = Outline.SMOOTH,
 ) -> CamberResult:
     """Mean camber line of an airfoil by the distance-field method.
 
@@ -298,20 +342,31 @@ def extract_camber(
     (0.12, <Method.FMM: 'fmm'>)
     """
     method, convention = _check_options(method, resolution, n_points, convention, plain)
+    outline = Outline(outline)
     watch = _Stopwatch()
     contour = prepare_contour(points)
     watch.lap("contour")
     ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, watch)
-    te = trailing_edge(contour.ring, end_direction(ridge.points), contour.open_gap)
+    nose, tail = section_ends(contour.ring, find_corners(contour.ring), ridge.points,
+                              ridge.radius, _CAP_MARGIN_CELLS * ridge.spacing)
+    ridge = _nose_first(ridge, nose)
+    te = trailing_edge(contour.ring, tail)
+    _check_whole(contour, te, ridge)
     if plain:
         line = _plain_line(contour.ring, te, ridge, watch)
     else:
-        line = _refined_line(contour.ring, te, ridge, n_points, convention, watch)
+        curve = read_outline(contour.ring, outline)
+        line = _refined_line(curve, nose, te, ridge, n_points, convention, watch)
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
     max_camber, max_camber_at = extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
     max_thickness, max_thickness_at = extremum(camber_c[:, 0], line.thickness, signed=False)
+    notes = [*_spikes(contour), *line.warnings]
+    if line.te_thickness > _TE_GAP_WARNING * max_thickness:
+        notes.append(AnswerWarning(WarningCode.LARGE_TE_GAP, (
+            f"the trailing edge is {line.te_thickness:.3f} chord wide, "
+            f"{line.te_thickness / max_thickness:.0%} of the max thickness")))
     watch.lap("parameters")
     return CamberResult(
         camber=_frozen(to_input.to_input(camber_c)),
@@ -335,6 +390,8 @@ def extract_camber(
         plain=plain,
         convention=convention,
         fields=ridge.fields,
+        warnings=tuple(notes),
+        outline=Outline.POLYGON if plain else outline,
         timings_ms=MappingProxyType(watch.laps),
     )
 def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
@@ -354,6 +411,12 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     watch.lap("grid")
     distance = solver.distance(phi, grid.spacing)
     watch.lap("distance")
+    if 2.0 * float(distance.max()) > _NO_CHORD_THICKNESS:  # the box has length 1
+        raise ContourError(
+            ErrorCode.NO_CHORD,
+            f"the outline is {2 * float(distance.max()):.0%} as thick as it is long: it has no "
+            "chord (a circle, a square or another shape without a leading and a trailing edge)",
+        )
 
     gradient = central_gradient(distance, grid.spacing)
     mask, offset = ridge_cells(distance, gradient, inside, subcell=not plain)
@@ -362,21 +425,31 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     chain, chain_distance = chain_points(grid, distance, mask, offset)
     if len(chain) < _MIN_CHAIN_CELLS:
         raise _unresolved(cells)
-    if trailing_end_first(ring_g, chain):
-        chain, chain_distance = chain[::-1], chain_distance[::-1]
     watch.lap("chain")
     fields = Fields(grid=grid, distance=distance, gradient=gradient, ridge_mask=mask,
                     ridge=chain)
-    return _Ridge(oriented=oriented, cells=cells, fields=_freeze_fields(fields),
+    return _Ridge(oriented=oriented, cells=cells, fields=fields,
                   points=oriented.to_input(chain), distance=chain_distance)
+
+
+def _nose_first(ridge: _Ridge, nose: SectionEnd) -> _Ridge:
+    """The ridge chain ordered from the nose, its fields frozen."""
+    if np.array_equal(nose.point, ridge.points[-1]):
+        chain = ridge.fields.ridge[::-1].copy()
+        fields = dataclasses.replace(ridge.fields, ridge=chain)
+        ridge = dataclasses.replace(ridge, fields=fields, points=ridge.points[::-1],
+                                    distance=ridge.distance[::-1])
+    _freeze_fields(ridge.fields)
+    return ridge
 
 
 def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
                 watch: _Stopwatch) -> _Line:
-    """The paper's answer: the ridge cells themselves, thickness from the grid's distance."""
+    """The paper's answer: the ridge cells themselves, thickness from the grid's distance;
+    the leading edge is the vertex farthest from the trailing edge."""
     leading = farthest_vertex(ring, te.point, te.corners)
     chord = chord_frame(ring[leading], te.point)
-    nose = le_radius(ring, leading, te.point - ring[leading])
+    nose, _ = le_radius(read_outline(ring, Outline.POLYGON), leading)
     watch.lap("edges")
     thickness = 2.0 * ridge.distance * ridge.oriented.scale / chord.scale
     line = _Line(chord=chord, points=chord.to_local(ridge.points), thickness=thickness,
@@ -385,33 +458,114 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
     return line
 
 
-def _refined_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge, n_points: int,
-                  convention: Convention, watch: _Stopwatch) -> _Line:
-    """Camber points at cosine stations, with the edges: equidistant from both sides
-    (medial), or midway across the outline on each chord normal (chord-normal)."""
-    leading = farthest_vertex(ring, te.point, te.corners)
-    leading, tangent = leading_edge(ring, leading, te.corners, te.point, ridge.points)
-    chord = chord_frame(ring[leading], te.point)
-    nose = le_radius(ring, leading, tangent)
+def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
+                  n_points: int | None, convention: Convention, watch: _Stopwatch) -> _Line:
+    """Camber points with the edges, as many as keep the polyline on the line to
+    :data:`core.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
+    both sides (medial), or midway across the outline on each chord normal (chord-normal)."""
+    ring = curve.vertices
+    nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
+    chord = chord_frame(leading, te.point)
+    notes = []
+    radius = 0.0
+    if nose_end.kind is EndKind.ROUND:
+        radius, nose_points = le_radius(curve, nose[0])
+        if nose_points < _NOSE_POINTS:
+            notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
+                f"{nose_points} of the outline's points within a nose radius of the leading "
+                f"edge (fewer than {_NOSE_POINTS}): the leading-edge radius, "
+                f"{radius / chord.scale:.4f} chord, is the spline's between them")))
+    elif nose_end.kind is EndKind.SHARP and nose_end.angle >= _BLUNT_CORNER:
+        notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
+            f"the nose is one point where the outline turns by "
+            f"{180 - np.degrees(nose_end.angle):.0f} degrees: read as a corner (leading-edge "
+            "radius 0); a round nose needs more points round it")))
     watch.lap("edges")
 
     ring_c = chord.to_local(ring)
-    stations = cosine_spacing(n_points)[1:-1]
-    guess = ridge_guess(chord.to_local(ridge.points), stations)
-    if convention is Convention.MEDIAL:
-        sides = split_sides(ring_c, leading, te.corners)
-        medial = medial_points(stations, guess, ring_c, *sides)
-        height, thickness = medial.y, 2.0 * medial.radius
-    else:
-        height, thickness = chord_normal_points(stations, guess, ring_c)
-    ok = np.isfinite(height)
+    ridge_c = chord.to_local(ridge.points)
     te_thickness = _gap(ring_c, te.corners)
-    points = np.concatenate([[[0.0, 0.0]], np.column_stack([stations[ok], height[ok]]),
-                             [[1.0, 0.0]]])
-    thickness = np.concatenate([[0.0], thickness[ok], [te_thickness]])
+    if convention is Convention.MEDIAL:
+        sides = split_sides(curve.moved(chord), nose, te.corners)
+
+        def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+            guess = ridge_guess(ridge_c, xs) if guess is None else guess
+            medial = medial_points(xs, guess, ring_c, *sides)
+            return medial.y, 2.0 * medial.radius
+    else:
+
+        def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+            guess = ridge_guess(ridge_c, xs) if guess is None else guess
+            return chord_normal_points(xs, guess, ring_c)
+
+    ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
+    if n_points is None:
+        x, height, thickness = until_straight(solve, cosine_spacing(_FIRST_STATIONS)[1:-1],
+                                              ends, N_POINTS_RANGE.hi)
+    else:
+        x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
+                                              n_points)
+    points = np.column_stack([x, height])
+    if convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
+        notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points))
     watch.lap("refine")
-    return _Line(chord=chord, points=points, thickness=thickness, le_radius=nose,
-                 te_thickness=te_thickness)
+    return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
+                 te_thickness=te_thickness, warnings=tuple(notes))
+
+
+def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,
+                       ring_c: np.ndarray, points: np.ndarray) -> list[AnswerWarning]:
+    """Compare the smooth reading's line with the polygon reading's at the same stations
+    (5-95 % chord, the same edges): a warning when they differ by more than
+    :data:`_READINGS_TOLERANCE`."""
+    polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
+    sides = split_sides(polygon.moved(chord), nose, te.corners)
+    keep = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
+    keep[np.flatnonzero(keep)[1::2]] = False  # every other point: the gap is smooth
+    other = medial_points(points[keep, 0], points[keep, 1], ring_c, *sides).y
+    gap = np.abs(other - points[keep, 1])
+    if not len(gap) or not np.nanmax(gap, initial=0.0) > _READINGS_TOLERANCE:
+        return []
+    worst = int(np.nanargmax(gap))
+    return [AnswerWarning(WarningCode.READINGS_DISAGREE, (
+        f"the polygon through the points puts the camber line up to {gap[worst]:.1e} chord "
+        f"from the smooth reading's (at {points[keep, 0][worst]:.2f} chord): the points are "
+        f"too sparse for the line to be known to {_READINGS_TOLERANCE:.0e} chord"))]
+
+
+def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
+    """Refuse an open input whose opening is no trailing edge: one surface alone, a file cut
+    short (the opening runs along the section, or spans more than its thickness)."""
+    ring, n = contour.ring, len(contour.ring)
+    if not contour.open_gap:
+        return
+    edges = np.hypot(*(np.roll(ring, -1, axis=0) - ring).T)
+    opening = float(edges[-1])
+    if opening <= _OPENING_EDGES * float(np.median(edges)):
+        return  # a ring given without its closing vertex: its last edge is an edge
+    thickness = 2.0 * float(ridge.radius.max())
+    at_base = te.corners in ((n - 1, 0), (0, n - 1)) or (
+        set(te.corners) <= {n - 1, 0} and te.corners[0] != te.corners[1])
+    if at_base and opening <= _OPENING_THICKNESS * thickness:
+        return
+    where = "" if at_base else ", not across its trailing edge"
+    raise ContourError(
+        ErrorCode.INCOMPLETE_OUTLINE,
+        f"the outline is open between its last and first point by {opening:.3g} of its length "
+        f"({opening / thickness:.1f} times its thickness){where}: one surface only, or a file "
+        "cut short",
+    )
+
+
+def _spikes(contour: Contour) -> list[AnswerWarning]:
+    found = find_spikes(contour.ring)
+    if not len(found):
+        return []
+    where = contour.frame.to_input(contour.ring[found])
+    listed = ", ".join(f"({x:.4g}, {y:.4g})" for x, y in where[:3])
+    return [AnswerWarning(WarningCode.SPIKE, (
+        f"{len(found)} point{'s' if len(found) > 1 else ''} far off the curve through "
+        f"{'their' if len(found) > 1 else 'its'} neighbours: {listed}"))]
 
 
 def _gap(ring_c: np.ndarray, corners: tuple[int, int]) -> float:

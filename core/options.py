@@ -23,6 +23,7 @@ __all__ = [
     "IntRange",
     "MeshFormat",
     "Method",
+    "Outline",
 ]
 
 
@@ -43,6 +44,15 @@ class Convention(StrEnum):
     CHORD_NORMAL = "chord-normal"
     """The midpoint of the outline's cut normal to the chord, the cut's length as thickness
     (as XFOIL and AeroSandbox report them)."""
+
+
+class Outline(StrEnum):
+    """How the outline's points are read."""
+
+    SMOOTH = "smooth"
+    """Samples of a smooth curve: arc-length cubic splines through them, broken at corners."""
+    POLYGON = "polygon"
+    """The vertices of a polygon: straight edges between them."""
 
 
 class ImageKind(StrEnum):
@@ -103,7 +113,8 @@ RESOLUTION_RANGE = IntRange(16, 4096)
 N_POINTS_RANGE = IntRange(3, 5001)
 """Camber points a caller may ask for."""
 DEFAULT_N_POINTS = 101
-"""Camber points returned unless asked otherwise."""
+"""Camber points at every station of a camber surface unless asked otherwise (one section's
+line gets as many points as keep its polyline on the medial axis)."""
 STATIONS_RANGE = IntRange(1, 1000)
 """Span stations of a camber surface that are computed at once."""
 AUTO_RESOLUTION = IntRange(128, 1024)

@@ -359,7 +359,7 @@ def camber_surface(
     blades = tuple(None if blade is None or isinstance(result, CamberError)
                    else blade_parameters(result, **blade) for result in results)
     return _assemble(frame, levels, results, blades,
-                     extract_options.get("n_points", DEFAULT_N_POINTS))
+                     extract_options.get("n_points") or DEFAULT_N_POINTS)
 
 
 def _vector(values: Sequence[float], name: str) -> np.ndarray:
