@@ -27,7 +27,7 @@ from scipy.sparse.csgraph import depth_first_order
 from .blade import BladeParameters, blade_parameters
 from .camber import CamberResult, extract_camber
 from .errors import CamberError, ContourError, ErrorCode, OptionError
-from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat
+from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat, Outline
 from .spacing import cosine_spacing
 from .stations import sample_stations
 
@@ -303,7 +303,12 @@ def camber_surface(
         :func:`core.blade_parameters` (``axial``, ``pitch``), in the station's 2D frame (for
         cylinder cuts ``(1, 0)`` is the axial direction, the default).
     **extract_options
-        Passed to :func:`core.extract_camber` for every station.
+        Passed to :func:`core.extract_camber` for every station. A mesh's cuts are read as
+        polygons unless ``outline`` says otherwise: a plane cuts a faceted surface in a
+        polygon whose points lie on facet edges, not samples of the smooth section. Measured
+        on the generated wing: leading edges within 0.11 % of the chord and twist within
+        0.07 deg read as polygons, 0.26 % and 0.15 deg read as splines (on the generated
+        rotor blade's cylinder cuts: stagger within 0.12 deg as polygons, 0.05 as splines).
 
     Returns
     -------
@@ -342,6 +347,7 @@ def camber_surface(
         faces = np.asarray(source.faces, dtype=np.int64).reshape(-1, 3)
         if len(faces) == 0:
             raise SurfaceError(ErrorCode.NOT_A_MESH, "the mesh has no triangles")
+        extract_options = {"outline": Outline.POLYGON, **extract_options}
         axis = _axis(span_axis, cut, lambda: _principal_axis(vertices, faces))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels = _levels(stations, frame.field(vertices), cut)

@@ -68,7 +68,7 @@ def table(name: str, result: core.CamberResult) -> str:
     Examples
     --------
     >>> print(table("naca4412", core.extract_camber(core.naca("4412"))).splitlines()[4])
-      max thickness  0.1200 at 0.301
+      max thickness  0.1200 at 0.300
     """
     rows = [
         ("chord", f"{result.chord:.6g}"),

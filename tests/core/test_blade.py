@@ -294,9 +294,6 @@ def test_camber_line_is_smooth_through_the_edge_circles_centres(name):
     assert kink <= SMOOTH_DEG
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core.extract_camber takes the trailing edge of this 130-degree parabolic-arc blade "
-    "for its leading edge (the oriented box's cuts near the tail cross it obliquely)"))
 def test_strongly_aft_loaded_blade_keeps_its_leading_edge():
     blade = parabolic(30, -100, -30, 20, 0.12)
     result = core.extract_camber(blade.outline)

@@ -35,7 +35,8 @@ def test_naca4412_parameters() -> None:
     assert (answer["input_kind"], answer["points_used"]) == ("ordered", 159)
     assert (answer["method"], answer["resolution"], answer["plain"]) == ("fmm", 128, False)
     assert answer["convention"] == "medial"
-    assert len(answer["camber"]) == len(answer["thickness"]["thickness"]) == 101
+    # As many points as keep the polyline on the medial axis (the core's automatic count).
+    assert len(answer["camber"]) == len(answer["thickness"]["thickness"]) > 101
     assert answer["stations"] is None and answer["images"] is None  # asked for neither
     assert set(answer["timings_ms"]) >= {"contour", "distance", "ridge", "refine"}
 
