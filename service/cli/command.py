@@ -29,16 +29,17 @@ from PIL import Image  # noqa: E402
 import core  # noqa: E402
 
 from ..answer import camber_answer  # noqa: E402
-from ..compute.task import NO_LIMITS, Options, Section, extract  # noqa: E402
+from ..compute.task import NO_LIMITS, Blade, Options, Section, extract  # noqa: E402
 from . import batch  # noqa: E402
 
-__all__ = ["PICTURE", "main", "picture", "table"]
+__all__ = ["PICTURE", "blade_table", "main", "picture", "table"]
 
 PICTURE = (core.ImageKind.DISTANCE, core.ImageKind.RIDGE)
 """The images stacked into ``--png``: the distance field, then the outline and camber line
 over the ridge."""
 
 _DEFAULTS = Options()
+_BLADE = Blade()
 
 
 def _add_options(parser: argparse.ArgumentParser) -> None:
@@ -54,12 +55,33 @@ def _add_options(parser: argparse.ArgumentParser) -> None:
                        default=_DEFAULTS.convention,
                        help="camber points equidistant from both sides, or midway across "
                        f"each chord normal (default {_DEFAULTS.convention})")
+    blade = parser.add_argument_group("blade parameters (the blade option of POST /v1/camber)")
+    blade.add_argument("--blade", action="store_true",
+                       help="also the turbomachinery parameters: metal angles, edge circles, "
+                       "wedges, area properties")
+    blade.add_argument("--axial", type=_direction, metavar="AX,AY",
+                       help="the direction angles are measured from (default "
+                       f"{','.join(f'{c:g}' for c in _BLADE.axial)}; a negative first "
+                       "component as --axial=-1,0); implies --blade")
+    blade.add_argument("--pitch", type=float, metavar="P",
+                       help="cascade spacing normal to axial, input units: adds the throat and "
+                       "the solidity; implies --blade")
+
+
+def _direction(text: str) -> tuple[float, float]:
+    try:
+        ax, ay = (float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not two numbers AX,AY") from None
+    return ax, ay
 
 
 def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) -> Options:
+    asked = args.blade or args.axial is not None or args.pitch is not None
+    blade = Blade(axial=args.axial or _BLADE.axial, pitch=args.pitch) if asked else None
     return Options(method=core.Method(args.method), resolution=args.resolution,
                    plain=args.plain, convention=core.Convention(args.convention),
-                   images=frozenset(images))
+                   images=frozenset(images), blade=blade)
 
 
 def table(name: str, result: core.CamberResult) -> str:
@@ -81,6 +103,56 @@ def table(name: str, result: core.CamberResult) -> str:
     ]
     title = (f"{name}: {result.method}, {result.convention}, {result.resolution} cells"
              + (", plain" if result.plain else "") + " (lengths: fractions of the chord)")
+    return _aligned(title, rows)
+
+
+def blade_table(blade: core.BladeParameters, axial: Sequence[float]) -> str:
+    """The blade parameters as aligned text lines, as :func:`table` prints them.
+
+    Examples
+    --------
+    >>> result = core.extract_camber(core.naca("4412", 301))
+    >>> print(blade_table(core.blade_parameters(result, pitch=0.8), (1, 0)).splitlines()[1])
+      inlet angle    9.99 deg
+    """
+    def degrees(value: float) -> str:
+        return f"{value:.2f} deg"
+
+    def circle(found: core.EdgeCircle | None) -> str:
+        if found is None:
+            return "none (sharp or square)"
+        x, y = found.centre
+        return f"radius {found.radius:.6g} at ({x:.6g}, {y:.6g}), residual {found.residual:.2g}"
+
+    rows = [
+        ("inlet angle", degrees(blade.inlet_angle_deg)),
+        ("outlet angle", degrees(blade.outlet_angle_deg)),
+        ("camber angle", degrees(blade.camber_angle_deg)),
+        ("stagger", degrees(blade.stagger_deg)),
+        ("LE circle", circle(blade.le_circle)),
+        ("TE circle", circle(blade.te_circle)),
+        ("LE wedge", degrees(blade.le_wedge_deg)),
+        ("TE wedge", degrees(blade.te_wedge_deg)),
+        ("chord", f"{blade.chord:.6g}"),
+        ("axial chord", f"{blade.axial_chord:.6g}"),
+        ("camber length", f"{blade.camber_length:.6g}"),
+        ("max thickness", f"{blade.max_thickness:.6g} at {blade.max_thickness_at:.3f}"),
+        ("area", f"{blade.area:.6g}"),
+        ("centroid", "({:.6g}, {:.6g})".format(*blade.centroid)),
+        ("Ixx Iyy Ixy", f"{blade.ixx:.6g} {blade.iyy:.6g} {blade.ixy:.6g}"),
+    ]
+    if blade.throat is not None:
+        assert blade.throat_points is not None and blade.solidity is not None
+        (nx, ny), (fx, fy) = blade.throat_points
+        rows += [("throat", f"{blade.throat:.6g} from ({nx:.6g}, {ny:.6g}) to "
+                            f"({fx:.6g}, {fy:.6g})"),
+                 ("solidity", f"{blade.solidity:.4f}")]
+    title = ("blade: angles counter-clockwise from axial ({:g}, {:g}), lengths in input "
+             "units".format(*axial))
+    return _aligned(title, rows)
+
+
+def _aligned(title: str, rows: Sequence[tuple[str, str]]) -> str:
     width = max(len(label) for label, _ in rows)
     return "\n".join([title, *(f"  {label:<{width}}  {value}" for label, value in rows)])
 
@@ -126,8 +198,13 @@ def _one(argv: Sequence[str]) -> int:
     if args.png:
         assert extraction.images is not None
         args.png.write_bytes(picture(extraction.images))
-    print(orjson.dumps(camber_answer(extraction), option=orjson.OPT_INDENT_2).decode()
-          if args.json else table(args.file.name, extraction.result))
+    if args.json:
+        print(orjson.dumps(camber_answer(extraction), option=orjson.OPT_INDENT_2).decode())
+    else:
+        print(table(args.file.name, extraction.result))
+        if extraction.blade is not None:
+            assert section.options.blade is not None
+            print(blade_table(extraction.blade, section.options.blade.axial))
     return 0
 
 
