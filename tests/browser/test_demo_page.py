@@ -6,13 +6,16 @@ Needs Debian's ``chromium`` (``/usr/bin/chromium``) and the ``playwright`` packa
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import core
+from support.sections import PRITCHARD_SAMPLE, blade_dat
 from support.server import Server, camber_service
 from support.truth import DATA
 
@@ -141,3 +144,132 @@ def test_problems_are_shown_with_their_code(page: sync_api.Page, text, act, code
     assert page.is_visible("#error") and page.is_hidden("#result")
     assert page.text_content("#error-code") == code
     assert page.text_content("#error-detail") == problem["detail"]
+
+
+def svg_points(page: sync_api.Page, selector: str) -> np.ndarray:
+    return np.array([svg_point(p) for p in page.get_attribute(selector, "points").split()])
+
+
+def blade_shown(page: sync_api.Page, param: str) -> str:
+    return page.text_content(f'#blade-params td[data-blade="{param}"]') or ""
+
+
+@pytest.mark.parametrize("turn_deg", [0.0, 120.0])
+def test_blade_cascade_is_drawn_and_tabulated(page: sync_api.Page, tmp_path: Path,
+                                              turn_deg: float) -> None:
+    # Pritchard's section, turned with its axial direction (given twice as long).
+    _, truth = blade_dat()
+    turn = np.radians(turn_deg)
+    rotation = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+    axial = 2 * rotation[:, 0]
+    text = "Pritchard turbine, turned\n" + "".join(
+        f"{x:.8f} {y:.8f}\n" for x, y in truth.outline @ rotation.T)
+    pitch = PRITCHARD_SAMPLE.pitch
+    page.fill("#dat", text)
+    page.fill("#axial-x", f"{axial[0]:.12f}")
+    page.fill("#axial-y", f"{axial[1]:.12f}")
+    page.fill("#pitch", str(pitch))  # a pitch asks for the blade parameters
+    assert page.is_checked("#blade")
+    answer = submit(page)
+    blade = answer["blade"]
+    assert page.is_visible("#blade-view")
+    page.screenshot(path=str(tmp_path / "cascade.png"), full_page=True)
+
+    # The section, true to scale, and its neighbours one pitch away normal to axial.
+    section = svg_points(page, "#cascade-section")
+    contour = np.array(answer["contour"])
+    assert len(section) == len(contour)
+    scale = np.ptp(section[:, 0]) / np.ptp(contour[:, 0])
+    assert np.ptp(section[:, 1]) == pytest.approx(scale * np.ptp(contour[:, 1]), abs=0.02)
+    normal = rotation[:, 1]  # axial turned 90 degrees counter-clockwise
+    for name, sign in (("plus", 1), ("minus", -1)):
+        shift = svg_points(page, f"#neighbour-{name}") - section
+        expected = sign * pitch * scale * np.array([normal[0], -normal[1]])  # SVG y is down
+        np.testing.assert_allclose(shift, [expected] * len(section), atol=0.011)
+    assert page.locator("#cascade polygon.neighbour").count() == 2
+
+    # Edge circles and throat where the service put them.
+    origin = section[0] - scale * np.array([contour[0, 0], -contour[0, 1]])
+
+    def drawn(point) -> np.ndarray:
+        return origin + scale * np.array([point[0], -point[1]])
+
+    for name in ("le", "te"):
+        circle = blade[f"{name}_circle"]
+        attributes = [float(page.get_attribute(f"#{name}-circle", a)) for a in ("cx", "cy", "r")]
+        np.testing.assert_allclose(attributes[:2], drawn(circle["centre"]), atol=0.02)
+        assert attributes[2] == pytest.approx(circle["radius"] * scale, abs=0.006)
+    ends = np.array([[float(page.get_attribute("#throat", f"{a}{i}")) for a in "xy"]
+                     for i in (1, 2)])
+    np.testing.assert_allclose(ends, [drawn(p) for p in blade["throat_points"]], atol=0.02)
+    assert np.hypot(*(ends[1] - ends[0])) / scale == pytest.approx(truth.throat, rel=5e-3)
+    assert page.locator("#axial-arrow").count() == 1
+
+    # The table: Pritchard's parameters back.
+    assert blade_shown(page, "inlet_angle_deg") == f"{blade['inlet_angle_deg']:.2f}°"
+    assert float(blade_shown(page, "inlet_angle_deg")[:-1]) == pytest.approx(35.0, abs=0.5)
+    assert float(blade_shown(page, "outlet_angle_deg")[:-1]) == pytest.approx(-57.0, abs=0.5)
+    assert float(blade_shown(page, "throat")) == pytest.approx(truth.throat, rel=5e-3)
+    assert blade_shown(page, "te_circle").startswith(
+        f"radius {blade['te_circle']['radius']:.6g}"[:12])
+    assert float(blade_shown(page, "solidity")) == pytest.approx(blade["solidity"], abs=1e-4)
+
+
+def test_blade_without_pitch_is_a_single_section(page: sync_api.Page) -> None:
+    page.fill("#dat", (DATA / "e694.dat").read_text())
+    page.check("#blade")
+    answer = submit(page)
+    assert answer["blade"]["throat"] is None
+    assert page.locator("#cascade polygon.neighbour").count() == 0
+    assert page.locator("#throat").count() == 0 and page.locator("#te-circle").count() == 0
+    assert blade_shown(page, "throat") == "no pitch given"
+    assert blade_shown(page, "te_circle") == "none (sharp or square)"
+
+
+@pytest.mark.parametrize("axial, pitch, code", [
+    (("0", "0"), "", "invalid_option"),  # no direction: the core says so
+    (("1", "0"), "0.01", "invalid_option"),  # the neighbours overlap
+    (("1", ""), "", "invalid_request"),  # an empty box is sent as null
+])
+def test_blade_problems_are_shown(page: sync_api.Page, axial, pitch: str, code: str) -> None:
+    page.fill("#dat", (DATA / "e694.dat").read_text())
+    page.fill("#axial-x", axial[0])
+    page.fill("#axial-y", axial[1])
+    page.fill("#pitch", pitch)
+    problem = submit(page)
+    assert problem["code"] == code and page.text_content("#error-code") == code
+
+
+def test_distribution_and_downloads(page: sync_api.Page) -> None:
+    page.set_input_files("#file", str(DATA / "e694.dat"))
+    sync_api.expect(page.locator("#dat")).not_to_have_value("")
+    answer = submit(page)
+    assert answer["blade"] is None and page.is_hidden("#blade-view")
+
+    # Camber and thickness against the chord: the heights read back off the drawing.
+    camber = svg_points(page, "#camber-curve")
+    thickness = svg_points(page, "#thickness-curve")
+    assert len(camber) == len(thickness) == len(answer["camber"])
+    zero = float(page.get_attribute("#distribution-zero", "y1"))
+    up = (zero - thickness[:, 1].min()) / answer["max_thickness"]["value"]
+    assert (zero - camber[:, 1].min()) / up == pytest.approx(answer["max_camber"]["value"],
+                                                             abs=2e-4)
+    across = np.ptp(camber[:, 0])  # chord fractions 0 to 1
+    at = (camber[np.argmin(camber[:, 1]), 0] - camber[0, 0]) / across
+    assert at == pytest.approx(answer["max_camber"]["at"], abs=0.02)
+    exaggeration = float(re.findall(r"\u00d7(\d+\.\d)", page.text_content("#exaggeration"))[0])
+    assert exaggeration == pytest.approx(up / across, abs=0.06) and exaggeration > 2
+
+    with page.expect_download() as download:
+        page.click("#download-json")
+    assert download.value.suggested_filename == "e694.json"
+    assert json.loads(Path(download.value.path()).read_text()) == answer
+    with page.expect_download() as download:
+        page.click("#download-csv")
+    assert download.value.suggested_filename == "e694.csv"
+    header, *rows = Path(download.value.path()).read_text().splitlines()
+    assert header == "chord_fraction,x,y,thickness"
+    table = np.array([[float(v) for v in row.split(",")] for row in rows])
+    np.testing.assert_array_equal(table[:, 0], answer["thickness"]["chord_fraction"])
+    np.testing.assert_array_equal(table[:, 1:3], answer["camber"])
+    np.testing.assert_array_equal(table[:, 3], answer["thickness"]["thickness"])
