@@ -84,6 +84,9 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
         "resolution": result.resolution,
         "plain": result.plain,
         "convention": result.convention,
+        "outline": result.outline,
+        "warnings": [{"code": warning.code, "detail": warning.detail}
+                     for warning in result.warnings],
         "stations": None if extraction.stations is None else _stations(extraction.stations),
         "images": None if extraction.images is None else {
             kind.value: PNG_DATA_URL + base64.b64encode(png).decode("ascii")

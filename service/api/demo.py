@@ -37,6 +37,7 @@ _LABELS: dict[type[StrEnum], dict[str, str]] = {
     core.Method: {core.Method.FMM: "fast marching", core.Method.HEAT: "heat equation"},
     core.Convention: {core.Convention.MEDIAL: "medial axis",
                       core.Convention.CHORD_NORMAL: "chord-normal midpoints"},
+    core.Outline: {core.Outline.SMOOTH: "smooth section", core.Outline.POLYGON: "polygon"},
 }
 _CAPTIONS: dict[core.ImageKind, str] = {
     core.ImageKind.DISTANCE: "Distance field (viridis: 0 on the outline, yellow at the "
@@ -61,6 +62,7 @@ def render_page(max_resolution: int) -> str:
     return Template(_PAGE.read_text()).substitute(
         method=_options(core.Method, defaults.method),
         convention=_options(core.Convention, defaults.convention),
+        outline=_options(core.Outline, defaults.outline),
         resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
                    "empty: chosen from its thickness",
         images="\n".join(

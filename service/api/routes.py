@@ -12,6 +12,8 @@ from fastapi.responses import Response
 from prometheus_client import CONTENT_TYPE_LATEST
 from pydantic import Json
 
+import core
+
 from ..compute import ComputePool
 from ..compute.task import Limits, compute_json
 from ..problems import (
@@ -147,8 +149,8 @@ async def extract_camber_file(
 
     ``curl -F file=@naca4412.dat -F 'options={"images": ["ridge"]}' <host>/v1/camber/file``
     """
-    # Undecodable bytes can only be in name or comment lines, which the parser skips.
-    text = (await file.read()).decode("utf-8", errors="replace")
+    # As files come: a byte-order mark names UTF-16 or UTF-32, else UTF-8, else cp1252.
+    text = core.decode_text(await file.read())
     return await _compute(request, CamberRequest(dat=text, options=options))
 
 

@@ -61,6 +61,8 @@ def _choice(kind: type[StrEnum]) -> Any:
 
 Method = _choice(core.Method)
 Convention = _choice(core.Convention)
+Outline = _choice(core.Outline)
+WarningCode = _choice(core.WarningCode)
 ImageKind = _choice(core.ImageKind)
 InputKind = _choice(core.InputKind)
 
@@ -185,6 +187,12 @@ class CamberOptions(BaseModel):
         "radius (the American definition). chord-normal: the midpoint of the outline's cut "
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
         "plain.",
+    )
+    outline: Outline = Field(
+        core.Outline.SMOOTH,
+        description="How the points are read: smooth, as samples of a smooth section (an "
+        "arc-length spline through them, broken at real corners), whose medial axis the camber "
+        "line follows along its whole length; polygon, as the straight segments between them.",
     )
     images: set[ImageKind] = Field(
         default_factory=set,
@@ -365,6 +373,14 @@ class BladeParameters(_Answer):
     solidity: float | None = Field(description="chord / pitch; null without a pitch.")
 
 
+class AnswerWarning(_Answer):
+    """Something that looks wrong in an answer that was given."""
+
+    code: WarningCode = Field(description="Stable code: " + "; ".join(
+        f"{code}: {code.description}" for code in core.WarningCode) + ".")
+    detail: str = Field(description="What was seen in this section.")
+
+
 class CamberResponse(_Answer):
     """The mean camber line and section parameters of one airfoil."""
 
@@ -391,6 +407,11 @@ class CamberResponse(_Answer):
     resolution: int = Field(description="Grid cells along the oriented box actually used.")
     plain: bool
     convention: Convention
+    outline: Outline
+    warnings: list[AnswerWarning] = Field(
+        description="What was answered but looks wrong (a spike, a sparse nose, a very large "
+        "trailing-edge gap, readings that disagree); empty when nothing does."
+    )
     stations: Stations | None = Field(None, description="Present when stations were asked.")
     images: dict[ImageKind, str] | None = Field(
         None, description="data:image/png;base64 URLs, when images were asked."

@@ -55,6 +55,9 @@ def _add_options(parser: argparse.ArgumentParser) -> None:
                        default=_DEFAULTS.convention,
                        help="camber points equidistant from both sides, or midway across "
                        f"each chord normal (default {_DEFAULTS.convention})")
+    group.add_argument("--outline", choices=list(core.Outline), default=_DEFAULTS.outline,
+                       help="read the points as samples of a smooth section or as a polygon "
+                       f"(default {_DEFAULTS.outline})")
     blade = parser.add_argument_group("blade parameters (the blade option of POST /v1/camber)")
     blade.add_argument("--blade", action="store_true",
                        help="also the turbomachinery parameters: metal angles, edge circles, "
@@ -81,6 +84,7 @@ def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) ->
     blade = Blade(axial=args.axial or _BLADE.axial, pitch=args.pitch) if asked else None
     return Options(method=core.Method(args.method), resolution=args.resolution,
                    plain=args.plain, convention=core.Convention(args.convention),
+                   outline=core.Outline(args.outline),
                    images=frozenset(images), blade=blade)
 
 
@@ -100,9 +104,11 @@ def table(name: str, result: core.CamberResult) -> str:
         ("LE radius", f"{result.le_radius:.4f}"),
         ("TE thickness", f"{result.te_thickness:.4f}"),
         ("input", f"{result.input_kind}, {result.points_used} points"),
+        *(("warning", f"{warning.code}: {warning.detail}") for warning in result.warnings),
     ]
-    title = (f"{name}: {result.method}, {result.convention}, {result.resolution} cells"
-             + (", plain" if result.plain else "") + " (lengths: fractions of the chord)")
+    title = (f"{name}: {result.method}, {result.convention}, {result.outline} outline, "
+             f"{result.resolution} cells" + (", plain" if result.plain else "")
+             + " (lengths: fractions of the chord)")
     return _aligned(title, rows)
 
 
@@ -186,7 +192,7 @@ def _one(argv: Sequence[str]) -> int:
     _add_options(parser)
     args = parser.parse_args(argv)
     try:
-        text = args.file.read_bytes().decode("utf-8", errors="replace")
+        text = core.decode_text(args.file.read_bytes())
     except OSError as error:
         parser.error(f"cannot read {args.file}: {error.strerror}")
     section = Section(dat=text, options=_options(args, PICTURE if args.png else ()))

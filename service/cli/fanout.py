@@ -16,6 +16,8 @@ from typing import Any
 import httpx
 import orjson
 
+import core
+
 from ..compute.task import Options
 from ..problems import PROBLEM_JSON, problem_document
 from .batch import Outcome, error_line, result_line
@@ -76,7 +78,7 @@ async def fan_out(files: Sequence[Path], options: Options, url: str, *,
 
 async def _send(client: httpx.AsyncClient, path: Path, options: dict[str, Any],
                 retries: int) -> Outcome:
-    body: dict[str, Any] = {"dat": path.read_bytes().decode("utf-8", errors="replace")}
+    body: dict[str, Any] = {"dat": core.decode_text(path.read_bytes())}
     if options:
         body["options"] = options
     # orjson writes the enums as their values; sets (the images) as lists.

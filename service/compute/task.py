@@ -18,7 +18,7 @@ import numpy as np
 import orjson
 
 import core
-from core import Convention, ImageKind, Method, OptionError
+from core import Convention, ImageKind, Method, OptionError, Outline
 
 from ..answer import Extraction, camber_answer
 from ..problems import TooManyPointsError
@@ -57,6 +57,7 @@ class Options:
     resolution: int | None = None
     plain: bool = False
     convention: Convention = Convention.MEDIAL
+    outline: Outline = Outline.SMOOTH
     images: Collection[ImageKind] = frozenset()
     stations: Sequence[float] | None = None
     contour: bool = False
@@ -118,7 +119,8 @@ def extract(section: Section, limits: Limits) -> Extraction:
             f"{len(points)} points; this service accepts at most {limits.max_points}")
 
     result = core.extract_camber(points, method=options.method, resolution=options.resolution,
-                                 plain=options.plain, convention=options.convention)
+                                 plain=options.plain, convention=options.convention,
+                                 outline=options.outline)
     stations = (None if options.stations is None
                 else core.sample_stations(result, options.stations))
     blade = None

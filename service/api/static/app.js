@@ -19,6 +19,7 @@ function readOptions() {
   return {
     method: $("method").value,
     convention: $("convention").value,
+    outline: $("outline-reading").value,
     // Sent as typed: the service, not the page, says what is out of range.
     resolution: resolution === "" ? null : Number(resolution),
     plain: $("plain").checked,
@@ -294,9 +295,12 @@ function fillTable(answer) {
     ["te_thickness", "Trailing-edge thickness", f4(answer.te_thickness)],
     ["chord", "Chord", `${answer.chord.toPrecision(6)} (input units)`],
     ["angle_deg", "Chord angle", `${answer.angle_deg.toFixed(2)}°`],
-    ["method", "Recipe", `${answer.method}, ${answer.convention}, ${answer.resolution} cells` +
-      (answer.plain ? ", plain" : "")],
+    ["method", "Recipe", `${answer.method}, ${answer.convention}, ${answer.outline} outline, ` +
+      `${answer.resolution} cells` + (answer.plain ? ", plain" : "")],
     ["time", "Compute time", `${total.toFixed(1)} ms`],
+    // What was answered but looks wrong: a stable code and what was seen.
+    ...answer.warnings.map((warning, index) =>
+      [`warning-${index}`, `Warning: ${warning.code}`, warning.detail]),
   ];
   $("params").tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
     const row = document.createElement("tr");

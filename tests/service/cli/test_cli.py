@@ -55,7 +55,10 @@ def test_table_shows_the_cores_parameters(capsys: pytest.CaptureFixture[str]) ->
     assert row("LE radius") == [round(result.le_radius, 4)]
     assert row("TE thickness") == [round(result.te_thickness, 4)]
     assert re.search(r"^  input +ordered, 60 points$", out, flags=re.MULTILINE)
-    assert out.startswith("e694.dat: fmm, medial, 128 cells")
+    assert out.startswith("e694.dat: fmm, medial, smooth outline, 128 cells")
+    # What looks wrong is said, with its stable code.
+    assert [f"  warning        {w.code}: {w.detail}" for w in result.warnings] == [
+        line for line in out.splitlines() if line.startswith("  warning")]
 
 
 def test_json_is_the_service_answer(capsys: pytest.CaptureFixture[str]) -> None:
