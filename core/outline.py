@@ -33,6 +33,9 @@ _SAMPLES_PER_PIECE = 4
 """Samples of each piece kept for the nearest-point searches."""
 _MAX_SAMPLE_SPACING = 0.01
 """...and at most this far apart (normalised frame, section length 1), for long edges."""
+_CANDIDATES = 2
+"""Nearest samples whose intervals are searched: near a centre of curvature the distance
+is flat along the curve, and the nearest sample may lie an interval off the foot."""
 _NEWTON_STEPS = 2
 """Newton steps from a sample interval's chord to the nearest point (cubic convergence of
 the distance: 1e-12 from intervals a quarter piece long)."""
@@ -287,9 +290,10 @@ class Side:
     def nearest(self, points: np.ndarray) -> NearestPoints:
         """Nearest points of the side to ``points``, shape (m, 2): the nearest dense sample,
         then Newton's method on the sample intervals either side of it."""
-        _, q = self._tree.query(points)
+        _, q = self._tree.query(points, k=_CANDIDATES)
         last = len(self._sample_t) - 1
-        first = np.stack([np.maximum(q - 1, 0), q])  # the intervals starting at q - 1 and q
+        q = np.minimum(q.T, last)  # the intervals starting at q - 1 and q, for each sample
+        first = np.concatenate([np.maximum(q - 1, 0), q])
         piece = self._sample_piece[first]
         lo = self._sample_t[first]
         following = np.minimum(first + 1, last)

@@ -164,6 +164,8 @@ def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, si
                ) -> tuple[np.ndarray, np.ndarray]:
     """The equidistant point by safeguarded Newton iteration on the height alone, the
     distances measured afresh each step: slower, but it keeps a bracket on the root."""
+    if not len(xs):
+        return y, np.full(0, np.nan)
     y = np.where((y > lo) & (y < hi), y, 0.5 * (lo + hi))
     # Orient f = d_a - d_b per line to be positive at the bottom of its interval: there the
     # bottom side is at distance zero and the other one is not.
@@ -177,7 +179,10 @@ def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, si
             break
         f_now, slope, radius[active] = sides.difference(xs[active], y[active])
         f[active], slope = sign[active] * f_now, sign[active] * slope
-        converged = np.abs(f[active]) <= TOLERANCE
+        # A bracket closed to round-off ends the search too: near a nose's centre of
+        # curvature the nearest-point search can leave f a step of 1e-7 there.
+        converged = (np.abs(f[active]) <= TOLERANCE) | (
+            above[active] - below[active] <= TOLERANCE)
         active, slope = active[~converged], slope[~converged]
         positive = f[active] > 0
         below[active] = np.where(positive, y[active], below[active])
