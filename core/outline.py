@@ -268,7 +268,6 @@ class Side:
         pieces, _ = curve.piece(middle)
         self.start = curve.knots[pieces] + period * np.floor(middle / period)
         self.coefficients = curve.coefficients[pieces]
-        self._columns = tuple(np.ascontiguousarray(self.coefficients[:, j]) for j in range(4))
         self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
         lengths = self.t_hi - self.t_lo
         count = np.maximum(_SAMPLES_PER_PIECE, np.ceil(lengths / _MAX_SAMPLE_SPACING)).astype(int)
@@ -276,48 +275,60 @@ class Side:
         offset = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
         self._sample_t = np.append(np.repeat(self.t_lo, count) + offset * np.repeat(
             lengths / count, count), self.t_hi[-1])
-        self._tree = cKDTree(self.evaluate(self._sample_piece, self._sample_t)[0])
+        samples = self.evaluate(self._sample_piece, self._sample_t)[0]
+        self._tree = cKDTree(samples)
+        # The interval from each sample to the next one of its piece (or the piece's end),
+        # with its chord: where the nearest-point searches start.
+        following = np.minimum(np.arange(len(samples)) + 1, len(samples) - 1)
+        self._sample_hi = np.where(self._sample_piece[following] == self._sample_piece,
+                                   self._sample_t[following], self.t_hi[self._sample_piece])
+        self._sample_point = samples
+        self._sample_chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Point, first and second derivative at offsets ``t`` of the side's pieces."""
-        c0, c1, c2, c3 = (c[piece] for c in self._columns)
-        t = t[..., None]
-        cubic = 3 * c0 * t
-        return (((c0 * t + c1) * t + c2) * t + c3, (cubic + 2 * c1) * t + c2,
-                2 * (cubic + c1))
+        return _cubic(self.coefficients[piece], t)
 
     def nearest(self, points: np.ndarray) -> NearestPoints:
-        """Nearest points of the side to ``points``, shape (m, 2): the nearest dense sample,
-        then Newton's method on the sample intervals either side of it."""
+        """Nearest points of the side to ``points``, shape (m, 2): the two nearest dense
+        samples, then Newton's method on the sample intervals either side of each."""
         _, q = self._tree.query(points, k=_CANDIDATES)
-        last = len(self._sample_t) - 1
-        q = np.minimum(q.T, last)  # the intervals starting at q - 1 and q, for each sample
-        first = np.concatenate([np.maximum(q - 1, 0), q])
-        piece = self._sample_piece[first]
-        lo = self._sample_t[first]
-        following = np.minimum(first + 1, last)
-        hi = np.where(self._sample_piece[following] == piece, self._sample_t[following],
-                      self.t_hi[piece])
+        q = np.minimum(q.T, len(self._sample_t) - 1)
+        first = np.concatenate([np.maximum(q - 1, 0), q])  # the intervals from q - 1 and q
+        piece, lo, hi = self._sample_piece[first], self._sample_t[first], self._sample_hi[first]
         target = points[None]
         # Start at the projection onto the interval's chord: exact on a straight piece.
-        start = self.evaluate(piece, lo)[0]
-        chord = self.evaluate(piece, hi)[0] - start
+        chord = self._sample_chord[first]
         length2 = (chord * chord).sum(axis=-1)
         with np.errstate(divide="ignore", invalid="ignore"):
-            share = np.clip(((target - start) * chord).sum(axis=-1) / length2, 0.0, 1.0)
-        t = lo + np.nan_to_num(share) * (hi - lo)
+            share = ((target - self._sample_point[first]) * chord).sum(axis=-1) / length2
+        t = lo + np.clip(np.where(length2 > 0, share, 0.0), 0.0, 1.0) * (hi - lo)
+        coefficients = self.coefficients[piece]
         for _ in range(_NEWTON_STEPS):
-            position, d1, d2 = self.evaluate(piece, t)
+            position, d1, d2 = _cubic(coefficients, t)
             away = position - target
             slope = (away * d1).sum(axis=-1)
             bend = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
             with np.errstate(divide="ignore", invalid="ignore"):
                 step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
             t = np.clip(t - step, lo, hi)
-        foot = self.evaluate(piece, t)[0]
+        foot = _cubic(coefficients, t, derivatives=False)[0]
         distance = np.hypot(*(foot - target).transpose(2, 0, 1))
         best = np.argmin(distance, axis=0)
         rows = np.arange(len(points))
         return NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
                              t[best, rows])
+
+
+def _cubic(coefficients: np.ndarray, t: np.ndarray, derivatives: bool = True
+           ) -> tuple[np.ndarray, ...]:
+    """Point (and first and second derivative) of pieces ``coefficients`` (shape (..., 4, 2),
+    as :attr:`Curve.coefficients`) at offsets ``t`` (shape (...))."""
+    c0, c1, c2, c3 = (coefficients[..., j, :] for j in range(4))
+    t = t[..., None]
+    point = ((c0 * t + c1) * t + c2) * t + c3
+    if not derivatives:
+        return (point,)
+    cubic = 3 * c0 * t
+    return point, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)
