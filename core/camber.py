@@ -69,6 +69,13 @@ _BLUNT_CORNER = np.radians(45.0)
 _READINGS_TOLERANCE = 5e-4
 """Chords: the smooth and polygon readings' lines may differ by this much unflagged (five
 times the accuracy goal: files of 60 points differ by 1e-4 routinely, a sagitta's worth)."""
+_APART_SHARE = 0.25
+"""Readings of the outline closer than this share of :data:`_READINGS_TOLERANCE` have lines
+closer than that tolerance (:func:`_readings_apart`)."""
+_APART_SAMPLES = 15
+"""Samples inside each piece for the readings' distance..."""
+_APART_MARGIN = 1.1
+"""...taken this much larger, for the samples' miss of a cubic's peak."""
 _TE_GAP_WARNING = 0.5
 """A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
@@ -507,18 +514,24 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                                               n_points)
     points = np.column_stack([x, height])
     if convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
-        notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points))
+        notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points,
+                                        float(np.nanmax(thickness))))
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
                  te_thickness=te_thickness, warnings=tuple(notes))
 
 
 def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,
-                       ring_c: np.ndarray, points: np.ndarray) -> list[AnswerWarning]:
+                       ring_c: np.ndarray, points: np.ndarray, thickness: float
+                       ) -> list[AnswerWarning]:
     """Compare the smooth reading's line with the polygon reading's at the same stations
     (5-95 % chord, the same edges): a warning when they differ by more than
-    :data:`_READINGS_TOLERANCE`."""
+    :data:`_READINGS_TOLERANCE`. Readings of the outline closer than
+    :func:`_readings_apart` allows cannot put their lines that far apart, and are not
+    solved again."""
     polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
+    if _readings_apart(curve, polygon, chord, thickness) <= _APART_SHARE * _READINGS_TOLERANCE:
+        return []
     sides = split_sides(polygon.moved(chord), nose, te.corners)
     keep = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
     keep[np.flatnonzero(keep)[1::2]] = False  # every other point: the gap is smooth
@@ -531,6 +544,24 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
         f"the polygon through the points puts the camber line up to {gap[worst]:.1e} chord "
         f"from the smooth reading's (at {points[keep, 0][worst]:.2f} chord): the points are "
         f"too sparse for the line to be known to {_READINGS_TOLERANCE:.0e} chord"))]
+
+
+def _readings_apart(curve: Curve, polygon: Curve, chord: Frame, thickness: float) -> float:
+    """Largest distance (chords) between the smooth and the polygon reading at the same
+    parameter, over the pieces that come within ``thickness`` of 5-95 % chord.
+
+    Distances to two curves differ by at most the curves' distance, so each reading's
+    ``d_a - d_b`` is within twice that of the other's along a station's line; where it
+    grows along the line at least half as fast as the distance does (sides within 75
+    degrees of the chord), the lines' points are within four times that distance.
+    """
+    share = np.linspace(0.0, 1.0, _APART_SAMPLES + 2)[1:-1]
+    s = curve.knots[:-1, None] + share * np.diff(curve.knots)[:, None]
+    smooth = chord.to_local(curve.at(s))
+    apart = np.hypot(*(smooth - chord.to_local(polygon.at(s))).transpose(2, 0, 1))
+    x = smooth[..., 0]
+    near = ((x >= 0.05 - thickness) & (x <= 0.95 + thickness)).any(axis=1)
+    return _APART_MARGIN * float(apart[near].max(initial=0.0))
 
 
 def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:

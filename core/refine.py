@@ -141,8 +141,9 @@ def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid:
     on the outline's normal at the leading edge (both sides' nearest point is the leading
     edge itself: a double root of ``d_a - d_b`` that Newton's method would only creep up
     to). Sets their height and radius; returns which they are, of the ``valid`` ones."""
-    position, leaving, _ = side_a.evaluate(np.zeros(1, dtype=int), side_a.t_lo[:1])
-    other, arriving, _ = side_b.evaluate(np.array([len(side_b.t_hi) - 1]), side_b.t_hi[-1:])
+    position, leaving, bending = side_a.evaluate(np.zeros(1, dtype=int), side_a.t_lo[:1])
+    other, arriving, turning = side_b.evaluate(np.array([len(side_b.t_hi) - 1]),
+                                               side_b.t_hi[-1:])
     position, other = position[0], other[0]
     # The outline's tangent there; at a polygon's vertex, the middle of its two edges'.
     tangent = leaving[0] / np.hypot(*leaving[0]) + arriving[0] / np.hypot(*arriving[0])
@@ -151,13 +152,23 @@ def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid:
     height = position[1] - (xs - position[0]) * tangent[0] / tangent[1]
     points = np.column_stack([xs, height])
     reach = np.hypot(*(points - position).T)
-    near = np.flatnonzero(valid & (reach <= _NOSE_REACH))
+    # Past the nose's centre of curvature the leading edge is no nearest point: only
+    # stations within twice the larger radius of curvature there are tested (a polygon's
+    # vertex, of radius zero, is bounded by the nose's reach alone).
+    curvature = min(abs(_cross(d1, d2)) / np.hypot(*d1) ** 3
+                    for d1, d2 in ((leaving[0], bending[0]), (arriving[0], turning[0])))
+    limit = _NOSE_REACH if curvature <= 2.0 / _NOSE_REACH else 2.0 / curvature
+    near = np.flatnonzero(valid & (reach <= limit))
     nose = np.zeros(len(xs), dtype=bool)
     if len(near):
         nose[near] = ((side_a.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE)
                       & (side_b.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE))
     y[nose], radius[nose] = height[nose], reach[nose]
     return nose
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> float:
+    return float(u[0] * v[1] - u[1] * v[0])
 
 
 def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, sides: _Sides
