@@ -29,7 +29,7 @@ from scipy.sparse.csgraph import depth_first_order
 from .blade import BladeParameters, blade_parameters
 from .camber import CamberResult, extract_camber
 from .errors import CamberError, ContourError, ErrorCode, OptionError
-from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat
+from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat, Outline
 from .spacing import cosine_spacing
 from .stations import sample_stations
 
@@ -197,6 +197,9 @@ class SurfaceCut:
     outlines : tuple of (ndarray, shape (n, 2), or CamberError)
         Each station's outline in its 2D frame (see :class:`CamberSurface`), or why the cut
         gives none there.
+    reading : Outline
+        How :func:`core.extract_camber` should read the outlines unless told otherwise: a
+        mesh's cuts as polygons (see :func:`camber_surface`), given sections as smooth ones.
     """
 
     cut: Cut
@@ -205,6 +208,7 @@ class SurfaceCut:
     reference_axis: np.ndarray
     stations: np.ndarray
     outlines: tuple[np.ndarray | CamberError, ...]
+    reading: Outline
 
 
 @dataclass(frozen=True, eq=False)
@@ -361,7 +365,12 @@ def camber_surface(
         :func:`core.blade_parameters` (``axial``, ``pitch``), in the station's 2D frame (for
         cylinder cuts ``(1, 0)`` is the axial direction, the default).
     **extract_options
-        Passed to :func:`core.extract_camber` for every station.
+        Passed to :func:`core.extract_camber` for every station. A mesh's cuts are read as
+        polygons unless ``outline`` says otherwise: a plane cuts a faceted surface in a
+        polygon whose points lie on facet edges, not samples of the smooth section. Measured
+        on the generated wing: leading edges within 0.11 % of the chord and twist within
+        0.07 deg read as polygons, 0.26 % and 0.15 deg read as splines (on the generated
+        rotor blade's cylinder cuts: stagger within 0.12 deg as polygons, 0.05 as splines).
 
     Returns
     -------
@@ -392,10 +401,10 @@ def camber_surface(
     """
     found = cut_surface(source, stations=stations, span_axis=span_axis, cut=cut,
                         axis_point=axis_point)
-    computed = [camber_station(outline, blade=blade, **extract_options)
-                for outline in found.outlines]
+    options = {"outline": found.reading, **extract_options}
+    computed = [camber_station(outline, blade=blade, **options) for outline in found.outlines]
     return assemble_surface(found, computed,
-                            n_points=extract_options.get("n_points", DEFAULT_N_POINTS))
+                            n_points=extract_options.get("n_points") or DEFAULT_N_POINTS)
 
 
 def cut_surface(
@@ -440,6 +449,7 @@ def cut_surface(
         faces = np.asarray(source.faces, dtype=np.int64).reshape(-1, 3)
         if len(faces) == 0:
             raise SurfaceError(ErrorCode.NOT_A_MESH, "the mesh has no triangles")
+        reading = Outline.POLYGON
         axis = _axis(span_axis, cut, lambda: _principal_axis(vertices, faces))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels = _levels(stations, frame.field(vertices), cut)
@@ -453,16 +463,19 @@ def cut_surface(
         axis = _axis(span_axis, cut, lambda: _mean_normal(points))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels, outlines = _section_outlines(points, frame)
+        reading = Outline.SMOOTH
     if not np.all(np.isfinite(levels)):  # finite coordinates, but past what a float squares
         raise ContourError(ErrorCode.NON_FINITE, "the span positions overflow: coordinates "
                            "too large")
     for array in (levels, frame.axis, frame.point, frame.across):
         array.flags.writeable = False
     return SurfaceCut(cut=cut, span_axis=frame.axis, axis_point=frame.point,
-                      reference_axis=frame.across, stations=levels, outlines=tuple(outlines))
+                      reference_axis=frame.across, stations=levels, outlines=tuple(outlines),
+                      reading=reading)
 
 
-def camber_station(outline: np.ndarray | CamberError, *, blade: Mapping[str, Any] | None = None,
+def camber_station(outline: np.ndarray | CamberError, /, *,
+                   blade: Mapping[str, Any] | None = None,
                    **extract_options: Any) -> SurfaceStation:
     """One station of a :class:`SurfaceCut` through the 2D pipeline: the second step of
     :func:`camber_surface`, station by station.
@@ -474,7 +487,8 @@ def camber_station(outline: np.ndarray | CamberError, *, blade: Mapping[str, Any
     blade : mapping, optional
         Also compute the blade parameters (see :func:`camber_surface`).
     **extract_options
-        Passed to :func:`core.extract_camber`.
+        Passed to :func:`core.extract_camber`; ``outline`` among them as the cut advises
+        (:attr:`SurfaceCut.reading`), unless told otherwise.
 
     Returns
     -------

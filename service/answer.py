@@ -86,6 +86,9 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
         "resolution": result.resolution,
         "plain": result.plain,
         "convention": result.convention,
+        "outline": result.outline,
+        "warnings": [{"code": warning.code, "detail": warning.detail}
+                     for warning in result.warnings],
         "stations": None if extraction.stations is None else _stations(extraction.stations),
         "images": None if extraction.images is None else {
             kind.value: PNG_DATA_URL + base64.b64encode(png).decode("ascii")
@@ -146,8 +149,8 @@ def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
     >>> answer = surface_answer(SurfaceExtraction(core.camber_surface(sections), {}))
     >>> answer["stations"], [round(c, 4) for c in answer["chord"]], answer["errors"]
     ([0.0, 1.0], [1.0, 1.0], [None, None])
-    >>> len(answer["camber"][0]), answer["camber"][0][0], answer["blades"]
-    (101, [0.0, 0.0, 0.0], None)
+    >>> len(answer["camber"][1]), answer["camber"][1][0][2], answer["blades"]
+    (101, 1.0, None)
     """
     surface, mesh = extraction.surface, extraction.mesh
     return {

@@ -37,6 +37,7 @@ _LABELS: dict[type[StrEnum], dict[str, str]] = {
     core.Method: {core.Method.FMM: "fast marching", core.Method.HEAT: "heat equation"},
     core.Convention: {core.Convention.MEDIAL: "medial axis",
                       core.Convention.CHORD_NORMAL: "chord-normal midpoints"},
+    core.Outline: {core.Outline.SMOOTH: "smooth section", core.Outline.POLYGON: "polygon"},
     core.Cut: {core.Cut.PLANE: "planes across the span",
                core.Cut.CYLINDER: "cylinders about the axis"},
 }
@@ -63,6 +64,7 @@ def render_page(max_resolution: int) -> str:
     return Template(_PAGE.read_text()).substitute(
         method=option_tags(core.Method, defaults.method),
         convention=option_tags(core.Convention, defaults.convention),
+        outline=option_tags(core.Outline, defaults.outline),
         resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
                    "empty: chosen from its thickness",
         images="\n".join(

@@ -39,6 +39,7 @@ def render_surface_page(max_resolution: int) -> str:
         cut=option_tags(core.Cut, defaults.cut),
         method=option_tags(core.Method, defaults.method),
         convention=option_tags(core.Convention, defaults.convention),
+        outline=option_tags(core.Outline, defaults.outline),
         resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along each "
                    "section; empty: chosen from its thickness",
         export=option_tags(core.MeshFormat, defaults.export),

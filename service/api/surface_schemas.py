@@ -15,6 +15,7 @@ from .schemas import (
     BladeOptions,
     BladeParameters,
     Coordinate,
+    Outline,
     SectionOptions,
     _Answer,
     _choice,
@@ -52,6 +53,14 @@ _PER_STATION = "one per station; null where the station failed"
 
 class SurfaceOptions(SectionOptions):
     """How to cut the wing or blade into sections, and extract each one's camber line."""
+
+    outline: Outline | None = Field(
+        None,
+        description="How each station's outline is read, as /v1/camber's outline option: "
+        "smooth or polygon. Null: a mesh's cuts as polygons (a plane cuts a faceted surface in "
+        "a polygon whose points lie on facet edges, not samples of the smooth section), given "
+        "sections as smooth ones.",
+    )
 
     stations: Stations | None = Field(
         None,

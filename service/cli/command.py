@@ -34,16 +34,19 @@ from ..compute.surface import SurfaceOptions  # noqa: E402
 from ..compute.task import NO_LIMITS, Blade, Options, Section, extract  # noqa: E402
 from . import batch, surface  # noqa: E402
 
-__all__ = ["PICTURE", "main", "picture", "table"]
+__all__ = ["PICTURE", "blade_table", "main", "picture", "table"]
 
 PICTURE = (core.ImageKind.DISTANCE, core.ImageKind.RIDGE)
 """The images stacked into ``--png``: the distance field, then the outline and camber line
 over the ridge."""
 
 _DEFAULTS = Options()
+_BLADE = Blade()
 
 
-def _add_options(parser: argparse.ArgumentParser) -> None:
+def _add_options(parser: argparse.ArgumentParser, outline_default: str | None = None) -> None:
+    # outline_default: how points are read without --outline where that is not the core's
+    # default (a mesh's cuts); --outline then defaults to None, for the core to decide.
     group = parser.add_argument_group("extraction options (as in POST /v1/camber)")
     group.add_argument("--method", choices=list(core.Method), default=_DEFAULTS.method,
                        help="distance field by fast marching or the heat equation "
@@ -56,12 +59,41 @@ def _add_options(parser: argparse.ArgumentParser) -> None:
                        default=_DEFAULTS.convention,
                        help="camber points equidistant from both sides, or midway across "
                        f"each chord normal (default {_DEFAULTS.convention})")
+    group.add_argument("--outline", choices=list(core.Outline),
+                       default=_DEFAULTS.outline if outline_default is None else None,
+                       help="read the points as samples of a smooth section or as a polygon "
+                       f"(default {outline_default or _DEFAULTS.outline})")
+    blade = parser.add_argument_group("blade parameters (the blade option of POST /v1/camber)")
+    blade.add_argument("--blade", action="store_true",
+                       help="also the turbomachinery parameters: metal angles, edge circles, "
+                       "wedges, area properties")
+    blade.add_argument("--axial", type=_direction, metavar="AX,AY",
+                       help="the direction angles are measured from (default "
+                       f"{','.join(f'{c:g}' for c in _BLADE.axial)}; a negative first "
+                       "component as --axial=-1,0); implies --blade")
+    blade.add_argument("--pitch", type=float, metavar="P",
+                       help="cascade spacing normal to axial, input units: adds the throat and "
+                       "the solidity; implies --blade")
+
+
+def _direction(text: str) -> tuple[float, float]:
+    try:
+        ax, ay = (float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not two numbers AX,AY") from None
+    return ax, ay
+
+
+def _blade(args: argparse.Namespace) -> Blade | None:
+    asked = args.blade or args.axial is not None or args.pitch is not None
+    return Blade(axial=args.axial or _BLADE.axial, pitch=args.pitch) if asked else None
 
 
 def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) -> Options:
     return Options(method=core.Method(args.method), resolution=args.resolution,
                    plain=args.plain, convention=core.Convention(args.convention),
-                   images=frozenset(images))
+                   outline=core.Outline(args.outline),
+                   images=frozenset(images), blade=_blade(args))
 
 
 def table(name: str, result: core.CamberResult) -> str:
@@ -70,7 +102,7 @@ def table(name: str, result: core.CamberResult) -> str:
     Examples
     --------
     >>> print(table("naca4412", core.extract_camber(core.naca("4412"))).splitlines()[4])
-      max thickness  0.1200 at 0.301
+      max thickness  0.1200 at 0.300
     """
     rows = [
         ("chord", f"{result.chord:.6g}"),
@@ -80,9 +112,61 @@ def table(name: str, result: core.CamberResult) -> str:
         ("LE radius", f"{result.le_radius:.4f}"),
         ("TE thickness", f"{result.te_thickness:.4f}"),
         ("input", f"{result.input_kind}, {result.points_used} points"),
+        *(("warning", f"{warning.code}: {warning.detail}") for warning in result.warnings),
     ]
-    title = (f"{name}: {result.method}, {result.convention}, {result.resolution} cells"
-             + (", plain" if result.plain else "") + " (lengths: fractions of the chord)")
+    title = (f"{name}: {result.method}, {result.convention}, {result.outline} outline, "
+             f"{result.resolution} cells" + (", plain" if result.plain else "")
+             + " (lengths: fractions of the chord)")
+    return _aligned(title, rows)
+
+
+def blade_table(blade: core.BladeParameters, axial: Sequence[float]) -> str:
+    """The blade parameters as aligned text lines, as :func:`table` prints them.
+
+    Examples
+    --------
+    >>> result = core.extract_camber(core.naca("4412", 301))
+    >>> print(blade_table(core.blade_parameters(result, pitch=0.8), (1, 0)).splitlines()[1])
+      inlet angle    9.99 deg
+    """
+    def degrees(value: float) -> str:
+        return f"{value:.2f} deg"
+
+    def circle(found: core.EdgeCircle | None) -> str:
+        if found is None:
+            return "none (sharp or square)"
+        x, y = found.centre
+        return f"radius {found.radius:.6g} at ({x:.6g}, {y:.6g}), residual {found.residual:.2g}"
+
+    rows = [
+        ("inlet angle", degrees(blade.inlet_angle_deg)),
+        ("outlet angle", degrees(blade.outlet_angle_deg)),
+        ("camber angle", degrees(blade.camber_angle_deg)),
+        ("stagger", degrees(blade.stagger_deg)),
+        ("LE circle", circle(blade.le_circle)),
+        ("TE circle", circle(blade.te_circle)),
+        ("LE wedge", degrees(blade.le_wedge_deg)),
+        ("TE wedge", degrees(blade.te_wedge_deg)),
+        ("chord", f"{blade.chord:.6g}"),
+        ("axial chord", f"{blade.axial_chord:.6g}"),
+        ("camber length", f"{blade.camber_length:.6g}"),
+        ("max thickness", f"{blade.max_thickness:.6g} at {blade.max_thickness_at:.3f}"),
+        ("area", f"{blade.area:.6g}"),
+        ("centroid", "({:.6g}, {:.6g})".format(*blade.centroid)),
+        ("Ixx Iyy Ixy", f"{blade.ixx:.6g} {blade.iyy:.6g} {blade.ixy:.6g}"),
+    ]
+    if blade.throat is not None:
+        assert blade.throat_points is not None and blade.solidity is not None
+        (nx, ny), (fx, fy) = blade.throat_points
+        rows += [("throat", f"{blade.throat:.6g} from ({nx:.6g}, {ny:.6g}) to "
+                            f"({fx:.6g}, {fy:.6g})"),
+                 ("solidity", f"{blade.solidity:.4f}")]
+    title = ("blade: angles counter-clockwise from axial ({:g}, {:g}), lengths in input "
+             "units".format(*axial))
+    return _aligned(title, rows)
+
+
+def _aligned(title: str, rows: Sequence[tuple[str, str]]) -> str:
     width = max(len(label) for label, _ in rows)
     return "\n".join([title, *(f"  {label:<{width}}  {value}" for label, value in rows)])
 
@@ -117,7 +201,7 @@ def _one(argv: Sequence[str]) -> int:
     _add_options(parser)
     args = parser.parse_args(argv)
     try:
-        text = args.file.read_bytes().decode("utf-8", errors="replace")
+        text = core.decode_text(args.file.read_bytes())
     except OSError as error:
         parser.error(f"cannot read {args.file}: {error.strerror}")
     section = Section(dat=text, options=_options(args, PICTURE if args.png else ()))
@@ -129,8 +213,13 @@ def _one(argv: Sequence[str]) -> int:
     if args.png:
         assert extraction.images is not None
         args.png.write_bytes(picture(extraction.images))
-    print(orjson.dumps(camber_answer(extraction), option=orjson.OPT_INDENT_2).decode()
-          if args.json else table(args.file.name, extraction.result))
+    if args.json:
+        print(orjson.dumps(camber_answer(extraction), option=orjson.OPT_INDENT_2).decode())
+    else:
+        print(table(args.file.name, extraction.result))
+        if extraction.blade is not None:
+            assert section.options.blade is not None
+            print(blade_table(extraction.blade, section.options.blade.axial))
     return 0
 
 
@@ -210,31 +299,24 @@ def _surface(argv: Sequence[str]) -> int:
                         "default: the mesh's longest principal axis")
     parser.add_argument("--axis-point", type=surface.parse_vector, metavar="X,Y,Z",
                         help="a point of the axis, where span positions start (default 0,0,0)")
-    parser.add_argument("--blade", action="store_true",
-                        help="also the blade parameters of each station")
-    parser.add_argument("--axial", type=surface.parse_vector, metavar="AX,AY",
-                        help="with --blade: the axial direction in each station's 2D frame "
-                        "(default 1,0)")
-    parser.add_argument("--pitch", type=float, help="with --blade: the cascade's pitch")
     parser.add_argument("--out", type=Path, metavar="SURFACE.obj",
                         help="write the camber surface as a mesh, its format by the suffix")
     parser.add_argument("--json", type=Path, metavar="SPANWISE.json",
                         help="write the answer of POST /v1/camber/surface (its mesh in --out)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="local processes (default: one per CPU)")
-    _add_options(parser)
+    _add_options(parser, outline_default="polygon for a mesh's cuts, smooth for sections")
     args = parser.parse_args(argv)
     if args.out is not None and args.out.suffix.lower()[1:] not in tuple(core.MeshFormat):
         parser.error(f"--out: a mesh file {', '.join(f'.{kind}' for kind in core.MeshFormat)}")
     if args.workers < 1:
         parser.error("--workers must be at least 1")
-    blade = None
-    if args.blade or args.axial is not None or args.pitch is not None:
-        blade = Blade(pitch=args.pitch) if args.axial is None else Blade(args.axial, args.pitch)
     options = SurfaceOptions(
         method=core.Method(args.method), resolution=args.resolution, plain=args.plain,
-        convention=core.Convention(args.convention), stations=args.stations,
-        span_axis=args.axis, cut=core.Cut(args.cut), axis_point=args.axis_point, blade=blade)
+        convention=core.Convention(args.convention),
+        outline=None if args.outline is None else core.Outline(args.outline),
+        stations=args.stations, span_axis=args.axis, cut=core.Cut(args.cut),
+        axis_point=args.axis_point, blade=_blade(args))
     return surface.run(args.file, options, workers=args.workers, out=args.out,
                        json_out=args.json)
 

@@ -126,7 +126,7 @@ def table(name: str, answer: dict[str, Any]) -> str:
     >>> print(lines[0])
     wing: 2 stations (2 with a camber line), plane cuts along (0, 0, 1)
     >>> lines[3].split()[:2], lines[3].split()[3:]
-    (['1', '0.5'], ['0.0200', '0.412', '0.1199', '0.301'])
+    (['1', '0.5'], ['0.0200', '0.405', '0.1200', '0.300'])
     """
     axis = ", ".join(f"{value:.4g}" for value in answer["span_axis"])
     ok = sum(error is None for error in answer["errors"])

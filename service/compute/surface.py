@@ -20,7 +20,7 @@ import numpy as np
 import orjson
 
 import core
-from core import Convention, Cut, MeshFormat, Method, OptionError
+from core import Convention, Cut, MeshFormat, Method, OptionError, Outline
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
@@ -55,6 +55,7 @@ class SurfaceOptions:
     resolution: int | None = None
     plain: bool = False
     convention: Convention = Convention.MEDIAL
+    outline: Outline | None = None
     stations: int | Sequence[float] | None = None
     span_axis: Sequence[float] | None = None
     cut: Cut = Cut.PLANE
@@ -127,7 +128,9 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
     _check(surface, limits)
     found, timings = await pool.call(cut, surface, limits)
     started = time.perf_counter()
-    stations = await _stations(pool, lanes, found.outlines, surface.options, on_station)
+    # Read as the cut advises (a mesh's as polygons) unless the options say otherwise.
+    options = replace(surface.options, outline=surface.options.outline or found.reading)
+    stations = await _stations(pool, lanes, found.outlines, options, on_station)
     timings["stations"] = _ms_since(started)
     return await pool.call(assemble, found, stations, surface.options, timings)
 
@@ -211,7 +214,7 @@ def compute_station(outline: np.ndarray, options: SurfaceOptions) -> core.Surfac
                                                 "pitch": options.blade.pitch}
     station = core.camber_station(outline, blade=blade, method=options.method,
                                   resolution=options.resolution, plain=options.plain,
-                                  convention=options.convention)
+                                  convention=options.convention, outline=options.outline)
     if station.section is None:
         return station
     return replace(station, section=station.section.without_fields())

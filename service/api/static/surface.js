@@ -36,6 +36,7 @@ function readOptions() {
   return {
     method: $("method").value,
     convention: $("convention").value,
+    outline: $("outline").value || null,
     resolution: resolution === "" ? null : Number(resolution),
     plain: $("plain").checked,
     stations: readStations(),

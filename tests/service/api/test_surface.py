@@ -91,8 +91,9 @@ async def test_stacked_sections_as_json(client: httpx.AsyncClient) -> None:
     sections = WING.sections()[::5]
     answer = answered(await client.post("/v1/camber/surface", json={
         "sections": [section.tolist() for section in sections[::-1]],  # any order
-        "options": {"method": "heat", "resolution": 200}}))
-    assert_the_cores(answer, core.camber_surface(sections, method="heat", resolution=200))
+        "options": {"method": "heat", "resolution": 200, "outline": "polygon"}}))
+    assert_the_cores(answer, core.camber_surface(sections, method="heat", resolution=200,
+                                                 outline="polygon"))
     assert answer["stations"] == pytest.approx(WING.section_z[::5], abs=1e-12)
     assert answer["twist_deg"] == pytest.approx(WING.chord_angle_deg(WING.section_z[::5]),
                                                 abs=0.1)
