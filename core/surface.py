@@ -488,7 +488,11 @@ def camber_station(outline: np.ndarray | CamberError, /, *,
         Also compute the blade parameters (see :func:`camber_surface`).
     **extract_options
         Passed to :func:`core.extract_camber`; ``outline`` among them as the cut advises
-        (:attr:`SurfaceCut.reading`), unless told otherwise.
+        (:attr:`SurfaceCut.reading`), unless told otherwise. ``n_points`` defaults to
+        :data:`~core.DEFAULT_N_POINTS`, the chord fractions :func:`assemble_surface` keeps:
+        an automatic count would be solved for, then resampled to them (on the benchmark's
+        wing: 30 ms a station refining instead of 8, and within 0.5 % of the chord of the
+        edges 2e-5 chord off the medial axis instead of 3e-6).
 
     Returns
     -------
@@ -512,7 +516,7 @@ def camber_station(outline: np.ndarray | CamberError, /, *,
     if isinstance(outline, CamberError):
         return SurfaceStation(error=outline)
     try:
-        result = extract_camber(outline, **extract_options)
+        result = extract_camber(outline, **{"n_points": DEFAULT_N_POINTS, **extract_options})
     except OptionError:
         raise
     except CamberError as error:
