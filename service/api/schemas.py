@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     PlainValidator,
@@ -43,6 +44,7 @@ __all__ = [
     "Extremum",
     "FieldError",
     "Problem",
+    "SectionOptions",
     "Stations",
     "Status",
     "ThicknessDistribution",
@@ -66,6 +68,20 @@ WarningCode = _choice(core.WarningCode)
 ImageKind = _choice(core.ImageKind)
 InputKind = _choice(core.InputKind)
 
+def _integral(value: Any) -> Any:
+    """A float with no fractional part as its integer: JSON Schema counts 2.0 an integer (a
+    generated client may send it so); any other value goes on as it is, to be refused."""
+    return int(value) if isinstance(value, float) and value.is_integer() else value
+
+
+def integer(**bounds: int) -> Any:
+    """A strict integer within ``bounds`` (``ge``, ``le``...), 2.0 taken for 2 (strings and
+    booleans refused). The bounds come before the validator, so that the contract states them
+    (``minimum``...)."""
+    return Annotated[int, Field(strict=True, **bounds), BeforeValidator(_integral)]
+
+
+Integer = integer()
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Point = tuple[Coordinate, Coordinate]
 ChordFraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1.0)]
@@ -159,8 +175,9 @@ class BladeOptions(BaseModel):
         return Blade(axial=self.axial, pitch=self.pitch)
 
 
-class CamberOptions(BaseModel):
-    """How to extract the camber line."""
+class SectionOptions(BaseModel):
+    """How each section's camber line is extracted: the options that ``/v1/camber`` and
+    ``/v1/camber/surface`` share."""
 
     model_config = ConfigDict(extra="forbid")
 
@@ -168,7 +185,7 @@ class CamberOptions(BaseModel):
         core.Method.FMM,
         description="Distance field solver: fast marching (fmm) or heat equation (heat).",
     )
-    resolution: Annotated[int, Field(strict=True)] | None = Field(
+    resolution: Integer | None = Field(
         None,
         description="Grid cells along the section's oriented box, from "
         f"{core.RESOLUTION_RANGE.lo} to the service's limit "
@@ -188,6 +205,11 @@ class CamberOptions(BaseModel):
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
         "plain.",
     )
+
+
+class CamberOptions(SectionOptions):
+    """How to extract the camber line."""
+
     outline: Outline = Field(
         core.Outline.SMOOTH,
         description="How the points are read: smooth, as samples of a smooth section (an "
