@@ -20,7 +20,7 @@ from .errors import (
     WarningCode,
 )
 from .frame import Frame
-from .grid import Grid
+from .grid import Grid, GridPlan
 from .images import RIDGE_LEGEND, render_images
 from .naca import naca, naca_surfaces
 from .options import (
@@ -62,6 +62,7 @@ __all__ = [
     "Fields",
     "Frame",
     "Grid",
+    "GridPlan",
     "ImageKind",
     "InputKind",
     "IntRange",

@@ -33,7 +33,7 @@ from .edges import (
 )
 from .errors import AnswerWarning, ContourError, ErrorCode, OptionError, WarningCode
 from .frame import Frame, chord_frame, oriented_frame
-from .grid import Grid, cartesian_grid, inside_mask, signed_level_set
+from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
     N_POINTS_RANGE,
@@ -300,6 +300,7 @@ def extract_camber(
     n_points: int | None = None,
     convention: Convention | str = Convention.MEDIAL,
     outline: Outline | str = Outline.SMOOTH,
+    admit: Callable[[GridPlan], None] | None = None,
 ) -> CamberResult:
     """Mean camber line of an airfoil by the distance-field method.
 
@@ -326,6 +327,9 @@ def extract_camber(
         the midpoint of the outline's cut normal to the chord at each station and the cut's
         length as thickness, as XFOIL and AeroSandbox report them. Both share the leading and
         trailing edge found from the ridge.
+    admit : callable, optional
+        Called with the :class:`~core.grid.GridPlan` once the grid is laid out, before any
+        field is computed on it; whatever it raises (a refusal by cost, say) propagates.
 
     Returns
     -------
@@ -353,7 +357,8 @@ def extract_camber(
     watch = _Stopwatch()
     contour = prepare_contour(points)
     watch.lap("contour")
-    ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, watch)
+    ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, admit,
+                            watch)
     nose, tail = section_ends(contour.ring, find_corners(contour.ring), ridge.points,
                               ridge.radius, _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
@@ -402,7 +407,8 @@ def extract_camber(
         timings_ms=MappingProxyType(watch.laps),
     )
 def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
-                    resolution: int | None, plain: bool, watch: _Stopwatch) -> _Ridge:
+                    resolution: int | None, plain: bool,
+                    admit: Callable[[GridPlan], None] | None, watch: _Stopwatch) -> _Ridge:
     """The report's grid stages: oriented frame, mesh, distance field, ridge, longest chain."""
     oriented = oriented_frame(ring)
     ring_g = oriented.to_local(ring)
@@ -410,6 +416,8 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
 
     cells = resolution if resolution is not None else auto_resolution(ring_g)
     grid = cartesian_grid(ring_g, cells, normalised.then(oriented))
+    if admit is not None:
+        admit(grid_plan(grid, ring_g, cells))
     inside = inside_mask(grid, ring_g)
     if not inside.any():
         raise _unresolved(cells)

@@ -15,7 +15,10 @@ import shapely
 from .frame import Frame
 from .polyline import distance_near_ring
 
-__all__ = ["Grid", "cartesian_grid", "inside_mask", "interface_cells", "signed_level_set"]
+__all__ = [
+    "Grid", "GridPlan", "cartesian_grid", "grid_plan", "inside_mask", "interface_cells",
+    "signed_level_set",
+]
 
 MARGIN_CELLS = 3
 """Cells of outside space around the section's box, so the interface is never on the edge."""
@@ -51,6 +54,52 @@ class Grid:
     def y(self) -> np.ndarray:
         """Cell-centre ordinates, shape (ny,)."""
         return self.origin[1] + self.spacing * np.arange(self.shape[0])
+
+
+@dataclass(frozen=True)
+class GridPlan:
+    """The size of the work ahead, known once the grid is laid out and before any field is
+    computed on it: what a caller needs to weigh a computation's cost.
+
+    Attributes
+    ----------
+    points : int
+        Distinct outline points.
+    resolution : int
+        Cells along the section's oriented box.
+    shape : tuple of int
+        ``(ny, nx)`` of the grid.
+    across : float
+        The oriented box's height in cells: the section is nowhere thicker, so no interior
+        cell is farther than ``across / 2`` cells from the outline.
+    """
+
+    points: int
+    resolution: int
+    shape: tuple[int, int]
+    across: float
+
+    @property
+    def cells(self) -> int:
+        """Cells of the grid."""
+        return self.shape[0] * self.shape[1]
+
+
+def grid_plan(grid: Grid, ring: np.ndarray, resolution: int) -> GridPlan:
+    """The :class:`GridPlan` of ``grid`` laid over ``ring`` (grid frame).
+
+    Examples
+    --------
+    >>> from core.frame import Frame
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.5], [0.0, 0.5]])
+    >>> frame = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
+    >>> plan = grid_plan(cartesian_grid(square, 16, frame), square, 16)
+    >>> plan.shape, plan.cells, plan.across
+    ((15, 23), 345, 8.0)
+    """
+    height = float(np.ptp(ring[:, 1]))
+    return GridPlan(points=len(ring), resolution=resolution, shape=grid.shape,
+                    across=height / grid.spacing)
 
 
 def cartesian_grid(ring: np.ndarray, cells_along: int, frame: Frame) -> Grid:

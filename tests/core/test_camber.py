@@ -293,3 +293,23 @@ def test_too_coarse_grid_is_unresolved() -> None:
     with pytest.raises(core.ContourError) as info:
         core.extract_camber(thin, resolution=16)
     assert info.value.code == "unresolved"
+
+
+def test_admit_sees_the_grid_before_any_field_and_may_refuse() -> None:
+    plans: list[core.GridPlan] = []
+    result = core.extract_camber(core.naca("0012", 120), resolution=256, admit=plans.append)
+    (plan,) = plans
+    assert plan.shape == result.fields.grid.shape and plan.resolution == 256
+    assert plan.points == result.points_used and plan.cells == result.fields.distance.size
+    # The box is the section's thickness (12 %) in cells, with the box length 1.
+    assert plan.across == pytest.approx(0.12 * 256 * result.chord / result.fields.grid.frame.scale,
+                                        rel=0.02)
+
+    class RefusedError(Exception):
+        pass
+
+    def refuse(_: core.GridPlan) -> None:
+        raise RefusedError
+
+    with pytest.raises(RefusedError):
+        core.extract_camber(core.naca("0012", 120), admit=refuse)
