@@ -1,0 +1,218 @@
+"""Admission by cost: what a computation will take, estimated from its grid before any field
+is computed on it, and the refusal of what would not finish within the time limit.
+
+A section's work is its grid (cells, and for the heat equation the steps it takes) and its
+outline points; :class:`CostModel` turns them into seconds, with coefficients measured by
+``bench/cost.py`` on the 2-core reference machine::
+
+    seconds = base + point * n + point_pair * n**2 + fmm_cell * cells
+              + heat_cell_step * cells * across**2
+
+``across`` is the grid's count of cells across the section's box: the explicit heat scheme
+steps until the cell farthest from the outline warms up, a number of steps that grows as
+that distance squared (in cells), and no cell is farther than ``across / 2``. The
+refinement compares every camber station with every outline point, hence ``n**2`` for large
+outlines. The coefficients are the model's 0.9-expectile fit: it over-estimates rather than
+under-estimates, and :data:`SAFETY` covers the rest (the spread between sections, a machine
+shared with the HTTP server and the other worker).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import astuple, dataclass, replace
+
+from core import GridPlan, Method
+from core.grid import MARGIN_CELLS
+from core.options import RESOLUTION_RANGE
+
+__all__ = [
+    "REFERENCE",
+    "SAFETY",
+    "Budget",
+    "CostModel",
+    "Work",
+    "box_plan",
+    "features",
+    "largest_resolution",
+    "refusal",
+]
+
+SAFETY = 3.0
+"""Admitted work is estimated at no more than the time limit divided by this. On the
+reference machine the model under-estimated single runs by up to 1.8 times (a section of
+many outline points or at the edge of the caches), and two workers computing at once ran up
+to 1.6 times slower each (the heat equation is bound by memory bandwidth)."""
+
+_MARGIN = 1 + 2 * MARGIN_CELLS  # grid cells beyond the section's extent, along each axis
+
+
+@dataclass(frozen=True)
+class Work:
+    """One computation as the cost model sees it."""
+
+    method: Method
+    points: int
+    """Distinct outline points."""
+    cells: int
+    """Grid cells."""
+    across: float
+    """Cells across the section's oriented box."""
+
+    @classmethod
+    def of(cls, plan: GridPlan, method: Method) -> Work:
+        """The work of ``plan`` computed by ``method``."""
+        return cls(method=method, points=plan.points, cells=plan.cells, across=plan.across)
+
+
+def features(work: Work) -> tuple[float, ...]:
+    """The model's terms for ``work``, in the order of :class:`CostModel`'s coefficients.
+
+    Examples
+    --------
+    >>> features(Work(Method.HEAT, points=100, cells=1000, across=10.0))
+    (1.0, 100.0, 10000.0, 0.0, 100000.0)
+    """
+    fmm, heat = work.method is Method.FMM, work.method is Method.HEAT
+    return (1.0, float(work.points), float(work.points) ** 2, work.cells * float(fmm),
+            work.cells * work.across**2 * float(heat))
+
+
+@dataclass(frozen=True)
+class CostModel:
+    """Seconds of one computation, as the dot product of its :func:`features` and these
+    coefficients (seconds per unit of each term)."""
+
+    base: float
+    point: float
+    point_pair: float
+    fmm_cell: float
+    heat_cell_step: float
+
+    def seconds(self, work: Work) -> float:
+        """Estimated wall time of ``work`` on one core.
+
+        Examples
+        --------
+        >>> plan = box_plan(thickness=0.12, resolution=2048, points=160)
+        >>> round(REFERENCE.seconds(Work.of(plan, Method.HEAT)))
+        19
+        """
+        return math.fsum(c * f for c, f in zip(astuple(self), features(work), strict=True))
+
+    def scaled(self, factor: float) -> CostModel:
+        """This model for a machine ``factor`` times slower."""
+        return CostModel(*(factor * c for c in astuple(self)))
+
+
+REFERENCE = CostModel(base=1e-2, point=1.6e-5, point_pair=7e-10, fmm_cell=5e-7,
+                      heat_cell_step=6e-10)
+"""Measured by ``bench/cost.py`` on the 2-core reference machine."""
+
+
+@dataclass(frozen=True)
+class Budget:
+    """What one computation may take."""
+
+    time_limit_s: float
+    """The time limit of a computation."""
+    cells: int
+    """Grid cells at most: memory (a worker holds about 85 bytes per cell)."""
+
+    @property
+    def seconds(self) -> float:
+        """Estimated seconds at most: the time limit over :data:`SAFETY`."""
+        return self.time_limit_s / SAFETY
+
+
+def box_plan(thickness: float, resolution: int, points: int) -> GridPlan:
+    """The grid plan of a section whose oriented box is ``thickness`` box lengths thick.
+
+    Examples
+    --------
+    >>> box_plan(thickness=0.12, resolution=1000, points=160).shape
+    (127, 1007)
+    """
+    across = thickness * resolution
+    return GridPlan(points=points, resolution=resolution,
+                    shape=(math.ceil(across) + _MARGIN, resolution + _MARGIN), across=across)
+
+
+def _at_resolution(plan: GridPlan, resolution: int) -> GridPlan:
+    # The section's extent scales with the resolution; the margin does not.
+    scale = resolution / plan.resolution
+    ny, nx = plan.shape
+    shape = (round((ny - _MARGIN) * scale) + _MARGIN, round((nx - _MARGIN) * scale) + _MARGIN)
+    return replace(plan, resolution=resolution, shape=shape, across=plan.across * scale)
+
+
+def _fits(plan: GridPlan, method: Method, budget: Budget, model: CostModel,
+          spent_s: float) -> bool:
+    return (plan.cells <= budget.cells
+            and spent_s + model.seconds(Work.of(plan, method)) <= budget.seconds)
+
+
+def largest_resolution(plan: GridPlan, method: Method, budget: Budget,
+                       model: CostModel = REFERENCE, spent_s: float = 0.0) -> int | None:
+    """The largest resolution, up to the plan's, at which this section fits ``budget``;
+    None if not even the smallest does.
+
+    Examples
+    --------
+    >>> budget = Budget(time_limit_s=10.0, cells=4_000_000)
+    >>> largest_resolution(box_plan(0.12, 2048, 160), Method.HEAT, budget)
+    1320
+    >>> largest_resolution(box_plan(0.12, 4096, 160), Method.FMM, budget)
+    4096
+    """
+    lo, hi = RESOLUTION_RANGE.lo, plan.resolution
+    if not _fits(_at_resolution(plan, lo), method, budget, model, spent_s):
+        return None
+    while lo < hi:  # the cost grows with the resolution: bisect for the last that fits
+        middle = (lo + hi + 1) // 2
+        if _fits(_at_resolution(plan, middle), method, budget, model, spent_s):
+            lo = middle
+        else:
+            hi = middle - 1
+    return lo
+
+
+def refusal(plan: GridPlan, method: Method, budget: Budget,
+            model: CostModel = REFERENCE, spent_s: float = 0.0) -> str | None:
+    """Why this computation is refused, naming what to lower; None to admit it.
+
+    ``spent_s`` is what the computation has taken already (reading the outline).
+
+    Examples
+    --------
+    >>> budget = Budget(time_limit_s=10.0, cells=4_000_000)
+    >>> refusal(box_plan(0.12, 1024, 160), Method.HEAT, budget) is None
+    True
+    >>> reason = refusal(box_plan(0.12, 2048, 160), Method.HEAT, budget)
+    >>> print(reason)  # doctest: +NORMALIZE_WHITESPACE
+    the computation would take about 19 s (the heat equation on a grid of 519,915 cells),
+    over the 3.3 s this service admits per section (1/3 of its 10 s time limit): ask for a
+    resolution of at most 1320, or method fmm
+    """
+    work = Work.of(plan, method)
+    seconds = spent_s + model.seconds(work)
+    if plan.cells > budget.cells:
+        problem = (f"the grid would have {plan.cells:,} cells, over the {budget.cells:,} this "
+                   "service admits per section")
+    elif seconds > budget.seconds:
+        solver = "fast marching" if method is Method.FMM else "the heat equation"
+        problem = (f"the computation would take about {seconds:.2g} s ({solver} on a grid of "
+                   f"{plan.cells:,} cells), over the {budget.seconds:.2g} s this service "
+                   f"admits per section (1/{SAFETY:g} of its {budget.time_limit_s:g} s time "
+                   "limit)")
+    else:
+        return None
+    remedies = []
+    resolution = largest_resolution(plan, method, budget, model, spent_s)
+    if resolution is not None:
+        remedies.append(f"a resolution of at most {resolution}")
+    if method is Method.HEAT and _fits(plan, Method.FMM, budget, model, spent_s):
+        remedies.append("method fmm")
+    if not remedies:
+        remedies.append("fewer outline points")
+    return f"{problem}: ask for {', or '.join(remedies)}"
