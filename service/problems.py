@@ -19,16 +19,20 @@ from .compute import OverloadedError, PoolError, TaskTimeoutError, WorkerLostErr
 __all__ = [
     "CODES",
     "FAILURES",
+    "MAX_LISTED_ERRORS",
     "PROBLEM_JSON",
     "RETRY_AFTER_S",
+    "BodyTimeoutError",
     "BodyTooLargeError",
     "ClientClosedError",
     "Failure",
     "InvalidRequestError",
     "ServiceCode",
     "ServiceError",
+    "TooCostlyError",
     "TooManyItemsError",
     "TooManyPointsError",
+    "UnsupportedMediaTypeError",
     "problem",
     "problem_document",
     "retryable",
@@ -38,6 +42,9 @@ PROBLEM_JSON = "application/problem+json"
 TYPE_PREFIX = "urn:camberline:problem:"
 RETRY_AFTER_S = 1
 """Advised wait before retrying a retryable failure: long enough for a worker to restart."""
+MAX_LISTED_ERRORS = 20
+"""Field errors an ``invalid_request`` answer lists at most (``error_count`` has them all):
+an answer stays a few kilobytes whatever the request."""
 
 _REFUSED = "Cannot extract the camber line"
 
@@ -69,12 +76,28 @@ class ServiceCode(StrEnum):
                        "more outline points than the service accepts")
     TOO_MANY_ITEMS = ("too_many_items", 422, "Too many batch items",
                       "a batch of more items than the service accepts")
+    TOO_COSTLY = ("too_costly", 422, "Too costly",
+                  "the computation would not finish within the time limit, or not fit in "
+                  "memory; the detail says what to lower")
     INVALID_REQUEST = ("invalid_request", 422, "Invalid request",
                        "the request does not match the schema; errors says where")
     BAD_REQUEST = ("bad_request", 400, "Bad Request",
                    "the body cannot be decoded (not UTF-8, nested too deep, a broken form)")
     BODY_TOO_LARGE = ("body_too_large", 413, "Request body too large",
                       "the body is over the service's size limit")
+    UNSUPPORTED_MEDIA_TYPE = ("unsupported_media_type", 415, "Unsupported Media Type",
+                              "the body is not of the media type the endpoint takes")
+    HEADERS_TOO_LARGE = ("headers_too_large", 431, "Request Header Fields Too Large",
+                         "the request line and headers are over the service's size limit; "
+                         "the connection is closed")
+    HEADER_TIMEOUT = ("header_timeout", 408, "Request Timeout",
+                      "the request line and headers took longer than the service waits; the "
+                      "connection is closed")
+    BODY_TIMEOUT = ("body_timeout", 408, "Request Timeout",
+                    "the body took longer than the service waits; the connection is closed")
+    TOO_MANY_CONNECTIONS = ("too_many_connections", 503, "Too many connections",
+                            "the service holds as many connections open as it takes; the "
+                            "connection is closed", True)
     OVERLOADED = ("overloaded", 503, "Service overloaded",
                   "every worker and queue slot is taken", True)
     TIMEOUT = ("timeout", 504, "Computation timed out",
@@ -105,13 +128,16 @@ class ServiceError(Exception):
 
 
 class InvalidRequestError(ServiceError):
-    """The request does not match the schema; ``errors`` are the field errors."""
+    """The request does not match the schema: ``errors`` are the first field errors (at most
+    :data:`MAX_LISTED_ERRORS`), ``count`` how many there are in all."""
 
     code = ServiceCode.INVALID_REQUEST
 
-    def __init__(self, errors: list[dict[str, Any]]) -> None:
-        super().__init__(f"the request does not match the schema ({len(errors)} error(s))")
-        self.errors = errors
+    def __init__(self, errors: list[dict[str, Any]], count: int | None = None) -> None:
+        count = len(errors) if count is None else count
+        listed = "" if count <= len(errors) else f", the first {len(errors)} listed"
+        super().__init__(f"the request does not match the schema ({count} error(s){listed})")
+        self.errors, self.count = errors, count
 
 
 class TooManyPointsError(ServiceError):
@@ -120,6 +146,18 @@ class TooManyPointsError(ServiceError):
 
 class TooManyItemsError(ServiceError):
     code = ServiceCode.TOO_MANY_ITEMS
+
+
+class TooCostlyError(ServiceError):
+    code = ServiceCode.TOO_COSTLY
+
+
+class UnsupportedMediaTypeError(ServiceError):
+    code = ServiceCode.UNSUPPORTED_MEDIA_TYPE
+
+
+class BodyTimeoutError(ServiceError):
+    code = ServiceCode.BODY_TIMEOUT
 
 
 class BodyTooLargeError(ServiceError):
@@ -177,7 +215,7 @@ def problem(error: Failure) -> dict[str, Any]:
     code = _service_code(error)
     document = problem_document(code, code.status, code.title, str(error))
     if isinstance(error, InvalidRequestError):
-        document["errors"] = error.errors
+        document["errors"], document["error_count"] = error.errors, error.count
     return document
 
 

@@ -9,7 +9,7 @@ import core
 
 from .blades import Blade, PritchardParameters, pritchard_blade
 
-__all__ = ["PRITCHARD_SAMPLE", "SLOW_OPTIONS", "blade_dat", "naca_points"]
+__all__ = ["ADMIT_ALL", "PRITCHARD_SAMPLE", "SLOW_OPTIONS", "blade_dat", "naca_points"]
 
 PRITCHARD_SAMPLE = PritchardParameters(
     radius=5.5, axial_chord=1.102, tangential_chord=0.591, unguided_turning_deg=6.5,
@@ -19,7 +19,12 @@ PRITCHARD_SAMPLE = PritchardParameters(
 
 SLOW_OPTIONS: dict[str, Any] = {"method": "heat", "resolution": 2048}
 """Heat-method distance field on a fine grid: tens of seconds of one C call, for scenarios
-that need a computation still running when they act (kill, time out, disconnect)."""
+that need a computation still running when they act (kill, time out, disconnect). A service
+that admits by cost refuses it at once (too_costly): such a scenario runs one that admits
+all (:data:`ADMIT_ALL`)."""
+ADMIT_ALL: dict[str, str] = {"CAMBER_COST_SCALE": "0"}
+"""The environment of a ``camber-service`` that admits every computation, however costly
+(``cost_scale=0`` in its settings)."""
 
 
 def naca_points(code: str = "4412", n: int = 160) -> list[list[float]]:

@@ -22,7 +22,7 @@ import httpx
 import psutil
 
 from .processes import alive, descendants
-from .sections import SLOW_OPTIONS, naca_points
+from .sections import ADMIT_ALL, SLOW_OPTIONS, naca_points
 from .server import camber_service
 
 __all__ = [
@@ -228,7 +228,7 @@ async def killed_worker() -> Figures:
     ``recovery_s`` runs until both workers are alive again, the killed one replaced; then
     two requests are sent at once, one per worker.
     """
-    with camber_service("--workers", "2") as server:
+    with camber_service("--workers", "2", env=ADMIT_ALL) as server:
         pid, tally = server.process.pid, Tally()
         with HealthProbe(server.url, pid) as probe:
             async with httpx.AsyncClient(base_url=server.url, timeout=60) as client:
@@ -253,7 +253,8 @@ async def killed_worker() -> Figures:
 
 def task_over_time_limit() -> Figures:
     """A slow request on a server with a 1 s time limit; then a quick one."""
-    with camber_service("--workers", "1", env={"CAMBER_TASK_TIMEOUT_S": "1"}) as server:
+    with camber_service("--workers", "1",
+                        env={"CAMBER_TASK_TIMEOUT_S": "1", **ADMIT_ALL}) as server:
         pid, tally = server.process.pid, Tally()
         with HealthProbe(server.url, pid) as probe:
             (before,) = workers(pid)
@@ -344,7 +345,7 @@ def client_vanishing() -> Figures:
     reset and a request on another connection otherwise race to the event loop);
     ``recovery_s`` runs from the reset to that request's answer.
     """
-    with camber_service("--workers", "1", env={"CAMBER_QUEUE": "0"}) as server:
+    with camber_service("--workers", "1", env={"CAMBER_QUEUE": "0", **ADMIT_ALL}) as server:
         pid, tally = server.process.pid, Tally()
         body = httpx.Request("POST", server.url, json=SLOW).content
         with HealthProbe(server.url, pid) as probe, \

@@ -29,6 +29,12 @@ distribution, leading edge radius and trailing edge thickness.
 
 Errors are `application/problem+json` (RFC 9457) with a stable `code`. Codes 503
 ({_RETRYABLE}) carry `Retry-After` and may be retried.
+
+Every request is bounded before it reaches an endpoint: a request line and headers over the
+service's limit are answered 431 `{ServiceCode.HEADERS_TOO_LARGE}`, headers that take too long
+408 `{ServiceCode.HEADER_TIMEOUT}`, a body that takes too long 408
+`{ServiceCode.BODY_TIMEOUT}`, and a connection past the service's limit of open ones 503
+`{ServiceCode.TOO_MANY_CONNECTIONS}`; each of these closes the connection.
 """
 
 
@@ -50,13 +56,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(title="Camber line service", version=version("camberline"),
                   description=DESCRIPTION, lifespan=lifespan)
     app.state.settings = settings
+    app.state.limits = settings.limits()
     app.state.metrics = metrics
     app.include_router(router)
     demo.install_demo(app, settings.max_resolution)
     install_handlers(app)
     install_openapi(app)
     # Added innermost first: metrics see every answer, CORS headers reach the 413s too.
-    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes)
+    app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes,
+                       timeout_s=settings.body_timeout_s)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins,
                            allow_methods=["GET", "POST"], allow_headers=["*"],

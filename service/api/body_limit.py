@@ -1,32 +1,43 @@
-"""Reject request bodies over the size limit before they are read whole (413)."""
+"""A request body's limits, in size and in time, enforced while the app reads it.
+
+A body over the size limit is answered 413 ``body_too_large``, one that takes longer than
+the time limit to arrive 408 ``body_timeout``; a client that leaves before its body is whole
+is answered 499 ``client_closed``, which nobody reads but the metrics count (the app's own
+answer to a body cut short is a 400, as if the request were malformed).
+"""
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 
 from starlette.datastructures import Headers
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from ..problems import BodyTooLargeError
+from ..problems import BodyTimeoutError, BodyTooLargeError, ClientClosedError, ServiceError
 from .errors import error_response
 
 __all__ = ["BodyLimitMiddleware"]
 
 
-class _ExceededError(Exception):
+class _StoppedError(Exception):
     """Raised into the app's body read to stop it."""
 
 
 class BodyLimitMiddleware:
-    """Answer 413 ``body_too_large`` for a body over ``max_bytes``.
+    """Answer 413 for a body over ``max_bytes``, 408 for one not whole ``timeout_s`` after
+    the request's headers, 499 for one its client left.
 
     A declared ``Content-Length`` is checked before the app runs; a chunked body is counted
-    while it streams and the read is aborted as soon as it passes the limit.
+    while it streams and the read is aborted as soon as it passes the limit. The deadline
+    holds from the app's start (the headers' arrival) to the body's last byte, however the
+    bytes trickle in.
     """
 
-    def __init__(self, app: ASGIApp, max_bytes: int) -> None:
+    def __init__(self, app: ASGIApp, max_bytes: int, timeout_s: float) -> None:
         self.app = app
         self.max_bytes = max_bytes
+        self.timeout_s = timeout_s
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -34,40 +45,55 @@ class BodyLimitMiddleware:
             return
         declared = Headers(scope=scope).get("content-length", "")
         if declared.isdigit() and int(declared) > self.max_bytes:
-            await self._reject(scope, receive, send)
+            await self._answer(self._too_large(), scope, receive, send)
             return
 
+        deadline = asyncio.get_running_loop().time() + self.timeout_s
         received = 0
-        exceeded = started = False
+        whole = started = False
+        stopped: ServiceError | None = None
 
-        async def counting_receive() -> Message:
-            nonlocal received, exceeded
-            message = await receive()
-            if message["type"] == "http.request":
-                received += len(message.get("body", b""))
-                if received > self.max_bytes:
-                    exceeded = True
-                    raise _ExceededError
+        async def limited_receive() -> Message:
+            nonlocal received, whole, stopped
+            if whole:  # past the body: the disconnect that a handler may wait for
+                return await receive()
+            try:
+                async with asyncio.timeout_at(deadline):
+                    message = await receive()
+            except TimeoutError:
+                stopped = BodyTimeoutError(
+                    f"the request body did not arrive within {self.timeout_s:g} s")
+                raise _StoppedError from None
+            if message["type"] == "http.disconnect":
+                stopped = ClientClosedError("the client left before its body was whole")
+                raise _StoppedError
+            received += len(message.get("body", b""))
+            if received > self.max_bytes:
+                stopped = self._too_large()
+                raise _StoppedError
+            whole = not message.get("more_body", False)
             return message
 
         async def guarded_send(message: Message) -> None:
             nonlocal started
-            if exceeded:  # the app's own answer to the aborted read (FastAPI: 400) is replaced
+            if stopped is not None:  # the app's own answer to the stopped read is replaced
                 return
             started = started or message["type"] == "http.response.start"
             await send(message)
 
-        # An app that lets the aborted read propagate is answered below all the same.
-        with contextlib.suppress(_ExceededError):
-            await self.app(scope, counting_receive, guarded_send)
-        if exceeded and not started:
-            await self._reject(scope, receive, send)
+        # An app that lets the stopped read propagate is answered below all the same.
+        with contextlib.suppress(_StoppedError):
+            await self.app(scope, limited_receive, guarded_send)
+        if stopped is not None and not started:
+            await self._answer(stopped, scope, receive, send)
 
-    async def _reject(self, scope: Scope, receive: Receive, send: Send) -> None:
+    def _too_large(self) -> BodyTooLargeError:
+        return BodyTooLargeError(f"the request body exceeds the limit of {self.max_bytes} bytes")
+
+    @staticmethod
+    async def _answer(error: ServiceError, scope: Scope, receive: Receive, send: Send) -> None:
         # No "Connection: close": closing with the body still arriving makes the kernel reset
-        # the connection, and a client still sending (most do) loses the 413. The server
-        # discards what is left of the body instead; the app never holds it.
-        response = error_response(
-            BodyTooLargeError(f"the request body exceeds the limit of {self.max_bytes} bytes")
-        )
-        await response(scope, receive, send)
+        # the connection, and a client still sending (most do) loses the answer. The server's
+        # connection drops what is left of the body, up to the body's deadline, then closes
+        # gracefully (service.api.protocol); the app never holds it.
+        await error_response(error)(scope, receive, send)

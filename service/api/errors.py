@@ -20,13 +20,12 @@ from ..problems import (
     PROBLEM_JSON,
     RETRY_AFTER_S,
     Failure,
-    InvalidRequestError,
     ServiceError,
     problem,
     problem_document,
     retryable,
 )
-from .schemas import field_errors
+from .schemas import invalid_request
 
 __all__ = ["error_response", "install_handlers", "problem_response"]
 
@@ -51,7 +50,7 @@ async def _failure(_: Request, error: Exception) -> JSONResponse:
 
 async def _validation_error(_: Request, error: Exception) -> JSONResponse:
     assert isinstance(error, RequestValidationError)
-    return error_response(InvalidRequestError(field_errors(error.errors())))
+    return error_response(invalid_request(error.errors()))
 
 
 async def _http_error(_: Request, error: Exception) -> JSONResponse:

@@ -12,6 +12,7 @@ from starlette.routing import BaseRoute
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from ..compute import Restart
+from ..problems import ServiceCode
 
 __all__ = ["Metrics", "MetricsMiddleware"]
 
@@ -41,6 +42,16 @@ class Metrics:
             "(client went away), rebuilt (died while idle).",
             ["reason"], registry=self.registry,
         )
+        self.refused = Counter(
+            "camber_http_refused",
+            "Connections answered and closed below the app, by code: headers_too_large, "
+            "header_timeout, too_many_connections.",
+            ["code"], registry=self.registry,
+        )
+
+    def connection_refused(self, code: ServiceCode) -> None:
+        """Count one connection refused below the app (the protocol's ``on_refusal`` hook)."""
+        self.refused.labels(code=code).inc()
 
     def worker_restarted(self, reason: Restart) -> None:
         """Count one worker replaced (the pool's ``on_restart`` hook)."""

@@ -10,7 +10,9 @@ import orjson
 from fastapi import APIRouter, File, Form, Request, UploadFile
 from fastapi.responses import Response
 from prometheus_client import CONTENT_TYPE_LATEST
-from pydantic import Json
+from pydantic import BeforeValidator, Json
+from pydantic_core import PydanticCustomError
+from starlette.datastructures import UploadFile as ReceivedFile
 
 import core
 
@@ -18,6 +20,7 @@ from ..compute import ComputePool
 from ..compute.task import Limits, compute_json
 from ..problems import (
     FAILURES,
+    MAX_LISTED_ERRORS,
     ClientClosedError,
     Failure,
     InvalidRequestError,
@@ -53,8 +56,14 @@ def _problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
              "deeper than the JSON parser allows, an integer of over 4300 digits, a broken "
              "multipart form. JSON text that is merely malformed is 422 "
              f"{ServiceCode.INVALID_REQUEST}.",
+        408: f"The body took longer than the service waits ({ServiceCode.BODY_TIMEOUT}).",
         413: f"Request body too large ({ServiceCode.BODY_TOO_LARGE}).",
-        422: "The request or the section cannot be processed; see code.",
+        415: f"The body is not of the endpoint's media type "
+             f"({ServiceCode.UNSUPPORTED_MEDIA_TYPE}).",
+        422: "The request or the section cannot be processed; see code. "
+             f"{ServiceCode.TOO_COSTLY}: the computation would not finish within the time "
+             "limit (or fit in memory), estimated from its grid before it starts; the detail "
+             "names the resolution (or method) that would.",
         503: "Overloaded or worker lost; retry after Retry-After seconds.",
         504: f"The computation ran past the time limit ({ServiceCode.TIMEOUT}).",
     }
@@ -67,8 +76,7 @@ def _pool(request: Request) -> ComputePool:
 
 
 def _limits(request: Request) -> Limits:
-    settings: Settings = request.app.state.settings
-    return Limits(max_points=settings.max_points, max_resolution=settings.max_resolution)
+    return request.app.state.limits
 
 
 async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
@@ -117,7 +125,7 @@ async def _compute(request: Request, body: CamberRequest) -> Response:
     operation_id="extract_camber",
     summary="Mean camber line of one airfoil",
     response_model=CamberResponse,
-    responses=_problems(400, 413, 422, 503, 504),
+    responses=_problems(400, 408, 413, 415, 422, 503, 504),
     tags=["camber"],
 )
 async def extract_camber(body: CamberRequest, request: Request) -> Response:
@@ -125,21 +133,40 @@ async def extract_camber(body: CamberRequest, request: Request) -> Response:
     return await _compute(request, body)
 
 
+_FORM_PARTS = ("file", "options")
+
+
+def _file_part(value: Any) -> Any:
+    # FastAPI's own message for a text field names Python's type for it.
+    if not isinstance(value, ReceivedFile):
+        raise PydanticCustomError("file_type", "Expected a file part (with a filename), not a "
+                                  "text field")
+    return value
+
+
+def _text_part(value: Any) -> Any:
+    if not isinstance(value, str):  # pydantic's own message names Python's types
+        raise PydanticCustomError("json_type", "Expected a text field holding JSON, not a file "
+                                  "part")
+    return value
+
+
 @router.post(
     "/v1/camber/file",
     operation_id="extract_camber_file",
     summary="Mean camber line of an uploaded .dat file",
     response_model=CamberResponse,
-    responses=_problems(400, 413, 422, 503, 504),
+    responses=_problems(400, 408, 413, 415, 422, 503, 504),
     tags=["camber"],
 )
 async def extract_camber_file(
     request: Request,
-    file: Annotated[UploadFile, File(description="A Selig or Lednicer .dat file.")],
+    file: Annotated[UploadFile, BeforeValidator(_file_part),
+                    File(description="A Selig or Lednicer .dat file.")],
     # A default factory rather than "| None = None": a multipart field cannot be null, and
     # the JSON text "null" is no options object, so the contract offers no null either.
     options: Annotated[
-        Json[CamberOptions],
+        Json[CamberOptions], BeforeValidator(_text_part),
         Form(default_factory=CamberOptions,
              description='The options object of /v1/camber as JSON text, e.g. '
                          '{"method": "heat", "stations": [0.25, 0.5]}.'),
@@ -149,6 +176,11 @@ async def extract_camber_file(
 
     ``curl -F file=@naca4412.dat -F 'options={"images": ["ridge"]}' <host>/v1/camber/file``
     """
+    form = await request.form()  # as FastAPI read it: its last part of a name would win
+    if repeated := [name for name in _FORM_PARTS if len(form.getlist(name)) > 1]:
+        raise InvalidRequestError([
+            {"loc": ["body", name], "msg": f"Expected one {name} part, got "
+             f"{len(form.getlist(name))}", "type": "too_long"} for name in repeated])
     # As files come: a byte-order mark names UTF-16 or UTF-32, else UTF-8, else cp1252.
     text = core.decode_text(await file.read())
     return await _compute(request, CamberRequest(dat=text, options=options))
@@ -159,32 +191,40 @@ async def extract_camber_file(
     operation_id="extract_camber_batch",
     summary="Mean camber lines of several airfoils",
     response_model=BatchResponse,
-    responses=_problems(400, 413, 422, 503),
+    responses=_problems(400, 408, 413, 415, 422, 503),
     tags=["camber"],
 )
 async def extract_camber_batch(body: BatchRequest, request: Request) -> Response:
     """One result or one problem per item, in request order.
 
-    The batch is admitted (or refused with 503) as a whole and then runs on as many workers
-    as are free at that moment, so items never fail with ``overloaded``; each item has the
-    time limit of a single request.
+    The batch is admitted (or refused with 503) as a whole and then runs on up to as many
+    workers as are free at that moment, so items never fail with ``overloaded``; each item
+    has the time limit (and the cost admission) of a single request, and yields its worker
+    to single requests waiting for one. The batch's answer lists at most as many field
+    errors as a single one, its first items' first; each item counts its own.
     """
     settings: Settings = request.app.state.settings
     if len(body.items) > settings.batch_limit:
         raise TooManyItemsError(f"a batch holds at most {settings.batch_limit} items")
     pool, limits = _pool(request), _limits(request)
     results: list[bytes] = [b""] * len(body.items)
+    unlisted = MAX_LISTED_ERRORS  # field errors the answer may still list
 
     def failed(error: Failure) -> bytes:
         return orjson.dumps({"result": None, "error": problem(error)})
 
-    async def item(index: int, one: CamberRequest | list[dict[str, Any]]) -> None:
+    for index, one in enumerate(body.items):
+        if isinstance(one, InvalidRequestError):
+            listed = one.errors[:unlisted]
+            unlisted -= len(listed)
+            results[index] = failed(InvalidRequestError(listed, one.count))
+
+    async def item(index: int, one: CamberRequest | InvalidRequestError) -> None:
         if not isinstance(one, CamberRequest):
-            results[index] = failed(InvalidRequestError(one))
-            return
+            return  # answered above
         try:
             # The worker's JSON is spliced in as it is, as for a single request.
-            answer = await pool.call(compute_json, one.to_section(), limits)
+            answer = await pool.call(compute_json, one.to_section(), limits, background=True)
             results[index] = b'{"result":' + answer + b',"error":null}'
         except FAILURES as error:
             results[index] = failed(error)
@@ -206,6 +246,8 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
     return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")
 
 
+# HEAD too, as load balancers probe; the contract describes GET, whose headers they are.
+@router.head("/healthz", include_in_schema=False)
 @router.get("/healthz", operation_id="healthz", summary="Liveness", response_model=Status,
             tags=["operations"])
 async def healthz() -> Status:
@@ -213,6 +255,7 @@ async def healthz() -> Status:
     return Status(status="ok")
 
 
+@router.head("/readyz", include_in_schema=False)
 @router.get("/readyz", operation_id="readyz", summary="Readiness", response_model=Status,
             responses=_problems(503, 504), tags=["operations"])
 async def readyz(request: Request) -> Status:

@@ -2,20 +2,29 @@
 
 Numbers are strict: strings are not coerced, and NaN or infinities (which Python's JSON parser
 accepts as ``NaN``/``Infinity`` literals or as overflowing exponents) are rejected. The choices
-are the core's vocabularies (``core.Method``, ...). The answers are built by
+are the core's vocabularies (``core.Method``, ...). Validation costs milliseconds and yields a
+bounded list of errors whatever the body: the points are checked as one array, lists are
+measured before their items are validated, and unknown fields are refused in one error. The
+answers are built by
 :mod:`service.answer` and :mod:`service.problems`, not by these models, which describe them
 strictly: a key served but not declared here fails the tests.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import itertools
+import sys
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from enum import StrEnum
+from itertools import compress, repeat
+from operator import gt, is_, le
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     PlainValidator,
@@ -23,12 +32,14 @@ from pydantic import (
     ValidationError,
     model_validator,
 )
+from pydantic_core import PydanticCustomError, PydanticKnownError
 
 import core
 
+from ..compute.cost import SAFETY, box_plan, largest_resolution
 from ..compute.task import Blade, Options, Section
-from ..problems import CODES
-from .settings import Settings
+from ..problems import CODES, MAX_LISTED_ERRORS, InvalidRequestError, ServiceCode
+from .settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX, Settings
 
 __all__ = [
     "BatchItemResult",
@@ -47,6 +58,7 @@ __all__ = [
     "Status",
     "ThicknessDistribution",
     "field_errors",
+    "invalid_request",
 ]
 
 
@@ -68,6 +80,9 @@ InputKind = _choice(core.InputKind)
 
 Coordinate = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Point = tuple[Coordinate, Coordinate]
+_FLOAT_MAX = sys.float_info.max
+_MORE_ERRORS = "more_errors"
+_MAX_IMAGE_KINDS = 16
 ChordFraction = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0, le=1.0)]
 Length = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0.0)]
 XY = tuple[float, float]
@@ -102,16 +117,138 @@ def _repeats_allowed(schema: dict[str, Any]) -> None:
 
 def field_errors(errors: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Pydantic error dicts as :class:`FieldError` documents without the client's data: no
-    ``input``, no ``ctx``, and an unknown field reported at the object that holds it, without
-    its name."""
-    return [{"loc": _known_path(e), "msg": e["msg"], "type": e["type"]} for e in errors]
+    ``input``, no ``ctx`` (every ``loc`` is made of the schema's own names and of indices)."""
+    return [{"loc": list(e["loc"]), "msg": e["msg"], "type": e["type"]} for e in errors]
 
 
-def _known_path(error: Mapping[str, Any]) -> list[str | int]:
-    # Every other loc is made of the schema's own names and of indices; an unknown key is
-    # whatever the client wrote (markup, secrets, megabytes).
-    loc = list(error["loc"])
-    return loc[:-1] if error["type"] == "extra_forbidden" else loc
+def invalid_request(errors: Sequence[Mapping[str, Any]]) -> InvalidRequestError:
+    """The refusal of a request with these pydantic ``errors``: the first
+    :data:`~service.problems.MAX_LISTED_ERRORS` listed, and the count of them all (an array
+    of points lists its first errors and counts the others in one more).
+
+    Examples
+    --------
+    >>> refusal = invalid_request([{"loc": ("body", "dat"), "msg": "x", "type": "string_type"}])
+    >>> refusal.count, refusal.errors[0]["loc"]
+    (1, ['body', 'dat'])
+    """
+    listed = [error for error in errors if error["type"] != _MORE_ERRORS]
+    unlisted = sum(error["ctx"]["count"] for error in errors if error["type"] == _MORE_ERRORS)
+    return InvalidRequestError(field_errors(listed[:MAX_LISTED_ERRORS]), len(listed) + unlisted)
+
+
+def _points(value: Any) -> np.ndarray:
+    """``points`` as a read-only ``(n, 2)`` float array, checked as one array.
+
+    Pydantic validates a list of pairs item by item and lists every error: 0.2 s of the
+    event loop and 600,000 errors (2 s more to list, 45 MB to send) for a 0.9 MB body of
+    empty points. Here the errors are counted by loops that run in C (``map``,
+    ``compress``), finiteness is numpy's, and only the first
+    :data:`~service.problems.MAX_LISTED_ERRORS` errors are looked for one point at a time:
+    tens of milliseconds for the largest array. The errors are pydantic's own (types and
+    messages), the listed ones followed by one that counts the rest.
+    """
+    if type(value) is not list:
+        raise PydanticKnownError("list_type")
+    if len(value) > POINTS_LIMIT_MAX:
+        raise PydanticKnownError("too_long", {"field_type": "List", "max_length": POINTS_LIMIT_MAX,
+                                              "actual_length": len(value)})
+    if count := _count_point_errors(value):
+        errors = list(itertools.islice(itertools.chain.from_iterable(
+            map(_point_errors, itertools.count(), value)), MAX_LISTED_ERRORS))
+    else:
+        points = np.array(value, dtype=float).reshape(-1, 2)
+        non_finite = np.argwhere(~np.isfinite(points))
+        if not len(non_finite):
+            points.flags.writeable = False
+            return points
+        errors = [((int(i), int(j)), "finite_number")
+                  for i, j in non_finite[:MAX_LISTED_ERRORS]]
+        count = len(non_finite)
+    line_errors = [_point_error(loc, kind, value) for loc, kind in errors]
+    if count > len(errors):
+        line_errors.append({"type": PydanticCustomError(
+            _MORE_ERRORS, "{count} more errors in this array, not listed",
+            {"count": count - len(errors)}), "loc": (), "input": None})
+    raise ValidationError.from_exception_data("points", line_errors)
+
+
+def _count_point_errors(points: list[Any]) -> int:
+    """How many errors pydantic would report: points that are no lists or have more than
+    two items, coordinates missing, coordinates that are no numbers (or past the float
+    range). Each step is one pass of a C loop over the list."""
+    lists = list(compress(points, map(is_, map(type, points), repeat(list))))
+    lengths = list(map(len, lists))
+    short = list(map(le, lengths, repeat(2)))
+    pairs = list(compress(lists, short))
+    numbers = list(itertools.chain.from_iterable(pairs))
+    kinds = list(map(type, numbers))
+    ints = kinds.count(int)
+    huge = sum(map(gt, map(abs, compress(numbers, map(is_, kinds, repeat(int)))),
+                   repeat(_FLOAT_MAX))) if ints else 0
+    return ((len(points) - len(lists)) + (len(lists) - len(pairs))
+            + (2 * len(pairs) - sum(compress(lengths, short)))
+            + (len(numbers) - kinds.count(float) - ints) + huge)
+
+
+def _point_errors(index: int, point: Any) -> Iterator[tuple[tuple[int, ...], str]]:
+    """``(loc, error type)`` of each error of one point, as :func:`_count_point_errors`
+    counts them."""
+    if type(point) is not list:
+        yield (index,), "tuple_type"
+        return
+    if len(point) > 2:
+        yield (index,), "too_long"
+        return
+    for axis in range(2):
+        if axis >= len(point):
+            yield (index, axis), "missing"
+            continue
+        kind = type(point[axis])
+        if not (kind is float or (kind is int and -_FLOAT_MAX <= point[axis] <= _FLOAT_MAX)):
+            yield (index, axis), "float_type"
+
+
+def _point_error(loc: tuple[int, ...], kind: str, points: list[Any]) -> dict[str, Any]:
+    error: dict[str, Any] = {"type": kind, "loc": loc, "input": None}
+    if kind == "too_long":
+        error["ctx"] = {"field_type": "Tuple", "max_length": 2,
+                        "actual_length": len(points[loc[0]])}
+    return error
+
+
+Points = Annotated[np.ndarray, PlainValidator(
+    _points, json_schema_input_type=Annotated[list[Point], Field(max_length=POINTS_LIMIT_MAX)])]
+
+
+def _at_most(limit: int) -> Callable[[Any], Any]:
+    """A check of a list's length before its items are validated (pydantic measures a set
+    only once it has validated every item)."""
+
+    def check(value: Any) -> Any:
+        if isinstance(value, list) and len(value) > limit:
+            raise PydanticKnownError("too_long", {"field_type": "List", "max_length": limit,
+                                                  "actual_length": len(value)})
+        return value
+
+    return check
+
+
+class _Request(BaseModel):
+    """A part of a request: an unknown field is refused, in one error for them all at the
+    object that holds them (pydantic's own check lists each, under its name: whatever the
+    client wrote, 200,000 of them in the body limit)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_fields_only(cls, data: Any) -> Any:
+        if isinstance(data, dict) and (unknown := len(data.keys() - cls.model_fields.keys())):
+            raise PydanticCustomError(
+                "extra_forbidden", "Extra inputs are not permitted ({count} unknown field(s))",
+                {"count": unknown})
+        return data
 
 
 class Problem(_Answer):
@@ -129,15 +266,18 @@ class Problem(_Answer):
         examples=["self_intersecting"],
     )
     errors: list[FieldError] | None = Field(
-        None, description="Schema violations, for code invalid_request only."
+        None, description=f"Schema violations, for code invalid_request only: the first "
+        f"{MAX_LISTED_ERRORS}."
+    )
+    error_count: int | None = Field(
+        None, description="How many schema violations there are in all, for code "
+        "invalid_request only."
     )
 
 
-class BladeOptions(BaseModel):
+class BladeOptions(_Request):
     """Read the section as a turbomachinery blade: the direction its angles are measured
     from and, for a cascade, the spacing of its blades."""
-
-    model_config = ConfigDict(extra="forbid")
 
     axial: Point = Field(
         (1.0, 0.0),
@@ -159,10 +299,30 @@ class BladeOptions(BaseModel):
         return Blade(axial=self.axial, pitch=self.pitch)
 
 
-class CamberOptions(BaseModel):
-    """How to extract the camber line."""
+def _admission() -> str:
+    """What the cost admission of the default settings lets through, in the contract's words:
+    the largest resolutions admitted, by the very function that admits them."""
+    limits = Settings().limits()
+    assert limits.budget is not None
 
-    model_config = ConfigDict(extra="forbid")
+    def largest(thickness: float) -> str:
+        plan = box_plan(thickness, core.RESOLUTION_RANGE.hi, points=200)
+        return " and ".join(
+            f"{largest_resolution(plan, method, limits.budget, limits.cost)} ({method})"
+            for method in core.Method)
+
+    return (f"A computation the service estimates would take over 1/{SAFETY:g} of its time "
+            f"limit, or a grid of over {limits.budget.cells:,} cells, is refused at once with "
+            f"{ServiceCode.TOO_COSTLY}, naming the largest resolution that would do: with the "
+            f"default settings about {largest(0.12)} for a section 12 % thick, {largest(0.24)} "
+            "for one 24 % thick.")
+
+
+_ADMISSION = _admission()
+
+
+class CamberOptions(_Request):
+    """How to extract the camber line."""
 
     method: Method = Field(
         core.Method.FMM,
@@ -173,7 +333,7 @@ class CamberOptions(BaseModel):
         description="Grid cells along the section's oriented box, from "
         f"{core.RESOLUTION_RANGE.lo} to the service's limit "
         f"({Settings.model_fields['max_resolution'].default} by default); null chooses from "
-        f"the section's thickness (at least {core.AUTO_RESOLUTION.lo}).",
+        f"the section's thickness (at least {core.AUTO_RESOLUTION.lo}). {_ADMISSION}",
         examples=[None, 512],
     )
     plain: StrictBool = Field(
@@ -194,8 +354,9 @@ class CamberOptions(BaseModel):
         "arc-length spline through them, broken at real corners), whose medial axis the camber "
         "line follows along its whole length; polygon, as the straight segments between them.",
     )
-    images: set[ImageKind] = Field(
+    images: Annotated[set[ImageKind], BeforeValidator(_at_most(_MAX_IMAGE_KINDS))] = Field(
         default_factory=set,
+        max_length=_MAX_IMAGE_KINDS,
         description="Diagnostic PNG images to return as data URLs: the distance field, its "
         "gradient magnitude, the ridge with the camber line. A repeated kind counts once.",
         examples=[["ridge"]],
@@ -225,11 +386,10 @@ class CamberOptions(BaseModel):
         return Options(**{**dict(self), "blade": blade})
 
 
-class CamberRequest(BaseModel):
+class CamberRequest(_Request):
     """One airfoil section: exactly one of ``points`` and ``dat``, and options."""
 
     model_config = ConfigDict(
-        extra="forbid",
         json_schema_extra={
             # The "exactly one" rule of _one_source, in the contract: a null counts as absent.
             "oneOf": [{"required": ["points"], "properties": {"points": {"type": "array"}}},
@@ -241,10 +401,11 @@ class CamberRequest(BaseModel):
         },
     )
 
-    points: list[Point] | None = Field(
+    points: Points | None = Field(
         None,
         description="Outline coordinates [[x, y], ...] in any units: an ordered outline (either "
-        "direction, any start, closed or open trailing edge) or an unordered point cloud.",
+        "direction, any start, closed or open trailing edge) or an unordered point cloud; at "
+        f"most the service's limit ({Settings.model_fields['max_points'].default} by default).",
     )
     dat: str | None = Field(None, description="Text of a Selig or Lednicer .dat file.")
     options: CamberOptions = Field(default_factory=CamberOptions)
@@ -429,27 +590,26 @@ class CamberResponse(_Answer):
     )
 
 
-def _item_or_errors(value: Any) -> CamberRequest | list[dict[str, Any]]:
+def _item_or_errors(value: Any) -> CamberRequest | InvalidRequestError:
     # Each batch item is validated on its own so that one malformed item is reported in its
     # place instead of rejecting the whole batch.
     try:
         return CamberRequest.model_validate(value)
     except ValidationError as error:
-        return field_errors(error.errors())
+        return invalid_request(error.errors())
 
 
-class BatchRequest(BaseModel):
+class BatchRequest(_Request):
     """Several sections, computed independently."""
-
-    model_config = ConfigDict(extra="forbid")
 
     items: list[
         Annotated[
-            CamberRequest | list[dict[str, Any]],
+            CamberRequest | InvalidRequestError,
             PlainValidator(_item_or_errors, json_schema_input_type=CamberRequest),
         ]
-    ] = Field(min_length=1, description="Requests, at most the service's batch limit (100 by "
-              "default).")
+    ] = Field(min_length=1, max_length=BATCH_LIMIT_MAX,
+              description="Requests, at most the service's batch limit "
+              f"({Settings.model_fields['batch_limit'].default} by default).")
 
 
 class BatchItemResult(_Answer):

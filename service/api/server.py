@@ -10,6 +10,7 @@ import uvicorn
 from pydantic import ValidationError
 
 from .app import create_app
+from .protocol import ConnectionLimits, guarded_protocol
 from .settings import Settings
 
 __all__ = ["main"]
@@ -33,8 +34,15 @@ def main(argv: Sequence[str] | None = None) -> None:
     # full collection that scans them pauses the event loop for 50-100 ms under load, every
     # /healthz included. Frozen, they are left out of every collection from now on.
     gc.freeze()
-    # One server process: the parallelism is the compute pool, sized by --workers.
-    uvicorn.run(app, host=settings.host, port=settings.port, access_log=settings.access_log)
+    limits = ConnectionLimits(head_bytes=settings.max_header_bytes,
+                              header_timeout_s=settings.header_timeout_s,
+                              body_timeout_s=settings.body_timeout_s,
+                              max_connections=settings.max_connections)
+    # One server process: the parallelism is the compute pool, sized by --workers. Its
+    # HTTP/1.1 is uvicorn's httptools protocol with the limits uvicorn lacks (.protocol).
+    uvicorn.run(app, host=settings.host, port=settings.port, access_log=settings.access_log,
+                http=guarded_protocol(limits, app.state.metrics.connection_refused),
+                ws="none", timeout_keep_alive=settings.keep_alive_timeout_s)
 
 
 if __name__ == "__main__":

@@ -6,9 +6,10 @@ a protocol of the event loop, so the moment an answer is read (in the loop's I/O
 before any other callback runs) the next task in line is written to the worker just freed:
 a worker never idles while a task waits and the loop is busy elsewhere. A task over its time
 limit, a cancelled one (its caller left) and a worker that died (crash, OOM kill) each cost
-only that worker, which is killed if need be and replaced at once. The queue of tasks
-waiting for a free worker is the pool's own: its depth is exact and its order first come,
-first served.
+only that worker, which is killed if need be and replaced at once. The queues of tasks
+waiting for a free worker are the pool's own: their depth is exact and their order first
+come, first served, a background task (an item of a batch) going out only when no other
+waits.
 
 The pool knows nothing of its callers: they hand it the worker's initializer and the
 modules to preload, and map its :class:`PoolError` subclasses to answers of their own.
@@ -95,7 +96,8 @@ class ComputePool:
 
     Admission never waits: with every slot taken the caller gets :class:`OverloadedError` at
     once, so latency stays bounded and callers back off instead of piling up. Admitted tasks
-    wait for a free worker in arrival order.
+    wait for a free worker in arrival order, background tasks behind all others: a caller
+    running many of them (a batch) holds no worker longer than one task while others wait.
 
     Parameters
     ----------
@@ -132,6 +134,7 @@ class ComputePool:
         self._workers: list[_Worker | None] = [None] * size
         self._free: deque[_Worker] = deque()
         self._queue: deque[_Task] = deque()
+        self._background: deque[_Task] = deque()
         self._replacing: set[asyncio.Task[None]] = set()
         self._closed = False
         self._events = _Events(self)
@@ -151,7 +154,7 @@ class ComputePool:
     @property
     def queue_depth(self) -> int:
         """Admitted tasks waiting for a free worker."""
-        return len(self._queue)
+        return len(self._queue) + len(self._background)
 
     async def start(self) -> None:
         """Start every worker and wait until each has answered once."""
@@ -224,12 +227,14 @@ class ComputePool:
         async with self.reserve():
             return await self.call(function, *args)
 
-    async def call(self, function: Callable[..., T], *args: Any) -> T:
+    async def call(self, function: Callable[..., T], *args: Any, background: bool = False
+                   ) -> T:
         """``function(*args)`` in a worker; the caller holds a slot (see :meth:`reserve`).
 
         ``function`` and ``args`` are pickled: a module-level function, and its module
-        importable in the workers. Cancelling the caller cancels the task: a queued one is
-        dropped, a running one's worker is killed and replaced.
+        importable in the workers. A ``background`` task goes to a worker only when no other
+        task waits. Cancelling the caller cancels the task: a queued one is dropped, a
+        running one's worker is killed and replaced.
 
         Raises
         ------
@@ -244,14 +249,15 @@ class ComputePool:
             raise WorkerLostError("the service is shutting down; retry")
         # Pickled now, so that a worker coming free is handed this task by a plain write.
         task = _Task(channel.frame((function, args)))
-        self._queue.append(task)
+        queue = self._background if background else self._queue
+        queue.append(task)
         self._dispatch()
         try:
             payload = await task.answer
         except asyncio.CancelledError:
             if task.worker is None:
                 with suppress(ValueError):
-                    self._queue.remove(task)
+                    queue.remove(task)
             elif task.worker.task is task:
                 self._retire(task.worker, Restart.CANCELLED)
             raise
@@ -261,19 +267,20 @@ class ComputePool:
         raise value
 
     def _dispatch(self) -> None:
-        """Hand queued tasks to free workers, in order."""
-        while self._free and self._queue:
-            one, task = self._free.popleft(), self._queue[0]
+        """Hand queued tasks to free workers, in order, the background ones last."""
+        while self._free and (queue := self._queue or self._background):
+            one, task = self._free.popleft(), queue[0]
             try:
                 one.run(task, self.timeout)
             except Exception:  # its connection just went (uvloop raises on a closed handle)
                 self._retire(one, Restart.REBUILT)
                 continue  # the task stays first in line
-            self._queue.popleft()
+            queue.popleft()
 
     def _fail_queued(self, error: Exception) -> None:
-        while self._queue:
-            self._queue.popleft().fail(error)
+        for queue in (self._queue, self._background):
+            while queue:
+                queue.popleft().fail(error)
 
     def _answered(self, one: _Worker, task: _Task, payload: bytes) -> None:
         if not task.answer.done():

@@ -21,7 +21,8 @@ import core
 from core import Convention, ImageKind, Method, OptionError, Outline
 
 from ..answer import Extraction, camber_answer
-from ..problems import TooManyPointsError
+from ..problems import TooCostlyError, TooManyPointsError
+from .cost import REFERENCE, Budget, CostModel, refusal
 
 __all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "compute", "compute_json",
            "extract"]
@@ -80,6 +81,10 @@ class Limits:
 
     max_points: int
     max_resolution: int
+    budget: Budget | None = None
+    """What one computation may cost (see :mod:`.cost`); None admits any."""
+    cost: CostModel = REFERENCE
+    """The cost model of the machine."""
 
 
 NO_LIMITS = Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
@@ -96,6 +101,8 @@ def extract(section: Section, limits: Limits) -> Extraction:
         blade option the core refuses).
     TooManyPointsError
         More distinct points than the limit.
+    TooCostlyError
+        The computation would not fit the budget; raised before any field is computed.
 
     Examples
     --------
@@ -108,19 +115,25 @@ def extract(section: Section, limits: Limits) -> Extraction:
     if options.resolution is not None and options.resolution > limits.max_resolution:
         raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
     timings: dict[str, float] = {}
-    started = time.perf_counter()
+    began = time.perf_counter()
     if section.dat is not None:
         points = core.read_dat(section.dat)
-        timings["parse"] = _ms_since(started)
+        timings["parse"] = _ms_since(began)
     else:
         points = np.asarray(section.points, dtype=float).reshape(-1, 2)
     if len(points) > limits.max_points:
         raise TooManyPointsError(
             f"{len(points)} points; this service accepts at most {limits.max_points}")
 
+    def admit(plan: core.GridPlan) -> None:
+        if limits.budget is not None and (reason := refusal(
+                plan, options.method, limits.budget, limits.cost,
+                spent_s=time.perf_counter() - began)) is not None:
+            raise TooCostlyError(reason)
+
     result = core.extract_camber(points, method=options.method, resolution=options.resolution,
                                  plain=options.plain, convention=options.convention,
-                                 outline=options.outline)
+                                 outline=options.outline, admit=admit)
     stations = (None if options.stations is None
                 else core.sample_stations(result, options.stations))
     blade = None

@@ -14,13 +14,16 @@ from service.api.schemas import Problem
 from service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
 from service.problems import (
     CODES,
+    BodyTimeoutError,
     BodyTooLargeError,
     ClientClosedError,
     InvalidRequestError,
     ServiceCode,
     ServiceError,
+    TooCostlyError,
     TooManyItemsError,
     TooManyPointsError,
+    UnsupportedMediaTypeError,
     problem,
 )
 
@@ -31,9 +34,12 @@ FAILURES = [
     CamberError("unresolved", "no ridge"), ServiceError("a bug"),
     InvalidRequestError([{"loc": ["body", "points"], "msg": "Field required",
                           "type": "missing"}]),
+    InvalidRequestError([{"loc": ["body", "points", 0], "msg": "Field required",
+                          "type": "missing"}], count=300),
     TooManyPointsError("too many"), TooManyItemsError("too many"), BodyTooLargeError("big"),
-    ClientClosedError("gone"), OverloadedError("busy"), TaskTimeoutError("slow"),
-    WorkerLostError("died"),
+    TooCostlyError("too slow"), UnsupportedMediaTypeError("text/plain"),
+    BodyTimeoutError("too slow"), ClientClosedError("gone"), OverloadedError("busy"),
+    TaskTimeoutError("slow"), WorkerLostError("died"),
 ]
 
 
@@ -73,9 +79,12 @@ def test_every_document_follows_the_contract(error: Exception) -> None:
 
 
 def test_field_errors_are_listed() -> None:
-    (error,) = [e for e in FAILURES if isinstance(e, InvalidRequestError)]
-    assert problem(error)["errors"] == error.errors
-    assert problem(error)["detail"] == "the request does not match the schema (1 error(s))"
+    every, first = [e for e in FAILURES if isinstance(e, InvalidRequestError)]
+    assert problem(every)["errors"] == every.errors and problem(every)["error_count"] == 1
+    assert problem(every)["detail"] == "the request does not match the schema (1 error(s))"
+    assert (problem(first)["errors"], problem(first)["error_count"]) == (first.errors, 300)
+    assert problem(first)["detail"] == (
+        "the request does not match the schema (300 error(s), the first 1 listed)")
 
 
 def test_core_errors_keep_their_code_across_processes() -> None:

@@ -18,7 +18,7 @@ import uvicorn
 
 from service.api.server import main
 from support.processes import alive, descendants
-from support.sections import SLOW_OPTIONS, naca_points
+from support.sections import ADMIT_ALL, SLOW_OPTIONS, naca_points
 from support.server import COMMAND, Server, camber_service
 from support.truth import SAMPLE
 
@@ -27,8 +27,9 @@ from ..helpers import problem
 
 @pytest.fixture(scope="module")
 def server() -> Iterator[Server]:
-    """One worker and no queue, so that a held slot shows as 503 at once."""
-    with camber_service("--workers", "1", env={"CAMBER_QUEUE": "0",
+    """One worker and no queue, so that a held slot shows as 503 at once; every computation
+    admitted, so that a slow one runs."""
+    with camber_service("--workers", "1", env={"CAMBER_QUEUE": "0", **ADMIT_ALL,
                                                "CAMBER_MAX_BODY_BYTES": "100000"}) as running:
         yield running
 

@@ -40,9 +40,9 @@ def test_operation_ids(spec: dict) -> None:
 
 def test_errors_are_declared_as_problems(spec: dict) -> None:
     problem_ref = {"$ref": "#/components/schemas/Problem"}
-    for path, statuses in {"/v1/camber": {"400", "413", "422", "503", "504"},
-                           "/v1/camber/file": {"400", "413", "422", "503", "504"},
-                           "/v1/camber/batch": {"400", "413", "422", "503"},
+    for path, statuses in {"/v1/camber": {"400", "408", "413", "415", "422", "503", "504"},
+                           "/v1/camber/file": {"400", "408", "413", "415", "422", "503", "504"},
+                           "/v1/camber/batch": {"400", "408", "413", "415", "422", "503"},
                            "/readyz": {"503", "504"}}.items():
         responses = next(iter(spec["paths"][path].values()))["responses"]
         assert {s for s in responses if s >= "400"} == statuses

@@ -93,7 +93,7 @@ async def test_file_upload_with_bad_options(client: httpx.AsyncClient) -> None:
 
 
 async def test_file_upload_needs_a_file(client: httpx.AsyncClient) -> None:
-    response = await client.post("/v1/camber/file", data={"options": "{}"})
+    response = await client.post("/v1/camber/file", files={"options": (None, "{}")})
     assert problem(response, 422, "invalid_request")["errors"][0]["loc"] == ["body", "file"]
 
 
@@ -140,7 +140,7 @@ async def test_batch_limit() -> None:
 
 
 async def test_batch_of_one_slow_item_times_out_alone() -> None:
-    async with serve(workers=2, task_timeout_s=0.5) as (_, client):
+    async with serve(workers=2, task_timeout_s=0.5, cost_scale=0) as (_, client):
         response = await client.post("/v1/camber/batch", json={"items": [
             {"points": NACA4412, "options": SLOW_OPTIONS}, {"points": NACA4412}]})
     first, second = response.json()["items"]
@@ -203,11 +203,16 @@ async def test_a_million_points() -> None:
     async with serve(max_body_bytes=64 * 2**20, max_points=20_000) as (_, client):
         response = await client.post("/v1/camber", content=content,
                                      headers={"content-type": "application/json"})
-        problem(response, 422, "too_many_points")
+        # Past the contract's bound: refused before a point is looked at.
+        assert problem(response, 422, "invalid_request")["errors"] == [
+            {"loc": ["body", "points"], "type": "too_long",
+             "msg": "List should have at most 100000 items after validation, not 1000000"}]
+        response = await client.post("/v1/camber", json={"points": points[:30_000]})
+        problem(response, 422, "too_many_points")  # past the service's own limit
 
 
 async def test_time_limit_is_504_and_the_pool_recovers() -> None:
-    async with serve(workers=1, task_timeout_s=0.5) as (_, client):
+    async with serve(workers=1, task_timeout_s=0.5, cost_scale=0) as (_, client):
         started = time.perf_counter()
         response = await client.post("/v1/camber", json={"points": NACA4412,
                                                          "options": SLOW_OPTIONS})
@@ -218,7 +223,7 @@ async def test_time_limit_is_504_and_the_pool_recovers() -> None:
 
 
 async def test_overload_is_503_with_retry_after() -> None:
-    async with serve(workers=1, queue=0, task_timeout_s=1.5) as (_, client):
+    async with serve(workers=1, queue=0, task_timeout_s=1.5, cost_scale=0) as (_, client):
         slow = asyncio.ensure_future(
             client.post("/v1/camber", json={"points": NACA4412, "options": SLOW_OPTIONS}))
         await asyncio.sleep(0.3)
@@ -233,7 +238,7 @@ async def test_overload_is_503_with_retry_after() -> None:
 
 
 async def test_killed_worker_fails_only_its_request() -> None:
-    async with serve(workers=2) as (app, client):
+    async with serve(workers=2, cost_scale=0) as (app, client):
         pids = await worker_pids(app.state.pool)
         slow = asyncio.ensure_future(
             client.post("/v1/camber", json={"points": NACA4412, "options": SLOW_OPTIONS}))
@@ -253,7 +258,7 @@ async def test_killed_worker_fails_only_its_request() -> None:
 
 
 async def test_client_going_away_frees_the_slot() -> None:
-    async with serve(workers=1, queue=0) as (_, client):
+    async with serve(workers=1, queue=0, cost_scale=0) as (_, client):
         slow = asyncio.ensure_future(
             client.post("/v1/camber", json={"points": NACA4412, "options": SLOW_OPTIONS}))
         await asyncio.sleep(0.5)

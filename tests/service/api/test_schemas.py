@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import time
 from typing import Any
 
 import pytest
-from pydantic import ValidationError
+from pydantic import TypeAdapter, ValidationError
 
 import core
 from service.api.schemas import (
@@ -17,11 +18,14 @@ from service.api.schemas import (
     CamberRequest,
     CamberResponse,
     FieldError,
+    Point,
     Status,
     field_errors,
+    invalid_request,
 )
+from service.api.settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX
 from service.compute.task import NO_LIMITS, Options, Section, compute
-from service.problems import problem
+from service.problems import MAX_LISTED_ERRORS, InvalidRequestError, problem
 from support.sections import naca_points
 from support.truth import DATA
 
@@ -38,7 +42,8 @@ def test_defaults() -> None:
     request = CamberRequest.model_validate({"points": POINTS})
     assert request.options == CamberOptions(method="fmm", resolution=None, plain=False,
                                             convention="medial", images=set(), stations=None)
-    assert request.points is not None and request.points[0] == tuple(POINTS[0])
+    assert request.points is not None and request.points[0].tolist() == POINTS[0]
+    assert request.points.shape == (len(POINTS), 2) and not request.points.flags.writeable
 
 
 def test_options_are_the_compute_tasks() -> None:
@@ -91,6 +96,64 @@ def test_json_nan_and_overflow_literals_are_rejected() -> None:
 
 def test_points_are_pairs() -> None:
     assert errors_of({"points": [[0.0, 1.0, 2.0]]})[0] == ("too_long", ("points", 0))
+    assert errors_of({"points": [[0.5], "x"]}) == [
+        ("missing", ("points", 0, 1)), ("tuple_type", ("points", 1))]
+    assert errors_of({"points": {"0": [1, 2]}}) == [("list_type", ("points",))]
+    assert CamberRequest.model_validate({"points": []}).points.shape == (0, 2)
+
+
+def test_integer_coordinates_are_numbers_within_the_float_range() -> None:
+    request = CamberRequest.model_validate({"points": [[0, 1], [2, 3]]})
+    assert request.points.dtype == float and request.points.tolist() == [[0, 1], [2, 3]]
+    assert errors_of({"points": [[0, 10**400]]}) == [("float_type", ("points", 0, 1))]
+
+
+def hostile(points: list, count: int) -> None:
+    """``points`` are refused within a few tens of milliseconds, listing the first errors
+    and counting all ``count`` of them."""
+    started = time.perf_counter()
+    with pytest.raises(ValidationError) as caught:
+        CamberRequest.model_validate({"points": points})
+    elapsed_s = time.perf_counter() - started
+    refusal = invalid_request(caught.value.errors())
+    assert (len(refusal.errors), refusal.count) == (MAX_LISTED_ERRORS, count)
+    assert len(json.dumps(problem(refusal))) < 3000
+    assert elapsed_s < 0.5  # pydantic's own took 0.2 s and 2 s to list its errors
+
+
+def test_an_array_of_the_largest_size_is_checked_at_once() -> None:
+    hostile([[]] * POINTS_LIMIT_MAX, 2 * POINTS_LIMIT_MAX)
+    hostile([["a", "b"]] * POINTS_LIMIT_MAX, 2 * POINTS_LIMIT_MAX)
+    hostile([[float("nan"), 0.5]] * POINTS_LIMIT_MAX, POINTS_LIMIT_MAX)
+    assert errors_of({"points": [[0.5, 0.5]] * (POINTS_LIMIT_MAX + 1)}) == [
+        ("too_long", ("points",))]
+
+
+def test_the_errors_are_pydantics_own() -> None:
+    # As pydantic itself reports a list of pairs of strict numbers: types, places, messages.
+    points = [[0.5, 0.5], [], ["a", 0.5], [0.5, True], [1, 2, 3], None, [0.5], [10**400, 1]]
+    with pytest.raises(ValidationError) as reference:
+        TypeAdapter(list[Point]).validate_python(points)  # what the service used to do
+    expected = [(e["type"], ("points", *e["loc"]), e["msg"]) for e in reference.value.errors()]
+    with pytest.raises(ValidationError) as ours:
+        CamberRequest.model_validate({"points": points})
+    assert [(e["type"], e["loc"], e["msg"]) for e in ours.value.errors()] == expected
+
+
+def test_lists_are_measured_before_their_items_are_validated() -> None:
+    for options, loc in (({"images": ["x"] * 100_000}, ("options", "images")),
+                         ({"stations": ["x"] * 100_000}, ("options", "stations"))):
+        started = time.perf_counter()
+        assert errors_of({"points": POINTS, "options": options}) == [("too_long", loc)]
+        assert time.perf_counter() - started < 0.1
+    with pytest.raises(ValidationError) as caught:
+        BatchRequest.model_validate({"items": [{}] * (BATCH_LIMIT_MAX + 1)})
+    assert [(e["type"], e["loc"]) for e in caught.value.errors()] == [("too_long", ("items",))]
+
+
+def test_unknown_fields_are_one_error() -> None:
+    payload = {"points": POINTS, **{f"k{i}": 0 for i in range(100_000)}}
+    assert errors_of(payload) == [("extra_forbidden", ())]
 
 
 @pytest.mark.parametrize(
@@ -103,7 +166,7 @@ def test_points_are_pairs() -> None:
      ({"images": ["contour"]}, "literal_error", ("options", "images", 0)),
      ({"stations": [0.5, 1.5]}, "less_than_equal", ("options", "stations", 1)),
      ({"stations": [-0.1]}, "greater_than_equal", ("options", "stations", 0)),
-     ({"colour": "red"}, "extra_forbidden", ("options", "colour"))],
+     ({"colour": "red"}, "extra_forbidden", ("options",))],
 )
 def test_options_are_strict(options: dict, kind: str, loc: tuple) -> None:
     assert errors_of({"points": POINTS, "options": options}) == [(kind, loc)]
@@ -137,7 +200,8 @@ def test_batch_items_are_validated_one_by_one() -> None:
     )
     first, second, third = batch.items
     assert isinstance(first, CamberRequest) and isinstance(third, CamberRequest)
-    assert [(e["type"], e["loc"]) for e in second] == [("finite_number", ["points", 0, 0])]
+    assert isinstance(second, InvalidRequestError)
+    assert [(e["type"], e["loc"]) for e in second.errors] == [("finite_number", ["points", 0, 0])]
 
 
 def test_batch_needs_items() -> None:
