@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import errno
+import os
 import socket
+import struct
 import threading
 import time
 from collections import Counter
@@ -22,33 +23,60 @@ import orjson
 import psutil
 
 __all__ = [
+    "ATTACKER_NICENESS",
     "EMPTY_POINTS",
     "STRING_POINTS",
+    "Held",
     "Reply",
     "RssPeak",
     "bad_batch",
     "exchange",
     "flood",
     "head_request",
-    "open_connections",
+    "hold",
+    "points_body",
     "post",
     "server_connections",
     "slow_bodies",
-    "still_open",
+    "slow_heads",
     "tally",
-    "wait_closed",
 ]
 
-EMPTY_POINTS = b'{"points": [' + b",".join([b"[]"] * 300_000) + b"]}"
-"""0.9 MB: 300,000 empty points, two missing coordinates each."""
-STRING_POINTS = b'{"points": [' + b",".join([b'["a", "b"]'] * 190_000) + b"]}"
-"""1.9 MB: 190,000 points of two strings."""
 _CHUNK = 1 << 16
+ATTACKER_NICENESS = 10
+"""Below the server and the probe: on the machine under test, the attacker's own work would
+otherwise be counted as the server's delay."""
+
+
+@contextlib.contextmanager
+def niced(niceness: int = ATTACKER_NICENESS) -> Iterator[None]:
+    """This thread at ``niceness`` meanwhile (a Linux thread's own priority), as if the
+    attacker ran on another machine; back to its priority after (which takes root, or
+    ``CAP_SYS_NICE``, where the priority was higher)."""
+    thread = threading.get_native_id()
+    before = os.getpriority(os.PRIO_PROCESS, thread)
+    os.setpriority(os.PRIO_PROCESS, thread, niceness)
+    try:
+        yield
+    finally:
+        with contextlib.suppress(PermissionError):
+            os.setpriority(os.PRIO_PROCESS, thread, before)
+
+
+def points_body(point: bytes, count: int) -> bytes:
+    """A section of ``count`` times ``point`` (JSON text)."""
+    return b'{"points": [' + b",".join([point] * count) + b"]}"
+
+
+EMPTY_POINTS = points_body(b"[]", 300_000)
+"""0.9 MB: 300,000 empty points, two missing coordinates each."""
+STRING_POINTS = points_body(b'["a", "b"]', 190_000)
+"""1.9 MB: 190,000 points of two strings."""
 
 
 def bad_batch(items: int = 100, points: int = 1800) -> bytes:
     """A batch of ``items`` sections of ``points`` empty points each."""
-    item = b'{"points": [' + b",".join([b"[]"] * points) + b"]}"
+    item = points_body(b"[]", points)
     return b'{"items": [' + b",".join([item] * items) + b"]}"
 
 
@@ -150,15 +178,20 @@ def tally(replies: Iterable[Reply]) -> Counter[str]:
     return Counter(reply.outcome for reply in replies)
 
 
-def slow_bodies(url: str, count: int, announced: int = 1_000_000) -> list[socket.socket]:
+def slow_bodies(url: str, count: int, announced: int = 1_000_000) -> Held:
     """``count`` connections each announcing a JSON body of ``announced`` bytes and sending
     ten of them."""
     head = (f"POST /v1/camber HTTP/1.1\r\nHost: camber\r\nContent-Type: application/json\r\n"
             f"Content-Length: {announced}\r\n\r\n").encode("ascii")
-    return open_connections(url, count, head + b'{"points":')
+    return hold(url, count, head + b'{"points":')
 
 
-def open_connections(url: str, count: int, first_bytes: bytes = b"") -> list[socket.socket]:
+def slow_heads(url: str, count: int) -> Held:
+    """``count`` connections each sending the first line of a request, and then nothing."""
+    return hold(url, count, b"GET /healthz HTTP/1.1\r\n")
+
+
+def hold(url: str, count: int, first_bytes: bytes = b"") -> Held:
     """``count`` connections that sent ``first_bytes`` and then nothing."""
     connections = []
     for _ in range(count):
@@ -167,48 +200,89 @@ def open_connections(url: str, count: int, first_bytes: bytes = b"") -> list[soc
             connection.sendall(first_bytes)
         connection.setblocking(False)
         connections.append(connection)
-    return connections
+    return Held(connections)
 
 
-def still_open(connections: Iterable[socket.socket]) -> int:
-    """Connections the server has not closed yet (answered or not): no end of stream read."""
-    count = 0
-    for connection in connections:
-        try:
-            while connection.recv(_CHUNK):
-                pass  # an answer: the end may follow it
-        except BlockingIOError:
-            count += 1
-        except OSError as error:  # reset by the server, or closed here already
-            if error.errno not in (errno.ECONNRESET, errno.EBADF):
-                raise
-    return count
+class Held:
+    """Connections an attacker holds open, and what the server sent on each until it closed
+    it. A context manager: the connections are closed on the way out."""
 
+    def __init__(self, connections: list[socket.socket]) -> None:
+        self.connections = connections
+        self.received = [bytearray() for _ in connections]
+        self.ended = [False] * len(connections)
 
-def wait_closed(connections: Sequence[socket.socket], within_s: float) -> float | None:
-    """Seconds until the server has closed every connection; None if not within
-    ``within_s`` (polled every 0.2 s)."""
-    started = time.monotonic()
-    while time.monotonic() - started < within_s:
-        if still_open(connections) == 0:
-            return time.monotonic() - started
-        time.sleep(0.2)
-    return None
+    def __enter__(self) -> Held:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        for connection in self.connections:
+            connection.close()
+
+    def still_open(self) -> int:
+        """Connections the server has not closed yet, reading what came meanwhile."""
+        for index, connection in enumerate(self.connections):
+            while not self.ended[index]:
+                try:
+                    data = connection.recv(_CHUNK)
+                except BlockingIOError:
+                    break
+                except ConnectionResetError:
+                    data = b""
+                if data:
+                    self.received[index] += data
+                else:
+                    self.ended[index] = True
+        return self.ended.count(False)
+
+    def wait_closed(self, within_s: float) -> float | None:
+        """Seconds until the server has closed every connection; None if it has not within
+        ``within_s`` (polled every 0.1 s)."""
+        started = time.monotonic()
+        while time.monotonic() - started < within_s:
+            if self.still_open() == 0:
+                return time.monotonic() - started
+            time.sleep(0.1)
+        return None
+
+    def outcomes(self) -> Counter[str]:
+        """What each connection got: ``status code`` of its answer, ``closed`` without one,
+        or ``open``."""
+        found: Counter[str] = Counter()
+        for received, ended in zip(self.received, self.ended, strict=True):
+            if received:
+                head, _, body = bytes(received).partition(b"\r\n\r\n")
+                status, headers = _parse_head(head + b"\r\n")
+                code = (orjson.loads(body).get("code")
+                        if "problem+json" in headers.get("content-type", "") else None)
+                found[f"{status} {code}" if code else str(status)] += 1
+            else:
+                found["closed" if ended else "open"] += 1
+        return found
+
+    def reset(self) -> None:
+        """Leave as a crashed client does: close every connection with a TCP reset."""
+        for connection in self.connections:
+            connection.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
+            connection.close()
 
 
 @dataclass
 class RssPeak:
     """The largest resident memory of one process, sampled every ``interval_s`` from a
-    thread while the context is open."""
+    thread while the context is open; ``peak - start`` is what the context added."""
 
     pid: int
     interval_s: float = 0.02
+    start: int = 0
+    """At the context's opening."""
     peak: int = 0
     _stop: threading.Event = field(default_factory=threading.Event)
     _thread: threading.Thread | None = None
 
     def __enter__(self) -> RssPeak:
         process = psutil.Process(self.pid)
+        self.start = self.peak = process.memory_info().rss
 
         def sample() -> None:
             while True:

@@ -12,10 +12,13 @@ import contextlib
 import signal
 import socket
 import struct
+import subprocess
+import sys
 import threading
 import time
 from collections import Counter
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import httpx
@@ -27,8 +30,8 @@ from .server import camber_service
 
 __all__ = [
     "Figures", "HealthProbe", "Tally", "client_vanishing", "hammer", "killed_worker",
-    "overload", "rss_bytes", "sigterm_under_load", "task_over_time_limit", "wait_for_workers",
-    "workers",
+    "overload", "probe_forever", "rss_bytes", "sigterm_under_load", "task_over_time_limit",
+    "wait_for_workers", "workers",
 ]
 
 QUICK = {"points": naca_points()}
@@ -116,9 +119,10 @@ async def hammer(url: str, body: dict[str, Any], clients: int, duration_s: float
 
 
 class HealthProbe:
-    """``GET /healthz`` every ``interval_s`` from a thread and connection of its own, noting
-    each answer's latency and the server's peak memory. A context manager; at most
-    ``max_probes`` probes."""
+    """``GET /healthz`` every ``interval_s`` on a connection of its own, from a process of its
+    own (a thread would share this process's interpreter lock, and count this process's own
+    pauses as the server's), noting each answer's latency and the server's peak memory. A
+    context manager; at most ``max_probes`` probes."""
 
     def __init__(self, url: str, server_pid: int, interval_s: float = 0.05,
                  max_probes: int = 2000) -> None:
@@ -129,36 +133,59 @@ class HealthProbe:
         self.latencies_s: list[float] = []
         self.failures = 0
         self.peak_rss = rss_bytes(server_pid)
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._prober: subprocess.Popen[str] | None = None
+        self._thread = threading.Thread(target=self._read, daemon=True)
 
     def __enter__(self) -> HealthProbe:
+        self._prober = subprocess.Popen(
+            [sys.executable, "-c", "from support.stress import probe_forever; probe_forever()",
+             self.url, str(self.interval_s), str(self.max_probes)],
+            cwd=Path(__file__).resolve().parents[1], stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE, text=True)
         self._thread.start()
         return self
 
     def __exit__(self, *_: object) -> None:
-        self._stop.set()
+        assert self._prober is not None and self._prober.stdin is not None
+        self._prober.stdin.close()  # its signal to stop
+        try:
+            self._prober.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self._prober.kill()
+            self._prober.wait()
         self._thread.join(timeout=10)
 
     @property
     def max_latency_s(self) -> float:
         return max(self.latencies_s, default=float("nan"))
 
-    def _run(self) -> None:
-        with httpx.Client(base_url=self.url, timeout=5) as client:
-            for _ in range(self.max_probes):
-                started = time.perf_counter()
-                try:
-                    ok = client.get("/healthz").status_code == 200
-                except httpx.TransportError:
-                    ok = False
-                if ok:
-                    self.latencies_s.append(time.perf_counter() - started)
-                else:
-                    self.failures += 1
-                self.peak_rss = max(self.peak_rss, rss_bytes(self.server_pid))
-                if self._stop.wait(self.interval_s):
-                    return
+    def _read(self) -> None:
+        assert self._prober is not None and self._prober.stdout is not None
+        for line in self._prober.stdout:
+            if line.startswith("ok "):
+                self.latencies_s.append(float(line.split()[1]))
+            else:
+                self.failures += 1
+            self.peak_rss = max(self.peak_rss, rss_bytes(self.server_pid))
+
+
+def probe_forever() -> None:
+    """A :class:`HealthProbe`'s process: ``url interval_s max_probes`` as arguments, one line
+    per probe on stdout (``ok <seconds>`` or ``failed``), until stdin closes."""
+    url, interval_s, max_probes = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+    stop = threading.Event()
+    threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
+    with httpx.Client(base_url=url, timeout=5) as client:
+        for _ in range(max_probes):
+            started = time.perf_counter()
+            try:
+                ok = client.get("/healthz").status_code == 200
+            except httpx.TransportError:
+                ok = False
+            latency_s = time.perf_counter() - started
+            print(f"ok {latency_s:.6f}" if ok else "failed", flush=True)
+            if stop.wait(interval_s):
+                return
 
 
 def workers(server_pid: int) -> list[psutil.Process]:

@@ -14,6 +14,7 @@ from ..problems import ServiceCode
 from . import demo
 from .body_limit import BodyLimitMiddleware
 from .errors import install_handlers
+from .json_route import large_bodies
 from .metrics import Metrics, MetricsMiddleware
 from .openapi import install_openapi
 from .routes import router
@@ -58,6 +59,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.limits = settings.limits()
     app.state.metrics = metrics
+    app.state.large_bodies = large_bodies()
     app.include_router(router)
     demo.install_demo(app, settings.max_resolution)
     install_handlers(app)

@@ -12,11 +12,13 @@ syntax error. The one difference left: an integer past 64 bits arrives as the ne
 which no field of the contract can tell apart (coordinates are floats, the integers are
 bounded far below).
 
-Decoding a hostile body under the size limit makes up to a million lists: with the garbage
-collector on, its young collections rescan them all along and the decode takes 2 to 3 times
-as long (80 ms instead of 25 for 2 MB of empty points), all of it on the event loop. The
-collector is paused for the decode, and the loop is given a turn between a large body's
-decode and its validation.
+A large body (64 KiB or more) is decoded and validated here, with the garbage collector
+paused, one body at a time and with the event loop given a turn between the steps, and
+FastAPI is handed the validated model (which it takes as it is). A hostile body under
+the size limit holds up to a million lists: left to FastAPI, the collector's young
+collections rescan them all along its decode and its validation, which then take 2 to 3
+times as long, and four such bodies at once would hold the loop (and every ``/healthz``)
+for their whole sum.
 """
 
 from __future__ import annotations
@@ -24,45 +26,98 @@ from __future__ import annotations
 import asyncio
 import gc
 import json
-from collections.abc import Callable, Coroutine
+from collections.abc import Callable, Coroutine, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import orjson
 from fastapi import Request, Response, params
+from fastapi.exceptions import RequestValidationError
 from fastapi.routing import APIRoute
+from pydantic import BaseModel, ValidationError
 
 from ..problems import UnsupportedMediaTypeError
+from .settings import BATCH_LIMIT_MAX
 
-__all__ = ["JSONRoute"]
+__all__ = ["JSONRoute", "large_bodies"]
 
-_LARGE_BODY_BYTES = 1 << 16
-"""A body this long or longer takes a millisecond or more to decode."""
+_LARGE_BODY_BYTES = 1 << 16  # a body this long takes a millisecond or more to decode
+_TURN_S = 0.001
+"""How long a large body's steps let the loop run between them: a timer rather than
+``sleep(0)``, so that what comes ready meanwhile (a probe's request) runs before the next
+step instead of after it."""
+_MAX_STRINGS = 50 * BATCH_LIMIT_MAX
+"""More JSON strings than any request of the contract holds (a section's keys and choices:
+under 50), whose decode alone would hold the loop: 2 MB of them take 35 ms, and 15 more to
+free."""
 _JSON, _FORM = "application/json", "multipart/form-data"
 
 
-def _decoded(body: bytes) -> Any:
-    """``body`` decoded by orjson, or by the standard library where orjson refuses it; the
-    garbage collector paused meanwhile."""
+def large_bodies() -> asyncio.Lock:
+    """The lock under which an app decodes its large bodies one at a time (``app.state``)."""
+    return asyncio.Lock()
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
     paused = gc.isenabled()
     gc.disable()
     try:
-        try:
-            return orjson.loads(body)
-        except orjson.JSONDecodeError:
-            return json.loads(body)  # its result, or its error as FastAPI maps it
+        yield
     finally:
         if paused:
             gc.enable()
+
+
+def _decoded(body: bytes) -> Any:
+    """``body`` decoded by orjson, or by the standard library where orjson refuses it."""
+    try:
+        return orjson.loads(body)
+    except orjson.JSONDecodeError:
+        return json.loads(body)  # its result, or its error as FastAPI maps it
 
 
 class _Request(Request):
     async def json(self) -> Any:
         if not hasattr(self, "_json"):
             body = await self.body()
-            self._json = _decoded(body)
-            if len(body) >= _LARGE_BODY_BYTES:
-                await asyncio.sleep(0)  # what waits (a probe) runs before the validation
+            with _collector_paused():
+                self._json = _decoded(body)
         return self._json
+
+
+async def _validated(request: _Request, model: type[BaseModel]) -> None:
+    """Decode and validate a large body, and hand FastAPI the model; a body that does not
+    decode is left to FastAPI, which answers it as it does.
+
+    One body at a time, with the collector paused throughout and the loop given a turn
+    between the decode, the validation and the release of what was decoded (each some tens
+    of milliseconds for the worst body): a probe waits for one of them at most.
+    """
+    body = await request.body()
+    # Two quotes a string, but for escaped ones (counted among them even where the backslash
+    # is itself escaped: the count errs towards fewer strings, never refuses a valid body).
+    if (strings := (body.count(b'"') - body.count(b'\\"')) // 2) > _MAX_STRINGS:
+        raise RequestValidationError([{
+            "type": "too_long", "loc": ("body",), "input": None,
+            "msg": f"The body holds {strings} strings; no request holds over {_MAX_STRINGS}"}])
+    async with request.app.state.large_bodies:
+        await asyncio.sleep(_TURN_S)
+        with _collector_paused():
+            try:
+                data = _decoded(body)
+            except (ValueError, RecursionError):
+                return
+            await asyncio.sleep(_TURN_S)
+            try:
+                request._json = model.model_validate(data)
+            except ValidationError as error:
+                raise RequestValidationError(
+                    [{**e, "loc": ("body", *e["loc"])} for e in error.errors()]) from None
+            finally:
+                await asyncio.sleep(_TURN_S)
+                del data  # the lists go while the collector still sleeps
+    await asyncio.sleep(_TURN_S)
 
 
 def _accepts(expected: str, content_type: str | None) -> bool:
@@ -81,11 +136,16 @@ class JSONRoute(APIRoute):
         handler = super().get_route_handler()
         expected = None if self.body_field is None else (
             _FORM if isinstance(self.body_field.field_info, params.Form) else _JSON)
+        model = self.body_field.field_info.annotation if expected == _JSON else None
+        assert model is None or issubclass(model, BaseModel)
 
         async def route_handler(request: Request) -> Response:
             content_type = request.headers.get("content-type")
             if expected is not None and not _accepts(expected, content_type):
                 raise UnsupportedMediaTypeError(f"this endpoint takes a body of {expected}")
-            return await handler(_Request(request.scope, request.receive))
+            ours = _Request(request.scope, request.receive)
+            if model is not None and len(await ours.body()) >= _LARGE_BODY_BYTES:
+                await _validated(ours, model)
+            return await handler(ours)
 
         return route_handler

@@ -197,11 +197,12 @@ async def extract_camber_file(
 async def extract_camber_batch(body: BatchRequest, request: Request) -> Response:
     """One result or one problem per item, in request order.
 
-    The batch is admitted (or refused with 503) as a whole and then runs on up to as many
-    workers as are free at that moment, so items never fail with ``overloaded``; each item
-    has the time limit (and the cost admission) of a single request, and yields its worker
-    to single requests waiting for one. The batch's answer lists at most as many field
-    errors as a single one, its first items' first; each item counts its own.
+    The batch is admitted (or refused with 503) as a whole and then runs on all workers but
+    one (on the one of a single-worker service), so items never fail with ``overloaded`` and
+    single requests always find a worker; each item has the time limit (and the cost
+    admission) of a single request and waits behind single requests for a worker. The
+    answer lists at most as many field errors as a single one, its first items' first; each
+    item counts its own.
     """
     settings: Settings = request.app.state.settings
     if len(body.items) > settings.batch_limit:
@@ -241,7 +242,8 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
             for _ in range(count):
                 group.create_task(lane())
 
-    async with pool.reserve(min(len(body.items), pool.size)) as count:
+    # One worker at least is left to single requests: a batch never holds them all.
+    async with pool.reserve(min(len(body.items), max(1, pool.size - 1))) as count:
         await _unless_disconnected(request, lanes(count))
     return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")
 

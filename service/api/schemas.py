@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from enum import StrEnum
 from itertools import compress, repeat
 from operator import gt, is_, le
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import (
@@ -36,7 +36,7 @@ from pydantic_core import PydanticCustomError, PydanticKnownError
 
 import core
 
-from ..compute.cost import SAFETY, box_plan, largest_resolution
+from ..compute.cost import SAFETY, Budget, box_plan, largest_resolution
 from ..compute.task import Blade, Options, Section
 from ..problems import CODES, MAX_LISTED_ERRORS, InvalidRequestError, ServiceCode
 from .settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX, Settings
@@ -157,7 +157,8 @@ def _points(value: Any) -> np.ndarray:
         errors = list(itertools.islice(itertools.chain.from_iterable(
             map(_point_errors, itertools.count(), value)), MAX_LISTED_ERRORS))
     else:
-        points = np.array(value, dtype=float).reshape(-1, 2)
+        points = np.fromiter(itertools.chain.from_iterable(value), dtype=float,
+                             count=2 * len(value)).reshape(-1, 2)
         non_finite = np.argwhere(~np.isfinite(points))
         if not len(non_finite):
             points.flags.writeable = False
@@ -240,11 +241,17 @@ class _Request(BaseModel):
     client wrote, 200,000 of them in the body limit)."""
 
     model_config = ConfigDict(extra="forbid")
+    _fields: ClassVar[frozenset[str]]
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        super().__pydantic_init_subclass__(**kwargs)
+        cls._fields = frozenset(cls.model_fields)  # read once: a class property's cost
 
     @model_validator(mode="before")
     @classmethod
     def _known_fields_only(cls, data: Any) -> Any:
-        if isinstance(data, dict) and (unknown := len(data.keys() - cls.model_fields.keys())):
+        if isinstance(data, dict) and (unknown := len(data.keys() - cls._fields)):
             raise PydanticCustomError(
                 "extra_forbidden", "Extra inputs are not permitted ({count} unknown field(s))",
                 {"count": unknown})
@@ -302,17 +309,16 @@ class BladeOptions(_Request):
 def _admission() -> str:
     """What the cost admission of the default settings lets through, in the contract's words:
     the largest resolutions admitted, by the very function that admits them."""
-    limits = Settings().limits()
-    assert limits.budget is not None
+    defaults = Settings.model_fields
+    budget = Budget(defaults["task_timeout_s"].default, defaults["max_grid_cells"].default)
 
     def largest(thickness: float) -> str:
         plan = box_plan(thickness, core.RESOLUTION_RANGE.hi, points=200)
-        return " and ".join(
-            f"{largest_resolution(plan, method, limits.budget, limits.cost)} ({method})"
-            for method in core.Method)
+        return " and ".join(f"{largest_resolution(plan, method, budget)} ({method})"
+                            for method in core.Method)
 
     return (f"A computation the service estimates would take over 1/{SAFETY:g} of its time "
-            f"limit, or a grid of over {limits.budget.cells:,} cells, is refused at once with "
+            f"limit, or a grid of over {budget.cells:,} cells, is refused at once with "
             f"{ServiceCode.TOO_COSTLY}, naming the largest resolution that would do: with the "
             f"default settings about {largest(0.12)} for a section 12 % thick, {largest(0.24)} "
             "for one 24 % thick.")

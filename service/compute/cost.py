@@ -45,6 +45,7 @@ many outline points or at the edge of the caches), and two workers computing at 
 to 1.6 times slower each (the heat equation is bound by memory bandwidth)."""
 
 _MARGIN = 1 + 2 * MARGIN_CELLS  # grid cells beyond the section's extent, along each axis
+_SPARE = 0.1
 
 
 @dataclass(frozen=True)
@@ -192,7 +193,7 @@ def refusal(plan: GridPlan, method: Method, budget: Budget,
     >>> print(reason)  # doctest: +NORMALIZE_WHITESPACE
     the computation would take about 19 s (the heat equation on a grid of 519,915 cells),
     over the 3.3 s this service admits per section (1/3 of its 10 s time limit): ask for a
-    resolution of at most 1320, or method fmm
+    resolution of at most 1286, or method fmm
     """
     work = Work.of(plan, method)
     seconds = spent_s + model.seconds(work)
@@ -207,11 +208,14 @@ def refusal(plan: GridPlan, method: Method, budget: Budget,
                    "limit)")
     else:
         return None
+    # Named with a tenth of the budget to spare: asked again, a remedy is admitted although
+    # the time the outline takes to read varies.
+    spare_s = spent_s + _SPARE * budget.seconds
     remedies = []
-    resolution = largest_resolution(plan, method, budget, model, spent_s)
+    resolution = largest_resolution(plan, method, budget, model, spare_s)
     if resolution is not None:
         remedies.append(f"a resolution of at most {resolution}")
-    if method is Method.HEAT and _fits(plan, Method.FMM, budget, model, spent_s):
+    if method is Method.HEAT and _fits(plan, Method.FMM, budget, model, spare_s):
         remedies.append("method fmm")
     if not remedies:
         remedies.append("fewer outline points")
