@@ -33,8 +33,19 @@ def test_arguments_win_over_environment(monkeypatch: pytest.MonkeyPatch) -> None
     assert Settings(port=9100).port == 9100
 
 
+def test_limits_of_a_computation() -> None:
+    limits = Settings(task_timeout_s=6, max_grid_cells=1000, cost_scale=2).limits()
+    assert limits.budget is not None
+    assert (limits.budget.seconds, limits.budget.cells) == (2.0, 1000)  # a third of 6 s
+    assert limits.cost.fmm_cell == 2 * Settings().limits().cost.fmm_cell
+    assert Settings(cost_scale=0).limits().budget is None  # every computation admitted
+
+
 @pytest.mark.parametrize("name, value", [("WORKERS", "0"), ("PORT", "70000"),
-                                         ("TASK_TIMEOUT_S", "0"), ("QUEUE", "-1")])
+                                         ("TASK_TIMEOUT_S", "0"), ("QUEUE", "-1"),
+                                         ("MAX_HEADER_BYTES", "100"), ("BODY_TIMEOUT_S", "0"),
+                                         ("MAX_POINTS", "100001"), ("BATCH_LIMIT", "1001"),
+                                         ("COST_SCALE", "-1")])
 def test_rejects_nonsense(monkeypatch: pytest.MonkeyPatch, name: str, value: str) -> None:
     monkeypatch.setenv(f"CAMBER_{name}", value)
     with pytest.raises(ValidationError):

@@ -181,6 +181,38 @@ async def test_queued_tasks_run_in_arrival_order() -> None:
         assert finished == [0, 1, 2, 3, 4]
 
 
+async def test_background_tasks_wait_behind_the_others() -> None:
+    async with running(1, capacity=6) as (pool, _):
+        finished: list[str] = []
+
+        async def one(name: str, background: bool) -> None:
+            async with pool.reserve():
+                await pool.call(time.sleep, 0.05, background=background)
+            finished.append(name)
+
+        busy = asyncio.ensure_future(one("busy", False))
+        await asyncio.sleep(0.01)  # the worker has it: the others queue
+        later = [asyncio.ensure_future(one(name, name.startswith("batch")))
+                 for name in ("batch 1", "batch 2", "single 1", "single 2")]
+        await asyncio.gather(busy, *later)
+        assert finished == ["busy", "single 1", "single 2", "batch 1", "batch 2"]
+        assert pool.queue_depth == 0
+
+
+async def test_cancelling_a_queued_background_task_drops_it() -> None:
+    async with running(1, capacity=2) as (pool, _):
+        busy = asyncio.ensure_future(pool.run(time.sleep, 0.2))
+        await asyncio.sleep(0.05)
+        async with pool.reserve():
+            queued = asyncio.ensure_future(pool.call(time.sleep, 30, background=True))
+            await asyncio.sleep(0.05)
+            assert pool.queue_depth == 1
+            queued.cancel()
+            await asyncio.sleep(0)
+            assert pool.queue_depth == 0
+        await busy
+
+
 async def test_the_time_limit_runs_from_the_start_of_a_task_not_its_queueing() -> None:
     async with running(1, capacity=2, timeout=0.6) as (pool, restarts):
         first = asyncio.ensure_future(pool.run(time.sleep, 0.4))

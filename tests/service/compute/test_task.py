@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import time
 from typing import Any
 
 import numpy as np
@@ -11,8 +12,9 @@ import pytest
 
 import core
 from core import ContourError, OptionError
+from service.compute.cost import Budget
 from service.compute.task import Limits, Options, Section, compute, compute_json
-from service.problems import TooManyPointsError
+from service.problems import TooCostlyError, TooManyPointsError
 from support.sections import naca_points
 
 LIMITS = Limits(max_points=20_000, max_resolution=4096)
@@ -162,3 +164,22 @@ def test_the_json_is_the_answer() -> None:
     assert sent.keys() == answer.keys()
     assert {k: v for k, v in sent.items() if k != "timings_ms"} == {
         k: v for k, v in answer.items() if k != "timings_ms"}
+
+
+def test_costly_work_is_refused_before_any_field_is_computed() -> None:
+    limits = Limits(max_points=20_000, max_resolution=4096, budget=Budget(10.0, 4_000_000))
+    section = Section(points=naca_points("4412"), options=Options(method=core.Method.HEAT,
+                                                                   resolution=4096))
+    started = time.perf_counter()
+    with pytest.raises(TooCostlyError) as caught:
+        compute(section, limits)
+    assert time.perf_counter() - started < 1  # hours of heat equation, never begun
+    assert "ask for a resolution of at most" in caught.value.detail
+    small = Section(points=naca_points("4412"), options=Options(resolution=256))
+    assert compute(small, limits)["resolution"] == 256
+
+
+def test_memory_is_admitted_by_grid_cells() -> None:
+    limits = Limits(max_points=20_000, max_resolution=4096, budget=Budget(10.0, 100_000))
+    with pytest.raises(TooCostlyError, match=r"cells, over the 100,000"):
+        compute(Section(points=naca_points("4412"), options=Options(resolution=2048)), limits)
