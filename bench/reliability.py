@@ -6,21 +6,38 @@ code, the failures the fault caused, the time to recover, the peak resident memo
 server and its workers, and the slowest ``/healthz`` answer meanwhile. The overload runs
 at twice the capacity for ``--duration`` seconds (20 by default).
 
-    .venv/bin/python bench/reliability.py [--duration 20]
+Then the attacks of ``support/attacks.py``, each against a fresh server at the default
+limits: hostile bodies, huge heads, thousands of slow connections, clients that leave,
+costly work, a batch beside single requests, and the smaller cases. For each: the requests
+sent, the answers by status, the largest error body, the peak resident memory of the server
+process, the slowest ``/healthz`` and the connections still open at the end. Every attack
+is bounded in count and time; the slow connections last the body deadline (30 s).
+
+    .venv/bin/python bench/reliability.py [--duration 20] [--only faults|attacks]
 """
 
 from __future__ import annotations
 
 import argparse
 import asyncio
+import re
 import sys
-from collections.abc import Callable, Sequence
+import time
+from collections import Counter
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
+import httpx
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from support import stress
+from support import attacks, stress
+from support.sections import naca_points
+from support.server import Server, camber_service
 
 MIB = 2**20
+SETTLE_S = 1.5
+"""Wait before counting the connections still open: what the server closes lingers 1 s."""
 
 
 def answers(tally: stress.Tally) -> str:
@@ -46,10 +63,203 @@ def report(name: str, figures: stress.Figures, recovery: str) -> None:
         print(f"  {key:<20} {shown}")
 
 
+@dataclass
+class Attack:
+    """What one attack saw."""
+
+    sent: int = 0
+    answers: Counter[str] = field(default_factory=Counter)
+    largest_error_bytes: int = 0
+    elapsed_s: float = 0.0
+    extra: dict[str, str] = field(default_factory=dict)
+
+    def add(self, replies: Iterable[attacks.Reply], errors_inside: bool = False) -> None:
+        """Count ``replies``; ``errors_inside``: their 200s are errors too (a batch's)."""
+        for reply in replies:
+            self.sent += 1
+            self.answers[reply.outcome] += 1
+            if reply.status is None or reply.status >= 400 or errors_inside:
+                self.largest_error_bytes = max(self.largest_error_bytes, reply.body_bytes)
+
+
+def attack_report(name: str, attack: Attack, probe: stress.HealthProbe, memory: attacks.RssPeak,
+                  open_at_end: int) -> None:
+    print(f"\n{name}")
+    print(f"  requests sent        {attack.sent}")
+    print(f"  answered             "
+          f"{', '.join(f'{kind}: {n}' for kind, n in attack.answers.most_common())}")
+    print(f"  largest error body   {attack.largest_error_bytes} bytes")
+    print(f"  server RSS           {memory.start / MIB:.0f} -> peak {memory.peak / MIB:.0f} MiB")
+    print(f"  slowest /healthz     {1e3 * probe.max_latency_s:.1f} ms "
+          f"({len(probe.latencies_s)} probes, {probe.failures} failed)")
+    print(f"  still open at end    {open_at_end} connections")
+    print(f"  took                 {attack.elapsed_s:.2f} s")
+    for key, value in attack.extra.items():
+        print(f"  {key:<20} {value}")
+
+
+def post_json(server: Server, path: str, body: object) -> attacks.Reply:
+    return asyncio.run(attacks.exchange(server.url, attacks.post(path, httpx.Request(
+        "POST", server.url, json=body).content)))
+
+
+def hostile_bodies(server: Server, attack: Attack, body: bytes, path: str = "/v1/camber",
+                   at_once: int = 4) -> None:
+    requests = [attacks.post(path, body) for _ in range(at_once)]
+    attack.add(asyncio.run(attacks.flood(server.url, requests)),
+               errors_inside=path.endswith("batch"))
+
+
+def huge_heads(server: Server, attack: Attack) -> None:
+    attack.add(asyncio.run(attacks.flood(
+        server.url, [attacks.head_request("/healthz", 100 * MIB) for _ in range(4)])))
+
+
+def slow_connections(server: Server, attack: Attack) -> None:
+    with attacks.slow_bodies(server.url, 3000) as held:
+        attack.sent += 3000
+        time.sleep(1.0)
+        attack.extra["open after 1 s"] = str(held.still_open())
+        closed_s = held.wait_closed(60)
+        attack.extra["all closed after"] = "not within 60 s" if closed_s is None else (
+            f"{closed_s + 1.0:.1f} s")
+        attack.answers.update(held.outcomes())
+        attack.largest_error_bytes = held.largest_answer_bytes()
+
+
+def slow_heads(server: Server, attack: Attack) -> None:
+    with attacks.slow_heads(server.url, 900) as held:
+        attack.sent += 900
+        closed_s = held.wait_closed(30)
+        attack.extra["all closed after"] = "not within 30 s" if closed_s is None else (
+            f"{closed_s:.1f} s")
+        attack.answers.update(held.outcomes())
+        attack.largest_error_bytes = held.largest_answer_bytes()
+
+
+def leaving_clients(server: Server, attack: Attack) -> None:
+    held = attacks.slow_bodies(server.url, 200)
+    attack.sent += 200
+    time.sleep(0.5)
+    held.reset()
+    time.sleep(1.0)
+    counted = {status: 0 for status in ("400", "499")}
+    for line in httpx.get(server.url + "/metrics").text.splitlines():
+        if match := re.match(r'camber_http_requests_total\{method="POST",route="/v1/camber",'
+                             r'status="(\d+)"\} (\S+)', line):
+            counted[match[1]] = int(float(match[2]))
+    attack.answers["reset by the client"] += 200
+    attack.extra["/metrics"] = f"{counted['499']} counted 499, {counted['400']} counted 400"
+
+
+def costly(server: Server, attack: Attack) -> None:
+    slow = {"points": naca_points(), "options": {"method": "heat", "resolution": 2048}}
+    reply = post_json(server, "/v1/camber", slow)
+    attack.add([reply])
+    attack.extra["heat 2048 answered in"] = f"{1e3 * reply.seconds:.0f} ms"
+    batch = asyncio.run(attacks.exchange(server.url, attacks.post(
+        "/v1/camber/batch", httpx.Request("POST", server.url,
+                                          json={"items": [slow] * 8}).content)))
+    attack.add([batch], errors_inside=True)
+    attack.extra["batch of 8 answered in"] = f"{1e3 * batch.seconds:.0f} ms"
+
+
+def batch_beside_singles(server: Server, attack: Attack) -> None:
+    """A batch of items each near the admission limit while one client streams quick
+    requests: their slowest answer."""
+    refusal = httpx.post(server.url + "/v1/camber", json={
+        "points": naca_points(), "options": {"method": "heat", "resolution": 2048}}).json()
+    largest = int(re.search(r"at most (\d+)", refusal["detail"])[1])
+    item = {"points": naca_points(), "options": {"method": "heat", "resolution": largest}}
+
+    async def run() -> tuple[attacks.Reply, list[float]]:
+        body = httpx.Request("POST", server.url, json={"items": [item] * 3}).content
+        batch = asyncio.ensure_future(attacks.exchange(server.url,
+                                                       attacks.post("/v1/camber/batch", body)))
+        quick = httpx.Request("POST", server.url, json={"points": naca_points()}).content
+        latencies = []
+        while not batch.done():
+            reply = await attacks.exchange(server.url, attacks.post("/v1/camber", quick))
+            latencies.append(reply.seconds)
+            attack.add([reply])
+        return await batch, latencies
+
+    batch, latencies = asyncio.run(run())
+    attack.add([batch])
+    attack.extra["batch"] = f"3 items of heat at {largest}, answered in {batch.seconds:.1f} s"
+    attack.extra["single requests"] = (f"{len(latencies)} meanwhile, slowest "
+                                       f"{1e3 * max(latencies):.0f} ms")
+
+
+def small_cases(server: Server, attack: Attack) -> None:
+    url = server.url
+    probes = [httpx.head(url + path) for path in ("/healthz", "/readyz")]
+    attack.extra["HEAD /healthz, /readyz"] = ", ".join(str(r.status_code) for r in probes)
+    cases = {
+        "text/plain JSON": httpx.post(url + "/v1/camber", content=b'{"dat": "x"}',
+                                      headers={"content-type": "text/plain"}),
+        "no content type": httpx.post(url + "/v1/camber", content=b'{"dat": "x"}'),
+        "file as a text field": httpx.post(url + "/v1/camber/file",
+                                           files={"file": (None, "0 0")}),
+        "two file parts": httpx.post(url + "/v1/camber/file", files=[
+            ("file", ("a.dat", b"0 0")), ("file", ("b.dat", b"1 0"))]),
+    }
+    for name, response in cases.items():
+        document = response.json()
+        attack.sent += 1
+        attack.answers[f"{response.status_code} {document['code']}"] += 1
+        attack.largest_error_bytes = max(attack.largest_error_bytes, len(response.content))
+        told = document["errors"][0]["msg"] if document.get("errors") else document["detail"]
+        attack.extra[name] = f"{response.status_code} {document['code']}: {told}"
+
+
+ATTACKS: list[tuple[str, Callable[[Server, Attack], None]]] = [
+    ("validation: 4 x 0.9 MB of 300,000 empty points at once",
+     lambda server, attack: hostile_bodies(server, attack, attacks.EMPTY_POINTS)),
+    ("validation: 4 x 2.1 MB of 190,000 points of two strings at once",
+     lambda server, attack: hostile_bodies(server, attack, attacks.STRING_POINTS)),
+    ("validation: 4 x 0.3 MB of 100,000 empty points at once (the contract's most)",
+     lambda server, attack: hostile_bodies(server, attack,
+                                           attacks.points_body(b"[]", 100_000))),
+    ("validation: 4 batches of 100 items x 1,800 empty points at once",
+     lambda server, attack: hostile_bodies(server, attack, attacks.bad_batch(),
+                                           "/v1/camber/batch")),
+    ("headers: 4 x 100 MB header on GET /healthz at once", huge_heads),
+    ("slow clients: 3,000 connections announcing 1 MB of body and sending 10 bytes",
+     slow_connections),
+    ("slow clients: 900 connections sending a request line and then nothing", slow_heads),
+    ("clients leaving: 200 slow bodies reset by their clients", leaving_clients),
+    ("costly work: heat at resolution 2048 alone, then a batch of 8 such items", costly),
+    ("a batch of items at the admission limit beside a client of quick requests",
+     batch_beside_singles),
+    ("smaller cases: HEAD probes, other media types, malformed multipart parts", small_cases),
+]
+
+
+def run_attacks() -> None:
+    print("\nattacks at the default limits (2 workers), each on a fresh server; the attacker "
+          f"runs at niceness {attacks.ATTACKER_NICENESS}")
+    for name, run in ATTACKS:
+        with camber_service("--workers", "2") as server:
+            pid, attack = server.process.pid, Attack()
+            with stress.HealthProbe(server.url, pid) as probe:
+                while not probe.latencies_s:  # its connection opened before the attack
+                    time.sleep(0.01)
+                with attacks.niced(), attacks.RssPeak(pid) as memory:
+                    started = time.monotonic()
+                    run(server, attack)
+                    attack.elapsed_s = time.monotonic() - started
+                time.sleep(SETTLE_S)
+            attack_report(name, attack, probe, memory,
+                          attacks.server_connections(pid, server.url))
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0,
                         help="seconds of overload at twice the capacity (default 20)")
+    parser.add_argument("--only", choices=["faults", "attacks"],
+                        help="run only the fault scenarios, or only the attacks")
     args = parser.parse_args(argv)
     if not 0 < args.duration <= 600:
         parser.error("--duration must be in (0, 600] seconds")
@@ -66,8 +276,11 @@ def main(argv: Sequence[str] | None = None) -> None:
         ("client resets its connection mid-computation, then mid-body; 1 worker, no queue",
          stress.client_vanishing, "reset -> next 200"),
     ]
-    for name, run, recovery in scenarios:
-        report(name, run(), recovery)
+    if args.only != "attacks":
+        for name, run, recovery in scenarios:
+            report(name, run(), recovery)
+    if args.only != "faults":
+        run_attacks()
 
 
 if __name__ == "__main__":

@@ -260,6 +260,11 @@ class Held:
                 found["closed" if ended else "open"] += 1
         return found
 
+    def largest_answer_bytes(self) -> int:
+        """The longest body of an answer received."""
+        return max((len(bytes(received).partition(b"\r\n\r\n")[2])
+                    for received in self.received), default=0)
+
     def reset(self) -> None:
         """Leave as a crashed client does: close every connection with a TCP reset."""
         for connection in self.connections:
