@@ -59,8 +59,8 @@ router = APIRouter(route_class=_SurfaceRoute)
 async def _compute(request: Request, surface: Surface) -> Response:
     settings: Settings = request.app.state.settings
     pool = request.app.state.pool
-    limits = SurfaceLimits(max_points=settings.max_points,
-                           max_resolution=settings.max_resolution,
+    # Each station is admitted by its cost as a single section is.
+    limits = SurfaceLimits(**vars(request.app.state.limits),
                            max_stations=settings.max_stations,
                            max_triangles=settings.max_triangles)
     # Admitted (or refused with 503) as a whole, its stations then run on as many workers as

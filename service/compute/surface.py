@@ -95,8 +95,8 @@ class Surface:
 class SurfaceLimits(Limits):
     """The service's limits on a surface, besides those on each section."""
 
-    max_stations: int
-    max_triangles: int
+    max_stations: int = sys.maxsize
+    max_triangles: int = sys.maxsize
 
 
 NO_SURFACE_LIMITS = SurfaceLimits(max_points=sys.maxsize, max_resolution=sys.maxsize,
