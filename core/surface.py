@@ -58,6 +58,8 @@ _FACETS = 1e-6
 their neighbours are dropped: a cut between the vertices of a faceted surface zigzags by about
 that much (crossing each triangle's diagonal), and the 2D pipeline's edge fits read that as
 geometry where the outline is finely sampled."""
+_MAX_COORDINATE = 1e150
+"""Largest coordinate magnitude of a given section: its squares must stay finite."""
 _ON_STATION = 1e-4
 """A given section lies on its station when its points' spread in the cut's field (distance
 along the axis, or radius) is at most this share of its extent."""
@@ -682,6 +684,9 @@ def _section(points: np.ndarray, index: int) -> np.ndarray:
                            f"section {index}: points must be a list of finite [x, y, z]")
     if len(points) < 3:
         raise ContourError(ErrorCode.TOO_FEW_POINTS, f"section {index}: {len(points)} points")
+    if np.abs(points).max() > _MAX_COORDINATE:  # squared in the plane fit, they overflow
+        raise ContourError(ErrorCode.NON_FINITE,
+                           f"section {index}: coordinates beyond {_MAX_COORDINATE:g} overflow")
     return points
 
 

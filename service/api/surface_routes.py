@@ -99,7 +99,7 @@ async def _upload(request: Request) -> Response:
     operation_id="camber_surface",
     summary="Camber surface of a wing or blade",
     response_model=SurfaceResponse,
-    responses=_problems(400, 413, 422, 503, 504),
+    responses=_problems(400, 408, 413, 415, 422, 503, 504),
     openapi_extra={"requestBody": {"content": {MULTIPART: {"schema": _upload_schema()}}}},
     tags=["surface"],
 )

@@ -355,3 +355,10 @@ def test_span_positions_that_overflow_are_refused() -> None:
     with pytest.raises(core.ContourError) as refused:
         core.cut_surface(huge, cut="cylinder", span_axis=(0.0, 1.0, 0.0))
     assert refused.value.code == "non_finite"
+
+
+def test_sections_whose_squares_overflow_are_refused() -> None:
+    huge = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 9e307], [1.0, 0.0, 9e307]])
+    with pytest.raises(core.ContourError) as refused:
+        core.camber_surface([huge])
+    assert refused.value.code == "non_finite"

@@ -183,8 +183,11 @@ async def test_upload_field_errors(client: httpx.AsyncClient) -> None:
         ("int_type", ["body", "options", "stations", "count"])]
     assert await errors(**upload(WING_STL, {"stations": [1.0, "2"]})) == [
         ("float_type", ["body", "options", "stations", "positions", 1])]
+    # Unknown fields are refused first, in one error at the object (their names unechoed).
     assert await errors(**upload(WING_STL, {"cut": "cone", "<b>x</b>": 1})) == [
-        ("literal_error", ["body", "options", "cut"]), ("extra_forbidden", ["body", "options"])]
+        ("extra_forbidden", ["body", "options"])]
+    assert await errors(**upload(WING_STL, {"cut": "cone"})) == [
+        ("literal_error", ["body", "options", "cut"])]
     broken = await client.post("/v1/camber/surface", content=b"--x\r\nnot a form",
                                headers={"content-type": "multipart/form-data; boundary=x"})
     problem(broken, 400, "bad_request")
