@@ -48,22 +48,42 @@ class BodyLimitMiddleware:
             await self._answer(self._too_large(), scope, receive, send)
             return
 
-        deadline = asyncio.get_running_loop().time() + self.timeout_s
+        loop, task = asyncio.get_running_loop(), asyncio.current_task()
+        deadline = loop.time() + self.timeout_s
         received = 0
-        whole = started = False
+        whole = started = reading = False
         stopped: ServiceError | None = None
+        timer: asyncio.TimerHandle | None = None
+
+        def timed_out() -> BodyTimeoutError:
+            return BodyTimeoutError(f"the request body did not arrive within {self.timeout_s:g} s")
+
+        def expire() -> None:
+            nonlocal stopped
+            if reading and stopped is None and task is not None:  # waiting for the client
+                stopped = timed_out()
+                task.cancel()
 
         async def limited_receive() -> Message:
-            nonlocal received, whole, stopped
+            nonlocal received, whole, stopped, timer, reading
             if whole:  # past the body: the disconnect that a handler may wait for
                 return await receive()
+            if loop.time() >= deadline:
+                stopped = timed_out()
+                raise _StoppedError
+            # One timer for the whole body, armed at its first read (a request whose body is
+            # never read costs none): cheaper than a timeout around each read.
+            timer = timer or loop.call_at(deadline, expire)
+            reading = True
             try:
-                async with asyncio.timeout_at(deadline):
-                    message = await receive()
-            except TimeoutError:
-                stopped = BodyTimeoutError(
-                    f"the request body did not arrive within {self.timeout_s:g} s")
-                raise _StoppedError from None
+                message = await receive()
+            except asyncio.CancelledError:
+                if isinstance(stopped, BodyTimeoutError) and task is not None \
+                        and task.uncancel() == 0:
+                    raise _StoppedError from None
+                raise
+            finally:
+                reading = False
             if message["type"] == "http.disconnect":
                 stopped = ClientClosedError("the client left before its body was whole")
                 raise _StoppedError
@@ -72,6 +92,8 @@ class BodyLimitMiddleware:
                 stopped = self._too_large()
                 raise _StoppedError
             whole = not message.get("more_body", False)
+            if whole:
+                timer.cancel()
             return message
 
         async def guarded_send(message: Message) -> None:
@@ -82,8 +104,12 @@ class BodyLimitMiddleware:
             await send(message)
 
         # An app that lets the stopped read propagate is answered below all the same.
-        with contextlib.suppress(_StoppedError):
-            await self.app(scope, limited_receive, guarded_send)
+        try:
+            with contextlib.suppress(_StoppedError):
+                await self.app(scope, limited_receive, guarded_send)
+        finally:
+            if timer is not None:
+                timer.cancel()
         if stopped is not None and not started:
             await self._answer(stopped, scope, receive, send)
 
