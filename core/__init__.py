@@ -39,11 +39,23 @@ from .options import (
     Outline,
 )
 from .stations import Stations, sample_stations
-from .surface import CamberSurface, SurfaceError, camber_surface, read_mesh
+from .surface import (
+    DEFAULT_STATIONS,
+    CamberSurface,
+    SurfaceCut,
+    SurfaceError,
+    SurfaceStation,
+    assemble_surface,
+    camber_station,
+    camber_surface,
+    cut_surface,
+    read_mesh,
+)
 
 __all__ = [
     "AUTO_RESOLUTION",
     "DEFAULT_N_POINTS",
+    "DEFAULT_STATIONS",
     "N_POINTS_RANGE",
     "RESOLUTION_RANGE",
     "RIDGE_LEGEND",
@@ -71,10 +83,15 @@ __all__ = [
     "OptionError",
     "Outline",
     "Stations",
+    "SurfaceCut",
     "SurfaceError",
+    "SurfaceStation",
     "WarningCode",
+    "assemble_surface",
     "blade_parameters",
+    "camber_station",
     "camber_surface",
+    "cut_surface",
     "decode_text",
     "extract_camber",
     "naca",

@@ -32,6 +32,7 @@ __all__ = [
     "TooCostlyError",
     "TooManyItemsError",
     "TooManyPointsError",
+    "TooManyTrianglesError",
     "UnsupportedMediaTypeError",
     "problem",
     "problem_document",
@@ -79,6 +80,8 @@ class ServiceCode(StrEnum):
     TOO_COSTLY = ("too_costly", 422, "Too costly",
                   "the computation would not finish within the time limit, or not fit in "
                   "memory; the detail says what to lower")
+    TOO_MANY_TRIANGLES = ("too_many_triangles", 422, "Mesh too large",
+                          "a mesh of more triangles than the service accepts")
     INVALID_REQUEST = ("invalid_request", 422, "Invalid request",
                        "the request does not match the schema; errors says where")
     BAD_REQUEST = ("bad_request", 400, "Bad Request",
@@ -158,6 +161,10 @@ class UnsupportedMediaTypeError(ServiceError):
 
 class BodyTimeoutError(ServiceError):
     code = ServiceCode.BODY_TIMEOUT
+
+
+class TooManyTrianglesError(ServiceError):
+    code = ServiceCode.TOO_MANY_TRIANGLES
 
 
 class BodyTooLargeError(ServiceError):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+from collections.abc import Mapping
 
 from starlette.datastructures import Headers
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
@@ -24,9 +25,14 @@ class _StoppedError(Exception):
     """Raised into the app's body read to stop it."""
 
 
+def _too_large(max_bytes: int) -> BodyTooLargeError:
+    return BodyTooLargeError(f"the request body exceeds the limit of {max_bytes} bytes")
+
+
 class BodyLimitMiddleware:
-    """Answer 413 for a body over ``max_bytes``, 408 for one not whole ``timeout_s`` after
-    the request's headers, 499 for one its client left.
+    """Answer 413 for a body over ``max_bytes`` (or over the limit of its path in
+    ``path_limits``), 408 for one not whole ``timeout_s`` after the request's headers, 499
+    for one its client left.
 
     A declared ``Content-Length`` is checked before the app runs; a chunked body is counted
     while it streams and the read is aborted as soon as it passes the limit. The deadline
@@ -34,18 +40,21 @@ class BodyLimitMiddleware:
     bytes trickle in.
     """
 
-    def __init__(self, app: ASGIApp, max_bytes: int, timeout_s: float) -> None:
+    def __init__(self, app: ASGIApp, max_bytes: int, timeout_s: float,
+                 path_limits: Mapping[str, int] | None = None) -> None:
         self.app = app
         self.max_bytes = max_bytes
         self.timeout_s = timeout_s
+        self.path_limits = dict(path_limits or {})
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
+        max_bytes = self.path_limits.get(scope["path"], self.max_bytes)
         declared = Headers(scope=scope).get("content-length", "")
-        if declared.isdigit() and int(declared) > self.max_bytes:
-            await self._answer(self._too_large(), scope, receive, send)
+        if declared.isdigit() and int(declared) > max_bytes:
+            await self._answer(_too_large(max_bytes), scope, receive, send)
             return
 
         loop, task = asyncio.get_running_loop(), asyncio.current_task()
@@ -88,8 +97,8 @@ class BodyLimitMiddleware:
                 stopped = ClientClosedError("the client left before its body was whole")
                 raise _StoppedError
             received += len(message.get("body", b""))
-            if received > self.max_bytes:
-                stopped = self._too_large()
+            if received > max_bytes:
+                stopped = _too_large(max_bytes)
                 raise _StoppedError
             whole = not message.get("more_body", False)
             if whole:
@@ -112,9 +121,6 @@ class BodyLimitMiddleware:
                 timer.cancel()
         if stopped is not None and not started:
             await self._answer(stopped, scope, receive, send)
-
-    def _too_large(self) -> BodyTooLargeError:
-        return BodyTooLargeError(f"the request body exceeds the limit of {self.max_bytes} bytes")
 
     @staticmethod
     async def _answer(error: ServiceError, scope: Scope, receive: Receive, send: Send) -> None:

@@ -81,9 +81,9 @@ class Limits:
 
     max_points: int
     max_resolution: int
-    budget: Budget | None = None
+    budget: Budget | None = field(default=None, kw_only=True)
     """What one computation may cost (see :mod:`.cost`); None admits any."""
-    cost: CostModel = REFERENCE
+    cost: CostModel = field(default=REFERENCE, kw_only=True)
     """The cost model of the machine."""
 
 
