@@ -77,11 +77,11 @@ class ServiceCode(StrEnum):
                        "more outline points than the service accepts")
     TOO_MANY_ITEMS = ("too_many_items", 422, "Too many batch items",
                       "a batch of more items than the service accepts")
-    TOO_MANY_TRIANGLES = ("too_many_triangles", 422, "Mesh too large",
-                          "a mesh of more triangles than the service accepts")
     TOO_COSTLY = ("too_costly", 422, "Too costly",
                   "the computation would not finish within the time limit, or not fit in "
                   "memory; the detail says what to lower")
+    TOO_MANY_TRIANGLES = ("too_many_triangles", 422, "Mesh too large",
+                          "a mesh of more triangles than the service accepts")
     INVALID_REQUEST = ("invalid_request", 422, "Invalid request",
                        "the request does not match the schema; errors says where")
     BAD_REQUEST = ("bad_request", 400, "Bad Request",
@@ -151,10 +151,6 @@ class TooManyItemsError(ServiceError):
     code = ServiceCode.TOO_MANY_ITEMS
 
 
-class TooManyTrianglesError(ServiceError):
-    code = ServiceCode.TOO_MANY_TRIANGLES
-
-
 class TooCostlyError(ServiceError):
     code = ServiceCode.TOO_COSTLY
 
@@ -165,6 +161,10 @@ class UnsupportedMediaTypeError(ServiceError):
 
 class BodyTimeoutError(ServiceError):
     code = ServiceCode.BODY_TIMEOUT
+
+
+class TooManyTrianglesError(ServiceError):
+    code = ServiceCode.TOO_MANY_TRIANGLES
 
 
 class BodyTooLargeError(ServiceError):

@@ -73,8 +73,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_openapi(app)
     # Added innermost first: metrics see every answer, CORS headers reach the 413s too.
     app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes,
-                       path_limits={SURFACE_PATH: settings.max_mesh_bytes},
-                       timeout_s=settings.body_timeout_s)
+                       timeout_s=settings.body_timeout_s,
+                       path_limits={SURFACE_PATH: settings.max_mesh_bytes})
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins,
                            allow_methods=["GET", "POST"], allow_headers=["*"],

@@ -25,6 +25,10 @@ class _StoppedError(Exception):
     """Raised into the app's body read to stop it."""
 
 
+def _too_large(max_bytes: int) -> BodyTooLargeError:
+    return BodyTooLargeError(f"the request body exceeds the limit of {max_bytes} bytes")
+
+
 class BodyLimitMiddleware:
     """Answer 413 for a body over ``max_bytes`` (or over the limit of its path in
     ``path_limits``), 408 for one not whole ``timeout_s`` after the request's headers, 499
@@ -125,7 +129,3 @@ class BodyLimitMiddleware:
         # connection drops what is left of the body, up to the body's deadline, then closes
         # gracefully (service.api.protocol); the app never holds it.
         await error_response(error)(scope, receive, send)
-
-
-def _too_large(max_bytes: int) -> BodyTooLargeError:
-    return BodyTooLargeError(f"the request body exceeds the limit of {max_bytes} bytes")

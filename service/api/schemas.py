@@ -54,12 +54,14 @@ __all__ = [
     "Extremum",
     "FieldError",
     "Problem",
+    "RequestPart",
     "SectionOptions",
     "Stations",
     "Status",
     "ThicknessDistribution",
     "field_errors",
     "invalid_request",
+    "point_array",
 ]
 
 
@@ -152,8 +154,20 @@ def invalid_request(errors: Sequence[Mapping[str, Any]]) -> InvalidRequestError:
     return InvalidRequestError(field_errors(listed[:MAX_LISTED_ERRORS]), len(listed) + unlisted)
 
 
-def _points(value: Any) -> np.ndarray:
-    """``points`` as a read-only ``(n, 2)`` float array, checked as one array.
+def point_array(dims: int, input_type: Any) -> Any:
+    """A field of points of ``dims`` coordinates, validated as one array (see
+    :func:`_points`); ``input_type`` is the contract's description of one point."""
+
+    def validate(value: Any) -> np.ndarray:
+        return _points(value, dims)
+
+    return Annotated[np.ndarray, PlainValidator(validate, json_schema_input_type=Annotated[
+        list[input_type], Field(max_length=POINTS_LIMIT_MAX)])]
+
+
+def _points(value: Any, dims: int) -> np.ndarray:
+    """Points of ``dims`` coordinates as a read-only ``(n, dims)`` float array, checked as
+    one array.
 
     Pydantic validates a list of pairs item by item and lists every error: 0.2 s of the
     event loop and 600,000 errors (2 s more to list, 45 MB to send) for a 0.9 MB body of
@@ -161,7 +175,7 @@ def _points(value: Any) -> np.ndarray:
     ``compress``), finiteness is numpy's, and only the first
     :data:`~service.problems.MAX_LISTED_ERRORS` errors are looked for one point at a time:
     tens of milliseconds for the largest array. The errors are pydantic's own (types and
-    messages), the listed ones followed by one that counts the rest. Pairs of floats, the
+    messages), the listed ones followed by one that counts the rest. Points of floats, the
     common case, are recognised first by a plain loop.
     """
     if type(value) is not list:
@@ -169,9 +183,9 @@ def _points(value: Any) -> np.ndarray:
     if len(value) > POINTS_LIMIT_MAX:
         raise PydanticKnownError("too_long", {"field_type": "List", "max_length": POINTS_LIMIT_MAX,
                                               "actual_length": len(value)})
-    if _all_float_pairs(value) or not (count := _count_point_errors(value)):
+    if _all_floats(value, dims) or not (count := _count_point_errors(value, dims)):
         points = np.fromiter(itertools.chain.from_iterable(value), dtype=float,
-                             count=2 * len(value)).reshape(-1, 2)
+                             count=dims * len(value)).reshape(-1, dims)
         if np.isfinite(points).all():
             points.flags.writeable = False
             return points
@@ -181,8 +195,8 @@ def _points(value: Any) -> np.ndarray:
         count = len(non_finite)
     else:
         errors = list(itertools.islice(itertools.chain.from_iterable(
-            map(_point_errors, itertools.count(), value)), MAX_LISTED_ERRORS))
-    line_errors = [_point_error(loc, kind, value) for loc, kind in errors]
+            map(_point_errors, itertools.count(), value, repeat(dims))), MAX_LISTED_ERRORS))
+    line_errors = [_point_error(loc, kind, value, dims) for loc, kind in errors]
     if count > len(errors):
         line_errors.append({"type": PydanticCustomError(
             _MORE_ERRORS, "{count} more errors in this array, not listed",
@@ -190,46 +204,46 @@ def _points(value: Any) -> np.ndarray:
     raise ValidationError.from_exception_data("points", line_errors)
 
 
-def _all_float_pairs(points: list[Any]) -> bool:
-    """Whether every point is a pair of floats: the common case, checked first by the
-    quickest loop (9 µs for 160 points, 5 ms for 100,000)."""
+def _all_floats(points: list[Any], dims: int) -> bool:
+    """Whether every point is a list of ``dims`` floats: the common case, checked first by
+    the quickest loop (9 µs for 160 pairs, 5 ms for 100,000)."""
     for point in points:
-        if type(point) is not list or len(point) != 2:
+        if type(point) is not list or len(point) != dims:
             return False
-        x, y = point
-        if type(x) is not float or type(y) is not float:
-            return False
+        for number in point:
+            if type(number) is not float:
+                return False
     return True
 
 
-def _count_point_errors(points: list[Any]) -> int:
+def _count_point_errors(points: list[Any], dims: int) -> int:
     """How many errors pydantic would report: points that are no lists or have more than
-    two items, coordinates missing, coordinates that are no numbers (or past the float
+    ``dims`` items, coordinates missing, coordinates that are no numbers (or past the float
     range). Each step is one pass of a C loop over the list."""
     lists = list(compress(points, map(is_, map(type, points), repeat(list))))
     lengths = list(map(len, lists))
-    short = list(map(le, lengths, repeat(2)))
-    pairs = list(compress(lists, short))
-    numbers = list(itertools.chain.from_iterable(pairs))
+    short = list(map(le, lengths, repeat(dims)))
+    kept = list(compress(lists, short))
+    numbers = list(itertools.chain.from_iterable(kept))
     kinds = list(map(type, numbers))
     ints = kinds.count(int)
     huge = sum(map(gt, map(abs, compress(numbers, map(is_, kinds, repeat(int)))),
                    repeat(_FLOAT_MAX))) if ints else 0
-    return ((len(points) - len(lists)) + (len(lists) - len(pairs))
-            + (2 * len(pairs) - sum(compress(lengths, short)))
+    return ((len(points) - len(lists)) + (len(lists) - len(kept))
+            + (dims * len(kept) - sum(compress(lengths, short)))
             + (len(numbers) - kinds.count(float) - ints) + huge)
 
 
-def _point_errors(index: int, point: Any) -> Iterator[tuple[tuple[int, ...], str]]:
+def _point_errors(index: int, point: Any, dims: int) -> Iterator[tuple[tuple[int, ...], str]]:
     """``(loc, error type)`` of each error of one point, as :func:`_count_point_errors`
     counts them."""
     if type(point) is not list:
         yield (index,), "tuple_type"
         return
-    if len(point) > 2:
+    if len(point) > dims:
         yield (index,), "too_long"
         return
-    for axis in range(2):
+    for axis in range(dims):
         if axis >= len(point):
             yield (index, axis), "missing"
             continue
@@ -238,16 +252,16 @@ def _point_errors(index: int, point: Any) -> Iterator[tuple[tuple[int, ...], str
             yield (index, axis), "float_type"
 
 
-def _point_error(loc: tuple[int, ...], kind: str, points: list[Any]) -> dict[str, Any]:
+def _point_error(loc: tuple[int, ...], kind: str, points: list[Any], dims: int
+                 ) -> dict[str, Any]:
     error: dict[str, Any] = {"type": kind, "loc": loc, "input": None}
     if kind == "too_long":
-        error["ctx"] = {"field_type": "Tuple", "max_length": 2,
+        error["ctx"] = {"field_type": "Tuple", "max_length": dims,
                         "actual_length": len(points[loc[0]])}
     return error
 
 
-Points = Annotated[np.ndarray, PlainValidator(
-    _points, json_schema_input_type=Annotated[list[Point], Field(max_length=POINTS_LIMIT_MAX)])]
+Points = point_array(2, Point)
 
 
 def _at_most(limit: int) -> Callable[[Any], Any]:
@@ -263,7 +277,7 @@ def _at_most(limit: int) -> Callable[[Any], Any]:
     return check
 
 
-class _Request(BaseModel):
+class RequestPart(BaseModel):
     """A part of a request: an unknown field is refused, in one error for them all at the
     object that holds them (pydantic's own check lists each, under its name: whatever the
     client wrote, 200,000 of them in the body limit)."""
@@ -310,7 +324,7 @@ class Problem(_Answer):
     )
 
 
-class BladeOptions(_Request):
+class BladeOptions(RequestPart):
     """Read the section as a turbomachinery blade: the direction its angles are measured
     from and, for a cascade, the spacing of its blades."""
 
@@ -355,7 +369,7 @@ def _admission() -> str:
 _ADMISSION = _admission()
 
 
-class SectionOptions(_Request):
+class SectionOptions(RequestPart):
     """How each section's camber line is extracted: the options that ``/v1/camber`` and
     ``/v1/camber/surface`` share."""
 
@@ -426,7 +440,7 @@ class CamberOptions(SectionOptions):
         return Options(**{**dict(self), "blade": blade})
 
 
-class CamberRequest(_Request):
+class CamberRequest(RequestPart):
     """One airfoil section: exactly one of ``points`` and ``dat``, and options."""
 
     model_config = ConfigDict(
@@ -639,7 +653,7 @@ def _item_or_errors(value: Any) -> CamberRequest | InvalidRequestError:
         return invalid_request(error.errors())
 
 
-class BatchRequest(_Request):
+class BatchRequest(RequestPart):
     """Several sections, computed independently."""
 
     items: list[

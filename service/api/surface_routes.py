@@ -63,9 +63,9 @@ async def _compute(request: Request, surface: Surface) -> Response:
     limits = SurfaceLimits(**vars(request.app.state.limits),
                            max_stations=settings.max_stations,
                            max_triangles=settings.max_triangles)
-    # Admitted (or refused with 503) as a whole, its stations then run on as many workers as
-    # are free, as a batch does.
-    async with pool.reserve(min(surface.station_count, pool.size)) as lanes:
+    # Admitted (or refused with 503) as a whole, its stations then run as a batch's items do:
+    # on every worker but one, behind single requests.
+    async with pool.reserve(min(surface.station_count, max(1, pool.size - 1))) as lanes:
         answer = await _unless_disconnected(
             request, compute_surface(pool, surface, limits, lanes))
     return Response(answer, media_type="application/json")

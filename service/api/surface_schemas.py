@@ -16,10 +16,12 @@ from .schemas import (
     BladeParameters,
     Coordinate,
     Outline,
+    RequestPart,
     SectionOptions,
     _Answer,
     _choice,
     integer,
+    point_array,
 )
 from .settings import Settings
 
@@ -108,11 +110,10 @@ class SurfaceOptions(SectionOptions):
         return task.SurfaceOptions(**{**dict(self), "blade": blade})
 
 
-class SurfaceRequest(BaseModel):
+class SurfaceRequest(RequestPart):
     """A wing or blade as stacked sections, and options."""
 
     model_config = ConfigDict(
-        extra="forbid",
         json_schema_extra={"examples": [{
             "sections": [[[1.0, 0.0, z], [0.5, 0.06, z], [0.0, 0.0, z], [0.5, -0.04, z]]
                          for z in (0.0, 1.0)],
@@ -120,8 +121,8 @@ class SurfaceRequest(BaseModel):
         }]},
     )
 
-    sections: list[list[Point3]] = Field(
-        min_length=1,
+    sections: list[point_array(3, Point3)] = Field(  # type: ignore[valid-type]
+        min_length=1, max_length=core.STATIONS_RANGE.hi,
         description="The sections, in any order: each the outline points [[x, y, z], ...] of "
         "one station, lying in one plane normal to the span axis (or, for cylinder cuts, on "
         "one cylinder about it), ordered or not, as an airfoil's.",

@@ -163,7 +163,8 @@ async def _stations(pool: ComputePool, lanes: int,
         for index, outline in queue:
             done[index] = (core.SurfaceStation(error=outline)
                            if isinstance(outline, core.CamberError)
-                           else await pool.call(compute_station, outline, options))
+                           else await pool.call(compute_station, outline, options,
+                                                background=True))
             if on_station is not None:
                 on_station()
 

@@ -38,7 +38,8 @@ class RecordingPool:
         self.calls: list[str] = []
         self.running = self.most = 0
 
-    async def call(self, function: Callable[..., T], *args: Any) -> T:
+    async def call(self, function: Callable[..., T], *args: Any, background: bool = False
+                   ) -> T:
         self.calls.append(function.__name__)
         self.running += 1
         self.most = max(self.most, self.running)
