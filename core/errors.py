@@ -13,7 +13,19 @@ __all__ = ["AnswerWarning", "CamberError", "ContourError", "ErrorCode", "OptionE
            "WarningCode"]
 
 
-class ErrorCode(StrEnum):
+class _DescribedCode(StrEnum):
+    """A stable code with a sentence that says what it means."""
+
+    description: str
+
+    def __new__(cls, value: str, description: str) -> _DescribedCode:
+        member = str.__new__(cls, value)
+        member._value_ = value
+        member.description = description
+        return member
+
+
+class ErrorCode(_DescribedCode):
     """Why the pipeline refused an input; ``description`` says it in a sentence.
 
     Examples
@@ -23,14 +35,6 @@ class ErrorCode(StrEnum):
     >>> ErrorCode("zero_area").description
     'the outline encloses no area'
     """
-
-    description: str
-
-    def __new__(cls, value: str, description: str) -> ErrorCode:
-        member = str.__new__(cls, value)
-        member._value_ = value
-        member.description = description
-        return member
 
     PARSE_ERROR = "parse_error", "the text or the array holds no readable outline"
     TOO_FEW_POINTS = "too_few_points", "fewer distinct points than an outline needs"
@@ -55,7 +59,7 @@ class ErrorCode(StrEnum):
     NOT_ON_CYLINDER = "not_on_cylinder", "a given section does not lie on one cylinder"
 
 
-class WarningCode(StrEnum):
+class WarningCode(_DescribedCode):
     """What looks wrong in an answer that was given; ``description`` says it in a sentence.
 
     Examples
@@ -63,14 +67,6 @@ class WarningCode(StrEnum):
     >>> WarningCode.SPIKE.description
     'a point lies far off the curve through its neighbours'
     """
-
-    description: str
-
-    def __new__(cls, value: str, description: str) -> WarningCode:
-        member = str.__new__(cls, value)
-        member._value_ = value
-        member.description = description
-        return member
 
     SPIKE = "spike", "a point lies far off the curve through its neighbours"
     SPARSE_NOSE = ("sparse_nose", "too few points round the nose: the leading-edge radius is "
