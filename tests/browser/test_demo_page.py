@@ -1,14 +1,9 @@
-"""The demo page in headless Chromium, against a real server.
-
-Needs Debian's ``chromium`` (``/usr/bin/chromium``) and the ``playwright`` package; never
-``playwright install``, which downloads a browser of its own.
-"""
+"""The demo page in headless Chromium, against a real server (see this folder's conftest)."""
 
 from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -16,51 +11,14 @@ import pytest
 
 import core
 from support.sections import PRITCHARD_SAMPLE, blade_dat
-from support.server import Server, camber_service
 from support.truth import DATA
 
 sync_api = pytest.importorskip("playwright.sync_api")
 
-CHROMIUM = Path("/usr/bin/chromium")
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-
-pytestmark = pytest.mark.skipif(not CHROMIUM.exists(), reason=f"{CHROMIUM} is absent")
-
-
-@pytest.fixture(scope="module")
-def server() -> Iterator[Server]:
-    with camber_service("--workers", "2") as running:
-        yield running
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[sync_api.Browser]:
-    with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
-        yield browser
-        browser.close()
-
-
 @pytest.fixture
-def page(browser: sync_api.Browser, server: Server) -> Iterator[sync_api.Page]:
-    """The demo page, loaded; fails the test on a script error or a request elsewhere."""
-    page = browser.new_page(viewport={"width": 1280, "height": 1000})
-    errors: list[str] = []
-    page.on("pageerror", lambda error: errors.append(str(error)))
-    # Chromium also logs each 4xx answer as a console error: those are the tests' own.
-    page.on("console", lambda message: message.type == "error"
-            and not message.text.startswith("Failed to load resource")
-            and errors.append(message.text))
-    requests: list[str] = []
-    page.on("request", lambda request: requests.append(request.url))
-    response = page.goto(server.url + "/")
-    assert response is not None and response.ok
-    yield page
-    page.close()
-    assert errors == []
-    assert [url for url in requests
-            if not url.startswith((server.url + "/", "data:"))] == []  # no CDN, nothing else
+def page(open_page) -> sync_api.Page:
+    """The demo page, loaded."""
+    return open_page("/", 1000)[0]
 
 
 def submit(page: sync_api.Page) -> dict:

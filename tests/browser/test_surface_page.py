@@ -8,57 +8,26 @@ leaves a screenshot in its temporary folder (``--basetemp`` to keep them).
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
-from support.server import Server, camber_service
+from support.server import Server
 from support.wings import RotorBlade, Wing
 
-from .test_demo_page import ARGS, CHROMIUM
-
 sync_api = pytest.importorskip("playwright.sync_api")
-
-pytestmark = pytest.mark.skipif(not CHROMIUM.exists(), reason=f"{CHROMIUM} is absent")
 
 WING = Wing()
 PLOTS = ("chord", "twist_deg", "max_camber", "max_thickness")
 
 
-@pytest.fixture(scope="module")
-def server() -> Iterator[Server]:
-    with camber_service("--workers", "2") as running:
-        yield running
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[sync_api.Browser]:
-    with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
-        yield browser
-        browser.close()
-
 
 @pytest.fixture
-def page(browser: sync_api.Browser, server: Server) -> Iterator[sync_api.Page]:
-    """The surface page, loaded; fails the test on a script error or a request elsewhere."""
-    page = browser.new_page(viewport={"width": 1280, "height": 1200})
-    errors: list[str] = []
-    page.on("pageerror", lambda error: errors.append(str(error)))
-    page.on("console", lambda message: message.type == "error"
-            and not message.text.startswith("Failed to load resource")
-            and errors.append(message.text))
-    requests: list[str] = []
-    page.on("request", lambda request: requests.append(request.url))
-    response = page.goto(server.url + "/surface")
-    assert response is not None and response.ok
+def page(open_page) -> sync_api.Page:
+    """The surface page, loaded, under the demo page's Content-Security-Policy."""
+    page, response = open_page("/surface", 1200, also=("blob:",))
     assert "default-src 'self'" in response.headers["content-security-policy"]
-    yield page
-    page.close()
-    assert errors == []
-    assert [url for url in requests
-            if not url.startswith((server.url + "/", "data:", "blob:"))] == []
+    return page
 
 
 def submit(page: sync_api.Page) -> dict:
