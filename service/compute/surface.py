@@ -25,7 +25,7 @@ from core import Convention, Cut, MeshFormat, Method, OptionError, Outline
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
 from .pool import ComputePool
-from .task import Blade, Limits
+from .task import Blade, Limits, admission
 
 __all__ = [
     "NO_SURFACE_LIMITS",
@@ -130,7 +130,7 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
     started = time.perf_counter()
     # Read as the cut advises (a mesh's as polygons) unless the options say otherwise.
     options = replace(surface.options, outline=surface.options.outline or found.reading)
-    stations = await _stations(pool, lanes, found.outlines, options, on_station)
+    stations = await _stations(pool, lanes, found.outlines, options, limits, on_station)
     timings["stations"] = _ms_since(started)
     return await pool.call(assemble, found, stations, surface.options, timings)
 
@@ -153,8 +153,8 @@ def _check(surface: Surface, limits: SurfaceLimits) -> None:
 
 async def _stations(pool: ComputePool, lanes: int,
                     outlines: Sequence[np.ndarray | core.CamberError],
-                    options: SurfaceOptions, on_station: Callable[[], None] | None
-                    ) -> list[core.SurfaceStation]:
+                    options: SurfaceOptions, limits: Limits,
+                    on_station: Callable[[], None] | None) -> list[core.SurfaceStation]:
     """Each outline's station, ``lanes`` of them computing at once, in the outlines' order."""
     done: list[core.SurfaceStation | None] = [None] * len(outlines)
     queue = iter(enumerate(outlines))  # shared: each lane takes the next outline
@@ -164,7 +164,7 @@ async def _stations(pool: ComputePool, lanes: int,
             done[index] = (core.SurfaceStation(error=outline)
                            if isinstance(outline, core.CamberError)
                            else await pool.call(compute_station, outline, options,
-                                                background=True))
+                                                limits, background=True))
             if on_station is not None:
                 on_station()
 
@@ -208,14 +208,24 @@ def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[
     return found, timings
 
 
-def compute_station(outline: np.ndarray, options: SurfaceOptions) -> core.SurfaceStation:
+def compute_station(outline: np.ndarray, options: SurfaceOptions, limits: Limits
+                    ) -> core.SurfaceStation:
     """Task: one station's camber line (and blade parameters), its result without the grid
-    arrays, which only pictures need."""
+    arrays, which only pictures need.
+
+    Raises
+    ------
+    TooCostlyError
+        The station would not fit the limits' budget, as a single section would not: every
+        other station, cut alike, would not either.
+    """
     blade = None if options.blade is None else {"axial": options.blade.axial,
                                                 "pitch": options.blade.pitch}
     station = core.camber_station(outline, blade=blade, method=options.method,
                                   resolution=options.resolution, plain=options.plain,
-                                  convention=options.convention, outline=options.outline)
+                                  convention=options.convention, outline=options.outline,
+                                  admit=admission(limits, options.method,
+                                                  time.perf_counter()))
     if station.section is None:
         return station
     return replace(station, section=station.section.without_fields())

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Collection, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,8 +24,8 @@ from ..answer import Extraction, camber_answer
 from ..problems import TooCostlyError, TooManyPointsError
 from .cost import REFERENCE, Budget, CostModel, refusal
 
-__all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "compute", "compute_json",
-           "extract"]
+__all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "admission", "compute",
+           "compute_json", "extract"]
 
 
 @dataclass(frozen=True)
@@ -91,6 +91,33 @@ NO_LIMITS = Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
 """A local run has no service limits: only the core's own option ranges apply."""
 
 
+def admission(limits: Limits, method: Method, began: float
+              ) -> Callable[[core.GridPlan], None]:
+    """The ``admit`` hook of :func:`core.extract_camber` for a computation that began at
+    ``began`` (:func:`time.perf_counter`): it raises :class:`TooCostlyError` for a grid that
+    would not fit the limits' budget, before any field is computed on it.
+
+    Examples
+    --------
+    >>> from .cost import box_plan
+    >>> tight = Limits(max_points=1000, max_resolution=4096, budget=Budget(1.0, 10**6))
+    >>> admit = admission(tight, Method.HEAT, time.perf_counter())
+    >>> admit(box_plan(thickness=0.12, resolution=300, points=160))
+    >>> admit(box_plan(thickness=0.12, resolution=4096, points=160))
+    Traceback (most recent call last):
+    ...
+    service.problems.TooCostlyError: the grid would have 2,047,397 cells, ...
+    """
+
+    def admit(plan: core.GridPlan) -> None:
+        if limits.budget is not None and (reason := refusal(
+                plan, method, limits.budget, limits.cost,
+                spent_s=time.perf_counter() - began)) is not None:
+            raise TooCostlyError(reason)
+
+    return admit
+
+
 def extract(section: Section, limits: Limits) -> Extraction:
     """Extract the camber line of ``section``, with what its options ask for besides.
 
@@ -125,15 +152,10 @@ def extract(section: Section, limits: Limits) -> Extraction:
         raise TooManyPointsError(
             f"{len(points)} points; this service accepts at most {limits.max_points}")
 
-    def admit(plan: core.GridPlan) -> None:
-        if limits.budget is not None and (reason := refusal(
-                plan, options.method, limits.budget, limits.cost,
-                spent_s=time.perf_counter() - began)) is not None:
-            raise TooCostlyError(reason)
-
     result = core.extract_camber(points, method=options.method, resolution=options.resolution,
                                  plain=options.plain, convention=options.convention,
-                                 outline=options.outline, admit=admit)
+                                 outline=options.outline,
+                                 admit=admission(limits, options.method, began))
     stations = (None if options.stations is None
                 else core.sample_stations(result, options.stations))
     blade = None

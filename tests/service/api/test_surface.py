@@ -7,6 +7,7 @@ import base64
 import dataclasses
 import io
 import json
+import time
 from typing import Any
 
 import httpx
@@ -168,6 +169,16 @@ async def test_the_limits_are_settings() -> None:
                 422, "too_many_points")
         problem(await client.post("/v1/camber", json={"points": [[0.0, 0.0]] * 200}),
                 413, "body_too_large")  # the other paths keep theirs
+
+
+async def test_each_station_is_admitted_by_its_cost(client: httpx.AsyncClient) -> None:
+    sections = [section.tolist() for section in Wing(n_chord=61).sections()[:3]]
+    started = time.perf_counter()
+    detail = problem(await client.post("/v1/camber/surface", json={
+        "sections": sections, "options": {"method": "heat", "resolution": 2048}}),
+        422, "too_costly")["detail"]
+    assert time.perf_counter() - started < 2  # refused before any field is computed
+    assert "method fmm" in detail
 
 
 async def test_upload_field_errors(client: httpx.AsyncClient) -> None:
