@@ -120,6 +120,11 @@ def slow_connections(server: Server, attack: Attack) -> None:
         attack.sent += 3000
         time.sleep(1.0)
         attack.extra["open after 1 s"] = str(held.still_open())
+        # As a kubelet probes: a new connection each time.
+        statuses = Counter(httpx.get(server.url + "/healthz", timeout=5).status_code
+                           for _ in range(10))
+        attack.extra["/healthz on new connections"] = ", ".join(
+            f"{status} x {count}" for status, count in sorted(statuses.items()))
         closed_s = held.wait_closed(60)
         attack.extra["all closed after"] = "not within 60 s" if closed_s is None else (
             f"{closed_s + 1.0:.1f} s")

@@ -14,7 +14,11 @@ protocol here adds, below the app:
   request on a kept-alive one) to its last header: 408 ``header_timeout`` and closed, or
   closed silently where no byte came;
 - a cap on open connections: past ``max_connections`` a new one is answered 503
-  ``too_many_connections`` (with ``Retry-After``) and closed;
+  ``too_many_connections`` (with ``Retry-After``) and closed, but for a small reserve kept
+  for the probes: a connection taken into it may ask for one of ``probe_paths`` once and
+  nothing else, so that a kubelet, which opens a connection for every probe, still finds the
+  process alive while a flood holds every connection (the oldest in the reserve that has not
+  yet sent its request line makes room for a new one);
 - a deadline for a body that still arrives after its answer (a 413, or the 408 of the
   app's own deadline for reading it, ``RequestGuard``, which answers through the app and
   its metrics): what comes is dropped until then, and the connection closed.
@@ -40,7 +44,7 @@ from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
 
 from ..problems import PROBLEM_JSON, RETRY_AFTER_S, ServiceCode, problem_document
 
-__all__ = ["ConnectionLimits", "guarded_protocol", "refusal_bytes"]
+__all__ = ["ConnectionLimits", "guarded_protocol", "refusal_bytes", "request_path"]
 
 _LINGER_S = 1.0
 """How long a closing connection still drops what the client sends."""
@@ -58,6 +62,25 @@ class ConnectionLimits:
     """From a request's last header to the last byte of its body."""
     max_connections: int
     """Open connections at most; past it a new one is refused."""
+    probe_paths: frozenset[str] = frozenset()
+    """The paths that connections past the cap may still ask for, once each."""
+    probe_reserve: int = 8
+    """Connections past the cap kept for those paths."""
+
+
+def request_path(head: bytes) -> str | None:
+    """The path of the request line that ``head`` begins with; None until the line is whole.
+
+    Examples
+    --------
+    >>> request_path(b"GET /healthz?full=1 HTTP/1.1\\r\\nHost: x"), request_path(b"GET /hea")
+    ('/healthz', None)
+    """
+    line, newline, _ = head.partition(b"\n")
+    if not newline:
+        return None
+    target = line.split(b" ")[1:2] or [b""]
+    return target[0].partition(b"?")[0].decode("latin-1")
 
 
 def refusal_bytes(code: ServiceCode, detail: str) -> bytes:
@@ -83,17 +106,20 @@ class _GuardedProtocol(HttpToolsProtocol):
     limits: ClassVar[ConnectionLimits]
     refusals: ClassVar[dict[ServiceCode, bytes]]
     on_refusal: ClassVar[Callable[[ServiceCode], None]]
+    reserved: ClassVar[dict[_GuardedProtocol, None]]  # the probes' reserve, oldest first
 
     _head_budget: int | None  # bytes the head may still take; None once it is complete
     _head_started: bool  # a byte of the current head has come
     _closing: bool  # answered for good: whatever comes is dropped
     _deadline: asyncio.TimerHandle | None
     _body_from: float  # loop time at which the current body began
+    _request_line: bytes | None  # in the reserve: what came before its path is checked
 
     def connection_made(self, transport: asyncio.BaseTransport) -> None:  # type: ignore[override]
         self._head_budget, self._head_started, self._closing = self.limits.head_bytes, False, False
-        self._deadline, self._body_from = None, 0.0
-        if len(self.connections) >= self.limits.max_connections:
+        self._deadline, self._body_from, self._request_line = None, 0.0, None
+        if (len(self.connections) - len(self.reserved) >= self.limits.max_connections
+                and not self._enter_reserve()):
             self.transport = transport  # type: ignore[assignment]  # closed by connection_lost
             self._refuse(ServiceCode.TOO_MANY_CONNECTIONS)
             return
@@ -102,11 +128,36 @@ class _GuardedProtocol(HttpToolsProtocol):
 
     def connection_lost(self, exc: Exception | None) -> None:
         self._disarm()
+        self.reserved.pop(self, None)
         super().connection_lost(exc)
+
+    def _enter_reserve(self) -> bool:
+        limits = self.limits
+        if not limits.probe_paths or limits.probe_reserve < 1:
+            return False
+        if len(self.reserved) >= limits.probe_reserve:
+            # A probe sends its request line at once: the oldest still silent makes room.
+            silent = next((held for held in self.reserved if held._request_line == b""), None)
+            if silent is None:
+                return False
+            silent._refuse(ServiceCode.TOO_MANY_CONNECTIONS)
+        self._request_line = b""
+        self.reserved[self] = None
+        return True
 
     def data_received(self, data: bytes) -> None:
         if self._closing:
             return
+        if self._request_line is not None:  # in the reserve: a probe, or refused
+            data = self._request_line + data
+            path = request_path(data)
+            if path is None and len(data) < self.limits.head_bytes:
+                self._request_line = data
+                return
+            self._request_line = None
+            if path not in self.limits.probe_paths:
+                self._refuse(ServiceCode.TOO_MANY_CONNECTIONS)
+                return
         budget = self._head_budget
         if budget is not None and not self._head_started:
             self._head_started = True
@@ -139,7 +190,9 @@ class _GuardedProtocol(HttpToolsProtocol):
 
     def on_response_complete(self) -> None:
         super().on_response_complete()
-        if self._head_budget is None and not self.transport.is_closing():
+        if self in self.reserved:  # one probe each
+            self._close()
+        elif self._head_budget is None and not self.transport.is_closing():
             # Answered before its body was read: the parser drops what is left of the body
             # as it comes, until the body's deadline.
             remaining = self._body_from + self.limits.body_timeout_s - self.loop.time()
@@ -171,6 +224,7 @@ class _GuardedProtocol(HttpToolsProtocol):
             return
         self._closing = True
         self.connections.discard(self)  # no longer served: not held against the cap
+        self.reserved.pop(self, None)
         self._unset_keepalive_if_required()
         if self.transport.can_write_eof():
             self.transport.write_eof()
@@ -195,4 +249,4 @@ def guarded_protocol(limits: ConnectionLimits,
     }
     return type("GuardedHttpToolsProtocol", (_GuardedProtocol,),
                 {"limits": limits, "refusals": refusals,
-                 "on_refusal": staticmethod(on_refusal)})
+                 "on_refusal": staticmethod(on_refusal), "reserved": {}})

@@ -41,7 +41,11 @@ from .schemas import (
 )
 from .settings import Settings
 
-__all__ = ["router"]
+__all__ = ["PROBE_PATHS", "router"]
+
+HEALTH_PATH, READY_PATH = "/healthz", "/readyz"
+PROBE_PATHS = frozenset({HEALTH_PATH, READY_PATH})
+"""The probes' paths: the connection cap keeps a reserve for them (:mod:`.protocol`)."""
 
 T = TypeVar("T")
 
@@ -249,16 +253,16 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
 
 
 # HEAD too, as load balancers probe; the contract describes GET, whose headers they are.
-@router.head("/healthz", include_in_schema=False)
-@router.get("/healthz", operation_id="healthz", summary="Liveness", response_model=Status,
+@router.head(HEALTH_PATH, include_in_schema=False)
+@router.get(HEALTH_PATH, operation_id="healthz", summary="Liveness", response_model=Status,
             tags=["operations"])
 async def healthz() -> Status:
     """The process answers HTTP (does not touch the pool)."""
     return Status(status="ok")
 
 
-@router.head("/readyz", include_in_schema=False)
-@router.get("/readyz", operation_id="readyz", summary="Readiness", response_model=Status,
+@router.head(READY_PATH, include_in_schema=False)
+@router.get(READY_PATH, operation_id="readyz", summary="Readiness", response_model=Status,
             responses=_problems(503, 504), tags=["operations"])
 async def readyz(request: Request) -> Status:
     """A worker runs a tiny task; 503 when overloaded or no worker answers."""

@@ -11,6 +11,7 @@ from pydantic import ValidationError
 
 from .app import create_app
 from .protocol import ConnectionLimits, guarded_protocol
+from .routes import PROBE_PATHS
 from .settings import Settings
 
 __all__ = ["main"]
@@ -37,7 +38,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     limits = ConnectionLimits(head_bytes=settings.max_header_bytes,
                               header_timeout_s=settings.header_timeout_s,
                               body_timeout_s=settings.body_timeout_s,
-                              max_connections=settings.max_connections)
+                              max_connections=settings.max_connections,
+                              probe_paths=PROBE_PATHS)
     # One server process: the parallelism is the compute pool, sized by --workers. Its
     # HTTP/1.1 is uvicorn's httptools protocol with the limits uvicorn lacks (.protocol).
     uvicorn.run(app, host=settings.host, port=settings.port, access_log=settings.access_log,

@@ -78,7 +78,8 @@ class Settings(BaseSettings):
     )
     max_connections: int = Field(
         1000, ge=1, description="Most connections open at once; past it a new one is answered "
-        "503 too_many_connections and closed.",
+        "503 too_many_connections and closed, but for a reserve of a few where a probe "
+        "(/healthz, /readyz) is still answered, once per connection.",
     )
     batch_limit: int = Field(100, ge=1, le=BATCH_LIMIT_MAX,
                              description="Most items in one batch request.")

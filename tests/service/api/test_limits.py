@@ -17,6 +17,7 @@ from collections.abc import Iterator
 import httpx
 import pytest
 
+from service.api.protocol import ConnectionLimits
 from support import attacks
 from support.sections import naca_points
 from support.server import Server, camber_service
@@ -27,6 +28,7 @@ HEADER_TIMEOUT_S = 1.0
 BODY_TIMEOUT_S = 1.5
 KEEP_ALIVE_S = 1.0
 MAX_CONNECTIONS = 150
+RESERVE = ConnectionLimits.probe_reserve
 TIME_LIMIT_S = 3.0  # admitted work is estimated at up to 1 s
 ENV = {"CAMBER_MAX_HEADER_BYTES": str(HEAD_BYTES),
        "CAMBER_HEADER_TIMEOUT_S": str(HEADER_TIMEOUT_S),
@@ -117,16 +119,27 @@ def test_idle_and_slow_connections_end_at_their_deadlines(server: Server,
     assert refused(server.url)["header_timeout"] - refused_before["header_timeout"] == 40
 
 
-def test_connections_past_the_cap_are_refused_at_once(server: Server,
-                                                      probe: HealthProbe) -> None:
+def test_connections_past_the_cap_are_refused_but_for_the_probes(server: Server,
+                                                                  probe: HealthProbe) -> None:
     with attacks.niced(), attacks.hold(server.url, MAX_CONNECTIONS + 50) as held:
         time.sleep(0.3)
         held.still_open()
-        # The probe's connection and the held ones share the cap.
+        # The probe's connection and the held ones share the cap; past it, eight wait in the
+        # probes' reserve, each new one refusing the oldest that is still silent.
         refusals = held.outcomes()["503 too_many_connections"]
-        assert 50 <= refusals <= 52
+        assert 50 - RESERVE <= refusals <= 52 - RESERVE
         answer = next(bytes(r) for r in held.received if r)
         assert b"\r\nretry-after: 1\r\n" in answer
+        # A new connection, as a kubelet opens for each probe, gets its probe and no more
+        # (quickly: the held connections end at the head's deadline, a second in).
+        other = httpx.post(server.url + "/v1/camber", json={"points": NACA4412}, timeout=2)
+        assert other.status_code == 503 and other.json()["code"] == "too_many_connections"
+        for _ in range(RESERVE):
+            assert httpx.get(server.url + "/healthz", timeout=2).status_code == 200
+        assert httpx.head(server.url + "/readyz", timeout=2).status_code == 200
+        # The POST took the place of a silent one; the probes, one at a time, the place it left.
+        held.still_open()
+        assert held.outcomes()["503 too_many_connections"] == refusals + 1
         assert held.wait_closed(HEADER_TIMEOUT_S + CLOSING_S) is not None
     assert httpx.get(server.url + "/healthz").status_code == 200
 

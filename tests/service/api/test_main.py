@@ -56,7 +56,6 @@ def test_rejects_a_nonsense_pool_size() -> None:
     assert "workers" in result.stderr
 
 
-@pytest.mark.skipif(not (SAMPLE / "n2415.dat").is_file(), reason=f"{SAMPLE} is absent")
 def test_startup_objects_are_frozen_before_serving(monkeypatch: pytest.MonkeyPatch) -> None:
     # Full collections skip them then: no 50-100 ms pause of the event loop under load.
     frozen: list[int] = []
@@ -68,6 +67,7 @@ def test_startup_objects_are_frozen_before_serving(monkeypatch: pytest.MonkeyPat
     assert len(frozen) == 1 and frozen[0] > 10_000
 
 
+@pytest.mark.skipif(not (SAMPLE / "n2415.dat").is_file(), reason=f"{SAMPLE} is absent")
 def test_upload_a_real_file(server: Server) -> None:
     with (SAMPLE / "n2415.dat").open("rb") as file:  # what `curl -F file=@n2415.dat` sends
         response = httpx.post(server.url + "/v1/camber/file", files={"file": file}, timeout=30)
