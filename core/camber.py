@@ -32,7 +32,7 @@ from .edges import (
     trailing_edge,
 )
 from .errors import AnswerWarning, ContourError, ErrorCode, OptionError, WarningCode
-from .frame import Frame, chord_frame, oriented_frame
+from .frame import Frame, box_length, chord_frame, oriented_frame
 from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
@@ -450,10 +450,12 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     watch.lap("grid")
     distance = solver.distance(phi, grid.spacing)
     watch.lap("distance")
-    if 2.0 * float(distance.max()) > _NO_CHORD_THICKNESS:  # the box has length 1
+    # Against the oriented box, whatever the grid's frame (a square's diameter is longer).
+    thickness = 2.0 * float(distance.max()) / box_length(ring_g)
+    if thickness > _NO_CHORD_THICKNESS:
         raise ContourError(
             ErrorCode.NO_CHORD,
-            f"the outline is {2 * float(distance.max()):.0%} as thick as it is long: it has no "
+            f"the outline is {thickness:.0%} as thick as it is long: it has no "
             "chord (a circle, a square or another shape without a leading and a trailing edge)",
         )
 

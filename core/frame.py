@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-__all__ = ["Frame", "chord_frame", "normalising_frame", "oriented_frame"]
+__all__ = ["Frame", "box_length", "chord_frame", "normalising_frame", "oriented_frame"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,8 +71,42 @@ def normalising_frame(points: np.ndarray) -> Frame:
     return Frame(origin=(lo + hi) / 2, axes=np.eye(2), scale=float(np.max(hi - lo)))
 
 
+_SQUAT = 0.5
+"""A box whose short side is over this share of its long side does not tell the chord."""
+
+
+def _box_sides(ring: np.ndarray) -> np.ndarray:
+    """The four sides of the ring's oriented (minimum-area) bounding box, as vectors."""
+    box = np.asarray(shapely.oriented_envelope(shapely.Polygon(ring)).exterior.coords)[:4]
+    return np.diff(box, axis=0, append=box[:1])
+
+
+def box_length(ring: np.ndarray) -> float:
+    """The long side of the ring's oriented (minimum-area) bounding box.
+
+    Examples
+    --------
+    >>> box_length(np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [0.0, 1.0]]))
+    3.0
+    """
+    sides = _box_sides(ring)
+    return float(np.hypot(sides[:, 0], sides[:, 1]).max())
+
+
+def _diameter(ring: np.ndarray) -> np.ndarray:
+    """The vector between the ring's two farthest points, to within a quarter degree: the
+    farthest of the pairs extreme along 360 directions (all pairs of a dense ring would cost
+    its square)."""
+    angles = np.linspace(0.0, np.pi, 360, endpoint=False)
+    along = ring @ np.stack([np.cos(angles), np.sin(angles)])
+    apart = ring[along.argmax(axis=0)] - ring[along.argmin(axis=0)]
+    return apart[np.argmax(np.hypot(apart[:, 0], apart[:, 1]))]
+
+
 def oriented_frame(ring: np.ndarray) -> Frame:
-    """Grid frame from the oriented (minimum-area) bounding box of a closed ring.
+    """Grid frame from the oriented (minimum-area) bounding box of a closed ring; for a box
+    more than half as wide as it is long, the ring's diameter (its two farthest points) gives
+    the long axis instead.
 
     Parameters
     ----------
@@ -84,9 +118,13 @@ def oriented_frame(ring: np.ndarray) -> Frame:
     Frame
         Local +x along the box's long side; the ring spans local x in [0, 1] and y from 0.
     """
-    box = np.asarray(shapely.oriented_envelope(shapely.Polygon(ring)).exterior.coords)[:4]
-    sides = np.diff(box, axis=0, append=box[:1])
-    long_side = sides[np.argmax(np.hypot(sides[:, 0], sides[:, 1]))]
+    sides = _box_sides(ring)
+    lengths = np.hypot(sides[:, 0], sides[:, 1])
+    long_side = sides[np.argmax(lengths)]
+    if lengths.min() > _SQUAT * lengths.max():
+        # A box this square may lie across the chord (a teardrop's does), and the ridge,
+        # found column by column, would run diagonally: the diameter is the chord there.
+        long_side = _diameter(ring)
     axes = _rotation(long_side)
     local = ring @ axes.T
     lo, hi = local.min(axis=0), local.max(axis=0)

@@ -123,6 +123,19 @@ def test_steep_nose_on_uniform_spacing(code: str, n: int) -> None:
     assert smooth.max_camber == pytest.approx(value, abs=CAMBER_TOL if code == "23018" else 3e-3)
 
 
+@pytest.mark.parametrize("n", [60, 100, 200])
+def test_a_teardrop_is_gridded_along_its_chord(n: int) -> None:
+    """NACA 0080 with an open trailing edge: its minimum-area box lies across the chord, and
+    on a grid along that box the heat equation's ridge ran to the upper surface (max camber
+    0.21-0.23 at these counts)."""
+    points = core.naca("0080", n, closed_te=False)
+    fmm, heat = (core.extract_camber(points, method=method) for method in ("fmm", "heat"))
+    assert heat.max_camber == pytest.approx(fmm.max_camber, abs=1e-6)
+    assert abs(heat.max_camber) <= 2e-4  # symmetric
+    assert np.hypot(*heat.leading_edge) <= 1e-3
+    assert np.hypot(*(heat.trailing_edge - [1.0, 0.0])) <= 1e-3
+
+
 @pytest.mark.parametrize("code", SECTIONS)
 def test_heat_agrees_with_fmm(code: str) -> None:
     """The grid only guides the refinement: both methods give the same line (the same
