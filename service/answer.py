@@ -87,8 +87,7 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
         "plain": result.plain,
         "convention": result.convention,
         "outline": result.outline,
-        "warnings": [{"code": warning.code, "detail": warning.detail}
-                     for warning in result.warnings],
+        "warnings": _warnings(result),
         "stations": None if extraction.stations is None else _stations(extraction.stations),
         "images": None if extraction.images is None else {
             kind.value: PNG_DATA_URL + base64.b64encode(png).decode("ascii")
@@ -149,6 +148,8 @@ def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
     >>> answer = surface_answer(SurfaceExtraction(core.camber_surface(sections), {}))
     >>> answer["stations"], [round(c, 4) for c in answer["chord"]], answer["errors"]
     ([0.0, 1.0], [1.0, 1.0], [None, None])
+    >>> answer["warnings"]
+    [[], []]
     >>> len(answer["camber"][1]), answer["camber"][1][0][2], answer["blades"]
     (101, 1.0, None)
     """
@@ -171,6 +172,8 @@ def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
                    for line, ok in zip(surface.camber, surface.ok, strict=True)],
         "errors": [None if error is None else {"code": error.code, "detail": error.message}
                    for error in surface.errors],
+        "warnings": [[] if section is None else _warnings(section)
+                     for section in surface.sections],
         "blades": [None if blade is None else _blade(blade) for blade in surface.blades]
         if extraction.blade else None,
         "mesh": None if mesh is None else {
@@ -178,6 +181,10 @@ def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
             "vertices": mesh.vertices, "faces": mesh.faces},
         "timings_ms": dict(extraction.timings_ms),
     }
+
+
+def _warnings(result: core.CamberResult) -> list[dict[str, str]]:
+    return [{"code": warning.code, "detail": warning.detail} for warning in result.warnings]
 
 
 def _stations(found: core.Stations) -> dict[str, list[Any]]:

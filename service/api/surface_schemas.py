@@ -12,6 +12,7 @@ import core
 
 from ..compute import surface as task
 from .schemas import (
+    AnswerWarning,
     BladeOptions,
     BladeParameters,
     Coordinate,
@@ -216,6 +217,10 @@ class SurfaceResponse(_Answer):
     )
     errors: list[StationError | None] = Field(
         description="Why each station failed; null where it has a camber line."
+    )
+    warnings: list[list[AnswerWarning]] = Field(
+        description="What each station's answer looks wrong for, as the warnings of POST "
+        "/v1/camber; empty where nothing does, or where the station failed."
     )
     blades: list[BladeParameters | None] | None = Field(
         description=f"Each station's blade parameters in {_FRAME}, when blade was asked; "

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from support.server import Server
@@ -105,6 +106,12 @@ def test_a_blade_sections_file_with_a_failed_station(page: sync_api.Page,
     sections = [section.tolist() for section in blade.sections()]
     sections[3] = [[1.1 * x, 1.1 * y, z] if i % 2 else [x, y, z]  # off its cylinder
                    for i, (x, y, z) in enumerate(sections[3])]
+    spiked = np.array(sections[6])  # a point flung along its cylinder, a fifth of a chord
+    x, y, _ = spiked[len(spiked) // 4]
+    turn = 0.2 * np.ptp(spiked[:, :2], axis=0).max() / np.hypot(x, y)
+    spiked[len(spiked) // 4, :2] = [x * np.cos(turn) - y * np.sin(turn),
+                                    x * np.sin(turn) + y * np.cos(turn)]
+    sections[6] = spiked.tolist()
     path = tmp_path / "blade.json"
     path.write_text(json.dumps({"sections": sections}))
     page.set_input_files("#file", str(path))
@@ -120,6 +127,9 @@ def test_a_blade_sections_file_with_a_failed_station(page: sync_api.Page,
     assert page.locator("#plot-metal_angles").get_attribute("data-points") == "20"
     (failed,) = page.locator("#stations-table td.error").all()
     assert failed.text_content().startswith(answer["errors"][3]["code"] + ": ")
+    (warned,) = page.locator("#stations-table td.warning").all()
+    assert warned.text_content().startswith("warning spike: 1 point far off")
+    assert [len(found) for found in answer["warnings"]] == [0] * 6 + [1] + [0] * 4
     assert page.is_hidden("#download")
     page.screenshot(path=str(tmp_path / "surface-blade.png"), full_page=True)
 

@@ -256,6 +256,11 @@ function fillTable(answer) {
   $("stations-table").tBodies[0].replaceChildren(...answer.stations.map((station, k) => {
     const row = document.createElement("tr");
     const error = answer.errors[k];
+    // A failed station says why; an answered one, what looks wrong in it.
+    const note = error === null
+      ? answer.warnings[k].map((warning) => `warning ${warning.code}: ${warning.detail}`)
+        .join("; ")
+      : `${error.code}: ${error.detail}`;
     row.append(
       element("td", Number(station.toPrecision(6)).toString()),
       element("td", answer.chord[k] === null ? "–" : Number(answer.chord[k].toPrecision(5))),
@@ -264,8 +269,7 @@ function fillTable(answer) {
       element("td", fixed(answer.max_camber_at[k], 3)),
       element("td", fixed(answer.max_thickness[k], 4)),
       element("td", fixed(answer.max_thickness_at[k], 3)),
-      element("td", error === null ? "" : `${error.code}: ${error.detail}`,
-              error === null ? {} : { class: "error" }),
+      element("td", note, note === "" ? {} : { class: error === null ? "warning" : "error" }),
     );
     return row;
   }));

@@ -69,6 +69,9 @@ def assert_the_cores(answer: dict[str, Any], surface: core.CamberSurface) -> Non
     assert answer["errors"] == [None if error is None else {"code": error.code,
                                                               "detail": error.message}
                                 for error in surface.errors]
+    assert answer["warnings"] == [[] if section is None else [
+        {"code": warning.code, "detail": warning.detail} for warning in section.warnings]
+        for section in surface.sections]
 
 
 async def test_a_mesh_upload_is_the_cores_surface(client: httpx.AsyncClient) -> None:
@@ -99,6 +102,16 @@ async def test_stacked_sections_as_json(client: httpx.AsyncClient) -> None:
     assert answer["twist_deg"] == pytest.approx(WING.chord_angle_deg(WING.section_z[::5]),
                                                 abs=0.1)
     assert answer["blades"] is None and "read" not in answer["timings_ms"]
+
+
+async def test_each_station_has_its_warnings(client: httpx.AsyncClient) -> None:
+    sections = [section.copy() for section in WING.sections()[::5]]
+    sections[1][len(sections[1]) // 4, 1] += 0.2  # a point flung off the outline
+    answer = answered(await client.post("/v1/camber/surface", json={
+        "sections": [section.tolist() for section in sections]}))
+    assert [[warning["code"] for warning in found] for found in answer["warnings"]] == [
+        [], ["spike"], *[[]] * (len(sections) - 2)]
+    assert answer["errors"] == [None] * len(sections)
 
 
 @pytest.mark.parametrize("file_type", list(core.MeshFormat))
