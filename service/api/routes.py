@@ -41,7 +41,7 @@ from .schemas import (
 )
 from .settings import Settings
 
-__all__ = ["PROBE_PATHS", "router"]
+__all__ = ["PROBE_PATHS", "problem_responses", "router", "unless_disconnected"]
 
 HEALTH_PATH, READY_PATH = "/healthz", "/readyz"
 PROBE_PATHS = frozenset({HEALTH_PATH, READY_PATH})
@@ -52,7 +52,14 @@ T = TypeVar("T")
 router = APIRouter(route_class=JSONRoute)
 
 
-def _problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
+def problem_responses(*statuses: int) -> dict[int | str, dict[str, Any]]:
+    """The ``responses`` of a route for these error statuses, each described once here.
+
+    Examples
+    --------
+    >>> sorted(problem_responses(413, 422))
+    [413, 422]
+    """
     # Declared with the Problem model; the OpenAPI export files them under
     # application/problem+json, the media type actually served.
     descriptions = {
@@ -83,7 +90,7 @@ def _limits(request: Request) -> Limits:
     return request.app.state.limits
 
 
-async def _unless_disconnected(request: Request, work: Awaitable[T]) -> T:
+async def unless_disconnected(request: Request, work: Awaitable[T]) -> T:
     """Await ``work`` in this handler's task, cancelling it (and so its pool task) if the
     client goes away first; the pool has let go of the task once this raises."""
     handler = asyncio.current_task()
@@ -118,7 +125,7 @@ async def _disconnected(request: Request) -> None:
 async def _compute(request: Request, body: CamberRequest) -> Response:
     # The worker's JSON goes out as it is: response_model documents it, and a Response
     # return skips FastAPI's re-validation and re-encoding in this single process.
-    answer = await _unless_disconnected(
+    answer = await unless_disconnected(
         request, _pool(request).run(compute_json, body.to_section(), _limits(request))
     )
     return Response(answer, media_type="application/json")
@@ -129,7 +136,7 @@ async def _compute(request: Request, body: CamberRequest) -> Response:
     operation_id="extract_camber",
     summary="Mean camber line of one airfoil",
     response_model=CamberResponse,
-    responses=_problems(400, 408, 413, 415, 422, 503, 504),
+    responses=problem_responses(400, 408, 413, 415, 422, 503, 504),
     tags=["camber"],
 )
 async def extract_camber(body: CamberRequest, request: Request) -> Response:
@@ -160,7 +167,7 @@ def _text_part(value: Any) -> Any:
     operation_id="extract_camber_file",
     summary="Mean camber line of an uploaded .dat file",
     response_model=CamberResponse,
-    responses=_problems(400, 408, 413, 415, 422, 503, 504),
+    responses=problem_responses(400, 408, 413, 415, 422, 503, 504),
     tags=["camber"],
 )
 async def extract_camber_file(
@@ -195,7 +202,7 @@ async def extract_camber_file(
     operation_id="extract_camber_batch",
     summary="Mean camber lines of several airfoils",
     response_model=BatchResponse,
-    responses=_problems(400, 408, 413, 415, 422, 503),
+    responses=problem_responses(400, 408, 413, 415, 422, 503),
     tags=["camber"],
 )
 async def extract_camber_batch(body: BatchRequest, request: Request) -> Response:
@@ -248,7 +255,7 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
 
     # One worker at least is left to single requests: a batch never holds them all.
     async with pool.reserve(min(len(body.items), max(1, pool.size - 1))) as count:
-        await _unless_disconnected(request, lanes(count))
+        await unless_disconnected(request, lanes(count))
     return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")
 
 
@@ -263,7 +270,7 @@ async def healthz() -> Status:
 
 @router.head(READY_PATH, include_in_schema=False)
 @router.get(READY_PATH, operation_id="readyz", summary="Readiness", response_model=Status,
-            responses=_problems(503, 504), tags=["operations"])
+            responses=problem_responses(503, 504), tags=["operations"])
 async def readyz(request: Request) -> Status:
     """A worker runs a tiny task; 503 when overloaded or no worker answers."""
     await _pool(request).ping()

@@ -42,6 +42,7 @@ from ..problems import CODES, MAX_LISTED_ERRORS, InvalidRequestError, ServiceCod
 from .settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX, Settings
 
 __all__ = [
+    "AnswerPart",
     "BatchItemResult",
     "BatchRequest",
     "BatchResponse",
@@ -59,13 +60,14 @@ __all__ = [
     "Stations",
     "Status",
     "ThicknessDistribution",
+    "choice",
     "field_errors",
     "invalid_request",
     "point_array",
 ]
 
 
-def _choice(kind: type[StrEnum]) -> Any:
+def choice(kind: type[StrEnum]) -> Any:
     """A field taking the values of ``kind`` and giving its members.
 
     A ``Literal`` of the values rather than the enum itself: the contract then lists them
@@ -74,12 +76,12 @@ def _choice(kind: type[StrEnum]) -> Any:
     return Annotated[Literal[tuple(member.value for member in kind)], AfterValidator(kind)]
 
 
-Method = _choice(core.Method)
-Convention = _choice(core.Convention)
-Outline = _choice(core.Outline)
-WarningCode = _choice(core.WarningCode)
-ImageKind = _choice(core.ImageKind)
-InputKind = _choice(core.InputKind)
+Method = choice(core.Method)
+Convention = choice(core.Convention)
+Outline = choice(core.Outline)
+WarningCode = choice(core.WarningCode)
+ImageKind = choice(core.ImageKind)
+InputKind = choice(core.InputKind)
 
 def _integral(value: Any) -> Any:
     """A float with no fractional part as its integer: JSON Schema counts 2.0 an integer (a
@@ -112,13 +114,13 @@ _NACA0012 = [
 _NACA0012_DAT = "NACA 0012\n" + "".join(f"{x:.4f} {y:.4f}\n" for x, y in _NACA0012)
 
 
-class _Answer(BaseModel):
+class AnswerPart(BaseModel):
     """A part of an answer: every key the service sends is declared, and only those."""
 
     model_config = ConfigDict(extra="forbid")
 
 
-class FieldError(_Answer):
+class FieldError(AnswerPart):
     """One schema violation; the offending value is deliberately not echoed."""
 
     loc: list[str | int] = Field(description="Path to the offending field.",
@@ -300,7 +302,7 @@ class RequestPart(BaseModel):
         return data
 
 
-class Problem(_Answer):
+class Problem(AnswerPart):
     """An error, as RFC 9457 ``application/problem+json``, with a stable ``code``."""
 
     type: str = Field(description="URI identifying the problem type.",
@@ -475,14 +477,14 @@ class CamberRequest(RequestPart):
         return Section(points=self.points, dat=self.dat, options=self.options.to_options())
 
 
-class Extremum(_Answer):
+class Extremum(AnswerPart):
     """A largest value along the chord and where it occurs."""
 
     value: float = Field(description="Fraction of the chord.")
     at: float = Field(description="Chord fraction where it occurs.")
 
 
-class ThicknessDistribution(_Answer):
+class ThicknessDistribution(AnswerPart):
     """Local thickness at each camber point (parallel arrays, leading to trailing edge)."""
 
     chord_fraction: list[float] = Field(description="Position of each camber point on the chord.")
@@ -491,7 +493,7 @@ class ThicknessDistribution(_Answer):
     )
 
 
-class Stations(_Answer):
+class Stations(AnswerPart):
     """Camber and thickness interpolated at the requested chord fractions (parallel arrays).
 
     A station outside the span of the camber line (possible with ``plain``) is null.
@@ -506,7 +508,7 @@ class Stations(_Answer):
     thickness: list[float | None] = Field(description="Local thickness, fraction of chord.")
 
 
-class EdgeCircle(_Answer):
+class EdgeCircle(AnswerPart):
     """The circle fitted (Taubin's least squares) to the arc of a rounded edge."""
 
     centre: XY = Field(description="Input coordinates.")
@@ -520,7 +522,7 @@ class EdgeCircle(_Answer):
 _ANGLE = "degrees, counter-clockwise from axial, in (-180, 180]"
 
 
-class BladeParameters(_Answer):
+class BladeParameters(AnswerPart):
     """What a blade designer reads off the section (the fields of core.BladeParameters).
 
     Angles are in degrees, signed, counter-clockwise from the ``axial`` direction; lengths
@@ -588,7 +590,7 @@ class BladeParameters(_Answer):
     solidity: float | None = Field(description="chord / pitch; null without a pitch.")
 
 
-class AnswerWarning(_Answer):
+class AnswerWarning(AnswerPart):
     """Something that looks wrong in an answer that was given."""
 
     code: WarningCode = Field(description="Stable code: " + "; ".join(
@@ -596,7 +598,7 @@ class AnswerWarning(_Answer):
     detail: str = Field(description="What was seen in this section.")
 
 
-class CamberResponse(_Answer):
+class CamberResponse(AnswerPart):
     """The mean camber line and section parameters of one airfoil."""
 
     camber: list[XY] = Field(
@@ -666,20 +668,20 @@ class BatchRequest(RequestPart):
               f"({Settings.model_fields['batch_limit'].default} by default).")
 
 
-class BatchItemResult(_Answer):
+class BatchItemResult(AnswerPart):
     """Outcome of one batch item: exactly one of ``result`` and ``error`` is set."""
 
     result: CamberResponse | None = None
     error: Problem | None = None
 
 
-class BatchResponse(_Answer):
+class BatchResponse(AnswerPart):
     """One outcome per request item, in the same order."""
 
     items: list[BatchItemResult]
 
 
-class Status(_Answer):
+class Status(AnswerPart):
     """Liveness or readiness."""
 
     status: Literal["ok", "ready"]

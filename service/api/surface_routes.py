@@ -22,7 +22,7 @@ from starlette.exceptions import HTTPException
 from ..compute.surface import Surface, SurfaceLimits, compute_surface
 from .json_route import JSONRoute
 from .openapi import MULTIPART
-from .routes import _problems, _unless_disconnected
+from .routes import problem_responses, unless_disconnected
 from .settings import Settings
 from .surface_schemas import SurfaceRequest, SurfaceResponse, SurfaceUpload
 
@@ -66,7 +66,7 @@ async def _compute(request: Request, surface: Surface) -> Response:
     # Admitted (or refused with 503) as a whole, its stations then run as a batch's items do:
     # on every worker but one, behind single requests.
     async with pool.reserve(min(surface.station_count, max(1, pool.size - 1))) as lanes:
-        answer = await _unless_disconnected(
+        answer = await unless_disconnected(
             request, compute_surface(pool, surface, limits, lanes))
     return Response(answer, media_type="application/json")
 
@@ -99,7 +99,7 @@ async def _upload(request: Request) -> Response:
     operation_id="camber_surface",
     summary="Camber surface of a wing or blade",
     response_model=SurfaceResponse,
-    responses=_problems(400, 408, 413, 415, 422, 503, 504),
+    responses=problem_responses(400, 408, 413, 415, 422, 503, 504),
     openapi_extra={"requestBody": {"content": {MULTIPART: {"schema": _upload_schema()}}}},
     tags=["surface"],
 )

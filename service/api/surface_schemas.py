@@ -12,6 +12,7 @@ import core
 
 from ..compute import surface as task
 from .schemas import (
+    AnswerPart,
     AnswerWarning,
     BladeOptions,
     BladeParameters,
@@ -19,8 +20,7 @@ from .schemas import (
     Outline,
     RequestPart,
     SectionOptions,
-    _Answer,
-    _choice,
+    choice,
     integer,
     point_array,
 )
@@ -35,8 +35,8 @@ __all__ = [
     "SurfaceUpload",
 ]
 
-Cut = _choice(core.Cut)
-MeshFormat = _choice(core.MeshFormat)
+Cut = choice(core.Cut)
+MeshFormat = choice(core.MeshFormat)
 Point3 = tuple[Coordinate, Coordinate, Coordinate]
 XYZ = tuple[float, float, float]
 
@@ -150,7 +150,7 @@ class SurfaceUpload(BaseModel):
     )
 
 
-class StationError(_Answer):
+class StationError(AnswerPart):
     """Why a station has no camber line."""
 
     code: str = Field(
@@ -162,7 +162,7 @@ class StationError(_Answer):
     detail: str = Field(description="Explanation of this occurrence.")
 
 
-class SurfaceMesh(_Answer):
+class SurfaceMesh(AnswerPart):
     """The camber surface as a triangle mesh file."""
 
     format: MeshFormat
@@ -171,7 +171,7 @@ class SurfaceMesh(_Answer):
     faces: int
 
 
-class SurfaceResponse(_Answer):
+class SurfaceResponse(AnswerPart):
     """The camber lines of a wing or blade at its span stations, in 3D, with the spanwise
     section parameters (parallel lists, one entry per station, root to tip)."""
 
