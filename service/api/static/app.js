@@ -4,15 +4,12 @@
 // the outline by a pitch and measures camber points from the chord.
 "use strict";
 
-const SVG_NS = "http://www.w3.org/2000/svg";
 const PLOT_WIDTH = 800; // SVG user units; the element scales to the page
 const PLOT_MAX_HEIGHT = 560;
 const CASCADE_MAX_HEIGHT = 720;
 const DISTRIBUTION_HEIGHT = 320;
 const PAD = 24;
 const downloads = { json: null, csv: null }; // object URLs of the answer shown
-
-const $ = (id) => document.getElementById(id);
 
 function readOptions() {
   const resolution = $("resolution").value.trim();
@@ -63,18 +60,6 @@ async function extract(event) {
   }
 }
 
-function showProblem(response, problem) {
-  // Errors are application/problem+json with a stable code; anything else is shown as HTTP.
-  const known = problem && typeof problem.code === "string";
-  $("result").hidden = true;
-  $("error-title").textContent = known ? problem.title : "Unexpected answer";
-  $("error-code").textContent = known ? problem.code : `http_${response.status}`;
-  $("error-detail").textContent = known ? problem.detail : response.statusText;
-  $("error-fields").replaceChildren(...(known && problem.errors ? problem.errors : []).map(
-    (field) => element("li", `${field.loc.join(".")}: ${field.msg}`)));
-  $("error").hidden = false;
-}
-
 function showAnswer(answer, options) {
   $("error").hidden = true;
   $("result").hidden = false;
@@ -90,19 +75,6 @@ function showAnswer(answer, options) {
   drawDistribution(answer);
   offerDownloads(answer);
   showImages(answer.images || {});
-}
-
-function element(tag, text, attributes = {}) {
-  const node = document.createElement(tag);
-  node.textContent = text;
-  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
-  return node;
-}
-
-function svgElement(tag, attributes) {
-  const node = document.createElementNS(SVG_NS, tag);
-  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
-  return node;
 }
 
 function trueAspect(svg, all, maxHeight) {

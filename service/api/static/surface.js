@@ -3,7 +3,6 @@
 // No geometry here beyond drawing: every point and number drawn is the service's.
 "use strict";
 
-const SVG_NS = "http://www.w3.org/2000/svg";
 const PLOT = { width: 360, height: 220, left: 52, right: 14, top: 26, bottom: 34 };
 const COLOURS = { surface: [230, 159, 0], le: "#009e73", te: "#cc79a7", axis: "#56b4e9" };
 const TURN_PER_PIXEL = 0.01; // radians
@@ -11,8 +10,6 @@ const TURN_PER_PIXEL = 0.01; // radians
 // back, so that the surface is seen obliquely from above the leading edge.
 const FIRST_VIEW = { spin: -0.3, tilt: -0.55 };
 const LIGHT = normalised([-0.4, 0.6, 0.7]); // in the view's frame: from above, left, front
-
-const $ = (id) => document.getElementById(id);
 
 // Numbers as typed, separated by commas or spaces; the service says what is out of range.
 function numbers(text) {
@@ -105,32 +102,6 @@ async function compute(event) {
   }
 }
 
-function element(tag, text, attributes = {}) {
-  const node = document.createElement(tag);
-  node.textContent = text;
-  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
-  return node;
-}
-
-function svg(tag, attributes = {}, text = null) {
-  const node = document.createElementNS(SVG_NS, tag);
-  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
-  if (text !== null) node.textContent = text;
-  return node;
-}
-
-function showProblem(response, problem) {
-  // Errors are application/problem+json with a stable code; anything else is shown as HTTP.
-  const known = problem && typeof problem.code === "string";
-  $("result").hidden = true;
-  $("error-title").textContent = known ? problem.title : "Unexpected answer";
-  $("error-code").textContent = known ? problem.code : `http_${response.status}`;
-  $("error-detail").textContent = known ? problem.detail : response.statusText;
-  $("error-fields").replaceChildren(...(known && problem.errors ? problem.errors : []).map(
-    (field) => element("li", `${field.loc.join(".")}: ${field.msg}`)));
-  $("error").hidden = false;
-}
-
 function showAnswer(answer, name) {
   $("error").hidden = true;
   $("result").hidden = false;
@@ -176,13 +147,13 @@ function tickLabel(value) {
 // One plot of some series against the span; a station without a value leaves a gap.
 function plot(key, title, stations, series, failed) {
   const { width, height, left, right, top, bottom } = PLOT;
-  const root = svg("svg", { id: `plot-${key}`, class: "plot", viewBox: `0 0 ${width} ${height}`,
+  const root = svgElement("svg", { id: `plot-${key}`, class: "plot", viewBox: `0 0 ${width} ${height}`,
                             role: "img", "aria-label": `${title} against the span` });
   const values = series.flatMap((one) => one.values.filter((v) => v !== null));
   root.dataset.points = String(values.length);
-  root.append(svg("text", { x: left, y: 16, class: "title" }, title));
+  root.append(svgElement("text", { x: left, y: 16, class: "title" }, title));
   if (values.length === 0) {
-    root.append(svg("text", { x: width / 2, y: height / 2, "text-anchor": "middle" },
+    root.append(svgElement("text", { x: width / 2, y: height / 2, "text-anchor": "middle" },
                     "no station has a value"));
     return root;
   }
@@ -191,22 +162,22 @@ function plot(key, title, stations, series, failed) {
   const px = (x) => left + (x - xLo) / (xHi - xLo) * (width - left - right);
   const py = (y) => height - bottom - (y - yLo) / (yHi - yLo) * (height - top - bottom);
   for (const tick of niceTicks(yLo, yHi)) {
-    root.append(svg("line", { x1: left, x2: width - right, y1: py(tick), y2: py(tick),
+    root.append(svgElement("line", { x1: left, x2: width - right, y1: py(tick), y2: py(tick),
                               class: "grid" }));
-    root.append(svg("text", { x: left - 6, y: py(tick) + 4, "text-anchor": "end" },
+    root.append(svgElement("text", { x: left - 6, y: py(tick) + 4, "text-anchor": "end" },
                     tickLabel(tick)));
   }
   for (const tick of niceTicks(xLo, xHi)) {
-    root.append(svg("text", { x: px(tick), y: height - bottom + 16, "text-anchor": "middle" },
+    root.append(svgElement("text", { x: px(tick), y: height - bottom + 16, "text-anchor": "middle" },
                     tickLabel(tick)));
   }
-  root.append(svg("text", { x: width - right, y: height - 4, "text-anchor": "end" }, "span"));
-  root.append(svg("rect", { x: left, y: top, width: width - left - right,
+  root.append(svgElement("text", { x: width - right, y: height - 4, "text-anchor": "end" }, "span"));
+  root.append(svgElement("rect", { x: left, y: top, width: width - left - right,
                             height: height - top - bottom, class: "frame" }));
   for (const [index, one] of series.entries()) {
     const second = index > 0 ? " second" : "";
     if (series.length > 1) {
-      root.append(svg("text", { x: width - right - 60 * (series.length - 1 - index), y: 16,
+      root.append(svgElement("text", { x: width - right - 60 * (series.length - 1 - index), y: 16,
                                 "text-anchor": "end", class: `key${second}` }, one.label));
     }
     let path = "";
@@ -218,14 +189,14 @@ function plot(key, title, stations, series, failed) {
       }
       path += `${pen}${px(stations[k]).toFixed(2)},${py(value).toFixed(2)} `;
       pen = "L";
-      root.append(svg("circle", { cx: px(stations[k]), cy: py(value), r: 2.5,
+      root.append(svgElement("circle", { cx: px(stations[k]), cy: py(value), r: 2.5,
                                   class: `dot${second}` }));
     });
-    const line = svg("path", { d: path.trim(), class: `series${second}` });
-    line.append(svg("title", {}, one.label));
+    const line = svgElement("path", { d: path.trim(), class: `series${second}` });
+    line.append(svgElement("title", {}, one.label));
     root.append(line);
   }
-  failed.forEach((k) => root.append(svg("circle", {
+  failed.forEach((k) => root.append(svgElement("circle", {
     cx: px(stations[k]), cy: height - bottom, r: 3.5, class: "failed" })));
   return root;
 }

@@ -57,7 +57,8 @@ def test_choices_are_the_cores_vocabularies() -> None:
 def test_the_page_has_no_inline_script() -> None:
     # The Content-Security-Policy allows scripts from this origin only.
     page = render_page(4096)
-    assert re.findall(r"<script[^>]*>", page) == ['<script src="static/app.js" defer>']
+    assert re.findall(r"<script[^>]*>", page) == ['<script src="static/common.js" defer>',
+                                                  '<script src="static/app.js" defer>']
     assert not re.search(r"\bon\w+=", page)
 
 
@@ -68,7 +69,7 @@ def test_page_is_not_in_the_contract() -> None:
 
 def test_page_loads_nothing_from_elsewhere() -> None:
     for text in (render_page(4096), *((STATIC / name).read_text()
-                                      for name in ("app.js", "style.css"))):
+                                      for name in ("common.js", "app.js", "style.css"))):
         # The SVG namespace is a name, not a resource.
         text = text.replace('"http://www.w3.org/2000/svg"', "")
         assert "http://" not in text and "https://" not in text and "//cdn" not in text
