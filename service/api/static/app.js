@@ -34,30 +34,11 @@ function readBlade() {
 
 async function extract(event) {
   event.preventDefault();
-  const started = performance.now();
-  $("submit").disabled = true;
-  $("status").textContent = "Computing…";
-  try {
-    const options = readOptions();
-    const response = await fetch("v1/camber", {
-      method: "POST",
-      headers: { "Content-Type": "application/json", Accept: "application/json" },
-      body: JSON.stringify({ dat: $("dat").value, options }),
-    });
-    const body = await response.json().catch(() => null);
-    if (response.ok) {
-      showAnswer(body, options);
-      $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
-    } else {
-      showProblem(response, body);
-      $("status").textContent = "";
-    }
-  } catch (error) {
-    showProblem(null, { code: "network_error", title: "No answer", detail: String(error) });
-    $("status").textContent = "";
-  } finally {
-    $("submit").disabled = false;
-  }
+  const options = readOptions();
+  await post("v1/camber", {
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify({ dat: $("dat").value, options }),
+  }, (answer) => showAnswer(answer, options));
 }
 
 function showAnswer(answer, options) {

@@ -1,5 +1,6 @@
-// What both pages share: element helpers and the problem panel (an answer of
-// application/problem+json, shown with its stable code). Loaded before each page's script.
+// What both pages share: element helpers, the request with its status line, and the problem
+// panel (an answer of application/problem+json, shown with its stable code). Loaded before
+// each page's script.
 "use strict";
 
 const SVG_NS = "http://www.w3.org/2000/svg";
@@ -30,4 +31,32 @@ function showProblem(response, problem) {
   $("error-fields").replaceChildren(...(known && problem.errors ? problem.errors : []).map(
     (field) => element("li", `${field.loc.join(".")}: ${field.msg}`)));
   $("error").hidden = false;
+}
+
+// POST to the service, the submit button held and the status line kept meanwhile; the answer
+// goes to onAnswer, a problem to the problem panel.
+async function post(path, request, onAnswer) {
+  const started = performance.now();
+  $("submit").disabled = true;
+  $("status").textContent = "Computing…";
+  try {
+    const response = await fetch(path, {
+      method: "POST",
+      headers: { Accept: "application/json", ...request.headers },
+      body: request.body,
+    });
+    const body = await response.json().catch(() => null);
+    if (response.ok) {
+      onAnswer(body);
+      $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
+    } else {
+      showProblem(response, body);
+      $("status").textContent = "";
+    }
+  } catch (error) {
+    showProblem(null, { code: "network_error", title: "No answer", detail: String(error) });
+    $("status").textContent = "";
+  } finally {
+    $("submit").disabled = false;
+  }
 }

@@ -68,38 +68,15 @@ async function compute(event) {
   event.preventDefault();
   const file = $("file").files[0];
   if (!file) return;
-  const started = performance.now();
-  $("submit").disabled = true;
-  $("status").textContent = "Computing…";
+  let request;
   try {
-    let request;
-    try {
-      request = await requestFor(file);
-    } catch (error) {
-      showProblem(null, { code: "not_json", title: "Not a sections file",
-                          detail: `${file.name}: ${error.message}` });
-      $("status").textContent = "";
-      return;
-    }
-    const response = await fetch("v1/camber/surface", {
-      method: "POST",
-      headers: { Accept: "application/json", ...request.headers },
-      body: request.body,
-    });
-    const body = await response.json().catch(() => null);
-    if (response.ok) {
-      showAnswer(body, file.name);
-      $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
-    } else {
-      showProblem(response, body);
-      $("status").textContent = "";
-    }
+    request = await requestFor(file);
   } catch (error) {
-    showProblem(null, { code: "network_error", title: "No answer", detail: String(error) });
-    $("status").textContent = "";
-  } finally {
-    $("submit").disabled = false;
+    showProblem(null, { code: "not_json", title: "Not a sections file",
+                        detail: `${file.name}: ${error.message}` });
+    return;
   }
+  await post("v1/camber/surface", request, (answer) => showAnswer(answer, file.name));
 }
 
 function showAnswer(answer, name) {
