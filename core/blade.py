@@ -19,38 +19,18 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from scipy.interpolate import splev, splprep
 
 from .camber import CamberResult
+from .edges import MIN_ARC_POINTS, RoundEdge, round_edges, surface_polynomial
 from .errors import OptionError
 from .frame import Frame, chord_frame
 
 __all__ = ["MIN_ARC_POINTS", "BladeParameters", "EdgeCircle", "blade_parameters"]
 
-MIN_ARC_POINTS = 5
-"""Outline points an edge's arc needs to be fitted as a circle; fewer make it a sharp edge."""
-_ARC_CURVATURE = 0.5
-"""An edge's arc runs on while the outline bends at least this share of its bend at the edge:
-a round edge joins its surfaces with a step in curvature, far below the circle's."""
-_ARC_ITERATIONS = 4
-"""Rounds of fitting a circle and taking the points on it as the arc (two settle it)."""
-_MAX_ROUND_RESIDUAL = 0.1
-"""Largest fit residual, as a share of the radius, for an edge to count as round (a blunt
-base with two corners fits a circle far worse)."""
-_INTERPOLATED_SCATTER = 1e-7
-"""Scatter (chords) below which the outline is taken as exact: coordinates printed to seven
-digits scatter about this much."""
-_SURFACE_RADII = 4.0
-_SURFACE_DEGREE = 3
-"""A surface's direction where it leaves an edge circle is that of a cubic through this many
-radii of outline beyond the arc: a quadratic over two radii errs by 0.3 degrees on a surface
-that bends fast there, a cubic over four by 0.1, with less scatter."""
 _SHARP_SURFACE = 0.02
 """Chords of each surface fitted from a sharp or square edge's corner."""
 _CORNER_REACH = 0.05
 """Chords from a sharp or square edge's point within which its corners are sought."""
-_FIT_POINTS = 5
-"""Fewest outline points a surface's polynomial is fitted to."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,10 +188,9 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     pitch = _pitch(pitch)
     frame = chord_frame(result.leading_edge, result.trailing_edge)
     ring = frame.to_local(result.contour)
-    noise = _noise(ring)
-    curvature = _curvature(ring, noise)
-    leading = _edge(ring, np.zeros(2), frame, curvature, noise)
-    trailing = _edge(ring, np.array([1.0, 0.0]), frame, curvature, noise)
+    ends = np.array([[0.0, 0.0], [1.0, 0.0]])
+    leading, trailing = (_edge(ring, point, frame, circle)
+                         for point, circle in zip(ends, round_edges(ring, ends), strict=True))
     inlet = _bisector(leading.surfaces)  # both surfaces point aft from the leading edge
     outlet = -_bisector(trailing.surfaces)
     le_point = _edge_point(leading, -inlet)
@@ -302,104 +281,17 @@ def _frozen(array: np.ndarray) -> np.ndarray:
     return array
 
 
-def _edge(ring: np.ndarray, point: np.ndarray, frame: Frame, curvature: np.ndarray,
-          noise: float) -> _Edge:
+def _edge(ring: np.ndarray, point: np.ndarray, frame: Frame, circle: RoundEdge | None
+          ) -> _Edge:
     """The edge of a chord-frame ring at ``point``: round when the outline's curvature shows
-    an arc there that a circle fits, else sharp or square."""
-    nearest = int(np.argmin(np.hypot(*(ring - point).T)))
-    arc = _arc(curvature, nearest)
-    round_edge = None if arc is None else _round_edge(ring, nearest, arc, noise)
-    if round_edge is None:
-        return _pointed_edge(ring, nearest, point)
-    centre, radius, residual, arc = round_edge
-    surfaces = np.array([_leaving_direction(ring, end, step, centre, radius)
-                         for end, step in ((arc[-1], 1), (arc[0], -1))])
-    circle = EdgeCircle(centre=_frozen(frame.to_input(centre)), radius=radius * frame.scale,
-                        residual=residual * frame.scale)
-    return _Edge(circle=circle, origin=centre, radius=radius, surfaces=surfaces)
-
-
-def _noise(ring: np.ndarray) -> float:
-    """Robust estimate of the outline's scatter: the median residual of cubics fitted to each
-    run of seven vertices (the few runs across a corner or a step in curvature do not move
-    the median)."""
-    n = len(ring)
-    runs = ring[(np.arange(n)[:, None] + np.arange(-3, 4)) % n]  # (n, 7, 2)
-    chord = runs[:, -1] - runs[:, 0]
-    along = chord / np.hypot(*chord.T)[:, None]
-    local = runs - runs[:, :1]
-    u = np.einsum("nkd,nd->nk", local, along)
-    v = np.einsum("nkd,nd->nk", local, along @ np.array([[0.0, 1.0], [-1.0, 0.0]]))
-    scale = np.abs(u).max(axis=1, keepdims=True)
-    powers = (u / scale)[..., None] ** np.arange(4)  # (n, 7, 4)
-    coefficients = np.linalg.solve(np.einsum("nki,nkj->nij", powers, powers),
-                                   np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
-    residual = v - np.einsum("nki,ni->nk", powers, coefficients)
-    # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
-    return float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
-
-
-def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
-    """Signed curvature at each vertex of a periodic cubic spline of the ring over its chord
-    length (positive where a counter-clockwise ring is convex). Curvature is a second
-    derivative: an interpolating spline would hand it the scatter over the spacing squared,
-    so a scattered outline is smoothed down to its scatter; below
-    :data:`_INTERPOLATED_SCATTER` the spline interpolates."""
-    closed = np.vstack([ring, ring[:1]])
-    smoothing = len(ring) * noise * noise if noise > _INTERPOLATED_SCATTER else 0.0
-    spline, u = splprep(closed.T, s=smoothing, per=1, quiet=1)
-    (dx, dy), (ddx, ddy) = splev(u[:-1], spline, der=1), splev(u[:-1], spline, der=2)
-    return (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3
-
-
-def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
-    """Ring indices of the edge's arc, walked forward: the vertices around ``nearest`` that
-    bend at least half as hard as it; None when there are too few or ``nearest`` is no bend."""
-    bend = curvature[nearest]
-    if not bend > 0:
-        return None
-    return _run_around(curvature >= _ARC_CURVATURE * bend, nearest)
-
-
-def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
-    """Ring indices, walked forward, of the run of ``mask`` holding ``nearest``; None when it
-    has fewer than :data:`MIN_ARC_POINTS` or is the whole ring."""
-    n = len(mask)
-    offsets = np.arange(n)
-    ahead = int(np.argmin(mask[(nearest + offsets) % n]))
-    behind = int(np.argmin(mask[(nearest - offsets) % n]))
-    if not (ahead and behind) or ahead + behind - 1 < MIN_ARC_POINTS or ahead + behind > n:
-        return None
-    return (nearest + np.arange(-behind + 1, ahead)) % n
-
-
-def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
-                ) -> tuple[np.ndarray, float, float, np.ndarray] | None:
-    """Circle of a round edge: centre, radius, residual and the arc's ring indices; None when
-    no circle fits the arc.
-
-    A first circle is fitted inside the arc the curvature shows, less a tenth at each end
-    (where the smoothed curvature steps down to the surfaces'). The arc is then the run of
-    points around ``nearest`` within four times the scatter of the circle (or twice the fit's
-    residual, or :data:`_INTERPOLATED_SCATTER`), and the circle is fitted to it again, until
-    the run stays put. That puts the
-    arc's ends where the surfaces leave the circle, not where a smoothed curvature crosses
-    a threshold.
-    """
-    trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
-    arc = arc[trim : len(arc) - trim]
-    for _ in range(_ARC_ITERATIONS):
-        centre, radius, residual = _taubin_circle(ring[arc])
-        if residual > _MAX_ROUND_RESIDUAL * radius:
-            return None
-        tolerance = max(4.0 * noise, 2.0 * residual, _INTERPOLATED_SCATTER)
-        run = _run_around(np.abs(np.hypot(*(ring - centre).T) - radius) <= tolerance, nearest)
-        if run is None:
-            return None
-        if np.array_equal(run, arc):
-            break
-        arc = run
-    return centre, radius, residual, arc
+    an arc there that a circle fits (``circle``, from :func:`core.edges.round_edges`), else
+    sharp or square."""
+    if circle is None:
+        return _pointed_edge(ring, int(np.argmin(np.hypot(*(ring - point).T))), point)
+    fitted = EdgeCircle(centre=_frozen(frame.to_input(circle.centre)),
+                        radius=circle.radius * frame.scale, residual=circle.residual * frame.scale)
+    return _Edge(circle=fitted, origin=circle.centre, radius=circle.radius,
+                 surfaces=circle.surfaces)
 
 
 def _pointed_edge(ring: np.ndarray, nearest: int, point: np.ndarray) -> _Edge:
@@ -420,70 +312,14 @@ def _pointed_edge(ring: np.ndarray, nearest: int, point: np.ndarray) -> _Edge:
     return _Edge(circle=None, origin=point, radius=0.0, surfaces=np.array(surfaces))
 
 
-def _taubin_circle(points: np.ndarray) -> tuple[np.ndarray, float, float]:
-    """Taubin's algebraic circle fit: ``A z + B x + C y + D = 0`` (``z = x^2 + y^2``) with
-    the mean squared gradient ``4 A^2 mean(z) + B^2 + C^2`` held at 1, which makes it nearly
-    unbiased on short arcs. Centred data turn it into the smallest singular vector. Returns
-    the centre, the radius and the root-mean-square distance of the points from the circle."""
-    mean = points.mean(axis=0)
-    x, y = (points - mean).T
-    z = x * x + y * y
-    z_mean = z.mean()
-    scale = 2.0 * np.sqrt(z_mean)
-    *_, vt = np.linalg.svd(np.column_stack([(z - z_mean) / scale, x, y]), full_matrices=False)
-    a_scaled, b, c = vt[-1]
-    a = a_scaled / scale
-    d = -a * z_mean
-    centre = mean - np.array([b, c]) / (2 * a)
-    radius = float(np.sqrt(b * b + c * c - 4 * a * d) / (2 * abs(a)))
-    residual = float(np.sqrt(np.mean((np.hypot(*(points - centre).T) - radius) ** 2)))
-    return centre, radius, residual
-
-
-def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,
-                       radius: float) -> np.ndarray:
-    """Direction, pointing away from the edge, of the surface that leaves the arc ending at
-    ring index ``end`` (walked in ``step``): a polynomial through the outline beyond the arc,
-    taken where it touches the circle (its point nearest the centre). The arc's own points
-    are left out, since a direction read a little inside the arc errs by that distance over
-    the radius."""
-    n = len(ring)
-    beyond = ring[(end + step * np.arange(1, n)) % n]
-    along, across, surface = _local_polynomial(beyond, _SURFACE_RADII * radius)
-    xi, eta = (centre - beyond[0]) @ along, (centre - beyond[0]) @ across
-    # Nearest point: d/dx of (x - xi)^2 + (surface(x) - eta)^2 vanishes.
-    x = np.polynomial.Polynomial([0.0, 1.0])
-    roots = ((x - xi) + (surface - eta) * surface.deriv()).roots()
-    real = roots[np.abs(roots.imag) < 1e-9].real
-    touch = real[np.argmin(np.abs(real))]
-    tangent = along + surface.deriv()(touch) * across
-    return tangent / np.hypot(*tangent)
-
-
 def _surface_direction(ring: np.ndarray, corner: int, step: int) -> np.ndarray:
     """Direction, pointing away from ring index ``corner`` (walked in ``step``), of a
     polynomial through :data:`_SHARP_SURFACE` of outline from there, at the corner."""
     n = len(ring)
     path = ring[(corner + step * np.arange(n)) % n]
-    along, across, surface = _local_polynomial(path, _SHARP_SURFACE)
+    along, across, surface = surface_polynomial(path, _SHARP_SURFACE)
     tangent = along + surface.deriv()(0.0) * across
     return tangent / np.hypot(*tangent)
-
-
-def _local_polynomial(path: np.ndarray, length: float
-                      ) -> tuple[np.ndarray, np.ndarray, np.polynomial.Polynomial]:
-    """``across = p(along)`` fitted to the first ``length`` of a path (at least
-    :data:`_FIT_POINTS` points), both measured from its first point: the axes (``along``
-    towards the last point fitted) and the polynomial, of degree :data:`_SURFACE_DEGREE`."""
-    run = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
-    points = path[: max(int(np.searchsorted(run, length)) + 1, _FIT_POINTS)]
-    chord = points[-1] - points[0]
-    along = chord / np.hypot(*chord)
-    across = np.array([-along[1], along[0]])
-    local = points - points[0]
-    coefficients = np.polynomial.polynomial.polyfit(local @ along, local @ across,
-                                                    min(_SURFACE_DEGREE, len(points) - 2))
-    return along, across, np.polynomial.Polynomial(coefficients)
 
 
 def _turning(ring: np.ndarray) -> np.ndarray:

@@ -27,6 +27,7 @@ from .edges import (
     farthest_vertex,
     le_radius,
     leading_edge,
+    round_trailing_edge,
     section_ends,
     split_sides,
     trailing_edge,
@@ -392,7 +393,8 @@ def extract_camber(
         line = _plain_line(contour.ring, te, ridge, watch)
     else:
         curve = read_outline(contour.ring, outline)
-        line = _refined_line(curve, nose, te, ridge, n_points, convention, watch)
+        line = _refined_line(curve, nose, round_trailing_edge(curve, tail, te), ridge,
+                             n_points, convention, watch)
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
@@ -525,7 +527,7 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     ridge_c = chord.to_local(ridge.points)
     te_thickness = _gap(ring_c, te.corners)
     if convention is Convention.MEDIAL:
-        sides = split_sides(curve.moved(chord), nose, te.corners)
+        sides = split_sides(curve.moved(chord), nose, te)
 
         def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
             guess = ridge_guess(ridge_c, xs) if guess is None else guess
@@ -564,7 +566,7 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
     polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
     if _readings_apart(curve, polygon, chord, thickness) <= _APART_SHARE * _READINGS_TOLERANCE:
         return []
-    sides = split_sides(polygon.moved(chord), nose, te.corners)
+    sides = split_sides(polygon.moved(chord), nose, te)
     keep = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
     keep[np.flatnonzero(keep)[1::2]] = False  # every other point: the gap is smooth
     other = medial_points(points[keep, 0], points[keep, 1], ring_c, *sides).y

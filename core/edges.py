@@ -9,6 +9,13 @@ smaller cap; and where even that cannot tell (a symmetric plate, a biconvex lens
 farther along the input's x axis. The leading edge is where the camber line, continued
 forward, meets the nose: the point of a round nose whose normal is the camber line's
 direction there, the tip of a sharp one, the middle of a base.
+
+A round edge drawn as a circle (a blade's edge circle: the outline stays on one circle over
+more than :data:`DESIGNED_SPAN`) ends the medial axis at the circle's centre, and the
+camber line runs on from there along the axis's own end tangent: the bisector of the two
+surfaces where they leave the circle, since the circle touches both there and its two
+contact points are mirror images across the line. Its edge point is where that bisector
+meets the circle, at the nose and at a round trailing edge alike.
 """
 
 from __future__ import annotations
@@ -18,13 +25,17 @@ from enum import StrEnum
 
 import numpy as np
 import shapely
+from scipy.interpolate import splev, splprep
 
 from .frame import chord_frame
 from .outline import SHARP_TURN, Curve, Side, turn_angles
 from .refine import medial_points, ridge_guess
 
 __all__ = [
+    "DESIGNED_SPAN",
+    "MIN_ARC_POINTS",
     "EndKind",
+    "RoundEdge",
     "SectionEnd",
     "TrailingEdge",
     "circle_fit",
@@ -32,8 +43,11 @@ __all__ = [
     "farthest_vertex",
     "le_radius",
     "leading_edge",
+    "round_edges",
+    "round_trailing_edge",
     "section_ends",
     "split_sides",
+    "surface_polynomial",
     "trailing_edge",
 ]
 
@@ -57,6 +71,30 @@ _NOSE_FIT = 0.15
 _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
+MIN_ARC_POINTS = 5
+"""Outline points an edge's arc needs to be fitted as a circle; fewer make it a sharp edge."""
+DESIGNED_SPAN = np.radians(120.0)
+"""A round edge whose outline stays on its fitted circle over more than this arc is an edge
+circle by design (a blade's: 180 degrees less its wedge angle); a NACA nose stays on its best
+circle over 60-80 degrees only, and its camber line is continued from farther back."""
+_ARC_CURVATURE = 0.5
+"""An edge's arc runs on while the outline bends at least this share of its bend at the edge:
+a round edge joins its surfaces with a step in curvature, far below the circle's."""
+_ARC_ITERATIONS = 4
+"""Rounds of fitting a circle and taking the points on it as the arc (two settle it)."""
+_MAX_ROUND_RESIDUAL = 0.1
+"""Largest fit residual, as a share of the radius, for an edge to count as round (a blunt
+base with two corners fits a circle far worse)."""
+_INTERPOLATED_SCATTER = 1e-7
+"""Scatter (outline units, about chords) below which the outline is taken as exact:
+coordinates printed to seven digits scatter about this much."""
+_SURFACE_RADII = 4.0
+_SURFACE_DEGREE = 3
+"""A surface's direction where it leaves an edge circle is that of a cubic through this many
+radii of outline beyond the arc: a quadratic over two radii errs by 0.3 degrees on a surface
+that bends fast there, a cubic over four by 0.1, with less scatter."""
+_FIT_POINTS = 5
+"""Fewest outline points a surface's polynomial is fitted to."""
 
 
 class EndKind(StrEnum):
@@ -111,10 +149,49 @@ class TrailingEdge:
     corners : tuple of int
         Ring indices ``(first, last)`` of the base, walked forward (``first == last`` for a
         sharp edge). The base lies between them and belongs to neither side.
+    split : float or None
+        The curve parameter where both sides end instead, for an edge on an edge circle
+        (:func:`round_trailing_edge`); the corners still bound its gap.
     """
 
     point: np.ndarray
     corners: tuple[int, int]
+    split: float | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class RoundEdge:
+    """Circle fitted to a round edge of a ring, and the surfaces where they leave it.
+
+    Attributes
+    ----------
+    centre : ndarray, shape (2,)
+    radius : float
+    residual : float
+        Root-mean-square distance of the arc's points from the circle.
+    arc : ndarray of int
+        Ring indices of the arc, walked forward.
+    surfaces : ndarray, shape (2, 2)
+        Unit directions, pointing away from the edge, of the surface leaving the arc's last
+        point (walked forward) and of the one leaving its first (walked backward), where
+        they touch the circle.
+    span : float
+        The arc's turn seen from the centre (radians).
+    """
+
+    centre: np.ndarray
+    radius: float
+    residual: float
+    arc: np.ndarray
+    surfaces: np.ndarray
+    span: float
+
+    @property
+    def axis(self) -> np.ndarray:
+        """Unit bisector of the surfaces' directions: where the medial axis leaves the
+        centre, into the section."""
+        middle = self.surfaces[0] + self.surfaces[1]
+        return middle / np.hypot(*middle)
 
 
 def end_direction(ridge: np.ndarray) -> np.ndarray:
@@ -294,9 +371,9 @@ def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
     return centre, float(radius)
 
 
-def split_sides(curve: Curve, nose: tuple[float, float], corners: tuple[int, int]
+def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
                 ) -> tuple[Side, Side]:
-    """The two sides of an outline from the nose to the trailing edge's corners.
+    """The two sides of an outline from the nose to the trailing edge.
 
     Parameters
     ----------
@@ -305,8 +382,9 @@ def split_sides(curve: Curve, nose: tuple[float, float], corners: tuple[int, int
         Parameters where the sides leave the nose: the end of the side walked backward and
         the start of the side walked forward (the leading edge's parameter twice, but for a
         base at the nose, its first and last corner).
-    corners : tuple of int
-        The trailing edge's first and last vertex, walked forward (the same for a sharp edge).
+    trailing : TrailingEdge
+        The sides end at its first and last corner, walked forward (the same vertex for a
+        sharp edge), or both at its ``split``.
 
     Returns
     -------
@@ -315,7 +393,10 @@ def split_sides(curve: Curve, nose: tuple[float, float], corners: tuple[int, int
         side walked backward (from its last corner).
     """
     period = curve.length
-    first, last = curve.knots[corners[0]], curve.knots[corners[1]]
+    if trailing.split is None:
+        first, last = curve.knots[trailing.corners[0]], curve.knots[trailing.corners[1]]
+    else:
+        first = last = trailing.split
     forward = Side(curve, nose[1], nose[1] + (first - nose[1]) % period)
     backward = Side(curve, last, last + (nose[0] - last) % period)
     return forward, backward
@@ -325,14 +406,16 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
                  ) -> tuple[tuple[float, float], np.ndarray, np.ndarray]:
     """Where the camber line meets the nose, and its forward tangent there.
 
-    A sharp nose: its tip. A base: its middle. A round nose: the point whose normal is the
-    camber line's direction at the nose, the tangent of a cubic fitted to the medial axis
-    over :data:`_NOSE_FIT` chord from two nose radii behind the nose (closer in, the medial
-    axis bends away from the line it continues). The point is sought no farther from the
-    point farthest from the trailing edge than the camber line's turn round a round nose
-    moves it (theta nose radii for a tangent theta off the chord, at least half a radius):
-    beyond, the nose is flat or drooped, not a circle on the camber line. On a polygon the
-    point is a vertex.
+    A sharp nose: its tip. A base: its middle. A round nose on an edge circle (see
+    :data:`DESIGNED_SPAN`): where the bisector of the surfaces leaving the circle meets it
+    ahead of the centre. Any other round nose: the point whose normal is the camber line's
+    direction at the nose, the tangent of a cubic fitted to the medial axis over
+    :data:`_NOSE_FIT` chord from two nose radii behind the nose (closer in, the medial axis
+    of a nose that is no circle bends away from the line it continues). The point is sought
+    no farther from the point farthest from the trailing edge than the camber line's turn
+    round a round nose moves it (theta nose radii for a tangent theta off the chord, at
+    least half a radius): beyond, the nose is flat or drooped, not a circle on the camber
+    line. On a polygon the point is a vertex.
 
     Returns
     -------
@@ -353,8 +436,12 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         first, last = nose.corners
         middle = _midpoint_edge(ring, nose.corners, nose.direction).point
         return (float(curve.knots[first]), float(curve.knots[last])), -nose.direction, middle
-    anchor = _farthest_point(curve, trailing.point, farthest_vertex(
-        ring, trailing.point, trailing.corners))
+    vertex = farthest_vertex(ring, trailing.point, trailing.corners)
+    anchor = _farthest_point(curve, trailing.point, vertex)
+    (circle,) = round_edges(ring, ring[[vertex]])
+    if circle is not None and circle.span > DESIGNED_SPAN:
+        s = _extreme_point(curve, circle.axis, anchor, circle.span * circle.radius)
+        return (s, s), circle.axis, curve.at(np.array(s))
     s, tangent = anchor, _unit(trailing.point - curve.at(np.array(anchor)))
     for _ in range(2):
         frame = chord_frame(curve.at(np.array(s)), trailing.point)
@@ -362,7 +449,7 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         start = min(max(2.0 * radius, 0.015), 0.5)
         xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), 12)
         moved = curve.moved(frame)
-        sides = split_sides(moved, (s, s), trailing.corners)
+        sides = split_sides(moved, (s, s), trailing)
         medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs),
                                frame.to_local(ring), *sides)
         ok = np.isfinite(medial.y)
@@ -373,6 +460,42 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         allowed = max(0.5, abs(np.arctan(slope))) * radius * frame.scale
         s = _extreme_point(curve, tangent, anchor, allowed)
     return (s, s), tangent, curve.at(np.array(s))
+
+
+def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
+                        ) -> TrailingEdge:
+    """The trailing edge moved onto its edge circle, for a round tail drawn as one (see
+    :data:`DESIGNED_SPAN`): where the bisector of the surfaces leaving the circle meets it
+    behind the centre, the sides split there. Any other trailing edge is returned as it is.
+
+    Examples
+    --------
+    A stadium whose trailing edge, found at a slant, moves to its cap's tip:
+
+    >>> from core.options import Outline
+    >>> from core.outline import read_outline
+    >>> t = np.linspace(-np.pi / 2, np.pi / 2, 17)[1:-1]
+    >>> cap = np.column_stack([0.05 * np.cos(t), 0.05 * np.sin(t)])
+    >>> x = np.linspace(0.0, 0.9, 30)
+    >>> ring = np.concatenate([np.column_stack([x, np.full(30, -0.05)]), cap + [0.9, 0.0],
+    ...                        np.column_stack([x[::-1], np.full(30, 0.05)]), -cap])
+    >>> tail = SectionEnd(EndKind.ROUND, (-1, -1), np.array([0.9, 0.0]),
+    ...                   np.array([1.0, 0.0]), 0.05, np.pi, 0.0)
+    >>> slanted = TrailingEdge(point=np.array([0.94, 0.02]), corners=(31, 43))
+    >>> edge = round_trailing_edge(read_outline(ring, Outline.SMOOTH), tail, slanted)
+    >>> edge.point.round(6).tolist(), edge.corners
+    ([0.95, 0.0], (31, 43))
+    """
+    if tail.kind is not EndKind.ROUND:
+        return trailing
+    ring = curve.vertices
+    vertex = int(np.argmin(np.hypot(*(ring - trailing.point).T)))
+    (circle,) = round_edges(ring, ring[[vertex]])
+    if circle is None or circle.span <= DESIGNED_SPAN:
+        return trailing
+    s = _extreme_point(curve, circle.axis, float(curve.knots[vertex]),
+                       circle.span * circle.radius)
+    return TrailingEdge(point=curve.at(np.array(s)), corners=trailing.corners, split=s)
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:
@@ -462,3 +585,177 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
                             (nearest + np.arange(-2, 3)) % n)
         return circle_fit(curve.vertices[window])[1], inside
     return circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1], inside
+
+
+def round_edges(ring: np.ndarray, points: np.ndarray) -> tuple[RoundEdge | None, ...]:
+    """Circles fitted to a ring's round edges, one at the vertex nearest each point.
+
+    The edge's arc is first the run of vertices around it that bend at least half as hard
+    (the curvature of a periodic spline through the ring), less a tenth at each end, where a
+    smoothed curvature steps down to the surfaces'. A circle (:func:`circle_fit`) is fitted
+    to it, the arc becomes the run of vertices within four times the outline's scatter of
+    the circle (or twice the fit's residual), and the circle is fitted again until the run
+    stays put: that puts the arc's ends where the surfaces leave the circle. Each surface's
+    direction there is that of a cubic through four radii of outline beyond the arc, where
+    it touches the circle.
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+        Counter-clockwise outline.
+    points : ndarray, shape (k, 2)
+        Near each edge.
+
+    Returns
+    -------
+    tuple of RoundEdge or None
+        None where the outline does not bend there, the arc has fewer than
+        :data:`MIN_ARC_POINTS` points or no circle fits it (a residual over a tenth of the
+        radius: a blunt base).
+
+    Examples
+    --------
+    A stadium: two semicircular caps of radius 0.05 joined by flat sides.
+
+    >>> t = np.linspace(-np.pi / 2, np.pi / 2, 17)[1:-1]
+    >>> cap = np.column_stack([0.05 * np.cos(t), 0.05 * np.sin(t)])
+    >>> x = np.linspace(0.0, 0.9, 30)
+    >>> ring = np.concatenate([np.column_stack([x, np.full(30, -0.05)]), cap + [0.9, 0.0],
+    ...                        np.column_stack([x[::-1], np.full(30, 0.05)]), -cap])
+    >>> tail, = round_edges(ring, np.array([[1.0, 0.0]]))
+    >>> tail.centre.round(9).tolist(), round(tail.radius, 9), tail.axis.round(9).tolist()
+    ([0.9, 0.0], 0.05, [-1.0, 0.0])
+    >>> round(float(np.degrees(tail.span)))
+    180
+    """
+    noise = _noise(ring)
+    curvature = _curvature(ring, noise)
+    found = []
+    for point in points:
+        nearest = int(np.argmin(np.hypot(*(ring - point).T)))
+        arc = _arc(curvature, nearest)
+        found.append(None if arc is None else _round_edge(ring, nearest, arc, noise))
+    return tuple(found)
+
+
+def surface_polynomial(path: np.ndarray, length: float
+                       ) -> tuple[np.ndarray, np.ndarray, np.polynomial.Polynomial]:
+    """``across = p(along)`` fitted to the first ``length`` of a path (at least five points),
+    both measured from its first point: the axes (``along`` towards the last point fitted)
+    and the cubic.
+
+    Examples
+    --------
+    >>> x = np.linspace(0.0, 1.0, 11)
+    >>> along, across, p = surface_polynomial(np.column_stack([x, x**2]), 1.0)
+    >>> along.round(6).tolist(), round(float(p.deriv()(0.0)), 6)  # slope 0 against (1, 1)
+    ([0.707107, 0.707107], -1.0)
+    """
+    run = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+    points = path[: max(int(np.searchsorted(run, length)) + 1, _FIT_POINTS)]
+    chord = points[-1] - points[0]
+    along = chord / np.hypot(*chord)
+    across = np.array([-along[1], along[0]])
+    local = points - points[0]
+    coefficients = np.polynomial.polynomial.polyfit(local @ along, local @ across,
+                                                    min(_SURFACE_DEGREE, len(points) - 2))
+    return along, across, np.polynomial.Polynomial(coefficients)
+
+
+def _noise(ring: np.ndarray) -> float:
+    """Robust estimate of the outline's scatter: the median residual of cubics fitted to each
+    run of seven vertices (the few runs across a corner or a step in curvature do not move
+    the median)."""
+    n = len(ring)
+    runs = ring[(np.arange(n)[:, None] + np.arange(-3, 4)) % n]  # (n, 7, 2)
+    chord = runs[:, -1] - runs[:, 0]
+    along = chord / np.hypot(*chord.T)[:, None]
+    local = runs - runs[:, :1]
+    u = np.einsum("nkd,nd->nk", local, along)
+    v = np.einsum("nkd,nd->nk", local, along @ np.array([[0.0, 1.0], [-1.0, 0.0]]))
+    scale = np.abs(u).max(axis=1, keepdims=True)
+    powers = (u / scale)[..., None] ** np.arange(4)  # (n, 7, 4)
+    coefficients = np.linalg.solve(np.einsum("nki,nkj->nij", powers, powers),
+                                   np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
+    residual = v - np.einsum("nki,ni->nk", powers, coefficients)
+    # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
+    return float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
+
+
+def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
+    """Signed curvature at each vertex of a periodic cubic spline of the ring over its chord
+    length (positive where a counter-clockwise ring is convex). Curvature is a second
+    derivative: an interpolating spline would hand it the scatter over the spacing squared,
+    so a scattered outline is smoothed down to its scatter; below
+    :data:`_INTERPOLATED_SCATTER` the spline interpolates."""
+    closed = np.vstack([ring, ring[:1]])
+    smoothing = len(ring) * noise * noise if noise > _INTERPOLATED_SCATTER else 0.0
+    spline, u = splprep(closed.T, s=smoothing, per=1, quiet=1)
+    (dx, dy), (ddx, ddy) = splev(u[:-1], spline, der=1), splev(u[:-1], spline, der=2)
+    return (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3
+
+
+def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
+    """Ring indices of the edge's arc, walked forward: the vertices around ``nearest`` that
+    bend at least half as hard as it; None when there are too few or ``nearest`` is no bend."""
+    bend = curvature[nearest]
+    if not bend > 0:
+        return None
+    return _run_around(curvature >= _ARC_CURVATURE * bend, nearest)
+
+
+def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
+    """Ring indices, walked forward, of the run of ``mask`` holding ``nearest``; None when it
+    has fewer than :data:`MIN_ARC_POINTS` or is the whole ring."""
+    n = len(mask)
+    offsets = np.arange(n)
+    ahead = int(np.argmin(mask[(nearest + offsets) % n]))
+    behind = int(np.argmin(mask[(nearest - offsets) % n]))
+    if not (ahead and behind) or ahead + behind - 1 < MIN_ARC_POINTS or ahead + behind > n:
+        return None
+    return (nearest + np.arange(-behind + 1, ahead)) % n
+
+
+def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
+                ) -> RoundEdge | None:
+    """The circle of a round edge from the arc its curvature shows (see :func:`round_edges`);
+    None when no circle fits the arc."""
+    trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
+    arc = arc[trim : len(arc) - trim]
+    for _ in range(_ARC_ITERATIONS):
+        centre, radius = circle_fit(ring[arc])
+        residual = float(np.sqrt(np.mean((np.hypot(*(ring[arc] - centre).T) - radius) ** 2)))
+        if residual > _MAX_ROUND_RESIDUAL * radius:
+            return None
+        tolerance = max(4.0 * noise, 2.0 * residual, _INTERPOLATED_SCATTER)
+        run = _run_around(np.abs(np.hypot(*(ring - centre).T) - radius) <= tolerance, nearest)
+        if run is None:
+            return None
+        if np.array_equal(run, arc):
+            break
+        arc = run
+    surfaces = np.array([_leaving_direction(ring, end, step, centre, radius)
+                         for end, step in ((arc[-1], 1), (arc[0], -1))])
+    angles = np.unwrap(np.arctan2(*(ring[arc] - centre).T[::-1]))
+    return RoundEdge(centre=centre, radius=radius, residual=residual, arc=arc,
+                     surfaces=surfaces, span=float(abs(angles[-1] - angles[0])))
+
+
+def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,
+                       radius: float) -> np.ndarray:
+    """Direction, pointing away from the edge, of the surface that leaves the arc ending at
+    ring index ``end`` (walked in ``step``): a polynomial through the outline beyond the arc,
+    taken where it touches the circle (its point nearest the centre). The arc's own points
+    are left out, since a direction read a little inside the arc errs by that distance over
+    the radius."""
+    n = len(ring)
+    beyond = ring[(end + step * np.arange(1, n)) % n]
+    along, across, surface = surface_polynomial(beyond, _SURFACE_RADII * radius)
+    xi, eta = (centre - beyond[0]) @ along, (centre - beyond[0]) @ across
+    # Nearest point: d/dx of (x - xi)^2 + (surface(x) - eta)^2 vanishes.
+    x = np.polynomial.Polynomial([0.0, 1.0])
+    roots = ((x - xi) + (surface - eta) * surface.deriv()).roots()
+    real = roots[np.abs(roots.imag) < 1e-9].real
+    touch = real[np.argmin(np.abs(real))]
+    tangent = along + surface.deriv()(touch) * across
+    return tangent / np.hypot(*tangent)

@@ -283,12 +283,7 @@ def test_camber_line_runs_through_the_edge_circles_centres(name):
     assert miss <= THROUGH_CENTRE
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core.extract_camber places a round edge's point off the camber line's axis: the line "
-    "bends at the circle's centre by 4.7-43 degrees over these blades (it grows with the "
-    "turning); see the branch report"))
-@pytest.mark.parametrize("name", ["circular 60/30", "circular 100/30", "circular 130/30",
-                                  "parabolic 60/-60", "pritchard 92 deg"])
+@pytest.mark.parametrize("name", ROUND_EDGED)
 def test_camber_line_is_smooth_through_the_edge_circles_centres(name):
     _, kink = _centre_figures(name)
     assert kink <= SMOOTH_DEG

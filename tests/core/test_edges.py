@@ -8,6 +8,7 @@ import pytest
 from core.edges import (
     EndKind,
     SectionEnd,
+    TrailingEdge,
     circle_fit,
     farthest_vertex,
     section_ends,
@@ -203,7 +204,7 @@ def test_split_sides() -> None:
         curve = read_outline(rolled, Outline.POLYGON)
         leading, corners = (-k) % n, ((first - k) % n, (last - k) % n)
         s = curve.knots[leading]
-        forward, backward = split_sides(curve, (s, s), corners)
+        forward, backward = split_sides(curve, (s, s), TrailingEdge(rolled[corners[0]], corners))
         for points, end in ((forward, [1.0, -0.02]), (backward, [1.0, 0.03])):
             start = points.evaluate(np.array([0]), points.t_lo[:1])[0][0]
             stop = points.evaluate(np.array([len(points.t_hi) - 1]), points.t_hi[-1:])[0][0]

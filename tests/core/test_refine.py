@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from core.edges import split_sides
+from core.edges import TrailingEdge, split_sides
 from core.naca import naca_surfaces
 from core.options import Outline
 from core.outline import Side, read_outline
@@ -26,7 +26,7 @@ def polygon_sides(upper: np.ndarray, lower: np.ndarray) -> tuple[Side, Side]:
     ring = np.concatenate([upper[::-1], lower[1:-1]])
     curve = read_outline(ring, Outline.POLYGON)
     leading = curve.knots[len(upper) - 1]
-    return split_sides(curve, (leading, leading), (0, 0))
+    return split_sides(curve, (leading, leading), TrailingEdge(point=ring[0], corners=(0, 0)))
 
 
 def lens(thickness: float, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
