@@ -11,11 +11,11 @@ forward, meets the nose: the point of a round nose whose normal is the camber li
 direction there, the tip of a sharp one, the middle of a base.
 
 A round edge drawn as a circle (a blade's edge circle: the outline stays on one circle over
-more than :data:`DESIGNED_SPAN`) ends the medial axis at the circle's centre, and the
-camber line runs on from there along the axis's own end tangent: the bisector of the two
-surfaces where they leave the circle, since the circle touches both there and its two
-contact points are mirror images across the line. Its edge point is where that bisector
-meets the circle, at the nose and at a round trailing edge alike.
+more than :data:`DESIGNED_SPAN`, along a dozen points or more) ends the medial axis at the
+circle's centre, and the camber line runs on from there along the axis's own end tangent:
+the bisector of the two surfaces where they leave the circle, since the circle touches both
+there and its two contact points are mirror images across the line. Its edge point is where
+that bisector meets the circle, at the nose and at a round trailing edge alike.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from enum import StrEnum
 import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
+from scipy.ndimage import median_filter
 
 from .frame import chord_frame
 from .outline import SHARP_TURN, Curve, Side, turn_angles
@@ -76,10 +77,19 @@ MIN_ARC_POINTS = 5
 DESIGNED_SPAN = np.radians(120.0)
 """A round edge whose outline stays on its fitted circle over more than this arc is an edge
 circle by design (a blade's: 180 degrees less its wedge angle); a NACA nose stays on its best
-circle over 60-80 degrees only, and its camber line is continued from farther back."""
+circle over 60-80 degrees only, and its camber line is continued from farther back..."""
+_DESIGNED_POINTS = 12
+"""...if the arc holds at least this many points (a blade's edge circle is drawn along it;
+the five to ten points of a sparse nose fit some circle whatever its shape)..."""
+_DESIGNED_RESIDUAL = 0.02
+"""...within this share of its radius (rms)."""
 _ARC_CURVATURE = 0.5
 """An edge's arc runs on while the outline bends at least this share of its bend at the edge:
 a round edge joins its surfaces with a step in curvature, far below the circle's."""
+_MIN_SPAN = np.radians(45.0)
+"""An edge's circle turns the outline by at least this much (a NACA nose's by 60-80 degrees,
+a blade's edge circle by 180 less its wedge angle): a shorter arc is a gently bent stretch
+of surface beside a sharp edge."""
 _ARC_ITERATIONS = 4
 """Rounds of fitting a circle and taking the points on it as the arc (two settle it)."""
 _MAX_ROUND_RESIDUAL = 0.1
@@ -88,6 +98,8 @@ base with two corners fits a circle far worse)."""
 _INTERPOLATED_SCATTER = 1e-7
 """Scatter (outline units, about chords) below which the outline is taken as exact:
 coordinates printed to seven digits scatter about this much."""
+_CURVATURE_MEDIAN = 5
+"""Vertices over which a scattered outline's curvature is taken as the median."""
 _SURFACE_RADII = 4.0
 _SURFACE_DEGREE = 3
 """A surface's direction where it leaves an edge circle is that of a cubic through this many
@@ -438,8 +450,8 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         return (float(curve.knots[first]), float(curve.knots[last])), -nose.direction, middle
     vertex = farthest_vertex(ring, trailing.point, trailing.corners)
     anchor = _farthest_point(curve, trailing.point, vertex)
-    (circle,) = round_edges(ring, ring[[vertex]])
-    if circle is not None and circle.span > DESIGNED_SPAN:
+    circle = _designed_circle(ring, vertex)
+    if circle is not None:
         s = _extreme_point(curve, circle.axis, anchor, circle.span * circle.radius)
         return (s, s), circle.axis, curve.at(np.array(s))
     s, tangent = anchor, _unit(trailing.point - curve.at(np.array(anchor)))
@@ -490,12 +502,22 @@ def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
         return trailing
     ring = curve.vertices
     vertex = int(np.argmin(np.hypot(*(ring - trailing.point).T)))
-    (circle,) = round_edges(ring, ring[[vertex]])
-    if circle is None or circle.span <= DESIGNED_SPAN:
+    circle = _designed_circle(ring, vertex)
+    if circle is None:
         return trailing
     s = _extreme_point(curve, circle.axis, float(curve.knots[vertex]),
                        circle.span * circle.radius)
     return TrailingEdge(point=curve.at(np.array(s)), corners=trailing.corners, split=s)
+
+
+def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
+    """The edge circle at a ring vertex if the outline is drawn on one there (see
+    :data:`DESIGNED_SPAN`), else None."""
+    (circle,) = round_edges(ring, ring[[vertex]])
+    if circle is None or not (circle.span > DESIGNED_SPAN and len(circle.arc) >= _DESIGNED_POINTS
+                              and circle.residual <= _DESIGNED_RESIDUAL * circle.radius):
+        return None
+    return circle
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:
@@ -647,9 +669,9 @@ def surface_polynomial(path: np.ndarray, length: float
     Examples
     --------
     >>> x = np.linspace(0.0, 1.0, 11)
-    >>> along, across, p = surface_polynomial(np.column_stack([x, x**2]), 1.0)
-    >>> along.round(6).tolist(), round(float(p.deriv()(0.0)), 6)  # slope 0 against (1, 1)
-    ([0.707107, 0.707107], -1.0)
+    >>> along, across, p = surface_polynomial(np.column_stack([x, x * (1 - x)]), 2.0)
+    >>> along.tolist(), across.tolist(), round(float(p.deriv()(0.0)), 9)
+    ([1.0, 0.0], [-0.0, 1.0], 1.0)
     """
     run = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
     points = path[: max(int(np.searchsorted(run, length)) + 1, _FIT_POINTS)]
@@ -692,7 +714,13 @@ def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
     smoothing = len(ring) * noise * noise if noise > _INTERPOLATED_SCATTER else 0.0
     spline, u = splprep(closed.T, s=smoothing, per=1, quiet=1)
     (dx, dy), (ddx, ddy) = splev(u[:-1], spline, der=1), splev(u[:-1], spline, der=2)
-    return (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3
+    curvature = (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3
+    if not smoothing:
+        return curvature
+    # A smoothed spline still bends by twice or half as much from one vertex to the next
+    # along a scattered arc: the median of each five takes that out, and a corner's spike
+    # one or two vertices wide with it.
+    return median_filter(curvature, size=_CURVATURE_MEDIAN, mode="wrap")
 
 
 def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
@@ -734,11 +762,14 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
         if np.array_equal(run, arc):
             break
         arc = run
+    angles = np.unwrap(np.arctan2(*(ring[arc] - centre).T[::-1]))
+    span = float(abs(angles[-1] - angles[0]))
+    if span < _MIN_SPAN:
+        return None
     surfaces = np.array([_leaving_direction(ring, end, step, centre, radius)
                          for end, step in ((arc[-1], 1), (arc[0], -1))])
-    angles = np.unwrap(np.arctan2(*(ring[arc] - centre).T[::-1]))
     return RoundEdge(centre=centre, radius=radius, residual=residual, arc=arc,
-                     surfaces=surfaces, span=float(abs(angles[-1] - angles[0])))
+                     surfaces=surfaces, span=span)
 
 
 def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,
