@@ -6,8 +6,11 @@ circle (or tip), and the throat is measured against the section's two neighbours
 cascade. The metal angles follow from those directions: the camber line (the medial axis)
 leaves an edge circle from its centre along the bisector of the two surfaces' directions
 where they leave it, since the circle touches both there and its two contact points are
-mirror images across the line. The outline gives that direction to a tenth of a degree,
-where a camber line sampled at 101 stations near an edge would not.
+mirror images across the line. The outline gives that direction to a tenth of a degree on
+an edge drawn as a circle, where :func:`core.extract_camber` ends the line on the same
+bisector. A round edge that is no circle (a NACA nose) has no clean place where its
+surfaces leave the circle fitted to it: there the camber line's own direction at the
+circle's centre is read.
 
 The work runs in the result's chord frame (leading edge at the origin, trailing edge at
 (1, 0)), so it sees the same numbers however the section is placed, turned or scaled.
@@ -29,6 +32,10 @@ __all__ = ["MIN_ARC_POINTS", "BladeParameters", "EdgeCircle", "blade_parameters"
 
 _SHARP_SURFACE = 0.02
 """Chords of each surface fitted from a sharp or square edge's corner."""
+_LINE_RADII = 4.0
+_LINE_POINTS = 4
+"""The camber line's direction at a nose circle's centre is fitted over this many radii of
+it, through at least this many of its points."""
 _CORNER_REACH = 0.05
 """Chords from a sharp or square edge's point within which its corners are sought."""
 
@@ -64,7 +71,9 @@ class BladeParameters:
         Metal angles: the camber line's direction (leading -> trailing edge) where it leaves
         the leading-edge circle and enters the trailing-edge circle, at their centres (at
         the edge itself for a sharp or square one). A local estimate: the bisector of the
-        two surfaces' directions where they leave the edge.
+        two surfaces' directions where they leave the edge; for a round edge not drawn as a
+        circle (:attr:`core.edges.RoundEdge.drawn`: a NACA nose), the camber line's slope
+        at the circle's centre.
     camber_angle_deg : float
         ``inlet_angle_deg - outlet_angle_deg`` (within +-180).
     stagger_deg : float
@@ -141,6 +150,8 @@ class _Edge:
     origin: np.ndarray
     radius: float
     surfaces: np.ndarray
+    drawn: bool = False
+    """The outline is drawn on the circle (:attr:`core.edges.RoundEdge.drawn`)."""
 
 
 def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | None = None
@@ -176,7 +187,7 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     >>> result = core.extract_camber(core.naca("4412", 301))
     >>> blade = core.blade_parameters(result, axial=(1.0, 0.0), pitch=0.8)
     >>> round(blade.inlet_angle_deg, 1), round(blade.outlet_angle_deg, 1)
-    (10.0, -7.6)
+    (10.8, -7.6)
     >>> round(blade.le_circle.radius, 3), blade.te_circle is None  # a sharp trailing edge
     (0.016, True)
     >>> round(blade.te_wedge_deg, 1)  # the surfaces' angle at the tip
@@ -191,8 +202,9 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     ends = np.array([[0.0, 0.0], [1.0, 0.0]])
     leading, trailing = (_edge(ring, point, frame, circle)
                          for point, circle in zip(ends, round_edges(ring, ends), strict=True))
-    inlet = _bisector(leading.surfaces)  # both surfaces point aft from the leading edge
-    outlet = -_bisector(trailing.surfaces)
+    camber = frame.to_local(result.camber)
+    inlet = _metal_direction(leading, camber, 1.0)
+    outlet = _metal_direction(trailing, camber, -1.0)
     le_point = _edge_point(leading, -inlet)
     te_point = _edge_point(trailing, outlet)
 
@@ -291,7 +303,7 @@ def _edge(ring: np.ndarray, point: np.ndarray, frame: Frame, circle: RoundEdge |
     fitted = EdgeCircle(centre=_frozen(frame.to_input(circle.centre)),
                         radius=circle.radius * frame.scale, residual=circle.residual * frame.scale)
     return _Edge(circle=fitted, origin=circle.centre, radius=circle.radius,
-                 surfaces=circle.surfaces)
+                 surfaces=circle.surfaces, drawn=circle.drawn)
 
 
 def _pointed_edge(ring: np.ndarray, nearest: int, point: np.ndarray) -> _Edge:
@@ -334,6 +346,27 @@ def _bisector(surfaces: np.ndarray) -> np.ndarray:
     """Unit bisector of two unit directions."""
     middle = surfaces[0] + surfaces[1]
     return middle / np.hypot(*middle)
+
+
+def _metal_direction(edge: _Edge, camber: np.ndarray, aft: float) -> np.ndarray:
+    """Direction (leading -> trailing edge, chord frame) of the camber line where it leaves
+    an edge (``aft`` +1 at the leading edge, -1 at the trailing edge).
+
+    A sharp or square edge, or a circle the outline is drawn on: the bisector of the two
+    surfaces leaving it. Any other round edge (a NACA nose, whose surfaces leave their best
+    circle no cleaner than the nose's shape allows: up to 2 degrees off): the slope, at the
+    circle's centre, of a quadratic fitted to the camber line over :data:`_LINE_RADII` radii
+    from there, fewer than :data:`_LINE_POINTS` points there falling back to the bisector.
+    """
+    bisector = aft * _bisector(edge.surfaces)  # the surfaces point away from their edge
+    if edge.circle is None or edge.drawn:
+        return bisector
+    x, y = camber[:, 0] - edge.origin[0], camber[:, 1]
+    near = (aft * x >= 0) & (aft * x <= _LINE_RADII * edge.radius)
+    if near.sum() < _LINE_POINTS:
+        return bisector
+    slope = np.polyval(np.polyder(np.polyfit(x[near], y[near], 2)), 0.0)
+    return np.array([1.0, slope]) / np.hypot(1.0, slope)
 
 
 def _edge_point(edge: _Edge, outward: np.ndarray) -> np.ndarray:

@@ -199,6 +199,12 @@ class RoundEdge:
     span: float
 
     @property
+    def drawn(self) -> bool:
+        """Whether the outline is drawn on this circle (see :data:`DESIGNED_SPAN`)."""
+        return bool(self.span > DESIGNED_SPAN and len(self.arc) >= _DESIGNED_POINTS
+                    and self.residual <= _DESIGNED_RESIDUAL * self.radius)
+
+    @property
     def axis(self) -> np.ndarray:
         """Unit bisector of the surfaces' directions: where the medial axis leaves the
         centre, into the section."""
@@ -514,10 +520,7 @@ def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
     """The edge circle at a ring vertex if the outline is drawn on one there (see
     :data:`DESIGNED_SPAN`), else None."""
     (circle,) = round_edges(ring, ring[[vertex]])
-    if circle is None or not (circle.span > DESIGNED_SPAN and len(circle.arc) >= _DESIGNED_POINTS
-                              and circle.residual <= _DESIGNED_RESIDUAL * circle.radius):
-        return None
-    return circle
+    return circle if circle is not None and circle.drawn else None
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:

@@ -129,11 +129,12 @@ def check_metal_angles(surface: core.CamberSurface) -> None:
         assert inlet == pytest.approx(BLADE.inlet_deg(radius), abs=1.0)
         assert outlet == pytest.approx(BLADE.outlet_deg(radius), abs=1.0)
         # The blade parameters of each station, in its unrolled frame: the outlet (a sharp
-        # edge) agrees; the inlet is read where the surfaces leave the nose circle, which a
-        # NACA nose on a curved camber line is only roughly (within 2.5 deg here).
+        # edge) agrees; the inlet is the medial axis's direction at the NACA nose's circle,
+        # which NACA thickness laid normal to a curved arc turns off the arc's (measured up to
+        # 1.16 deg here; read where the surfaces leave the circle, it was 2.1 off).
         blade = surface.blades[k]
         assert blade.outlet_angle_deg == pytest.approx(BLADE.outlet_deg(radius), abs=0.1)
-        assert blade.inlet_angle_deg == pytest.approx(BLADE.inlet_deg(radius), abs=2.5)
+        assert blade.inlet_angle_deg == pytest.approx(BLADE.inlet_deg(radius), abs=1.25)
         on_cylinder = np.hypot(surface.camber[k, :, 0], surface.camber[k, :, 1])
         assert on_cylinder == pytest.approx(radius, abs=1e-12)
 

@@ -221,7 +221,7 @@ async def test_a_rotor_blade_on_cylinders_gives_its_metal_angles(
     outlet = [blade["outlet_angle_deg"] for blade in answer["blades"]]
     inlet = [blade["inlet_angle_deg"] for blade in answer["blades"]]
     assert outlet == pytest.approx(BLADE.outlet_deg(middle), abs=1.0)
-    assert inlet == pytest.approx(BLADE.inlet_deg(middle), abs=2.5)  # as the core's test
+    assert inlet == pytest.approx(BLADE.inlet_deg(middle), abs=1.25)  # as the core's test
     radius = [np.hypot(*np.array(line)[:, :2].T) for line in answer["camber"]]
     assert np.abs(np.array(radius) - middle[:, None]).max() < 1e-12
 
