@@ -3,8 +3,9 @@
 For outlines of several densities, with Gaussian scatter of several sizes (chords) and
 rounded to a number of decimals, prints the worst error over the round-edged, Pritchard and
 double-circular-arc blades of support.blades: metal angles, stagger, wedges (degrees), edge
-radii and throat (%); then the time of one call after extract_camber, and how the result's
-camber line meets each edge circle (the miss at the centre in radii, the turn there).
+radii and throat (%), and the camber line's turn at an edge circle's centre; then the time of
+one call after extract_camber, and how the result's camber line meets each edge circle on the
+densest clean outline (the miss at the centre in radii, the turn there).
 
     python bench/blade_bench.py [--points 600 300 200] [--scatter 0 1e-5 1e-4]
 """
@@ -35,7 +36,8 @@ from support.blades import (  # noqa: E402
     round_edged_blade,
 )
 
-FIELDS = ("inlet", "outlet", "stagger", "le wedge", "te wedge", "le r %", "te r %", "throat %")
+FIELDS = ("inlet", "outlet", "stagger", "le wedge", "te wedge", "le r %", "te r %", "throat %",
+          "turn")
 
 
 def blades(n: int) -> list[tuple[str, object, float | None]]:
@@ -120,8 +122,9 @@ def main() -> None:
     args = parser.parse_args()
     rng = np.random.default_rng(1234)
     header = f"{'outline':34s}" + "".join(f"{f:>10s}" for f in FIELDS) + "  swapped  ms/call"
-    print("worst error over the blades (degrees; radii and throat in %); swapped: blades "
-          "whose leading and trailing edge extract_camber exchanged (left out)")
+    print("worst error over the blades (degrees; radii and throat in %); turn: the camber "
+          "line's at an edge circle's centre (degrees); swapped: blades whose leading and "
+          "trailing edge extract_camber exchanged (left out)")
     print(header)
     variants = [(n, s, None) for n in args.points for s in args.scatter[:1]]
     variants += [(args.points[0], s, None) for s in args.scatter[1:]]
@@ -142,9 +145,10 @@ def main() -> None:
                     *(result.leading_edge - blade.leading_edge)) > 0.5:
                 swapped.append(name)
                 continue
-            worst = np.maximum(worst, errors(blade, parameters, result))
+            miss, turn = centre_figures(parameters, result)
+            worst = np.maximum(worst, [*errors(blade, parameters, result), turn])
             if n == args.points[0] and not scatter and decimals is None:
-                figures.append((name, *centre_figures(parameters, result)))
+                figures.append((name, miss, turn))
         label = f"{n} points, scatter {scatter:g}" + (f", {decimals} decimals" if decimals
                                                        is not None else "")
         print(f"{label:34s}" + "".join(f"{w:10.3f}" for w in worst)

@@ -27,6 +27,7 @@ import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
 from scipy.ndimage import median_filter
+from scipy.optimize import brentq
 
 from .frame import chord_frame
 from .outline import SHARP_TURN, Curve, Side, turn_angles
@@ -458,7 +459,7 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     anchor = _farthest_point(curve, trailing.point, vertex)
     circle = _designed_circle(ring, vertex)
     if circle is not None:
-        s = _extreme_point(curve, circle.axis, anchor, circle.span * circle.radius)
+        s = _axis_crossing(curve, circle, anchor)
         return (s, s), circle.axis, curve.at(np.array(s))
     s, tangent = anchor, _unit(trailing.point - curve.at(np.array(anchor)))
     for _ in range(2):
@@ -511,8 +512,7 @@ def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
     circle = _designed_circle(ring, vertex)
     if circle is None:
         return trailing
-    s = _extreme_point(curve, circle.axis, float(curve.knots[vertex]),
-                       circle.span * circle.radius)
+    s = _axis_crossing(curve, circle, float(curve.knots[vertex]))
     return TrailingEdge(point=curve.at(np.array(s)), corners=trailing.corners, split=s)
 
 
@@ -521,6 +521,28 @@ def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
     :data:`DESIGNED_SPAN`), else None."""
     (circle,) = round_edges(ring, ring[[vertex]])
     return circle if circle is not None and circle.drawn else None
+
+
+def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
+    """The parameter, within the circle's arc length of ``anchor``, where the curve crosses
+    the circle's axis ahead of its centre: on a scattered outline, the point of the edge
+    that is farthest along the axis sits off it by the scatter's wiggle, a degree or two."""
+    reach = circle.span * circle.radius
+    s = anchor + np.union1d(np.linspace(-reach, reach, 129),
+                            _offsets(curve, anchor)[np.abs(_offsets(curve, anchor)) <= reach])
+    away = curve.at(s) - circle.centre
+    across = away[:, 0] * circle.axis[1] - away[:, 1] * circle.axis[0]
+    ahead = away @ circle.axis < 0
+    flips = np.flatnonzero((np.sign(across[:-1]) != np.sign(across[1:])) & ahead[:-1] & ahead[1:])
+    if not len(flips):  # the ray misses (it cannot on an arc the circle was fitted to)
+        return _extreme_point(curve, circle.axis, anchor, reach)
+    lo, hi = s[flips[0]], s[flips[0] + 1]
+
+    def side(t: float) -> float:
+        offset = curve.at(np.array(t)) - circle.centre
+        return float(offset[0] * circle.axis[1] - offset[1] * circle.axis[0])
+
+    return float(brentq(side, lo, hi, xtol=1e-15))  # the samples bracket a sign change
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:

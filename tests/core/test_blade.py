@@ -39,6 +39,8 @@ THROUGH_CENTRE = 0.1
 """Radii: how near the camber line must pass to each edge circle's centre (measured at most
 0.056 over these blades)."""
 SMOOTH_DEG = 1.0
+SCATTER = 1e-4
+"""Chords of Gaussian scatter on a scattered blade's outline."""
 DENSE = 20000
 """Outline points of the brute-force throat's sections (spacing 1e-4 to 2e-4 chord)."""
 
@@ -260,11 +262,11 @@ ROUND_EDGED = {
 }
 
 
-def _centre_figures(name: str) -> tuple[float, float]:
+def _centre_figures(outline: np.ndarray) -> tuple[float, float]:
     """How far the camber line misses each edge circle's centre (radii), and how sharply it
     turns there (degrees): between its straight run from the edge point to the centre and
     the metal angle it leaves the centre with. The larger of the two edges, each."""
-    result = core.extract_camber(ROUND_EDGED[name].outline)
+    result = core.extract_camber(outline)
     parameters = core.blade_parameters(result)
     line = shapely.LineString(result.camber)
     miss, kink = 0.0, 0.0
@@ -279,14 +281,32 @@ def _centre_figures(name: str) -> tuple[float, float]:
 
 @pytest.mark.parametrize("name", ROUND_EDGED)
 def test_camber_line_runs_through_the_edge_circles_centres(name):
-    miss, _ = _centre_figures(name)
+    miss, _ = _centre_figures(ROUND_EDGED[name].outline)
     assert miss <= THROUGH_CENTRE
 
 
 @pytest.mark.parametrize("name", ROUND_EDGED)
 def test_camber_line_is_smooth_through_the_edge_circles_centres(name):
-    _, kink = _centre_figures(name)
+    _, kink = _centre_figures(ROUND_EDGED[name].outline)
     assert kink <= SMOOTH_DEG
+
+
+@pytest.mark.parametrize("name", ["circular 130/30", "parabolic 60/-60", "pritchard 92 deg"])
+def test_scattered_outline_keeps_its_edge_circles(name):
+    """Outline points scattered by 1e-4 chord (a hundredth of a trailing-edge radius): both
+    edge circles are still found, their radii within 3 % (measured 1.9 % at most over the
+    blades of bench/blade_bench.py), and the camber line still runs through their centres
+    without turning."""
+    blade = ROUND_EDGED[name]
+    ring = blade.outline[:-1] + SCATTER * np.random.default_rng(1234).standard_normal(
+        blade.outline[:-1].shape)
+    outline = np.vstack([ring, ring[:1]])
+    parameters = core.blade_parameters(core.extract_camber(outline))
+    for circle, radius in ((parameters.le_circle, blade.le_radius),
+                           (parameters.te_circle, blade.te_radius)):
+        assert circle is not None and abs(circle.radius / radius - 1) <= RADIUS
+    miss, kink = _centre_figures(outline)
+    assert miss <= THROUGH_CENTRE and kink <= SMOOTH_DEG
 
 
 def test_strongly_aft_loaded_blade_keeps_its_leading_edge():

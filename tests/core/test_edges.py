@@ -5,18 +5,23 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import core
+from core.contour import prepare_contour
 from core.edges import (
     EndKind,
     SectionEnd,
     TrailingEdge,
     circle_fit,
     farthest_vertex,
+    round_edges,
     section_ends,
     split_sides,
     trailing_edge,
 )
 from core.options import Outline
 from core.outline import find_corners, read_outline
+from support import shapes
+from support.blades import circular_arc, round_edged_blade
 
 ALONG = np.array([1.0, 0.0])  # camber direction towards the trailing edge
 EXACT = 1e-12  # O(1) coordinates, a few operations each
@@ -212,3 +217,40 @@ def test_split_sides() -> None:
             np.testing.assert_allclose(ends[0], [0.0, 0.0], atol=EXACT)
             np.testing.assert_allclose(ends[1], end, atol=EXACT)
         assert len(forward.t_lo) + len(backward.t_lo) + 4 == n  # 4 base edges between
+
+
+def _edge_circles(points: np.ndarray) -> tuple:
+    """The frame :func:`core.prepare_contour` normalises a section to, and the circles
+    :func:`round_edges` fits at its leading and trailing edge there."""
+    contour = prepare_contour(points)
+    result = core.extract_camber(points)
+    ends = contour.frame.to_local(np.stack([result.leading_edge, result.trailing_edge]))
+    return contour.frame, round_edges(contour.ring, ends)
+
+
+@pytest.mark.parametrize("n", [600, 200])
+def test_a_blades_edge_circles_are_drawn(n: int) -> None:
+    """A blade's edge circles: exact, over 160 and 172 degrees of arc."""
+    blade = round_edged_blade(circular_arc(80.0, -20.0), le_radius=0.02, te_radius=0.01,
+                              le_wedge_deg=20.0, te_wedge_deg=8.0, max_thickness=0.12, n=n)
+    frame, circles = _edge_circles(blade.outline)
+    for circle, centre, radius, wedge in zip(circles, (blade.le_centre, blade.te_centre),
+                                             (blade.le_radius, blade.te_radius), (20.0, 8.0),
+                                             strict=True):
+        assert circle.drawn
+        assert np.hypot(*(frame.to_input(circle.centre) - centre)) <= 1e-9
+        assert circle.radius * frame.scale == pytest.approx(radius, rel=1e-9)
+        assert np.degrees(circle.span) == pytest.approx(180.0 - wedge, abs=1e-6)
+
+
+@pytest.mark.parametrize(("name", "points", "drawn"), [
+    ("round-ended plate", shapes.round_plate(0.05), (True, True)),
+    ("NACA 4412, 301 points", core.naca("4412", 301), (False, None)),
+    ("NACA 0012, 400 points", core.naca("0012", 400), (False, None)),
+    ("NACA 0012 on a 110-degree arc", shapes.cambered_blade(110, 0.08), (False, None)),
+])
+def test_a_naca_nose_is_no_drawn_circle(name: str, points: np.ndarray, drawn: tuple) -> None:
+    """A NACA nose stays on its best circle over 75-86 degrees only: its camber line is
+    continued from farther back (to the analytic leading edge); a sharp tail has no circle."""
+    _, circles = _edge_circles(points)
+    assert tuple(None if circle is None else circle.drawn for circle in circles) == drawn, name
