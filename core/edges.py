@@ -434,7 +434,8 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     no farther from the point farthest from the trailing edge than the camber line's turn
     round a round nose moves it (theta nose radii for a tangent theta off the chord, at
     least half a radius): beyond, the nose is flat or drooped, not a circle on the camber
-    line. On a polygon the point is a vertex.
+    line. On a polygon the point is a vertex, but on an edge circle, where the polygon
+    crosses the bisector.
 
     Returns
     -------
@@ -527,22 +528,20 @@ def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
     """The parameter, within the circle's arc length of ``anchor``, where the curve crosses
     the circle's axis ahead of its centre: on a scattered outline, the point of the edge
     that is farthest along the axis sits off it by the scatter's wiggle, a degree or two."""
-    reach = circle.span * circle.radius
-    s = anchor + np.union1d(np.linspace(-reach, reach, 129),
-                            _offsets(curve, anchor)[np.abs(_offsets(curve, anchor)) <= reach])
-    away = curve.at(s) - circle.centre
-    across = away[:, 0] * circle.axis[1] - away[:, 1] * circle.axis[0]
-    ahead = away @ circle.axis < 0
-    flips = np.flatnonzero((np.sign(across[:-1]) != np.sign(across[1:])) & ahead[:-1] & ahead[1:])
-    if not len(flips):  # the ray misses (it cannot on an arc the circle was fitted to)
-        return _extreme_point(curve, circle.axis, anchor, reach)
-    lo, hi = s[flips[0]], s[flips[0] + 1]
+    axis, centre, reach = circle.axis, circle.centre, circle.span * circle.radius
 
-    def side(t: float) -> float:
-        offset = curve.at(np.array(t)) - circle.centre
-        return float(offset[0] * circle.axis[1] - offset[1] * circle.axis[0])
+    def across(t: np.ndarray) -> np.ndarray:
+        away = curve.at(t) - centre
+        return away[..., 0] * axis[1] - away[..., 1] * axis[0]
 
-    return float(brentq(side, lo, hi, xtol=1e-15))  # the samples bracket a sign change
+    offsets = _offsets(curve, anchor)
+    s = anchor + np.union1d(np.linspace(-reach, reach, 129), offsets[np.abs(offsets) <= reach])
+    side, ahead = np.sign(across(s)), (curve.at(s) - centre) @ axis < 0
+    flips = np.flatnonzero((side[:-1] != side[1:]) & ahead[:-1] & ahead[1:])
+    if not len(flips):  # a guard: the arc the circle was fitted to holds the crossing
+        return _extreme_point(curve, axis, anchor, reach)
+    k = flips[0]  # the samples bracket a sign change
+    return float(brentq(lambda t: float(across(np.array(t))), s[k], s[k + 1], xtol=1e-15))
 
 
 def _unit(vector: np.ndarray) -> np.ndarray:
