@@ -83,7 +83,10 @@ _DESIGNED_POINTS = 12
 """...if the arc holds at least this many points (a blade's edge circle is drawn along it;
 the five to ten points of a sparse nose fit some circle whatever its shape)..."""
 _DESIGNED_RESIDUAL = 0.02
-"""...within this share of its radius (rms)."""
+_DESIGNED_SCATTER = 3.0
+"""...within this share of its radius (rms) and this many times the outline's scatter (or
+:data:`_INTERPOLATED_SCATTER`): a nose drawn as some other curve stays within a few
+hundredths of a radius of a circle over 130 degrees, but not within its own scatter."""
 _ARC_CURVATURE = 0.5
 """An edge's arc runs on while the outline bends at least this share of its bend at the edge:
 a round edge joins its surfaces with a step in curvature, far below the circle's."""
@@ -190,6 +193,8 @@ class RoundEdge:
         they touch the circle.
     span : float
         The arc's turn seen from the centre (radians).
+    scatter : float
+        The outline's scatter, as estimated from cubics through each seven vertices.
     """
 
     centre: np.ndarray
@@ -198,12 +203,15 @@ class RoundEdge:
     arc: np.ndarray
     surfaces: np.ndarray
     span: float
+    scatter: float
 
     @property
     def drawn(self) -> bool:
         """Whether the outline is drawn on this circle (see :data:`DESIGNED_SPAN`)."""
         return bool(self.span > DESIGNED_SPAN and len(self.arc) >= _DESIGNED_POINTS
-                    and self.residual <= _DESIGNED_RESIDUAL * self.radius)
+                    and self.residual <= _DESIGNED_RESIDUAL * self.radius
+                    and self.residual <= _DESIGNED_SCATTER * max(self.scatter,
+                                                                 _INTERPOLATED_SCATTER))
 
     @property
     def axis(self) -> np.ndarray:
@@ -456,12 +464,8 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         first, last = nose.corners
         middle = _midpoint_edge(ring, nose.corners, nose.direction).point
         return (float(curve.knots[first]), float(curve.knots[last])), -nose.direction, middle
-    vertex = farthest_vertex(ring, trailing.point, trailing.corners)
-    anchor = _farthest_point(curve, trailing.point, vertex)
-    circle = _designed_circle(ring, vertex)
-    if circle is not None:
-        s = _axis_crossing(curve, circle, anchor)
-        return (s, s), circle.axis, curve.at(np.array(s))
+    anchor = _farthest_point(curve, trailing.point, farthest_vertex(
+        ring, trailing.point, trailing.corners))
     s, tangent = anchor, _unit(trailing.point - curve.at(np.array(anchor)))
     for _ in range(2):
         frame = chord_frame(curve.at(np.array(s)), trailing.point)
@@ -479,6 +483,12 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         tangent = _unit(frame.axes.T @ np.array([1.0, slope]))
         allowed = max(0.5, abs(np.arctan(slope))) * radius * frame.scale
         s = _extreme_point(curve, tangent, anchor, allowed)
+    # An edge circle is sought where that puts the leading edge: the point farthest from the
+    # trailing edge leaves the circle for a surface when the inlet turns far off the chord.
+    circle = _designed_circle(ring, _nearest_vertex(ring, curve.at(np.array(s))))
+    if circle is not None:
+        s = _axis_crossing(curve, circle, s)
+        tangent = circle.axis
     return (s, s), tangent, curve.at(np.array(s))
 
 
@@ -509,12 +519,16 @@ def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
     if tail.kind is not EndKind.ROUND:
         return trailing
     ring = curve.vertices
-    vertex = int(np.argmin(np.hypot(*(ring - trailing.point).T)))
+    vertex = _nearest_vertex(ring, trailing.point)
     circle = _designed_circle(ring, vertex)
     if circle is None:
         return trailing
     s = _axis_crossing(curve, circle, float(curve.knots[vertex]))
     return TrailingEdge(point=curve.at(np.array(s)), corners=trailing.corners, split=s)
+
+
+def _nearest_vertex(ring: np.ndarray, point: np.ndarray) -> int:
+    return int(np.argmin(np.hypot(*(ring - point).T)))
 
 
 def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
@@ -678,7 +692,7 @@ def round_edges(ring: np.ndarray, points: np.ndarray) -> tuple[RoundEdge | None,
     curvature = _curvature(ring, noise)
     found = []
     for point in points:
-        nearest = int(np.argmin(np.hypot(*(ring - point).T)))
+        nearest = _nearest_vertex(ring, point)
         arc = _arc(curvature, nearest)
         found.append(None if arc is None else _round_edge(ring, nearest, arc, noise))
     return tuple(found)
@@ -793,7 +807,7 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
     surfaces = np.array([_leaving_direction(ring, end, step, centre, radius)
                          for end, step in ((arc[-1], 1), (arc[0], -1))])
     return RoundEdge(centre=centre, radius=radius, residual=residual, arc=arc,
-                     surfaces=surfaces, span=span)
+                     surfaces=surfaces, span=span, scatter=noise)
 
 
 def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,

@@ -259,6 +259,9 @@ ROUND_EDGED = {
        for s in (30,)},
     **{f"parabolic {i}/{o}": parabolic(i, o, c, w, t) for i, o, c, w, t in PARABOLIC},
     "pritchard 92 deg": pritchard_blade(pritchard_parameters("paper sample, 92 deg")),
+    # Its inlet 80 degrees off the chord: the point farthest from the trailing edge lies on
+    # the suction surface, past the circle's arc.
+    "parabolic 80/-10": parabolic(80, -10, 0, 30, 0.10),
 }
 
 
