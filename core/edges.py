@@ -208,10 +208,7 @@ class RoundEdge:
     @property
     def drawn(self) -> bool:
         """Whether the outline is drawn on this circle (see :data:`DESIGNED_SPAN`)."""
-        return bool(self.span > DESIGNED_SPAN and len(self.arc) >= _DESIGNED_POINTS
-                    and self.residual <= _DESIGNED_RESIDUAL * self.radius
-                    and self.residual <= _DESIGNED_SCATTER * max(self.scatter,
-                                                                 _INTERPOLATED_SCATTER))
+        return _drawn(self.span, len(self.arc), self.residual, self.radius, self.scatter)
 
     @property
     def axis(self) -> np.ndarray:
@@ -534,8 +531,7 @@ def _nearest_vertex(ring: np.ndarray, point: np.ndarray) -> int:
 def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
     """The edge circle at a ring vertex if the outline is drawn on one there (see
     :data:`DESIGNED_SPAN`), else None."""
-    (circle,) = round_edges(ring, ring[[vertex]])
-    return circle if circle is not None and circle.drawn else None
+    return round_edges(ring, ring[[vertex]], drawn_only=True)[0]
 
 
 def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
@@ -647,7 +643,8 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
     return circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1], inside
 
 
-def round_edges(ring: np.ndarray, points: np.ndarray) -> tuple[RoundEdge | None, ...]:
+def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False
+                ) -> tuple[RoundEdge | None, ...]:
     """Circles fitted to a ring's round edges, one at the vertex nearest each point.
 
     The edge's arc is first the run of vertices around it that bend at least half as hard
@@ -665,13 +662,16 @@ def round_edges(ring: np.ndarray, points: np.ndarray) -> tuple[RoundEdge | None,
         Counter-clockwise outline.
     points : ndarray, shape (k, 2)
         Near each edge.
+    drawn_only : bool
+        Keep only the circles the outline is drawn on (:attr:`RoundEdge.drawn`), sparing the
+        others the fits of their surfaces.
 
     Returns
     -------
     tuple of RoundEdge or None
         None where the outline does not bend there, the arc has fewer than
         :data:`MIN_ARC_POINTS` points or no circle fits it (a residual over a tenth of the
-        radius: a blunt base).
+        radius: a blunt base, or an arc under 45 degrees).
 
     Examples
     --------
@@ -694,7 +694,8 @@ def round_edges(ring: np.ndarray, points: np.ndarray) -> tuple[RoundEdge | None,
     for point in points:
         nearest = _nearest_vertex(ring, point)
         arc = _arc(curvature, nearest)
-        found.append(None if arc is None else _round_edge(ring, nearest, arc, noise))
+        found.append(None if arc is None else _round_edge(ring, nearest, arc, noise,
+                                                          drawn_only))
     return tuple(found)
 
 
@@ -782,10 +783,11 @@ def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
     return (nearest + np.arange(-behind + 1, ahead)) % n
 
 
-def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
-                ) -> RoundEdge | None:
+def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
+                drawn_only: bool) -> RoundEdge | None:
     """The circle of a round edge from the arc its curvature shows (see :func:`round_edges`);
-    None when no circle fits the arc."""
+    None when no circle fits the arc (or, ``drawn_only``, when the outline is not drawn on
+    it)."""
     trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
     arc = arc[trim : len(arc) - trim]
     for _ in range(_ARC_ITERATIONS):
@@ -802,12 +804,19 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float
         arc = run
     angles = np.unwrap(np.arctan2(*(ring[arc] - centre).T[::-1]))
     span = float(abs(angles[-1] - angles[0]))
-    if span < _MIN_SPAN:
+    if span < _MIN_SPAN or (drawn_only and not _drawn(span, len(arc), residual, radius, noise)):
         return None
     surfaces = np.array([_leaving_direction(ring, end, step, centre, radius)
                          for end, step in ((arc[-1], 1), (arc[0], -1))])
     return RoundEdge(centre=centre, radius=radius, residual=residual, arc=arc,
                      surfaces=surfaces, span=span, scatter=noise)
+
+
+def _drawn(span: float, points: int, residual: float, radius: float, scatter: float) -> bool:
+    """Whether an arc is a drawn edge circle's (see :data:`DESIGNED_SPAN`)."""
+    return bool(span > DESIGNED_SPAN and points >= _DESIGNED_POINTS
+                and residual <= _DESIGNED_RESIDUAL * radius
+                and residual <= _DESIGNED_SCATTER * max(scatter, _INTERPOLATED_SCATTER))
 
 
 def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,
