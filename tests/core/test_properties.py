@@ -126,10 +126,6 @@ def assert_same_line(section: Section, base: core.CamberResult, other: core.Camb
     assert theirs.thickness == pytest.approx(ours.thickness, abs=thickness_tol)
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "issue 9 regression, open: near the nose (2-6 % chord) the line moves by up to 2e-5 "
-    "chord under rigid motions; the smooth reading's nose (its leading edge and the medial "
-    "points ahead of the nose's centre of curvature) is not yet invariant to round-off"))
 @PROPERTY_SETTINGS
 @given(section=sections(), motion=rigid_motions())
 def test_rigid_motions_leave_the_line_in_place(section: Section, motion: tuple) -> None:
@@ -144,10 +140,6 @@ def test_rigid_motions_leave_the_line_in_place(section: Section, motion: tuple) 
         rotation @ base.leading_edge * scale + shift, abs=1e-9 * scale + 1e-12 * abs(shift).max())
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "issue 9 regression, open: near the nose (2-6 % chord) the line moves by up to 2e-5 "
-    "chord under rigid motions; the smooth reading's nose (its leading edge and the medial "
-    "points ahead of the nose's centre of curvature) is not yet invariant to round-off"))
 @PROPERTY_SETTINGS
 @given(section=sections(), motion=rigid_motions(), data=st.data())
 def test_dropped_points_move_the_line_no_more_than_the_outline(
