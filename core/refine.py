@@ -22,6 +22,14 @@ LINE_TOLERANCE = 2e-6
 """Largest gap (chords) left between a returned polyline's segment and the line it stands for,
 checked at each segment's middle station."""
 _MAX_ROUNDS = 12
+_SPLIT_MARGIN = 1.3
+"""A bent segment is split into this many times the pieces its gap asks for: the line's
+curvature varies along it."""
+_SHORTEST = 1e-5
+"""Chords: a segment this short that is still bent holds a jump (the line meeting an end it
+does not reach), which no split straightens."""
+_KINK_APART = 0.05
+"""A kink station is kept this share of its segment away from the others."""
 
 TOLERANCE = 1e-12
 """Converged when the two distances agree to this (chord-frame units, i.e. chords)."""
@@ -173,35 +181,51 @@ def _cross(u: np.ndarray, v: np.ndarray) -> float:
 
 def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, sides: _Sides
                ) -> tuple[np.ndarray, np.ndarray]:
-    """The equidistant point by safeguarded Newton iteration on the height alone, the
-    distances measured afresh each step: slower, but it keeps a bracket on the root."""
+    """The equidistant point by safeguarded iteration on the height alone, the distances
+    measured afresh each step: slower, but it keeps a bracket on the root. Each step is the
+    secant through the last two heights (Newton's at first), else bisection."""
     if not len(xs):
         return y, np.full(0, np.nan)
     y = np.where((y > lo) & (y < hi), y, 0.5 * (lo + hi))
     # Orient f = d_a - d_b per line to be positive at the bottom of its interval: there the
     # bottom side is at distance zero and the other one is not.
-    sign = np.where(sides.difference(xs, lo)[0] > 0, 1.0, -1.0)
+    ends = sides.difference(np.concatenate([xs, xs]), np.concatenate([lo, hi]))[0]
+    sign = np.where(ends[:len(xs)] > 0, 1.0, -1.0)
     below, above = lo.copy(), hi.copy()  # f > 0 at `below`, < 0 at `above`
+    f_below, f_above = sign * ends[:len(xs)], sign * ends[len(xs):]
     f = np.full(len(xs), np.inf)
     radius = np.full(len(xs), np.nan)
-    active = np.arange(len(xs))
+    last_y, last_f = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+    # A line on which f keeps its sign holds no root (the smooth outline bulging past the
+    # polygon's interval, at a thin trailing edge): it is not searched.
+    active = np.flatnonzero(f_above <= 1e3 * TOLERANCE)
     for _ in range(MAX_ITERATIONS):
         if not len(active):
             break
         f_now, slope, radius[active] = sides.difference(xs[active], y[active])
         f[active], slope = sign[active] * f_now, sign[active] * slope
-        # A bracket closed to round-off ends the search too: near a nose's centre of
-        # curvature the nearest-point search can leave f a step of 1e-7 there.
-        converged = (np.abs(f[active]) <= TOLERANCE) | (
-            above[active] - below[active] <= TOLERANCE)
-        active, slope = active[~converged], slope[~converged]
         positive = f[active] > 0
         below[active] = np.where(positive, y[active], below[active])
         above[active] = np.where(positive, above[active], y[active])
+        f_below[active] = np.where(positive, f[active], f_below[active])
+        f_above[active] = np.where(positive, f_above[active], f[active])
+        # f is 2-Lipschitz (a difference of distances): once the bracket is too short for f
+        # to fall from its ends to the acceptance level, no height in it is accepted (f
+        # keeps its sign on the line, or jumps: near a nose's centre of curvature the
+        # nearest-point search can leave f a step of 1e-7). A bracket closed to round-off
+        # ends the search too.
+        width = above[active] - below[active]
+        hopeless = f_below[active] - f_above[active] - 2.0 * width > 2e3 * TOLERANCE
+        converged = (np.abs(f[active]) <= TOLERANCE) | (width <= TOLERANCE) | hopeless
+        keep = ~converged
+        active, slope = active[keep], slope[keep]
         with np.errstate(divide="ignore", invalid="ignore"):
-            newton = y[active] - f[active] / slope
-        usable = (slope < 0) & (newton > below[active]) & (newton < above[active])
-        y[active] = np.where(usable, newton, 0.5 * (below[active] + above[active]))
+            secant = (f[active] - last_f[active]) / (y[active] - last_y[active])
+            slope = np.where(np.isfinite(secant) & (secant < 0), secant, slope)
+            step = y[active] - f[active] / slope
+        last_y[active], last_f[active] = y[active], f[active]
+        usable = (slope < 0) & (step > below[active]) & (step < above[active])
+        y[active] = np.where(usable, step, 0.5 * (below[active] + above[active]))
     found = np.abs(f) <= 1e3 * TOLERANCE
     return y, np.where(found, radius, np.nan)
 
@@ -333,8 +357,14 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
                    max_points: int, tolerance: float = LINE_TOLERANCE
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Stations where a line is solved, added until the polyline through them is straight to
-    ``tolerance``: every segment whose middle station's point is farther than that from the
-    segment is halved, and the halves are checked in turn.
+    ``tolerance``: every segment's middle station is solved, and a segment whose middle point
+    is farther than that from it is split, its pieces checked in turn.
+
+    Each round is one call of ``solve`` (whose cost is mostly per call), so segments are
+    split at once into as many pieces as their gap asks for (the gap shrinks as the square
+    of a segment's length on a smooth line), the pieces' middle stations solved with them;
+    a piece still bent is split at its middle and where the lines of its neighbours meet (a
+    kink: where the medial axis meets a branch, or the leading edge's normal).
 
     Parameters
     ----------
@@ -347,7 +377,8 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     ends : tuple of ndarray
         ``(x, height, value)`` rows of the two end points, each shape (3,).
     max_points : int
-        Stop adding once the line has this many points.
+        Stop adding once the line has this many points (with as many first stations, none
+        is checked).
 
     Returns
     -------
@@ -360,30 +391,125 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     ...     return xs * (1 - xs), np.ones_like(xs)
     >>> x, y, _ = until_straight(parabola, np.array([0.5]), (np.zeros(3), np.array([1.0, 0, 1])),
     ...                          1000, tolerance=1e-4)
-    >>> len(x), bool(np.all(np.diff(x) ** 2 / 4 <= 1e-4))  # the gap is |y''| h^2 / 8
-    (65, True)
+    >>> bool(np.all(np.diff(x) ** 2 / 4 <= 1e-4)), len(x) < 100  # the gap is |y''| h^2 / 8
+    (True, True)
     """
-    height, value = solve(stations, None)
-    ok = np.isfinite(height)
-    x = np.concatenate([[ends[0][0]], stations[ok], [ends[1][0]]])
-    y = np.concatenate([[ends[0][1]], height[ok], [ends[1][1]]])
-    v = np.concatenate([[ends[0][2]], value[ok], [ends[1][2]]])
-    unchecked = np.ones(len(x) - 1, dtype=bool)
-    for _ in range(_MAX_ROUNDS):
-        if not unchecked.any() or len(x) >= max_points:
+    x = np.concatenate([[ends[0][0]], stations, [ends[1][0]]])
+    checking = len(x) < max_points
+    first = np.concatenate([stations, _middles(x)]) if checking else stations
+    height, value = solve(first, None)
+    keep = np.concatenate([[True], np.isfinite(height[:len(stations)]), [True]])
+    x = x[keep]
+    y = np.concatenate([[ends[0][1]], height[:len(stations)], [ends[1][1]]])[keep]
+    v = np.concatenate([[ends[0][2]], value[:len(stations)], [ends[1][2]]])[keep]
+    solved = _Solved(first[len(stations):], height[len(stations):], value[len(stations):])
+    for round_ in range(_MAX_ROUNDS):
+        if not checking or len(x) >= max_points:
             break
-        segment = np.flatnonzero(unchecked)
-        middle = 0.5 * (x[segment] + x[segment + 1])
-        height, value = solve(middle, 0.5 * (y[segment] + y[segment + 1]))
-        bent = np.isfinite(height) & (
-            np.abs(height - 0.5 * (y[segment] + y[segment + 1])) > tolerance)
-        bent &= np.cumsum(bent) <= max_points - len(x)
-        split = segment[bent]
-        x = np.insert(x, split + 1, middle[bent])
-        y = np.insert(y, split + 1, height[bent])
-        v = np.insert(v, split + 1, value[bent])
-        # The two halves of every split segment are checked next round.
-        unchecked = np.zeros(len(x) - 1, dtype=bool)
-        first_half = split + np.arange(len(split))
-        unchecked[first_half] = unchecked[first_half + 1] = True
+        middle = _middles(x)
+        known, mid_y, mid_v = solved.at(middle)
+        gap = np.abs(mid_y - 0.5 * (y[:-1] + y[1:]))
+        bent = np.flatnonzero(known & (gap > tolerance)  # a NaN middle has no gap: straight
+                              & (np.diff(x) > _SHORTEST))
+        unchecked = np.flatnonzero(~known)
+        if not len(bent) and not len(unchecked):
+            break
+        pieces = (_pieces(gap[bent], tolerance) if round_ == 0
+                  else np.full(len(bent), 2))
+        budget = max_points - len(x)
+        within = np.cumsum(pieces - 1) <= budget
+        bent, pieces = bent[within], pieces[within]
+        vertices = [_split(x, k, n) for k, n in zip(bent, pieces, strict=True)]
+        if round_:
+            vertices = [_with_kink(x, y, k, split) for k, split in zip(bent, vertices,
+                                                                          strict=True)]
+        # The bent segments' middles are solved already: they join the line as they are.
+        x_new = np.concatenate([x, middle[bent], *vertices])
+        y_new = np.concatenate([y, mid_y[bent], np.full(len(x_new) - len(x) - len(bent),
+                                                        np.nan)])
+        v_new = np.concatenate([v, mid_v[bent], np.full(len(y_new) - len(x) - len(bent),
+                                                        np.nan)])
+        order = np.argsort(x_new, kind="stable")
+        x_new, y_new, v_new = x_new[order], y_new[order], v_new[order]
+        fresh = np.isnan(y_new)
+        added = order >= len(x)
+        # The pieces of the split segments: those next to a vertex just added.
+        split = added[:-1] | added[1:]
+        wanted = np.concatenate([x_new[fresh], _middles(x_new)[split], middle[unchecked]])
+        guess = np.interp(wanted, *_polyline(x, y, middle, known, mid_y))
+        height, value = solve(wanted, guess)
+        count = int(fresh.sum())
+        y_new[fresh], v_new[fresh] = height[:count], value[:count]
+        solved = solved.add(wanted[count:], height[count:], value[count:])
+        keep = np.isfinite(y_new)
+        x, y, v = x_new[keep], y_new[keep], v_new[keep]
     return x, y, v
+
+
+def _middles(x: np.ndarray) -> np.ndarray:
+    return 0.5 * (x[:-1] + x[1:])
+
+
+def _pieces(gap: np.ndarray, tolerance: float) -> np.ndarray:
+    """Even numbers of pieces that bring segments of these gaps within the tolerance on a
+    smooth line (the gap falls as the square of the length), with a margin."""
+    wanted = _SPLIT_MARGIN * np.sqrt(gap / tolerance)
+    return 2 * np.ceil(wanted / 2).astype(int)
+
+
+def _split(x: np.ndarray, k: int, pieces: int) -> np.ndarray:
+    """Stations splitting segment ``k`` into equal pieces, its middle left out."""
+    inner = np.arange(1, pieces)
+    inner = inner[2 * inner != pieces]
+    return x[k] + (x[k + 1] - x[k]) * inner / pieces
+
+
+def _with_kink(x: np.ndarray, y: np.ndarray, k: int, split: np.ndarray) -> np.ndarray:
+    """The segment's split stations, and where the lines through its neighbouring segments
+    meet, if that is inside it: a kink there is then a vertex."""
+    if k == 0 or k + 2 >= len(x):
+        return split
+    left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
+    right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
+    if left == right:
+        return split
+    meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
+    length = x[k + 1] - x[k]
+    apart = np.abs(np.append(split, [x[k], x[k + 1], 0.5 * (x[k] + x[k + 1])]) - meet)
+    if not x[k] < meet < x[k + 1] or apart.min() <= _KINK_APART * length:
+        return split
+    return np.append(split, meet)
+
+
+def _polyline(x: np.ndarray, y: np.ndarray, middle: np.ndarray, known: np.ndarray,
+              mid_y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The line so far: its vertices and the middles solved, in station order."""
+    use = known & np.isfinite(mid_y)
+    xs = np.concatenate([x, middle[use]])
+    order = np.argsort(xs, kind="stable")
+    return xs[order], np.concatenate([y, mid_y[use]])[order]
+
+
+@dataclass(frozen=True, eq=False)
+class _Solved:
+    """Middle stations solved so far (NaN where the line has no point), by station."""
+
+    x: np.ndarray
+    y: np.ndarray
+    value: np.ndarray
+
+    def at(self, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Whether each station was solved, and its height and value (NaN if not)."""
+        order = np.argsort(self.x)
+        found = np.minimum(np.searchsorted(self.x[order], xs), max(len(self.x) - 1, 0))
+        if not len(self.x):
+            return np.zeros(len(xs), dtype=bool), np.full(len(xs), np.nan), np.full(
+                len(xs), np.nan)
+        known = self.x[order][found] == xs
+        pick = order[found]
+        return (known, np.where(known, self.y[pick], np.nan),
+                np.where(known, self.value[pick], np.nan))
+
+    def add(self, x: np.ndarray, y: np.ndarray, value: np.ndarray) -> _Solved:
+        return _Solved(np.concatenate([self.x, x]), np.concatenate([self.y, y]),
+                       np.concatenate([self.value, value]))
