@@ -37,7 +37,7 @@ MAX_ITERATIONS = 64
 _NOSE_REACH = 0.4
 """Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
 radius is 0.40 chord)."""
-_JOINT_ITERATIONS = 8
+_JOINT_ITERATIONS = 5
 """Newton steps on height and feet together before the bracketed iteration takes over."""
 
 
