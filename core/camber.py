@@ -43,7 +43,7 @@ from .options import (
     Method,
     Outline,
 )
-from .outline import Curve, find_corners, find_spikes, read_outline
+from .outline import Curve, find_corners, find_spikes, read_outline, thin_outline
 from .parameters import extremum
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
@@ -81,6 +81,14 @@ _TE_GAP_WARNING = 0.5
 _CAP_MARGIN_CELLS = 3
 """The ridge chain stops a cell or two short of the section's ends: an end's cap reaches
 this many cells farther."""
+_THIN_ABOVE = 500
+"""Outlines of more points than this are read through as few of them as keep the smooth
+reading (:func:`core.outline.thin_outline`): scans and re-panelled sections..."""
+_THIN_TOLERANCE = 1e-7
+"""...within this distance (normalised frame: section length 1) of every point..."""
+_THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _APART_MARGIN
+"""...when their polygon strays less than this from the smooth reading: readings that
+:func:`_readings_apart` lets pass unsolved on a chord of a quarter of the section's length."""
 _FIRST_STATIONS = 65
 """Cosine stations solved first when the count is automatic; more are added where needed."""
 
@@ -380,19 +388,26 @@ def extract_camber(
     outline = Outline(outline)
     watch = _Stopwatch()
     contour = prepare_contour(points)
+    kept = None
+    if outline is Outline.SMOOTH and not plain and len(contour.ring) > _THIN_ABOVE:
+        kept = thin_outline(contour.ring, _THIN_TOLERANCE, _THIN_STRAY)
+    ring = contour.ring if kept is None else contour.ring[kept]
     watch.lap("contour")
-    ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, admit,
-                            watch)
-    nose, tail = section_ends(contour.ring, find_corners(contour.ring), ridge.points,
-                              ridge.radius, _CAP_MARGIN_CELLS * ridge.spacing)
+    ridge = _distance_ridge(ring, contour.frame, method, resolution, plain, admit, watch)
+    nose, tail = section_ends(ring, find_corners(ring), ridge.points, ridge.radius,
+                              _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
-    te = trailing_edge(contour.ring, tail)
-    _check_whole(contour, te, ridge)
+    te = trailing_edge(ring, tail)
+    _check_whole(contour, te if kept is None else dataclasses.replace(
+        te, corners=(int(kept[te.corners[0]]), int(kept[te.corners[1]]))), ridge)
     if plain:
-        line = _plain_line(contour.ring, te, ridge, watch)
+        line = _plain_line(ring, te, ridge, watch)
     else:
-        curve = read_outline(contour.ring, outline)
-        line = _refined_line(curve, nose, te, ridge, n_points, convention, watch)
+        curve = read_outline(ring, outline)
+        # A thinned outline's polygon strays too little from its smooth reading for their
+        # lines to differ: the readings are not compared.
+        line = _refined_line(curve, nose, te, ridge, n_points, convention, watch,
+                             compare=kept is None)
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
@@ -498,10 +513,12 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
 
 
 def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
-                  n_points: int | None, convention: Convention, watch: _Stopwatch) -> _Line:
+                  n_points: int | None, convention: Convention, watch: _Stopwatch,
+                  compare: bool = True) -> _Line:
     """Camber points with the edges, as many as keep the polyline on the line to
     :data:`core.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
-    both sides (medial), or midway across the outline on each chord normal (chord-normal)."""
+    both sides (medial), or midway across the outline on each chord normal (chord-normal);
+    the smooth reading's medial line is checked against the polygon's when ``compare``."""
     ring = curve.vertices
     nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
     chord = chord_frame(leading, te.point)
@@ -545,7 +562,7 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
         x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
                                               n_points)
     points = np.column_stack([x, height])
-    if convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
+    if compare and convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
         notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points,
                                         float(np.nanmax(thickness))))
     watch.lap("refine")

@@ -21,7 +21,7 @@ from .frame import Frame
 from .options import Outline
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "read_outline",
-           "turn_angles"]
+           "thin_outline", "turn_angles"]
 
 CORNER_TURN = np.radians(30.0)
 """A corner turns the outline by at least this much at one vertex..."""
@@ -39,6 +39,13 @@ is flat along the curve, and the nearest sample may lie an interval off the foot
 _NEWTON_STEPS = 2
 """Newton steps from a sample interval's chord to the nearest point (cubic convergence of
 the distance: 1e-12 from intervals a quarter piece long)."""
+
+_THIN_START = 128
+"""Vertices kept, evenly by index, before :func:`thin_outline` splits pieces where needed..."""
+_THIN_ROUNDS = 8
+"""...at most this many times..."""
+_THIN_MARGIN = 1.2
+"""...splitting each piece into this many times the pieces its gap asks for."""
 
 
 def turn_angles(ring: np.ndarray) -> np.ndarray:
@@ -224,6 +231,81 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
             spline = CubicSpline(s - s[0], points, bc_type="not-a-knot")
             coefficients[pieces] = np.moveaxis(spline.c, 0, 1)
     return Curve(ring, knots, coefficients, corners, reading)
+
+
+def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarray | None:
+    """Few of a dense ring's vertices (pieces split as their gap asks) whose smooth reading passes
+    within ``tolerance`` of every vertex, its corners kept: the same curve, read through
+    fewer knots.
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+        Counter-clockwise vertices, closing edge implied.
+    tolerance : float
+        Largest distance of a dropped vertex from the thinned reading.
+    sagitta : float
+        The ring is not thinned when the polygon through all its vertices strays farther
+        than this from the smooth reading (at its edges' middles): its two readings may
+        then differ, and both are wanted.
+
+    Returns
+    -------
+    ndarray of int or None
+        Indices of the kept vertices, increasing, the first and last included; None when
+        the ring is not thinned.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 2 * np.pi, 4000, endpoint=False)
+    >>> ellipse = np.column_stack([np.cos(t), 0.2 * np.sin(t)])
+    >>> kept = thin_outline(ellipse, 1e-8, 1e-4)
+    >>> len(kept) < 400, kept[0], kept[-1]
+    (True, np.int64(0), np.int64(3999))
+    >>> thin_outline(ellipse[::50], 1e-8, 1e-4) is None  # 80 points: their polygon strays
+    True
+    """
+    n = len(ring)
+    corners = find_corners(ring)
+    keep = corners.copy()
+    keep[np.linspace(0, n - 1, min(n, _THIN_START)).astype(int)] = True
+    length = np.concatenate([[0.0], np.cumsum(np.hypot(*(np.roll(ring, -1, axis=0) - ring).T))])
+    for _ in range(_THIN_ROUNDS):
+        kept = np.flatnonzero(keep)
+        curve = read_outline(ring[kept], Outline.SMOOTH)
+        if not np.array_equal(curve.corners, corners[kept]):
+            return None  # the thinned ring's corners are not the ring's own
+        piece = np.searchsorted(kept, np.arange(n), side="right") - 1
+        off = _off_reading(curve, kept, length, piece, ring, length[:n])
+        bad = off > tolerance
+        if not bad.any():
+            halfway = 0.5 * (ring + np.roll(ring, -1, axis=0))
+            strays = _off_reading(curve, kept, length, piece, halfway,
+                                  0.5 * (length[:n] + length[1:]))
+            return kept if strays.max() <= sagitta else None
+        worst = np.zeros(len(kept))
+        np.maximum.at(worst, piece[bad], off[bad])
+        split = np.flatnonzero(worst > 0)
+        # The gap of a cubic spline falls as the fourth power of its knots' spacing.
+        parts = np.ceil(_THIN_MARGIN * (worst[split] / tolerance) ** 0.25).astype(int)
+        first, count = kept[split], np.append(kept[1:], n)[split] - kept[split]
+        rows = np.repeat(np.arange(len(split)), parts - 1)
+        step = np.arange(len(rows)) - np.repeat(np.cumsum(parts - 1) - (parts - 1), parts - 1) + 1
+        keep[first[rows] + (step * count[rows]) // parts[rows]] = True
+    return None
+
+
+def _off_reading(curve: Curve, kept: np.ndarray, length: np.ndarray, piece: np.ndarray,
+                 points: np.ndarray, along: np.ndarray) -> np.ndarray:
+    """Distance of points from a thinned curve, to first order: each is taken at its share
+    of its piece's length along the ring (``along``) and measured along the normal there."""
+    start = length[kept][piece]
+    span = np.append(length[kept[1:]], length[-1])[piece] - start
+    t = (along - start) / span * np.diff(curve.knots)[piece]
+    position, tangent, _ = _cubic(curve.coefficients[piece], t)
+    away = position - points
+    return np.abs(away[:, 0] * tangent[:, 1] - away[:, 1] * tangent[:, 0]) / np.hypot(
+        tangent[:, 0], tangent[:, 1])
 
 
 @dataclass(frozen=True, eq=False)

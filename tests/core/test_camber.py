@@ -207,6 +207,22 @@ def test_uneven_spacing_and_many_points() -> None:
     assert result.max_camber == pytest.approx(0.04, abs=CAMBER_TOL)
 
 
+@pytest.mark.parametrize("count", [2001, 20001])
+def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
+    """A dense outline is read through as few of its points as keep its smooth reading to
+    1e-7: the line is as close to the analytic section's as a 200-point one's is, and the
+    answer still reports every point."""
+    upper, lower = truth("4412")
+    dense = core.extract_camber(core.naca("4412", count))
+    sparse = core.extract_camber(core.naca("4412", 201))
+    assert dense.points_used == len(dense.contour) == count - 1
+    assert medial_error(dense, upper, lower) <= 1e-5
+    assert medial_error(dense, upper, lower) <= 2 * medial_error(sparse, upper, lower) + 1e-7
+    assert dense.max_camber == pytest.approx(medial_camber("4412")[0], abs=1e-5)
+    assert np.hypot(*dense.leading_edge) <= 1e-4
+    assert dense.warnings == ()
+
+
 @pytest.mark.parametrize("scale", [1e-300, 1e-3, 1e4, 1e300])
 def test_extreme_scales(scale: float) -> None:
     points = core.naca("4412", 100)
