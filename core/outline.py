@@ -364,30 +364,34 @@ class Side:
         following = np.minimum(np.arange(len(samples)) + 1, len(samples) - 1)
         self._sample_hi = np.where(self._sample_piece[following] == self._sample_piece,
                                    self._sample_t[following], self.t_hi[self._sample_piece])
-        self._sample_point = samples
-        self._sample_chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
+        chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
+        length2 = (chord * chord).sum(axis=-1)
+        # One row per interval, gathered at once: piece, ends, start point, chord / length^2.
+        self._intervals = np.column_stack([
+            self._sample_piece, self._sample_t, self._sample_hi, samples,
+            chord / np.where(length2 > 0, length2, np.inf)[:, None]])
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Point, first and second derivative at offsets ``t`` of the side's pieces."""
         return _cubic(self.coefficients[piece], t)
 
-    def nearest(self, points: np.ndarray) -> NearestPoints:
+    def nearest(self, points: np.ndarray, steps: int = _NEWTON_STEPS) -> NearestPoints:
         """Nearest points of the side to ``points``, shape (m, 2): the two nearest dense
-        samples, then Newton's method on the sample intervals either side of each."""
+        samples, then ``steps`` of Newton's method on the sample intervals either side of
+        each (fewer give a start for a search that refines the feet itself)."""
         _, q = self._tree.query(points, k=_CANDIDATES)
         q = np.minimum(q.T, len(self._sample_t) - 1)
         first = np.concatenate([np.maximum(q - 1, 0), q])  # the intervals from q - 1 and q
-        piece, lo, hi = self._sample_piece[first], self._sample_t[first], self._sample_hi[first]
+        interval = self._intervals[first]
+        piece, lo, hi = interval[..., 0].astype(int), interval[..., 1], interval[..., 2]
         target = points[None]
         # Start at the projection onto the interval's chord: exact on a straight piece.
-        chord = self._sample_chord[first]
-        length2 = (chord * chord).sum(axis=-1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            share = ((target - self._sample_point[first]) * chord).sum(axis=-1) / length2
-        t = lo + np.clip(np.where(length2 > 0, share, 0.0), 0.0, 1.0) * (hi - lo)
+        away = target - interval[..., 3:5]
+        share = away[..., 0] * interval[..., 5] + away[..., 1] * interval[..., 6]
+        t = lo + np.clip(share, 0.0, 1.0) * (hi - lo)
         coefficients = self.coefficients[piece]
-        for _ in range(_NEWTON_STEPS):
+        for _ in range(steps):
             position, d1, d2 = _cubic(coefficients, t)
             away = position - target
             slope = (away * d1).sum(axis=-1)

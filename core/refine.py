@@ -38,6 +38,9 @@ _NOSE_REACH = 0.4
 """Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
 radius is 0.40 chord)."""
 _JOINT_ITERATIONS = 5
+_START_STEPS = 1
+"""Newton steps of the nearest-point search that starts the joint iteration (which goes on
+refining the feet)."""
 """Newton steps on height and feet together before the bracketed iteration takes over."""
 
 
@@ -267,8 +270,11 @@ class _Feet:
         away = position - points
         g = (away * d1).sum(axis=-1)
         held = np.zeros(len(rows), dtype=bool)
+        moved = False
         for step, here, there in ((-1, side.t_lo, side.t_hi), (1, side.t_hi, side.t_lo)):
             k = np.flatnonzero((t == here[piece]) & (step * g < 0))
+            if not len(k):
+                continue  # the usual case: every foot inside its piece
             neighbour = piece[k] + step
             inside = (neighbour >= 0) & (neighbour < count)
             held[k[~inside]] = True
@@ -277,10 +283,12 @@ class _Feet:
             moves = step * (away[k] * n1).sum(axis=-1) < 0  # descends into the neighbour
             held[k[~moves]] = True
             piece[k[moves]], t[k[moves]] = neighbour[moves], there[neighbour[moves]]
-        self.piece[rows], self.t[rows] = piece, t
-        position, d1, d2 = side.evaluate(piece, t)
-        away = position - points
-        g = (away * d1).sum(axis=-1)
+            moved = moved or bool(moves.any())
+        if moved:
+            self.piece[rows], self.t[rows] = piece, t
+            position, d1, d2 = side.evaluate(piece, t)
+            away = position - points
+            g = (away * d1).sum(axis=-1)
         g_prime = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
         return away, d1, g, g_prime, held
 
@@ -298,7 +306,8 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
     y = y.copy()
     start = np.column_stack([xs, y])
     feet = [_Feet(side, found.piece, found.t)
-            for side, found in ((side, side.nearest(start)) for side in (side_a, side_b))]
+            for side, found in ((side, side.nearest(start, steps=_START_STEPS))
+                                for side in (side_a, side_b))]
     radius = np.full(len(xs), np.nan)
     done = np.zeros(len(xs), dtype=bool)
     active = np.arange(len(xs))
