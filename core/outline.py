@@ -19,6 +19,7 @@ from scipy.spatial import cKDTree
 
 from .frame import Frame
 from .options import Outline
+from .polyline import dot
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "read_outline",
            "thin_outline", "turn_angles"]
@@ -302,7 +303,7 @@ def _off_reading(curve: Curve, kept: np.ndarray, length: np.ndarray, piece: np.n
     start = length[kept][piece]
     span = np.append(length[kept[1:]], length[-1])[piece] - start
     t = (along - start) / span * np.diff(curve.knots)[piece]
-    position, tangent, _ = _cubic(curve.coefficients[piece], t)
+    position, tangent, _ = _cubic(np.moveaxis(curve.coefficients, 1, 0).take(piece, axis=1), t)
     away = position - points
     return np.abs(away[:, 0] * tangent[:, 1] - away[:, 1] * tangent[:, 0]) / np.hypot(
         tangent[:, 0], tangent[:, 1])
@@ -350,6 +351,8 @@ class Side:
         pieces, _ = curve.piece(middle)
         self.start = curve.knots[pieces] + period * np.floor(middle / period)
         self.coefficients = curve.coefficients[pieces]
+        # The same, by power first, each power's rows contiguous: what the searches evaluate.
+        self._by_power = np.ascontiguousarray(np.moveaxis(self.coefficients, 1, 0))
         self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
         lengths = self.t_hi - self.t_lo
         count = np.maximum(_SAMPLES_PER_PIECE, np.ceil(lengths / _MAX_SAMPLE_SPACING)).astype(int)
@@ -366,15 +369,16 @@ class Side:
                                    self._sample_t[following], self.t_hi[self._sample_piece])
         chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
         length2 = (chord * chord).sum(axis=-1)
-        # One row per interval, gathered at once: piece, ends, start point, chord / length^2.
-        self._intervals = np.column_stack([
-            self._sample_piece, self._sample_t, self._sample_hi, samples,
-            chord / np.where(length2 > 0, length2, np.inf)[:, None]])
+        # One column per interval, gathered at once: piece, ends, start point and chord over
+        # its squared length.
+        self._intervals = np.vstack([
+            self._sample_piece, self._sample_t, self._sample_hi, samples.T,
+            (chord / np.where(length2 > 0, length2, np.inf)[:, None]).T])
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Point, first and second derivative at offsets ``t`` of the side's pieces."""
-        return _cubic(self.coefficients[piece], t)
+        return _cubic(self._by_power.take(piece, axis=1), t)
 
     def nearest(self, points: np.ndarray, steps: int = _NEWTON_STEPS) -> NearestPoints:
         """Nearest points of the side to ``points``, shape (m, 2): the two nearest dense
@@ -383,19 +387,18 @@ class Side:
         _, q = self._tree.query(points, k=_CANDIDATES)
         q = np.minimum(q.T, len(self._sample_t) - 1)
         first = np.concatenate([np.maximum(q - 1, 0), q])  # the intervals from q - 1 and q
-        interval = self._intervals[first]
-        piece, lo, hi = interval[..., 0].astype(int), interval[..., 1], interval[..., 2]
+        piece, lo, hi, x, y, across, up = self._intervals.take(first, axis=1)
+        piece = piece.astype(int)
         target = points[None]
         # Start at the projection onto the interval's chord: exact on a straight piece.
-        away = target - interval[..., 3:5]
-        share = away[..., 0] * interval[..., 5] + away[..., 1] * interval[..., 6]
+        share = (points[:, 0] - x) * across + (points[:, 1] - y) * up
         t = lo + np.clip(share, 0.0, 1.0) * (hi - lo)
-        coefficients = self.coefficients[piece]
+        coefficients = self._by_power.take(piece, axis=1)
         for _ in range(steps):
             position, d1, d2 = _cubic(coefficients, t)
             away = position - target
-            slope = (away * d1).sum(axis=-1)
-            bend = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
+            slope = dot(away, d1)
+            bend = dot(d1, d1) + dot(away, d2)
             with np.errstate(divide="ignore", invalid="ignore"):
                 step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
             t = np.clip(t - step, lo, hi)
@@ -407,11 +410,12 @@ class Side:
                              t[best, rows])
 
 
-def _cubic(coefficients: np.ndarray, t: np.ndarray, derivatives: bool = True
+def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True
            ) -> tuple[np.ndarray, ...]:
-    """Point (and first and second derivative) of pieces ``coefficients`` (shape (..., 4, 2),
-    as :attr:`Curve.coefficients`) at offsets ``t`` (shape (...))."""
-    c0, c1, c2, c3 = (coefficients[..., j, :] for j in range(4))
+    """Point (and first and second derivative) of cubic pieces at offsets ``t`` (shape
+    (...)): ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
+    :attr:`Curve.coefficients` with its powers' axis first)."""
+    c0, c1, c2, c3 = by_power
     t = t[..., None]
     point = ((c0 * t + c1) * t + c2) * t + c3
     if not derivatives:

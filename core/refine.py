@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .outline import Side
-from .polyline import ring_segments, vertical_crossings
+from .polyline import dot, ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -268,7 +268,7 @@ class _Feet:
         piece, t = self.piece[rows], self.t[rows]
         position, d1, d2 = side.evaluate(piece, t)
         away = position - points
-        g = (away * d1).sum(axis=-1)
+        g = dot(away, d1)
         held = np.zeros(len(rows), dtype=bool)
         moved = False
         for step, here, there in ((-1, side.t_lo, side.t_hi), (1, side.t_hi, side.t_lo)):
@@ -280,7 +280,7 @@ class _Feet:
             held[k[~inside]] = True
             k, neighbour = k[inside], neighbour[inside]
             _, n1, _ = side.evaluate(neighbour, there[neighbour])
-            moves = step * (away[k] * n1).sum(axis=-1) < 0  # descends into the neighbour
+            moves = step * dot(away[k], n1) < 0  # descends into the neighbour
             held[k[~moves]] = True
             piece[k[moves]], t[k[moves]] = neighbour[moves], there[neighbour[moves]]
             moved = moved or bool(moves.any())
@@ -288,8 +288,8 @@ class _Feet:
             self.piece[rows], self.t[rows] = piece, t
             position, d1, d2 = side.evaluate(piece, t)
             away = position - points
-            g = (away * d1).sum(axis=-1)
-        g_prime = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
+            g = dot(away, d1)
+        g_prime = dot(d1, d1) + dot(away, d2)
         return away, d1, g, g_prime, held
 
     def move(self, rows: np.ndarray, step: np.ndarray) -> None:
@@ -317,7 +317,7 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
         points = np.column_stack([xs[active], y[active]])
         measured = [foot.measure(points, active) for foot in feet]
         (away_a, d1_a, g_a, gp_a, held_a), (away_b, d1_b, g_b, gp_b, held_b) = measured
-        d2_a, d2_b = (away_a * away_a).sum(axis=1), (away_b * away_b).sum(axis=1)
+        d2_a, d2_b = dot(away_a, away_a), dot(away_b, away_b)
         free_a, free_b = ~held_a & (gp_a > 0), ~held_b & (gp_b > 0)
         # Each free foot steps dt = -(g - tangent_y dy) / g'; eliminated from the
         # equidistance equation h + h_y dy + 2 g_a dt_a - 2 g_b dt_b = 0, it leaves dy.
@@ -334,11 +334,11 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
         for foot, free, held, r, q, g, d1 in ((feet[0], free_a, held_a, r_a, q_a, g_a, d1_a),
                                               (feet[1], free_b, held_b, r_b, q_b, g_b, d1_b)):
             # A foot with g' <= 0 is past its centre of curvature: it slides downhill.
-            slide = -g / np.maximum((d1 * d1).sum(axis=1), 1e-300)
+            slide = -g / np.maximum(dot(d1, d1), 1e-300)
             foot.move(active, np.where(free, -(r - q * dy), np.where(held, 0.0, slide)))
         distance_a, distance_b = np.sqrt(d2_a), np.sqrt(d2_b)
         radius[active] = np.minimum(distance_a, distance_b)
-        speed_a, speed_b = np.sqrt((d1_a * d1_a).sum(axis=1)), np.sqrt((d1_b * d1_b).sum(axis=1))
+        speed_a, speed_b = np.sqrt(dot(d1_a, d1_a)), np.sqrt(dot(d1_b, d1_b))
         settled = ((np.abs(distance_a - distance_b) <= TOLERANCE) & (np.abs(dy) <= TOLERANCE)
                    & (held_a | (np.abs(g_a) <= TOLERANCE * speed_a * (distance_a + 1.0)))
                    & (held_b | (np.abs(g_b) <= TOLERANCE * speed_b * (distance_b + 1.0))))
