@@ -392,16 +392,17 @@ class Side:
         target = points[None]
         # Start at the projection onto the interval's chord: exact on a straight piece.
         share = (points[:, 0] - x) * across + (points[:, 1] - y) * up
-        t = lo + np.clip(share, 0.0, 1.0) * (hi - lo)
+        # (np.minimum of np.maximum: np.clip's own, without its wrappers' cost per call.)
+        t = lo + np.minimum(np.maximum(share, 0.0), 1.0) * (hi - lo)
         coefficients = self._by_power.take(piece, axis=1)
-        for _ in range(steps):
-            position, d1, d2 = _cubic(coefficients, t)
-            away = position - target
-            slope = dot(away, d1)
-            bend = dot(d1, d1) + dot(away, d2)
-            with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for _ in range(steps):
+                position, d1, d2 = _cubic(coefficients, t)
+                away = position - target
+                slope = dot(away, d1)
+                bend = dot(d1, d1) + dot(away, d2)
                 step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
-            t = np.clip(t - step, lo, hi)
+                t = np.minimum(np.maximum(t - step, lo), hi)
         foot = _cubic(coefficients, t, derivatives=False)[0]
         distance = np.hypot(*(foot - target).transpose(2, 0, 1))
         best = np.argmin(distance, axis=0)

@@ -294,8 +294,8 @@ class _Feet:
 
     def move(self, rows: np.ndarray, step: np.ndarray) -> None:
         piece = self.piece[rows]
-        self.t[rows] = np.clip(self.t[rows] + step, self.side.t_lo[piece],
-                               self.side.t_hi[piece])
+        self.t[rows] = np.minimum(np.maximum(self.t[rows] + step, self.side.t_lo[piece]),
+                                  self.side.t_hi[piece])
 
 
 def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, side_a: Side,
@@ -328,7 +328,7 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
             h_y = -2.0 * (away_a[:, 1] - away_b[:, 1]) - 2 * g_a * q_a + 2 * g_b * q_b
             dy = (-(d2_a - d2_b) + 2 * g_a * r_a - 2 * g_b * r_b) / h_y
         dy = np.where(np.isfinite(dy), dy, 0.0)
-        new_y = np.clip(y[active] + dy, lo[active], hi[active])
+        new_y = np.minimum(np.maximum(y[active] + dy, lo[active]), hi[active])
         dy = new_y - y[active]
         y[active] = new_y
         for foot, free, held, r, q, g, d1 in ((feet[0], free_a, held_a, r_a, q_a, g_a, d1_a),
