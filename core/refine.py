@@ -30,6 +30,9 @@ _SHORTEST = 1e-5
 does not reach), which no split straightens."""
 _KINK_APART = 0.05
 """A kink station is kept this share of its segment away from the others."""
+_KINK_FIT = 0.25
+"""A first segment is read as kinked when its neighbours' lines foretell its middle this
+much better than the segment does."""
 
 TOLERANCE = 1e-12
 """Converged when the two distances agree to this (chord-frame units, i.e. chords)."""
@@ -426,12 +429,14 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
         pieces = (_pieces(gap[bent], tolerance) if round_ == 0
                   else np.full(len(bent), 2))
         budget = max_points - len(x)
-        within = np.cumsum(pieces - 1) <= budget
+        within = np.cumsum(pieces) <= budget  # a kink's vertex may join each split's
         bent, pieces = bent[within], pieces[within]
-        vertices = [_split(x, k, n) for k, n in zip(bent, pieces, strict=True)]
-        if round_:
-            vertices = [_with_kink(x, y, k, split) for k, split in zip(bent, vertices,
-                                                                          strict=True)]
+        vertices = []
+        for k, n in zip(bent, pieces, strict=True):
+            # A first segment bent by a kink is split there and at its middle, not evenly.
+            kink = _kink(x, y, k, None if round_ else mid_y[k])
+            split = _split(x, k, 2 if kink is not None else n)
+            vertices.append(split if kink is None else np.append(split, kink))
         # The bent segments' middles are solved already: they join the line as they are.
         x_new = np.concatenate([x, middle[bent], *vertices])
         y_new = np.concatenate([y, mid_y[bent], np.full(len(x_new) - len(x) - len(bent),
@@ -473,21 +478,27 @@ def _split(x: np.ndarray, k: int, pieces: int) -> np.ndarray:
     return x[k] + (x[k + 1] - x[k]) * inner / pieces
 
 
-def _with_kink(x: np.ndarray, y: np.ndarray, k: int, split: np.ndarray) -> np.ndarray:
-    """The segment's split stations, and where the lines through its neighbouring segments
-    meet, if that is inside it: a kink there is then a vertex."""
+def _kink(x: np.ndarray, y: np.ndarray, k: int, middle: float | None = None) -> float | None:
+    """Where the lines through the neighbours of segment ``k`` meet, if that is inside it
+    (apart from its ends and middle): a kink there. Given the height solved at the
+    segment's middle, only if those lines foretell it better than the segment does."""
     if k == 0 or k + 2 >= len(x):
-        return split
+        return None
     left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
     right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
     if left == right:
-        return split
+        return None
     meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
-    length = x[k + 1] - x[k]
-    apart = np.abs(np.append(split, [x[k], x[k + 1], 0.5 * (x[k] + x[k + 1])]) - meet)
-    if not x[k] < meet < x[k + 1] or apart.min() <= _KINK_APART * length:
-        return split
-    return np.append(split, meet)
+    halfway = 0.5 * (x[k] + x[k + 1])
+    apart = np.abs(np.array([x[k], x[k + 1], halfway]) - meet)
+    if not x[k] < meet < x[k + 1] or apart.min() <= _KINK_APART * (x[k + 1] - x[k]):
+        return None
+    if middle is not None:
+        foretold = y[k] + left * (halfway - x[k]) if halfway < meet else (
+            y[k + 1] + right * (halfway - x[k + 1]))
+        if abs(middle - foretold) > _KINK_FIT * abs(middle - 0.5 * (y[k] + y[k + 1])):
+            return None
+    return float(meet)
 
 
 def _polyline(x: np.ndarray, y: np.ndarray, middle: np.ndarray, known: np.ndarray,
