@@ -144,7 +144,8 @@ class Curve:
     def piece(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The piece holding each parameter (taken modulo the period) and the offset in it."""
         s = np.mod(s, self.length)
-        k = np.clip(np.searchsorted(self.knots, s, side="right") - 1, 0, len(self.vertices) - 1)
+        k = np.minimum(np.maximum(np.searchsorted(self.knots, s, side="right") - 1, 0),
+                       len(self.vertices) - 1)
         return k, s - self.knots[k]
 
     def at(self, s: np.ndarray, derivative: int = 0) -> np.ndarray:
