@@ -25,6 +25,9 @@ _MAX_ROUNDS = 12
 _SPLIT_MARGIN = 1.3
 """A bent segment is split into this many times the pieces its gap asks for: the line's
 curvature varies along it."""
+_SPLIT_AGAIN = 4
+"""A piece still bent is split into this many (or at its kink and middle): another round
+costs more than the stations."""
 _SHORTEST = 1e-5
 """Chords: a segment this short that is still bent holds a jump (the line meeting an end it
 does not reach), which no split straightens."""
@@ -374,9 +377,11 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
 
     Each round is one call of ``solve`` (whose cost is mostly per call), so segments are
     split at once into as many pieces as their gap asks for (the gap shrinks as the square
-    of a segment's length on a smooth line), the pieces' middle stations solved with them;
-    a piece still bent is split at its middle and where the lines of its neighbours meet (a
-    kink: where the medial axis meets a branch, or the leading edge's normal).
+    of a segment's length on a smooth line), the pieces' middle stations solved with them.
+    Where the lines through a segment's neighbours meet inside it and foretell its middle
+    (a kink: where the medial axis meets a branch, or the leading edge's normal), it is
+    split there and at its middle instead; a piece still bent is split in
+    :data:`_SPLIT_AGAIN` (or at its kink) in turn.
 
     Parameters
     ----------
@@ -427,7 +432,7 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
         if not len(bent) and not len(unchecked):
             break
         pieces = (_pieces(gap[bent], tolerance) if round_ == 0
-                  else np.full(len(bent), 2))
+                  else np.full(len(bent), _SPLIT_AGAIN))
         budget = max_points - len(x)
         within = np.cumsum(pieces) <= budget  # a kink's vertex may join each split's
         bent, pieces = bent[within], pieces[within]
