@@ -112,14 +112,26 @@ def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> 
     ndarray, shape (len(xs), k)
         Crossing heights sorted ascending per line, padded with +inf; k is the largest number
         of crossings of any line (at least 1).
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> vertical_crossings(*ring_segments(square), np.array([0.5, 2.0])).tolist()
+    [[0.0, 1.0], [inf, inf]]
     """
     x0, y0 = starts[:, 0], starts[:, 1]
     x1, y1 = ends[:, 0], ends[:, 1]
     lo, hi = np.minimum(x0, x1), np.maximum(x0, x1)
-    x = xs[:, None]
-    hit = (lo <= x) & (x < hi)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        y = y0 + (x - x0) * (y1 - y0) / (x1 - x0)
-    y = np.where(hit, y, np.inf)
-    k = max(int(hit.sum(axis=1).max(initial=0)), 1)
-    return np.sort(y, axis=1)[:, :k]
+    # Each segment's lines, found among the sorted stations (not a lines x segments table).
+    order = np.argsort(xs, kind="stable")
+    first = np.searchsorted(xs[order], lo, side="left")
+    count = np.searchsorted(xs[order], hi, side="left") - first
+    segment = np.repeat(np.arange(len(starts)), count)
+    line = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
+    y = y0[segment] + (xs[line] - x0[segment]) * (y1 - y0)[segment] / (x1 - x0)[segment]
+    ranked = np.lexsort((y, line))
+    line, y = line[ranked], y[ranked]
+    per_line = np.bincount(line, minlength=len(xs))
+    crossings = np.full((len(xs), max(int(per_line.max(initial=0)), 1)), np.inf)
+    crossings[line, np.arange(len(line)) - np.repeat(np.cumsum(per_line) - per_line, per_line)] = y
+    return crossings
