@@ -84,7 +84,7 @@ this many cells farther."""
 _THIN_ABOVE = 500
 """Outlines of more points than this are read through as few of them as keep the smooth
 reading (:func:`core.outline.thin_outline`): scans and re-panelled sections..."""
-_THIN_TOLERANCE = 1e-7
+_THIN_TOLERANCE = 1e-8
 """...within this distance (normalised frame: section length 1) of every point..."""
 _THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _APART_MARGIN
 """...when their polygon strays less than this from the smooth reading: readings that
@@ -398,6 +398,9 @@ def extract_camber(
                               _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
     te = trailing_edge(ring, tail)
+    if kept is not None:
+        kept, nose, te = _thinned_ends(contour.ring, kept, nose, tail, te)
+        ring = contour.ring[kept]
     _check_whole(contour, te if kept is None else dataclasses.replace(
         te, corners=(int(kept[te.corners[0]]), int(kept[te.corners[1]]))), ridge)
     if plain:
@@ -407,7 +410,7 @@ def extract_camber(
         # A thinned outline's polygon strays too little from its smooth reading for their
         # lines to differ: the readings are not compared.
         line = _refined_line(curve, nose, te, ridge, n_points, convention, watch,
-                             compare=kept is None)
+                             outline_points=None if kept is None else contour.ring)
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
@@ -514,11 +517,12 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
 
 def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
                   n_points: int | None, convention: Convention, watch: _Stopwatch,
-                  compare: bool = True) -> _Line:
+                  outline_points: np.ndarray | None = None) -> _Line:
     """Camber points with the edges, as many as keep the polyline on the line to
     :data:`core.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
-    both sides (medial), or midway across the outline on each chord normal (chord-normal);
-    the smooth reading's medial line is checked against the polygon's when ``compare``."""
+    both sides (medial), or midway across the outline on each chord normal (chord-normal).
+    ``outline_points``: all the outline's points, when ``curve`` was read through fewer of
+    them (:func:`core.outline.thin_outline`); the readings are then not compared."""
     ring = curve.vertices
     nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
     chord = chord_frame(leading, te.point)
@@ -526,6 +530,8 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     radius = 0.0
     if nose_end.kind is EndKind.ROUND:
         radius, nose_points = le_radius(curve, nose[0])
+        if nose_points < _NOSE_POINTS and outline_points is not None:
+            nose_points = int(np.sum(np.hypot(*(outline_points - leading).T) <= radius))
         if nose_points < _NOSE_POINTS:
             notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
                 f"{nose_points} of the outline's points within a nose radius of the leading "
@@ -562,12 +568,34 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
         x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
                                               n_points)
     points = np.column_stack([x, height])
-    if compare and convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
+    if (outline_points is None and convention is Convention.MEDIAL
+            and curve.reading is Outline.SMOOTH):
         notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points,
                                         float(np.nanmax(thickness))))
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
                  te_thickness=te_thickness, warnings=tuple(notes))
+
+
+def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: SectionEnd,
+                  te: TrailingEdge) -> tuple[np.ndarray, SectionEnd, TrailingEdge]:
+    """The ends of a thinned outline (``kept`` of ``ring``'s vertices) on its own vertices: a
+    round tail's trailing edge is read off the steep edges round its tip, which the thinned
+    vertices may sample unevenly (a symmetric section read asymmetrically), so it is read
+    off all of them, its corners then kept too. Returns the vertices kept and both ends
+    numbered among them."""
+    if tail.kind is EndKind.ROUND:
+        te = trailing_edge(ring, tail)
+    else:
+        te = dataclasses.replace(te, corners=(int(kept[te.corners[0]]),
+                                              int(kept[te.corners[1]])))
+    more = np.union1d(kept, te.corners)
+    if nose.kind is not EndKind.ROUND:
+        nose = dataclasses.replace(nose, corners=tuple(
+            int(np.searchsorted(more, kept[c])) for c in nose.corners))
+    te = dataclasses.replace(te, corners=tuple(
+        int(np.searchsorted(more, c)) for c in te.corners))
+    return more, nose, te
 
 
 def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,

@@ -210,7 +210,7 @@ def test_uneven_spacing_and_many_points() -> None:
 @pytest.mark.parametrize("count", [2001, 20001])
 def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
     """A dense outline is read through as few of its points as keep its smooth reading to
-    1e-7: the line is as close to the analytic section's as a 200-point one's is, and the
+    1e-8: the line is as close to the analytic section's as a 200-point one's is, and the
     answer still reports every point."""
     upper, lower = truth("4412")
     dense = core.extract_camber(core.naca("4412", count))
@@ -221,6 +221,17 @@ def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
     assert dense.max_camber == pytest.approx(medial_camber("4412")[0], abs=1e-5)
     assert np.hypot(*dense.leading_edge) <= 1e-4
     assert dense.warnings == ()
+
+
+def test_dense_symmetric_round_ended_section_has_no_camber() -> None:
+    """Thinning keeps what a symmetric outline's ends are read from: a dense round-ended
+    section, symmetric about its chord, has its trailing edge on the axis and no camber."""
+    t = np.linspace(0.0, 2 * np.pi, 3000, endpoint=False)
+    points = np.column_stack([0.5 + 0.5 * np.cos(t), 0.08 * np.sin(t) * (1 + 0.3 * np.cos(t))])
+    result = core.extract_camber(points)
+    # (Read off its unevenly thinned points, the tail's edge sat 3e-4 chord off the axis.)
+    assert abs(result.trailing_edge[1]) <= 1e-6 and abs(result.leading_edge[1]) <= 1e-6
+    assert abs(result.max_camber) <= 1e-6
 
 
 @pytest.mark.parametrize("scale", [1e-300, 1e-3, 1e4, 1e300])
