@@ -12,14 +12,15 @@ import core
 
 from ..compute import surface as task
 from .schemas import (
+    AnswerPart,
+    AnswerWarning,
     BladeOptions,
     BladeParameters,
     Coordinate,
     Outline,
     RequestPart,
     SectionOptions,
-    _Answer,
-    _choice,
+    choice,
     integer,
     point_array,
 )
@@ -34,8 +35,8 @@ __all__ = [
     "SurfaceUpload",
 ]
 
-Cut = _choice(core.Cut)
-MeshFormat = _choice(core.MeshFormat)
+Cut = choice(core.Cut)
+MeshFormat = choice(core.MeshFormat)
 Point3 = tuple[Coordinate, Coordinate, Coordinate]
 XYZ = tuple[float, float, float]
 
@@ -149,7 +150,7 @@ class SurfaceUpload(BaseModel):
     )
 
 
-class StationError(_Answer):
+class StationError(AnswerPart):
     """Why a station has no camber line."""
 
     code: str = Field(
@@ -161,7 +162,7 @@ class StationError(_Answer):
     detail: str = Field(description="Explanation of this occurrence.")
 
 
-class SurfaceMesh(_Answer):
+class SurfaceMesh(AnswerPart):
     """The camber surface as a triangle mesh file."""
 
     format: MeshFormat
@@ -170,7 +171,7 @@ class SurfaceMesh(_Answer):
     faces: int
 
 
-class SurfaceResponse(_Answer):
+class SurfaceResponse(AnswerPart):
     """The camber lines of a wing or blade at its span stations, in 3D, with the spanwise
     section parameters (parallel lists, one entry per station, root to tip)."""
 
@@ -216,6 +217,10 @@ class SurfaceResponse(_Answer):
     )
     errors: list[StationError | None] = Field(
         description="Why each station failed; null where it has a camber line."
+    )
+    warnings: list[list[AnswerWarning]] = Field(
+        description="What each station's answer looks wrong for, as the warnings of POST "
+        "/v1/camber; empty where nothing does, or where the station failed."
     )
     blades: list[BladeParameters | None] | None = Field(
         description=f"Each station's blade parameters in {_FRAME}, when blade was asked; "

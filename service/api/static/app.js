@@ -4,15 +4,12 @@
 // the outline by a pitch and measures camber points from the chord.
 "use strict";
 
-const SVG_NS = "http://www.w3.org/2000/svg";
 const PLOT_WIDTH = 800; // SVG user units; the element scales to the page
 const PLOT_MAX_HEIGHT = 560;
 const CASCADE_MAX_HEIGHT = 720;
 const DISTRIBUTION_HEIGHT = 320;
 const PAD = 24;
 const downloads = { json: null, csv: null }; // object URLs of the answer shown
-
-const $ = (id) => document.getElementById(id);
 
 function readOptions() {
   const resolution = $("resolution").value.trim();
@@ -37,42 +34,11 @@ function readBlade() {
 
 async function extract(event) {
   event.preventDefault();
-  const started = performance.now();
-  $("submit").disabled = true;
-  $("status").textContent = "Computing…";
-  try {
-    const options = readOptions();
-    const response = await fetch("v1/camber", {
-      method: "POST",
-      headers: { "Content-Type": "application/json", Accept: "application/json" },
-      body: JSON.stringify({ dat: $("dat").value, options }),
-    });
-    const body = await response.json().catch(() => null);
-    if (response.ok) {
-      showAnswer(body, options);
-      $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
-    } else {
-      showProblem(response, body);
-      $("status").textContent = "";
-    }
-  } catch (error) {
-    showProblem(null, { code: "network_error", title: "No answer", detail: String(error) });
-    $("status").textContent = "";
-  } finally {
-    $("submit").disabled = false;
-  }
-}
-
-function showProblem(response, problem) {
-  // Errors are application/problem+json with a stable code; anything else is shown as HTTP.
-  const known = problem && typeof problem.code === "string";
-  $("result").hidden = true;
-  $("error-title").textContent = known ? problem.title : "Unexpected answer";
-  $("error-code").textContent = known ? problem.code : `http_${response.status}`;
-  $("error-detail").textContent = known ? problem.detail : response.statusText;
-  $("error-fields").replaceChildren(...(known && problem.errors ? problem.errors : []).map(
-    (field) => element("li", `${field.loc.join(".")}: ${field.msg}`)));
-  $("error").hidden = false;
+  const options = readOptions();
+  await post("v1/camber", {
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify({ dat: $("dat").value, options }),
+  }, (answer) => showAnswer(answer, options));
 }
 
 function showAnswer(answer, options) {
@@ -90,19 +56,6 @@ function showAnswer(answer, options) {
   drawDistribution(answer);
   offerDownloads(answer);
   showImages(answer.images || {});
-}
-
-function element(tag, text, attributes = {}) {
-  const node = document.createElement(tag);
-  node.textContent = text;
-  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
-  return node;
-}
-
-function svgElement(tag, attributes) {
-  const node = document.createElementNS(SVG_NS, tag);
-  for (const [name, value] of Object.entries(attributes)) node.setAttribute(name, value);
-  return node;
 }
 
 function trueAspect(svg, all, maxHeight) {

@@ -7,6 +7,7 @@ import base64
 import dataclasses
 import io
 import json
+import time
 from typing import Any
 
 import httpx
@@ -68,6 +69,9 @@ def assert_the_cores(answer: dict[str, Any], surface: core.CamberSurface) -> Non
     assert answer["errors"] == [None if error is None else {"code": error.code,
                                                               "detail": error.message}
                                 for error in surface.errors]
+    assert answer["warnings"] == [[] if section is None else [
+        {"code": warning.code, "detail": warning.detail} for warning in section.warnings]
+        for section in surface.sections]
 
 
 async def test_a_mesh_upload_is_the_cores_surface(client: httpx.AsyncClient) -> None:
@@ -98,6 +102,16 @@ async def test_stacked_sections_as_json(client: httpx.AsyncClient) -> None:
     assert answer["twist_deg"] == pytest.approx(WING.chord_angle_deg(WING.section_z[::5]),
                                                 abs=0.1)
     assert answer["blades"] is None and "read" not in answer["timings_ms"]
+
+
+async def test_each_station_has_its_warnings(client: httpx.AsyncClient) -> None:
+    sections = [section.copy() for section in WING.sections()[::5]]
+    sections[1][len(sections[1]) // 4, 1] += 0.2  # a point flung off the outline
+    answer = answered(await client.post("/v1/camber/surface", json={
+        "sections": [section.tolist() for section in sections]}))
+    assert [[warning["code"] for warning in found] for found in answer["warnings"]] == [
+        [], ["spike"], *[[]] * (len(sections) - 2)]
+    assert answer["errors"] == [None] * len(sections)
 
 
 @pytest.mark.parametrize("file_type", list(core.MeshFormat))
@@ -168,6 +182,16 @@ async def test_the_limits_are_settings() -> None:
                 422, "too_many_points")
         problem(await client.post("/v1/camber", json={"points": [[0.0, 0.0]] * 200}),
                 413, "body_too_large")  # the other paths keep theirs
+
+
+async def test_each_station_is_admitted_by_its_cost(client: httpx.AsyncClient) -> None:
+    sections = [section.tolist() for section in Wing(n_chord=61).sections()[:3]]
+    started = time.perf_counter()
+    detail = problem(await client.post("/v1/camber/surface", json={
+        "sections": sections, "options": {"method": "heat", "resolution": 2048}}),
+        422, "too_costly")["detail"]
+    assert time.perf_counter() - started < 2  # refused before any field is computed
+    assert "method fmm" in detail
 
 
 async def test_upload_field_errors(client: httpx.AsyncClient) -> None:
