@@ -525,12 +525,12 @@ class _Solved:
 
     def at(self, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Whether each station was solved, and its height and value (NaN if not)."""
-        order = np.argsort(self.x)
-        found = np.minimum(np.searchsorted(self.x[order], xs), max(len(self.x) - 1, 0))
         if not len(self.x):
             return np.zeros(len(xs), dtype=bool), np.full(len(xs), np.nan), np.full(
                 len(xs), np.nan)
-        known = self.x[order][found] == xs
+        order = np.argsort(self.x)
+        found = np.minimum(np.searchsorted(self.x[order], xs), len(self.x) - 1)
+        known = self.x[order][found] == xs  # middles are computed alike: exactly equal
         pick = order[found]
         return (known, np.where(known, self.y[pick], np.nan),
                 np.where(known, self.value[pick], np.nan))
