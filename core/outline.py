@@ -21,8 +21,8 @@ from .frame import Frame
 from .options import Outline
 from .polyline import dot
 
-__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "read_outline",
-           "thin_outline", "turn_angles"]
+__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
+           "read_outline", "thin_outline", "turn_angles"]
 
 CORNER_TURN = np.radians(30.0)
 """A corner turns the outline by at least this much at one vertex..."""
@@ -330,7 +330,7 @@ class NearestPoints:
 
 class Side:
     """A stretch ``[lo, hi]`` of a curve's parameter (``hi`` may pass the period) as a list
-    of pieces, ready for nearest-point queries.
+    of pieces, ready for nearest-point queries (:func:`nearest_points`).
 
     Attributes
     ----------
@@ -381,35 +381,59 @@ class Side:
         """Point, first and second derivative at offsets ``t`` of the side's pieces."""
         return _cubic(self._by_power.take(piece, axis=1), t)
 
-    def nearest(self, points: np.ndarray, steps: int = _NEWTON_STEPS) -> NearestPoints:
-        """Nearest points of the side to ``points``, shape (m, 2): the two nearest dense
-        samples, then ``steps`` of Newton's method on the sample intervals either side of
-        each (fewer give a start for a search that refines the feet itself)."""
+    def _starts(self, points: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Where the nearest-point search starts: the intervals from the sample before and
+        at each of the nearest samples, shape (2 * candidates, m), as piece, bounds of the
+        offset and the offset itself (the projection onto the interval's chord, exact on a
+        straight piece), and the pieces' coefficients by power."""
         _, q = self._tree.query(points, k=_CANDIDATES)
         q = np.minimum(q.T, len(self._sample_t) - 1)
-        first = np.concatenate([np.maximum(q - 1, 0), q])  # the intervals from q - 1 and q
+        first = np.concatenate([np.maximum(q - 1, 0), q])
         piece, lo, hi, x, y, across, up = self._intervals.take(first, axis=1)
         piece = piece.astype(int)
-        target = points[None]
-        # Start at the projection onto the interval's chord: exact on a straight piece.
         share = (points[:, 0] - x) * across + (points[:, 1] - y) * up
         # (np.minimum of np.maximum: np.clip's own, without its wrappers' cost per call.)
         t = lo + np.minimum(np.maximum(share, 0.0), 1.0) * (hi - lo)
-        coefficients = self._by_power.take(piece, axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            for _ in range(steps):
-                position, d1, d2 = _cubic(coefficients, t)
-                away = position - target
-                slope = dot(away, d1)
-                bend = dot(d1, d1) + dot(away, d2)
-                step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
-                t = np.minimum(np.maximum(t - step, lo), hi)
-        foot = _cubic(coefficients, t, derivatives=False)[0]
-        distance = np.hypot(*(foot - target).transpose(2, 0, 1))
-        best = np.argmin(distance, axis=0)
-        rows = np.arange(len(points))
-        return NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
-                             t[best, rows])
+        return piece, lo, hi, t, self._by_power.take(piece, axis=1)
+
+
+def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NEWTON_STEPS
+                   ) -> list[NearestPoints]:
+    """Nearest points of each side to ``points``, shape (m, 2): the two nearest dense samples
+    of the side, then ``steps`` of Newton's method on the sample intervals either side of
+    each (fewer give a start for a search that refines the feet itself). The sides are
+    searched together: the search's cost is mostly per call.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> curve = read_outline(square, Outline.POLYGON)
+    >>> bottom, top = Side(curve, 0.0, 1.0), Side(curve, 2.0, 3.0)
+    >>> found = nearest_points((bottom, top), np.array([[0.25, 0.25]]))
+    >>> [f.foot.tolist() for f in found], [f.distance.tolist() for f in found]
+    ([[[0.25, 0.0]], [[0.25, 1.0]]], [[0.25], [0.75]])
+    """
+    starts = [side._starts(points) for side in sides]
+    piece, lo, hi, t = (np.concatenate([start[k] for start in starts]) for k in range(4))
+    coefficients = np.concatenate([start[4] for start in starts], axis=1)
+    target = points[None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(steps):
+            position, d1, d2 = _cubic(coefficients, t)
+            away = position - target
+            slope = dot(away, d1)
+            bend = dot(d1, d1) + dot(away, d2)
+            step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
+            t = np.minimum(np.maximum(t - step, lo), hi)
+    foot = _cubic(coefficients, t, derivatives=False)[0]
+    distance = np.hypot(*(foot - target).transpose(2, 0, 1))
+    rows = np.arange(len(points))
+    found = []
+    for block in np.split(np.arange(len(piece)), len(sides)):
+        best = block[np.argmin(distance[block], axis=0)]
+        found.append(NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
+                                   t[best, rows]))
+    return found
 
 
 def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True

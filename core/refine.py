@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .outline import Side
+from .outline import Side, nearest_points
 from .polyline import dot, ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
@@ -144,7 +144,8 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     # Newton's feet are nearest points of their pieces: check that they are the sides'
     # nearest points, and bracket the root afresh where they are not or did not settle.
     points = np.column_stack([xs[rest], y[rest]])
-    nearest = np.minimum(side_a.nearest(points).distance, side_b.nearest(points).distance)
+    near_a, near_b = nearest_points((side_a, side_b), points)
+    nearest = np.minimum(near_a.distance, near_b.distance)
     again = rest[~found | ~(nearest >= radius[rest] - 1e3 * TOLERANCE)]
     y[again], radius[again] = _bracketed(xs[again], y[again], lo[again], hi[again],
                                          _Sides(side_a, side_b))
@@ -178,8 +179,9 @@ def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid:
     near = np.flatnonzero(valid & (reach <= limit))
     nose = np.zeros(len(xs), dtype=bool)
     if len(near):
-        nose[near] = ((side_a.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE)
-                      & (side_b.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE))
+        near_a, near_b = nearest_points((side_a, side_b), points[near])
+        nose[near] = ((near_a.distance >= reach[near] - 1e3 * TOLERANCE)
+                      & (near_b.distance >= reach[near] - 1e3 * TOLERANCE))
     y[nose], radius[nose] = height[nose], reach[nose]
     return nose
 
@@ -249,7 +251,7 @@ class _Sides:
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``d_a - d_b`` at ``(xs, y)``, its derivative in y, and the smaller distance."""
         points = np.column_stack([xs, y])
-        a, b = (side.nearest(points) for side in self.sides)
+        a, b = nearest_points(self.sides, points)
         with np.errstate(divide="ignore", invalid="ignore"):
             slope = (y - a.foot[:, 1]) / a.distance - (y - b.foot[:, 1]) / b.distance
         return (a.distance - b.distance, np.nan_to_num(slope),
@@ -311,9 +313,8 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
     squared distances are equal, and the height stays inside the interior interval."""
     y = y.copy()
     start = np.column_stack([xs, y])
-    feet = [_Feet(side, found.piece, found.t)
-            for side, found in ((side, side.nearest(start, steps=_START_STEPS))
-                                for side in (side_a, side_b))]
+    feet = [_Feet(side, found.piece, found.t) for side, found in zip(
+        (side_a, side_b), nearest_points((side_a, side_b), start, _START_STEPS), strict=True)]
     radius = np.full(len(xs), np.nan)
     done = np.zeros(len(xs), dtype=bool)
     active = np.arange(len(xs))
