@@ -10,6 +10,7 @@ import pytest
 
 import core
 from core.naca import mean_line
+from support.blades import circular_arc, round_edged_blade
 from support.truth import medial_error, naca_medial_camber, naca_sides, naca_truth
 
 SECTIONS = ["0006", "0012", "2412", "4412", "4424", "6409", "9612", "2408", "23012", "23018"]
@@ -234,6 +235,18 @@ def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
     assert dense.max_camber == pytest.approx(medial_camber("4412")[0], abs=1e-5)
     assert np.hypot(*dense.leading_edge) <= 1e-4
     assert dense.warnings == ()
+
+
+def test_dense_blade_keeps_its_edge_circles() -> None:
+    """A thinned outline keeps a dozen points or more on a 120-degree edge circle, so a dense
+    blade's edges are still read as drawn circles: ends as close to the blade's as on 600."""
+    arc = circular_arc(30.0, -30.0)
+    for count in (600, 6000):
+        blade = round_edged_blade(arc, le_radius=0.02, te_radius=0.01, le_wedge_deg=20,
+                                  te_wedge_deg=8, max_thickness=0.1, n=count)
+        result = core.extract_camber(blade.outline)
+        assert np.hypot(*(result.leading_edge - blade.leading_edge)) <= 2e-6
+        assert np.hypot(*(result.trailing_edge - blade.trailing_edge)) <= 2e-6
 
 
 def test_dense_symmetric_round_ended_section_has_no_camber() -> None:
