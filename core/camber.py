@@ -44,7 +44,7 @@ from .options import (
     Method,
     Outline,
 )
-from .outline import Curve, find_corners, find_spikes, read_outline
+from .outline import Curve, find_corners, find_spikes, read_outline, thin_outline
 from .parameters import extremum
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
@@ -82,6 +82,14 @@ _TE_GAP_WARNING = 0.5
 _CAP_MARGIN_CELLS = 3
 """The ridge chain stops a cell or two short of the section's ends: an end's cap reaches
 this many cells farther."""
+_THIN_ABOVE = 500
+"""Outlines of more points than this are read through as few of them as keep the smooth
+reading (:func:`core.outline.thin_outline`): scans and re-panelled sections..."""
+_THIN_TOLERANCE = 1e-8
+"""...within this distance (normalised frame: section length 1) of every point..."""
+_THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _APART_MARGIN
+"""...when their polygon strays less than this from the smooth reading: readings that
+:func:`_readings_apart` lets pass unsolved on a chord of a quarter of the section's length."""
 _FIRST_STATIONS = 65
 """Cosine stations solved first when the count is automatic; more are added where needed."""
 
@@ -381,20 +389,30 @@ def extract_camber(
     outline = Outline(outline)
     watch = _Stopwatch()
     contour = prepare_contour(points)
+    kept = None
+    if outline is Outline.SMOOTH and not plain and len(contour.ring) > _THIN_ABOVE:
+        kept = thin_outline(contour.ring, _THIN_TOLERANCE, _THIN_STRAY)
+    ring = contour.ring if kept is None else contour.ring[kept]
     watch.lap("contour")
-    ridge = _distance_ridge(contour.ring, contour.frame, method, resolution, plain, admit,
-                            watch)
-    nose, tail = section_ends(contour.ring, find_corners(contour.ring), ridge.points,
-                              ridge.radius, _CAP_MARGIN_CELLS * ridge.spacing)
+    ridge = _distance_ridge(ring, contour.frame, method, resolution, plain, admit, watch)
+    nose, tail = section_ends(ring, find_corners(ring), ridge.points, ridge.radius,
+                              _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
-    te = trailing_edge(contour.ring, tail)
-    _check_whole(contour, te, ridge)
+    te = trailing_edge(ring, tail)
+    if kept is not None:
+        kept, nose, te = _thinned_ends(contour.ring, kept, nose, tail, te)
+        ring = contour.ring[kept]
+    _check_whole(contour, te if kept is None else dataclasses.replace(
+        te, corners=(int(kept[te.corners[0]]), int(kept[te.corners[1]]))), ridge)
     if plain:
-        line = _plain_line(contour.ring, te, ridge, watch)
+        line = _plain_line(ring, te, ridge, watch)
     else:
-        curve = read_outline(contour.ring, outline)
+        curve = read_outline(ring, outline)
+        # A thinned outline's polygon strays too little from its smooth reading for their
+        # lines to differ: the readings are not compared.
         line = _refined_line(curve, nose, round_trailing_edge(curve, tail, te), ridge,
-                             n_points, convention, watch)
+                             n_points, convention, watch,
+                             outline_points=None if kept is None else contour.ring)
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
@@ -502,10 +520,13 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
 
 
 def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
-                  n_points: int | None, convention: Convention, watch: _Stopwatch) -> _Line:
+                  n_points: int | None, convention: Convention, watch: _Stopwatch,
+                  outline_points: np.ndarray | None = None) -> _Line:
     """Camber points with the edges, as many as keep the polyline on the line to
     :data:`core.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
-    both sides (medial), or midway across the outline on each chord normal (chord-normal)."""
+    both sides (medial), or midway across the outline on each chord normal (chord-normal).
+    ``outline_points``: all the outline's points, when ``curve`` was read through fewer of
+    them (:func:`core.outline.thin_outline`); the readings are then not compared."""
     ring = curve.vertices
     nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
     chord = chord_frame(leading, te.point)
@@ -513,6 +534,8 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     radius = 0.0
     if nose_end.kind is EndKind.ROUND:
         radius, nose_points = le_radius(curve, nose[0])
+        if nose_points < _NOSE_POINTS and outline_points is not None:
+            nose_points = int(np.sum(np.hypot(*(outline_points - leading).T) <= radius))
         if nose_points < _NOSE_POINTS:
             notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
                 f"{nose_points} of the outline's points within a nose radius of the leading "
@@ -549,12 +572,34 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
         x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
                                               n_points)
     points = np.column_stack([x, height])
-    if convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH:
+    if (outline_points is None and convention is Convention.MEDIAL
+            and curve.reading is Outline.SMOOTH):
         notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points,
                                         float(np.nanmax(thickness))))
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
                  te_thickness=te_thickness, warnings=tuple(notes))
+
+
+def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: SectionEnd,
+                  te: TrailingEdge) -> tuple[np.ndarray, SectionEnd, TrailingEdge]:
+    """The ends of a thinned outline (``kept`` of ``ring``'s vertices) on its own vertices: a
+    round tail's trailing edge is read off the steep edges round its tip, which the thinned
+    vertices may sample unevenly (a symmetric section read asymmetrically), so it is read
+    off all of them, its corners then kept too. Returns the vertices kept and both ends
+    numbered among them."""
+    if tail.kind is EndKind.ROUND:
+        te = trailing_edge(ring, tail)
+    else:
+        te = dataclasses.replace(te, corners=(int(kept[te.corners[0]]),
+                                              int(kept[te.corners[1]])))
+    more = np.union1d(kept, te.corners)
+    if nose.kind is not EndKind.ROUND:
+        nose = dataclasses.replace(nose, corners=tuple(
+            int(np.searchsorted(more, kept[c])) for c in nose.corners))
+    te = dataclasses.replace(te, corners=tuple(
+        int(np.searchsorted(more, c)) for c in te.corners))
+    return more, nose, te
 
 
 def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,

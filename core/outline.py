@@ -19,9 +19,10 @@ from scipy.spatial import cKDTree
 
 from .frame import Frame
 from .options import Outline
+from .polyline import dot
 
-__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "read_outline",
-           "turn_angles"]
+__all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
+           "read_outline", "thin_outline", "turn_angles"]
 
 CORNER_TURN = np.radians(30.0)
 """A corner turns the outline by at least this much at one vertex..."""
@@ -39,6 +40,13 @@ is flat along the curve, and the nearest sample may lie an interval off the foot
 _NEWTON_STEPS = 2
 """Newton steps from a sample interval's chord to the nearest point (cubic convergence of
 the distance: 1e-12 from intervals a quarter piece long)."""
+
+_THIN_START = 128
+"""Vertices kept, evenly by index, before :func:`thin_outline` splits pieces where needed..."""
+_THIN_ROUNDS = 8
+"""...at most this many times..."""
+_THIN_MARGIN = 1.2
+"""...splitting each piece into this many times the pieces its gap asks for."""
 
 
 def turn_angles(ring: np.ndarray) -> np.ndarray:
@@ -136,7 +144,8 @@ class Curve:
     def piece(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The piece holding each parameter (taken modulo the period) and the offset in it."""
         s = np.mod(s, self.length)
-        k = np.clip(np.searchsorted(self.knots, s, side="right") - 1, 0, len(self.vertices) - 1)
+        k = np.minimum(np.maximum(np.searchsorted(self.knots, s, side="right") - 1, 0),
+                       len(self.vertices) - 1)
         return k, s - self.knots[k]
 
     def at(self, s: np.ndarray, derivative: int = 0) -> np.ndarray:
@@ -226,6 +235,81 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     return Curve(ring, knots, coefficients, corners, reading)
 
 
+def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarray | None:
+    """Few of a dense ring's vertices (pieces split as their gap asks) whose smooth reading passes
+    within ``tolerance`` of every vertex, its corners kept: the same curve, read through
+    fewer knots.
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+        Counter-clockwise vertices, closing edge implied.
+    tolerance : float
+        Largest distance of a dropped vertex from the thinned reading.
+    sagitta : float
+        The ring is not thinned when the polygon through all its vertices strays farther
+        than this from the smooth reading (at its edges' middles): its two readings may
+        then differ, and both are wanted.
+
+    Returns
+    -------
+    ndarray of int or None
+        Indices of the kept vertices, increasing, the first and last included; None when
+        the ring is not thinned.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 2 * np.pi, 4000, endpoint=False)
+    >>> ellipse = np.column_stack([np.cos(t), 0.2 * np.sin(t)])
+    >>> kept = thin_outline(ellipse, 1e-8, 1e-4)
+    >>> len(kept) < 400, kept[0], kept[-1]
+    (True, np.int64(0), np.int64(3999))
+    >>> thin_outline(ellipse[::50], 1e-8, 1e-4) is None  # 80 points: their polygon strays
+    True
+    """
+    n = len(ring)
+    corners = find_corners(ring)
+    keep = corners.copy()
+    keep[np.linspace(0, n - 1, min(n, _THIN_START)).astype(int)] = True
+    length = np.concatenate([[0.0], np.cumsum(np.hypot(*(np.roll(ring, -1, axis=0) - ring).T))])
+    for _ in range(_THIN_ROUNDS):
+        kept = np.flatnonzero(keep)
+        curve = read_outline(ring[kept], Outline.SMOOTH)
+        if not np.array_equal(curve.corners, corners[kept]):
+            return None  # the thinned ring's corners are not the ring's own
+        piece = np.searchsorted(kept, np.arange(n), side="right") - 1
+        off = _off_reading(curve, kept, length, piece, ring, length[:n])
+        bad = off > tolerance
+        if not bad.any():
+            halfway = 0.5 * (ring + np.roll(ring, -1, axis=0))
+            strays = _off_reading(curve, kept, length, piece, halfway,
+                                  0.5 * (length[:n] + length[1:]))
+            return kept if strays.max() <= sagitta else None
+        worst = np.zeros(len(kept))
+        np.maximum.at(worst, piece[bad], off[bad])
+        split = np.flatnonzero(worst > 0)
+        # The gap of a cubic spline falls as the fourth power of its knots' spacing.
+        parts = np.ceil(_THIN_MARGIN * (worst[split] / tolerance) ** 0.25).astype(int)
+        first, count = kept[split], np.append(kept[1:], n)[split] - kept[split]
+        rows = np.repeat(np.arange(len(split)), parts - 1)
+        step = np.arange(len(rows)) - np.repeat(np.cumsum(parts - 1) - (parts - 1), parts - 1) + 1
+        keep[first[rows] + (step * count[rows]) // parts[rows]] = True
+    return None
+
+
+def _off_reading(curve: Curve, kept: np.ndarray, length: np.ndarray, piece: np.ndarray,
+                 points: np.ndarray, along: np.ndarray) -> np.ndarray:
+    """Distance of points from a thinned curve, to first order: each is taken at its share
+    of its piece's length along the ring (``along``) and measured along the normal there."""
+    start = length[kept][piece]
+    span = np.append(length[kept[1:]], length[-1])[piece] - start
+    t = (along - start) / span * np.diff(curve.knots)[piece]
+    position, tangent, _ = _cubic(np.moveaxis(curve.coefficients, 1, 0).take(piece, axis=1), t)
+    away = position - points
+    return np.abs(away[:, 0] * tangent[:, 1] - away[:, 1] * tangent[:, 0]) / np.hypot(
+        tangent[:, 0], tangent[:, 1])
+
+
 @dataclass(frozen=True, eq=False)
 class NearestPoints:
     """Nearest points of a side to query points.
@@ -246,7 +330,7 @@ class NearestPoints:
 
 class Side:
     """A stretch ``[lo, hi]`` of a curve's parameter (``hi`` may pass the period) as a list
-    of pieces, ready for nearest-point queries.
+    of pieces, ready for nearest-point queries (:func:`nearest_points`).
 
     Attributes
     ----------
@@ -268,6 +352,8 @@ class Side:
         pieces, _ = curve.piece(middle)
         self.start = curve.knots[pieces] + period * np.floor(middle / period)
         self.coefficients = curve.coefficients[pieces]
+        # The same, by power first, each power's rows contiguous: what the searches evaluate.
+        self._by_power = np.ascontiguousarray(np.moveaxis(self.coefficients, 1, 0))
         self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
         lengths = self.t_hi - self.t_lo
         count = np.maximum(_SAMPLES_PER_PIECE, np.ceil(lengths / _MAX_SAMPLE_SPACING)).astype(int)
@@ -282,50 +368,80 @@ class Side:
         following = np.minimum(np.arange(len(samples)) + 1, len(samples) - 1)
         self._sample_hi = np.where(self._sample_piece[following] == self._sample_piece,
                                    self._sample_t[following], self.t_hi[self._sample_piece])
-        self._sample_point = samples
-        self._sample_chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
+        chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
+        length2 = (chord * chord).sum(axis=-1)
+        # One column per interval, gathered at once: piece, ends, start point and chord over
+        # its squared length.
+        self._intervals = np.vstack([
+            self._sample_piece, self._sample_t, self._sample_hi, samples.T,
+            (chord / np.where(length2 > 0, length2, np.inf)[:, None]).T])
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Point, first and second derivative at offsets ``t`` of the side's pieces."""
-        return _cubic(self.coefficients[piece], t)
+        return _cubic(self._by_power.take(piece, axis=1), t)
 
-    def nearest(self, points: np.ndarray) -> NearestPoints:
-        """Nearest points of the side to ``points``, shape (m, 2): the two nearest dense
-        samples, then Newton's method on the sample intervals either side of each."""
+    def _starts(self, points: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Where the nearest-point search starts: the intervals from the sample before and
+        at each of the nearest samples, shape (2 * candidates, m), as piece, bounds of the
+        offset and the offset itself (the projection onto the interval's chord, exact on a
+        straight piece), and the pieces' coefficients by power."""
         _, q = self._tree.query(points, k=_CANDIDATES)
         q = np.minimum(q.T, len(self._sample_t) - 1)
-        first = np.concatenate([np.maximum(q - 1, 0), q])  # the intervals from q - 1 and q
-        piece, lo, hi = self._sample_piece[first], self._sample_t[first], self._sample_hi[first]
-        target = points[None]
-        # Start at the projection onto the interval's chord: exact on a straight piece.
-        chord = self._sample_chord[first]
-        length2 = (chord * chord).sum(axis=-1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            share = ((target - self._sample_point[first]) * chord).sum(axis=-1) / length2
-        t = lo + np.clip(np.where(length2 > 0, share, 0.0), 0.0, 1.0) * (hi - lo)
-        coefficients = self.coefficients[piece]
-        for _ in range(_NEWTON_STEPS):
+        first = np.concatenate([np.maximum(q - 1, 0), q])
+        piece, lo, hi, x, y, across, up = self._intervals.take(first, axis=1)
+        piece = piece.astype(int)
+        share = (points[:, 0] - x) * across + (points[:, 1] - y) * up
+        # (np.minimum of np.maximum: np.clip's own, without its wrappers' cost per call.)
+        t = lo + np.minimum(np.maximum(share, 0.0), 1.0) * (hi - lo)
+        return piece, lo, hi, t, self._by_power.take(piece, axis=1)
+
+
+def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NEWTON_STEPS
+                   ) -> list[NearestPoints]:
+    """Nearest points of each side to ``points``, shape (m, 2): the two nearest dense samples
+    of the side, then ``steps`` of Newton's method on the sample intervals either side of
+    each (fewer give a start for a search that refines the feet itself). The sides are
+    searched together: the search's cost is mostly per call.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> curve = read_outline(square, Outline.POLYGON)
+    >>> bottom, top = Side(curve, 0.0, 1.0), Side(curve, 2.0, 3.0)
+    >>> found = nearest_points((bottom, top), np.array([[0.25, 0.25]]))
+    >>> [f.foot.tolist() for f in found], [f.distance.tolist() for f in found]
+    ([[[0.25, 0.0]], [[0.25, 1.0]]], [[0.25], [0.75]])
+    """
+    starts = [side._starts(points) for side in sides]
+    piece, lo, hi, t = (np.concatenate([start[k] for start in starts]) for k in range(4))
+    coefficients = np.concatenate([start[4] for start in starts], axis=1)
+    target = points[None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(steps):
             position, d1, d2 = _cubic(coefficients, t)
             away = position - target
-            slope = (away * d1).sum(axis=-1)
-            bend = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
-            t = np.clip(t - step, lo, hi)
-        foot = _cubic(coefficients, t, derivatives=False)[0]
-        distance = np.hypot(*(foot - target).transpose(2, 0, 1))
-        best = np.argmin(distance, axis=0)
-        rows = np.arange(len(points))
-        return NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
-                             t[best, rows])
+            slope = dot(away, d1)
+            bend = dot(d1, d1) + dot(away, d2)
+            step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
+            t = np.minimum(np.maximum(t - step, lo), hi)
+    foot = _cubic(coefficients, t, derivatives=False)[0]
+    distance = np.hypot(*(foot - target).transpose(2, 0, 1))
+    rows = np.arange(len(points))
+    found = []
+    for block in np.split(np.arange(len(piece)), len(sides)):
+        best = block[np.argmin(distance[block], axis=0)]
+        found.append(NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
+                                   t[best, rows]))
+    return found
 
 
-def _cubic(coefficients: np.ndarray, t: np.ndarray, derivatives: bool = True
+def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True
            ) -> tuple[np.ndarray, ...]:
-    """Point (and first and second derivative) of pieces ``coefficients`` (shape (..., 4, 2),
-    as :attr:`Curve.coefficients`) at offsets ``t`` (shape (...))."""
-    c0, c1, c2, c3 = (coefficients[..., j, :] for j in range(4))
+    """Point (and first and second derivative) of cubic pieces at offsets ``t`` (shape
+    (...)): ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
+    :attr:`Curve.coefficients` with its powers' axis first)."""
+    c0, c1, c2, c3 = by_power
     t = t[..., None]
     point = ((c0 * t + c1) * t + c2) * t + c3
     if not derivatives:

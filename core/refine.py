@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .outline import Side
-from .polyline import ring_segments, vertical_crossings
+from .outline import Side, nearest_points
+from .polyline import dot, ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -22,6 +22,20 @@ LINE_TOLERANCE = 2e-6
 """Largest gap (chords) left between a returned polyline's segment and the line it stands for,
 checked at each segment's middle station."""
 _MAX_ROUNDS = 12
+_SPLIT_MARGIN = 1.3
+"""A bent segment is split into this many times the pieces its gap asks for: the line's
+curvature varies along it."""
+_SPLIT_AGAIN = 4
+"""A piece still bent is split into this many (or at its kink and middle): another round
+costs more than the stations."""
+_SHORTEST = 1e-5
+"""Chords: a segment this short that is still bent holds a jump (the line meeting an end it
+does not reach), which no split straightens."""
+_KINK_APART = 0.05
+"""A kink station is kept this share of its segment away from the others."""
+_KINK_FIT = 0.25
+"""A first segment is read as kinked when its neighbours' lines foretell its middle this
+much better than the segment does."""
 
 TOLERANCE = 1e-12
 """Converged when the two distances agree to this (chord-frame units, i.e. chords)."""
@@ -29,7 +43,10 @@ MAX_ITERATIONS = 64
 _NOSE_REACH = 0.4
 """Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
 radius is 0.40 chord)."""
-_JOINT_ITERATIONS = 8
+_JOINT_ITERATIONS = 5
+_START_STEPS = 1
+"""Newton steps of the nearest-point search that starts the joint iteration (which goes on
+refining the feet)."""
 """Newton steps on height and feet together before the bracketed iteration takes over."""
 
 
@@ -127,7 +144,8 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     # Newton's feet are nearest points of their pieces: check that they are the sides'
     # nearest points, and bracket the root afresh where they are not or did not settle.
     points = np.column_stack([xs[rest], y[rest]])
-    nearest = np.minimum(side_a.nearest(points).distance, side_b.nearest(points).distance)
+    near_a, near_b = nearest_points((side_a, side_b), points)
+    nearest = np.minimum(near_a.distance, near_b.distance)
     again = rest[~found | ~(nearest >= radius[rest] - 1e3 * TOLERANCE)]
     y[again], radius[again] = _bracketed(xs[again], y[again], lo[again], hi[again],
                                          _Sides(side_a, side_b))
@@ -161,8 +179,9 @@ def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid:
     near = np.flatnonzero(valid & (reach <= limit))
     nose = np.zeros(len(xs), dtype=bool)
     if len(near):
-        nose[near] = ((side_a.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE)
-                      & (side_b.nearest(points[near]).distance >= reach[near] - 1e3 * TOLERANCE))
+        near_a, near_b = nearest_points((side_a, side_b), points[near])
+        nose[near] = ((near_a.distance >= reach[near] - 1e3 * TOLERANCE)
+                      & (near_b.distance >= reach[near] - 1e3 * TOLERANCE))
     y[nose], radius[nose] = height[nose], reach[nose]
     return nose
 
@@ -173,35 +192,51 @@ def _cross(u: np.ndarray, v: np.ndarray) -> float:
 
 def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, sides: _Sides
                ) -> tuple[np.ndarray, np.ndarray]:
-    """The equidistant point by safeguarded Newton iteration on the height alone, the
-    distances measured afresh each step: slower, but it keeps a bracket on the root."""
+    """The equidistant point by safeguarded iteration on the height alone, the distances
+    measured afresh each step: slower, but it keeps a bracket on the root. Each step is the
+    secant through the last two heights (Newton's at first), else bisection."""
     if not len(xs):
         return y, np.full(0, np.nan)
     y = np.where((y > lo) & (y < hi), y, 0.5 * (lo + hi))
     # Orient f = d_a - d_b per line to be positive at the bottom of its interval: there the
     # bottom side is at distance zero and the other one is not.
-    sign = np.where(sides.difference(xs, lo)[0] > 0, 1.0, -1.0)
+    ends = sides.difference(np.concatenate([xs, xs]), np.concatenate([lo, hi]))[0]
+    sign = np.where(ends[:len(xs)] > 0, 1.0, -1.0)
     below, above = lo.copy(), hi.copy()  # f > 0 at `below`, < 0 at `above`
+    f_below, f_above = sign * ends[:len(xs)], sign * ends[len(xs):]
     f = np.full(len(xs), np.inf)
     radius = np.full(len(xs), np.nan)
-    active = np.arange(len(xs))
+    last_y, last_f = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+    # A line on which f keeps its sign holds no root (the smooth outline bulging past the
+    # polygon's interval, at a thin trailing edge): it is not searched.
+    active = np.flatnonzero(f_above <= 1e3 * TOLERANCE)
     for _ in range(MAX_ITERATIONS):
         if not len(active):
             break
         f_now, slope, radius[active] = sides.difference(xs[active], y[active])
         f[active], slope = sign[active] * f_now, sign[active] * slope
-        # A bracket closed to round-off ends the search too: near a nose's centre of
-        # curvature the nearest-point search can leave f a step of 1e-7 there.
-        converged = (np.abs(f[active]) <= TOLERANCE) | (
-            above[active] - below[active] <= TOLERANCE)
-        active, slope = active[~converged], slope[~converged]
         positive = f[active] > 0
         below[active] = np.where(positive, y[active], below[active])
         above[active] = np.where(positive, above[active], y[active])
+        f_below[active] = np.where(positive, f[active], f_below[active])
+        f_above[active] = np.where(positive, f_above[active], f[active])
+        # f is 2-Lipschitz (a difference of distances): once the bracket is too short for f
+        # to fall from its ends to the acceptance level, no height in it is accepted (f
+        # keeps its sign on the line, or jumps: near a nose's centre of curvature the
+        # nearest-point search can leave f a step of 1e-7). A bracket closed to round-off
+        # ends the search too.
+        width = above[active] - below[active]
+        hopeless = f_below[active] - f_above[active] - 2.0 * width > 2e3 * TOLERANCE
+        converged = (np.abs(f[active]) <= TOLERANCE) | (width <= TOLERANCE) | hopeless
+        keep = ~converged
+        active, slope = active[keep], slope[keep]
         with np.errstate(divide="ignore", invalid="ignore"):
-            newton = y[active] - f[active] / slope
-        usable = (slope < 0) & (newton > below[active]) & (newton < above[active])
-        y[active] = np.where(usable, newton, 0.5 * (below[active] + above[active]))
+            secant = (f[active] - last_f[active]) / (y[active] - last_y[active])
+            slope = np.where(np.isfinite(secant) & (secant < 0), secant, slope)
+            step = y[active] - f[active] / slope
+        last_y[active], last_f[active] = y[active], f[active]
+        usable = (slope < 0) & (step > below[active]) & (step < above[active])
+        y[active] = np.where(usable, step, 0.5 * (below[active] + above[active]))
     found = np.abs(f) <= 1e3 * TOLERANCE
     return y, np.where(found, radius, np.nan)
 
@@ -216,7 +251,7 @@ class _Sides:
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``d_a - d_b`` at ``(xs, y)``, its derivative in y, and the smaller distance."""
         points = np.column_stack([xs, y])
-        a, b = (side.nearest(points) for side in self.sides)
+        a, b = nearest_points(self.sides, points)
         with np.errstate(divide="ignore", invalid="ignore"):
             slope = (y - a.foot[:, 1]) / a.distance - (y - b.foot[:, 1]) / b.distance
         return (a.distance - b.distance, np.nan_to_num(slope),
@@ -241,29 +276,34 @@ class _Feet:
         piece, t = self.piece[rows], self.t[rows]
         position, d1, d2 = side.evaluate(piece, t)
         away = position - points
-        g = (away * d1).sum(axis=-1)
+        g = dot(away, d1)
         held = np.zeros(len(rows), dtype=bool)
+        moved = False
         for step, here, there in ((-1, side.t_lo, side.t_hi), (1, side.t_hi, side.t_lo)):
             k = np.flatnonzero((t == here[piece]) & (step * g < 0))
+            if not len(k):
+                continue  # the usual case: every foot inside its piece
             neighbour = piece[k] + step
             inside = (neighbour >= 0) & (neighbour < count)
             held[k[~inside]] = True
             k, neighbour = k[inside], neighbour[inside]
             _, n1, _ = side.evaluate(neighbour, there[neighbour])
-            moves = step * (away[k] * n1).sum(axis=-1) < 0  # descends into the neighbour
+            moves = step * dot(away[k], n1) < 0  # descends into the neighbour
             held[k[~moves]] = True
             piece[k[moves]], t[k[moves]] = neighbour[moves], there[neighbour[moves]]
-        self.piece[rows], self.t[rows] = piece, t
-        position, d1, d2 = side.evaluate(piece, t)
-        away = position - points
-        g = (away * d1).sum(axis=-1)
-        g_prime = (d1 * d1).sum(axis=-1) + (away * d2).sum(axis=-1)
+            moved = moved or bool(moves.any())
+        if moved:
+            self.piece[rows], self.t[rows] = piece, t
+            position, d1, d2 = side.evaluate(piece, t)
+            away = position - points
+            g = dot(away, d1)
+        g_prime = dot(d1, d1) + dot(away, d2)
         return away, d1, g, g_prime, held
 
     def move(self, rows: np.ndarray, step: np.ndarray) -> None:
         piece = self.piece[rows]
-        self.t[rows] = np.clip(self.t[rows] + step, self.side.t_lo[piece],
-                               self.side.t_hi[piece])
+        self.t[rows] = np.minimum(np.maximum(self.t[rows] + step, self.side.t_lo[piece]),
+                                  self.side.t_hi[piece])
 
 
 def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, side_a: Side,
@@ -273,8 +313,8 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
     squared distances are equal, and the height stays inside the interior interval."""
     y = y.copy()
     start = np.column_stack([xs, y])
-    feet = [_Feet(side, found.piece, found.t)
-            for side, found in ((side, side.nearest(start)) for side in (side_a, side_b))]
+    feet = [_Feet(side, found.piece, found.t) for side, found in zip(
+        (side_a, side_b), nearest_points((side_a, side_b), start, _START_STEPS), strict=True)]
     radius = np.full(len(xs), np.nan)
     done = np.zeros(len(xs), dtype=bool)
     active = np.arange(len(xs))
@@ -284,7 +324,7 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
         points = np.column_stack([xs[active], y[active]])
         measured = [foot.measure(points, active) for foot in feet]
         (away_a, d1_a, g_a, gp_a, held_a), (away_b, d1_b, g_b, gp_b, held_b) = measured
-        d2_a, d2_b = (away_a * away_a).sum(axis=1), (away_b * away_b).sum(axis=1)
+        d2_a, d2_b = dot(away_a, away_a), dot(away_b, away_b)
         free_a, free_b = ~held_a & (gp_a > 0), ~held_b & (gp_b > 0)
         # Each free foot steps dt = -(g - tangent_y dy) / g'; eliminated from the
         # equidistance equation h + h_y dy + 2 g_a dt_a - 2 g_b dt_b = 0, it leaves dy.
@@ -295,17 +335,17 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, 
             h_y = -2.0 * (away_a[:, 1] - away_b[:, 1]) - 2 * g_a * q_a + 2 * g_b * q_b
             dy = (-(d2_a - d2_b) + 2 * g_a * r_a - 2 * g_b * r_b) / h_y
         dy = np.where(np.isfinite(dy), dy, 0.0)
-        new_y = np.clip(y[active] + dy, lo[active], hi[active])
+        new_y = np.minimum(np.maximum(y[active] + dy, lo[active]), hi[active])
         dy = new_y - y[active]
         y[active] = new_y
         for foot, free, held, r, q, g, d1 in ((feet[0], free_a, held_a, r_a, q_a, g_a, d1_a),
                                               (feet[1], free_b, held_b, r_b, q_b, g_b, d1_b)):
             # A foot with g' <= 0 is past its centre of curvature: it slides downhill.
-            slide = -g / np.maximum((d1 * d1).sum(axis=1), 1e-300)
+            slide = -g / np.maximum(dot(d1, d1), 1e-300)
             foot.move(active, np.where(free, -(r - q * dy), np.where(held, 0.0, slide)))
         distance_a, distance_b = np.sqrt(d2_a), np.sqrt(d2_b)
         radius[active] = np.minimum(distance_a, distance_b)
-        speed_a, speed_b = np.sqrt((d1_a * d1_a).sum(axis=1)), np.sqrt((d1_b * d1_b).sum(axis=1))
+        speed_a, speed_b = np.sqrt(dot(d1_a, d1_a)), np.sqrt(dot(d1_b, d1_b))
         settled = ((np.abs(distance_a - distance_b) <= TOLERANCE) & (np.abs(dy) <= TOLERANCE)
                    & (held_a | (np.abs(g_a) <= TOLERANCE * speed_a * (distance_a + 1.0)))
                    & (held_b | (np.abs(g_b) <= TOLERANCE * speed_b * (distance_b + 1.0))))
@@ -333,8 +373,16 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
                    max_points: int, tolerance: float = LINE_TOLERANCE
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Stations where a line is solved, added until the polyline through them is straight to
-    ``tolerance``: every segment whose middle station's point is farther than that from the
-    segment is halved, and the halves are checked in turn.
+    ``tolerance``: every segment's middle station is solved, and a segment whose middle point
+    is farther than that from it is split, its pieces checked in turn.
+
+    Each round is one call of ``solve`` (whose cost is mostly per call), so segments are
+    split at once into as many pieces as their gap asks for (the gap shrinks as the square
+    of a segment's length on a smooth line), the pieces' middle stations solved with them.
+    Where the lines through a segment's neighbours meet inside it and foretell its middle
+    (a kink: where the medial axis meets a branch, or the leading edge's normal), it is
+    split there and at its middle instead; a piece still bent is split in
+    :data:`_SPLIT_AGAIN` (or at its kink) in turn.
 
     Parameters
     ----------
@@ -347,7 +395,8 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     ends : tuple of ndarray
         ``(x, height, value)`` rows of the two end points, each shape (3,).
     max_points : int
-        Stop adding once the line has this many points.
+        Stop adding once the line has this many points (with as many first stations, none
+        is checked).
 
     Returns
     -------
@@ -360,30 +409,133 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     ...     return xs * (1 - xs), np.ones_like(xs)
     >>> x, y, _ = until_straight(parabola, np.array([0.5]), (np.zeros(3), np.array([1.0, 0, 1])),
     ...                          1000, tolerance=1e-4)
-    >>> len(x), bool(np.all(np.diff(x) ** 2 / 4 <= 1e-4))  # the gap is |y''| h^2 / 8
-    (65, True)
+    >>> bool(np.all(np.diff(x) ** 2 / 4 <= 1e-4)), len(x) < 100  # the gap is |y''| h^2 / 8
+    (True, True)
     """
-    height, value = solve(stations, None)
-    ok = np.isfinite(height)
-    x = np.concatenate([[ends[0][0]], stations[ok], [ends[1][0]]])
-    y = np.concatenate([[ends[0][1]], height[ok], [ends[1][1]]])
-    v = np.concatenate([[ends[0][2]], value[ok], [ends[1][2]]])
-    unchecked = np.ones(len(x) - 1, dtype=bool)
-    for _ in range(_MAX_ROUNDS):
-        if not unchecked.any() or len(x) >= max_points:
+    x = np.concatenate([[ends[0][0]], stations, [ends[1][0]]])
+    checking = len(x) < max_points
+    first = np.concatenate([stations, _middles(x)]) if checking else stations
+    height, value = solve(first, None)
+    keep = np.concatenate([[True], np.isfinite(height[:len(stations)]), [True]])
+    x = x[keep]
+    y = np.concatenate([[ends[0][1]], height[:len(stations)], [ends[1][1]]])[keep]
+    v = np.concatenate([[ends[0][2]], value[:len(stations)], [ends[1][2]]])[keep]
+    solved = _Solved(first[len(stations):], height[len(stations):], value[len(stations):])
+    for round_ in range(_MAX_ROUNDS):
+        if not checking or len(x) >= max_points:
             break
-        segment = np.flatnonzero(unchecked)
-        middle = 0.5 * (x[segment] + x[segment + 1])
-        height, value = solve(middle, 0.5 * (y[segment] + y[segment + 1]))
-        bent = np.isfinite(height) & (
-            np.abs(height - 0.5 * (y[segment] + y[segment + 1])) > tolerance)
-        bent &= np.cumsum(bent) <= max_points - len(x)
-        split = segment[bent]
-        x = np.insert(x, split + 1, middle[bent])
-        y = np.insert(y, split + 1, height[bent])
-        v = np.insert(v, split + 1, value[bent])
-        # The two halves of every split segment are checked next round.
-        unchecked = np.zeros(len(x) - 1, dtype=bool)
-        first_half = split + np.arange(len(split))
-        unchecked[first_half] = unchecked[first_half + 1] = True
+        middle = _middles(x)
+        known, mid_y, mid_v = solved.at(middle)
+        gap = np.abs(mid_y - 0.5 * (y[:-1] + y[1:]))
+        bent = np.flatnonzero(known & (gap > tolerance)  # a NaN middle has no gap: straight
+                              & (np.diff(x) > _SHORTEST))
+        unchecked = np.flatnonzero(~known)
+        if not len(bent) and not len(unchecked):
+            break
+        pieces = (_pieces(gap[bent], tolerance) if round_ == 0
+                  else np.full(len(bent), _SPLIT_AGAIN))
+        budget = max_points - len(x)
+        within = np.cumsum(pieces) <= budget  # a kink's vertex may join each split's
+        bent, pieces = bent[within], pieces[within]
+        vertices = []
+        for k, n in zip(bent, pieces, strict=True):
+            # A first segment bent by a kink is split there and at its middle, not evenly.
+            kink = _kink(x, y, k, None if round_ else mid_y[k])
+            split = _split(x, k, 2 if kink is not None else n)
+            vertices.append(split if kink is None else np.append(split, kink))
+        # The bent segments' middles are solved already: they join the line as they are.
+        x_new = np.concatenate([x, middle[bent], *vertices])
+        y_new = np.concatenate([y, mid_y[bent], np.full(len(x_new) - len(x) - len(bent),
+                                                        np.nan)])
+        v_new = np.concatenate([v, mid_v[bent], np.full(len(y_new) - len(x) - len(bent),
+                                                        np.nan)])
+        order = np.argsort(x_new, kind="stable")
+        x_new, y_new, v_new = x_new[order], y_new[order], v_new[order]
+        fresh = np.isnan(y_new)
+        added = order >= len(x)
+        # The pieces of the split segments: those next to a vertex just added.
+        split = added[:-1] | added[1:]
+        wanted = np.concatenate([x_new[fresh], _middles(x_new)[split], middle[unchecked]])
+        guess = np.interp(wanted, *_polyline(x, y, middle, known, mid_y))
+        height, value = solve(wanted, guess)
+        count = int(fresh.sum())
+        y_new[fresh], v_new[fresh] = height[:count], value[:count]
+        solved = solved.add(wanted[count:], height[count:], value[count:])
+        keep = np.isfinite(y_new)
+        x, y, v = x_new[keep], y_new[keep], v_new[keep]
     return x, y, v
+
+
+def _middles(x: np.ndarray) -> np.ndarray:
+    return 0.5 * (x[:-1] + x[1:])
+
+
+def _pieces(gap: np.ndarray, tolerance: float) -> np.ndarray:
+    """Even numbers of pieces that bring segments of these gaps within the tolerance on a
+    smooth line (the gap falls as the square of the length), with a margin."""
+    wanted = _SPLIT_MARGIN * np.sqrt(gap / tolerance)
+    return 2 * np.ceil(wanted / 2).astype(int)
+
+
+def _split(x: np.ndarray, k: int, pieces: int) -> np.ndarray:
+    """Stations splitting segment ``k`` into equal pieces, its middle left out."""
+    inner = np.arange(1, pieces)
+    inner = inner[2 * inner != pieces]
+    return x[k] + (x[k + 1] - x[k]) * inner / pieces
+
+
+def _kink(x: np.ndarray, y: np.ndarray, k: int, middle: float | None = None) -> float | None:
+    """Where the lines through the neighbours of segment ``k`` meet, if that is inside it
+    (apart from its ends and middle): a kink there. Given the height solved at the
+    segment's middle, only if those lines foretell it better than the segment does."""
+    if k == 0 or k + 2 >= len(x):
+        return None
+    left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
+    right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
+    if left == right:
+        return None
+    meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
+    halfway = 0.5 * (x[k] + x[k + 1])
+    apart = np.abs(np.array([x[k], x[k + 1], halfway]) - meet)
+    if not x[k] < meet < x[k + 1] or apart.min() <= _KINK_APART * (x[k + 1] - x[k]):
+        return None
+    if middle is not None:
+        foretold = y[k] + left * (halfway - x[k]) if halfway < meet else (
+            y[k + 1] + right * (halfway - x[k + 1]))
+        if abs(middle - foretold) > _KINK_FIT * abs(middle - 0.5 * (y[k] + y[k + 1])):
+            return None
+    return float(meet)
+
+
+def _polyline(x: np.ndarray, y: np.ndarray, middle: np.ndarray, known: np.ndarray,
+              mid_y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The line so far: its vertices and the middles solved, in station order."""
+    use = known & np.isfinite(mid_y)
+    xs = np.concatenate([x, middle[use]])
+    order = np.argsort(xs, kind="stable")
+    return xs[order], np.concatenate([y, mid_y[use]])[order]
+
+
+@dataclass(frozen=True, eq=False)
+class _Solved:
+    """Middle stations solved so far (NaN where the line has no point), by station."""
+
+    x: np.ndarray
+    y: np.ndarray
+    value: np.ndarray
+
+    def at(self, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Whether each station was solved, and its height and value (NaN if not)."""
+        if not len(self.x):
+            return np.zeros(len(xs), dtype=bool), np.full(len(xs), np.nan), np.full(
+                len(xs), np.nan)
+        order = np.argsort(self.x)
+        found = np.minimum(np.searchsorted(self.x[order], xs), len(self.x) - 1)
+        known = self.x[order][found] == xs  # middles are computed alike: exactly equal
+        pick = order[found]
+        return (known, np.where(known, self.y[pick], np.nan),
+                np.where(known, self.value[pick], np.nan))
+
+    def add(self, x: np.ndarray, y: np.ndarray, value: np.ndarray) -> _Solved:
+        return _Solved(np.concatenate([self.x, x]), np.concatenate([self.y, y]),
+                       np.concatenate([self.value, value]))

@@ -10,6 +10,7 @@ import pytest
 
 import core
 from core.naca import mean_line
+from support.blades import circular_arc, round_edged_blade
 from support.truth import medial_error, naca_medial_camber, naca_sides, naca_truth
 
 SECTIONS = ["0006", "0012", "2412", "4412", "4424", "6409", "9612", "2408", "23012", "23018"]
@@ -218,6 +219,45 @@ def test_uneven_spacing_and_many_points() -> None:
     assert len(points) == 4999
     assert medial_error(result, upper[::-1], lower) <= 1e-4
     assert result.max_camber == pytest.approx(0.04, abs=CAMBER_TOL)
+
+
+@pytest.mark.parametrize("count", [2001, 20001])
+def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
+    """A dense outline is read through as few of its points as keep its smooth reading to
+    1e-8: the line is as close to the analytic section's as a 200-point one's is, and the
+    answer still reports every point."""
+    upper, lower = truth("4412")
+    dense = core.extract_camber(core.naca("4412", count))
+    sparse = core.extract_camber(core.naca("4412", 201))
+    assert dense.points_used == len(dense.contour) == count - 1
+    assert medial_error(dense, upper, lower) <= 1e-5
+    assert medial_error(dense, upper, lower) <= 2 * medial_error(sparse, upper, lower) + 1e-7
+    assert dense.max_camber == pytest.approx(medial_camber("4412")[0], abs=1e-5)
+    assert np.hypot(*dense.leading_edge) <= 1e-4
+    assert dense.warnings == ()
+
+
+def test_dense_blade_keeps_its_edge_circles() -> None:
+    """A thinned outline keeps a dozen points or more on a 120-degree edge circle, so a dense
+    blade's edges are still read as drawn circles: ends as close to the blade's as on 600."""
+    arc = circular_arc(30.0, -30.0)
+    for count in (600, 6000):
+        blade = round_edged_blade(arc, le_radius=0.02, te_radius=0.01, le_wedge_deg=20,
+                                  te_wedge_deg=8, max_thickness=0.1, n=count)
+        result = core.extract_camber(blade.outline)
+        assert np.hypot(*(result.leading_edge - blade.leading_edge)) <= 2e-6
+        assert np.hypot(*(result.trailing_edge - blade.trailing_edge)) <= 2e-6
+
+
+def test_dense_symmetric_round_ended_section_has_no_camber() -> None:
+    """Thinning keeps what a symmetric outline's ends are read from: a dense round-ended
+    section, symmetric about its chord, has its trailing edge on the axis and no camber."""
+    t = np.linspace(0.0, 2 * np.pi, 3000, endpoint=False)
+    points = np.column_stack([0.5 + 0.5 * np.cos(t), 0.08 * np.sin(t) * (1 + 0.3 * np.cos(t))])
+    result = core.extract_camber(points)
+    # (Read off its unevenly thinned points, the tail's edge sat 3e-4 chord off the axis.)
+    assert abs(result.trailing_edge[1]) <= 1e-6 and abs(result.leading_edge[1]) <= 1e-6
+    assert abs(result.max_camber) <= 1e-6
 
 
 @pytest.mark.parametrize("scale", [1e-300, 1e-3, 1e4, 1e300])
