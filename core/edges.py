@@ -723,6 +723,10 @@ def surface_polynomial(path: np.ndarray, length: float
     return along, across, np.polynomial.Polynomial(coefficients)
 
 
+_RIDGE = 1e-12
+"""Added to the diagonal of each run's normal matrix, whose entries are of order one."""
+
+
 def _noise(ring: np.ndarray) -> float:
     """Robust estimate of the outline's scatter: the median residual of cubics fitted to each
     run of seven vertices (the few runs across a corner or a step in curvature do not move
@@ -736,8 +740,10 @@ def _noise(ring: np.ndarray) -> float:
     v = np.einsum("nkd,nd->nk", local, along @ np.array([[0.0, 1.0], [-1.0, 0.0]]))
     scale = np.abs(u).max(axis=1, keepdims=True)
     powers = (u / scale)[..., None] ** np.arange(4)  # (n, 7, 4)
-    coefficients = np.linalg.solve(np.einsum("nki,nkj->nij", powers, powers),
-                                   np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
+    # A run whose seven points project onto fewer than four places (a corner folding back on
+    # itself) makes its normal matrix singular: a tiny ridge keeps the batch solvable.
+    normal = np.einsum("nki,nkj->nij", powers, powers) + _RIDGE * np.eye(4)
+    coefficients = np.linalg.solve(normal, np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
     residual = v - np.einsum("nki,ni->nk", powers, coefficients)
     # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
     return float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
