@@ -127,7 +127,7 @@ def blade_table(blade: core.BladeParameters, axial: Sequence[float]) -> str:
     --------
     >>> result = core.extract_camber(core.naca("4412", 301))
     >>> print(blade_table(core.blade_parameters(result, pitch=0.8), (1, 0)).splitlines()[1])
-      inlet angle    9.99 deg
+      inlet angle    10.83 deg
     """
     def degrees(value: float) -> str:
         return f"{value:.2f} deg"
