@@ -41,8 +41,9 @@ FIELDS = ("inlet", "outlet", "stagger", "le wedge", "te wedge", "le r %", "te r 
 
 
 def blades(n: int) -> list[tuple[str, object, float | None]]:
-    """(name, blade, pitch): 12 circular arcs, 4 parabolic arcs, 3 Pritchard sections and 3
-    double circular arcs at about ``n`` outline points."""
+    """(name, blade, pitch): 12 circular arcs, 5 parabolic arcs (one with its inlet 80
+    degrees off the chord), 3 Pritchard sections and 3 double circular arcs at about ``n``
+    outline points."""
     cases = []
     for turning in (20, 60, 100, 130):
         for stagger in (0, 30, 60):
@@ -51,7 +52,7 @@ def blades(n: int) -> list[tuple[str, object, float | None]]:
                 arc, le_radius=0.02, te_radius=0.01, le_wedge_deg=20, te_wedge_deg=8,
                 max_thickness=0.12, n=n), None))
     for inlet, outlet, chord_angle in ((50, -30, 20), (10, -80, -20), (60, -60, 20),
-                                       (70, 0, 30)):
+                                       (70, 0, 30), (80, -10, 0)):
         cases.append((f"parabolic {inlet}/{outlet}", round_edged_blade(
             parabolic_arc(inlet, outlet, chord_angle), le_radius=0.025, te_radius=0.008,
             le_wedge_deg=30, te_wedge_deg=6, max_thickness=0.1, n=n), None))

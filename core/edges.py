@@ -109,6 +109,10 @@ _SURFACE_DEGREE = 3
 """A surface's direction where it leaves an edge circle is that of a cubic through this many
 radii of outline beyond the arc: a quadratic over two radii errs by 0.3 degrees on a surface
 that bends fast there, a cubic over four by 0.1, with less scatter."""
+_SURFACE_TURN = np.radians(15.0)
+"""A surface that bends more than this within :data:`_SURFACE_RADII` radii is fitted over
+less (a blade's suction side 80 degrees off its chord, past the nose: over four radii its
+inlet angle came out 6.7 degrees off and its wedge 5.4; over what bends less, 0.01 and 0.9)."""
 _FIT_POINTS = 5
 """Fewest outline points a surface's polynomial is fitted to."""
 
@@ -825,6 +829,24 @@ def _drawn(span: float, points: int, residual: float, radius: float, scatter: fl
                 and residual <= _DESIGNED_SCATTER * max(scatter, _INTERPOLATED_SCATTER))
 
 
+def _fit_length(path: np.ndarray, radius: float) -> float:
+    """:data:`_SURFACE_RADII` radii of the path, or less where it bends by more than
+    :data:`_SURFACE_TURN` within them: a cubic over the chord of a run that bends that much
+    reads its first direction degrees off. The bend is read off chords from the path's
+    first point (a chord turns half as fast as the tangent), from half a radius on, where
+    the outline's scatter cannot turn them."""
+    chords = path[1:] - path[0]
+    reach = np.hypot(*chords.T)
+    heading = np.unwrap(np.arctan2(chords[:, 1], chords[:, 0]))
+    far = np.flatnonzero(reach >= 0.5 * radius)
+    if len(far) == 0:
+        return _SURFACE_RADII * radius
+    run = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])[1:]
+    bent = far[(np.abs(heading[far] - heading[far[0]]) > 0.5 * _SURFACE_TURN)
+               & (run[far] <= _SURFACE_RADII * radius)]
+    return float(run[bent[0]]) if len(bent) else _SURFACE_RADII * radius
+
+
 def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray,
                        radius: float) -> np.ndarray:
     """Direction, pointing away from the edge, of the surface that leaves the arc ending at
@@ -834,7 +856,7 @@ def _leaving_direction(ring: np.ndarray, end: int, step: int, centre: np.ndarray
     the radius."""
     n = len(ring)
     beyond = ring[(end + step * np.arange(1, n)) % n]
-    along, across, surface = surface_polynomial(beyond, _SURFACE_RADII * radius)
+    along, across, surface = surface_polynomial(beyond, _fit_length(beyond, radius))
     xi, eta = (centre - beyond[0]) @ along, (centre - beyond[0]) @ across
     # Nearest point: d/dx of (x - xi)^2 + (surface(x) - eta)^2 vanishes.
     x = np.polynomial.Polynomial([0.0, 1.0])

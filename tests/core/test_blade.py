@@ -53,6 +53,9 @@ CIRCULAR = [(turning, stagger, edges) for turning in (20, 60, 100, 130)
 PARABOLIC = [  # inlet, outlet, chord angle, le wedge, thickness
     (50, -30, 20, 30, 0.10), (10, -80, -20, 30, 0.10), (60, -60, 20, 30, 0.10),
     (70, 0, 30, 30, 0.10), (35, -95, -25, 16, 0.12),
+    # Its inlet 80 degrees off the chord: the point farthest from the trailing edge lies on
+    # the suction surface, past the circle's arc, and that surface bends fast beyond it.
+    (80, -10, 0, 30, 0.10),
 ]
 PRITCHARD = {  # 11 parameters; throat None: Pritchard's default, pitch cos(outlet) - 2 R_TE
     "paper sample, 92 deg": dict(radius=5.5, axial_chord=1.102, tangential_chord=0.591,
@@ -259,9 +262,6 @@ ROUND_EDGED = {
        for s in (30,)},
     **{f"parabolic {i}/{o}": parabolic(i, o, c, w, t) for i, o, c, w, t in PARABOLIC},
     "pritchard 92 deg": pritchard_blade(pritchard_parameters("paper sample, 92 deg")),
-    # Its inlet 80 degrees off the chord: the point farthest from the trailing edge lies on
-    # the suction surface, past the circle's arc.
-    "parabolic 80/-10": parabolic(80, -10, 0, 30, 0.10),
 }
 
 
