@@ -317,8 +317,26 @@ def _check_options(method: str, resolution: int | None, n_points: int | None, co
     return method, convention
 
 
-def auto_resolution(ring: np.ndarray) -> int:
-    """Cells along the box so that the mean thickness spans :data:`_CELLS_ACROSS` cells."""
+def _auto_resolution(ring: np.ndarray) -> int:
+    """Cells along the box so that the mean thickness spans :data:`_CELLS_ACROSS` cells,
+    within :data:`core.AUTO_RESOLUTION`.
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+        Outline in the oriented frame (box length 1), so that its area is its mean thickness.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> def strip(thickness):
+    ...     return np.array([[0.0, 0.0], [1.0, 0.0], [1.0, thickness], [0.0, thickness]])
+    >>> _auto_resolution(strip(0.01)), _auto_resolution(strip(0.1)), _auto_resolution(strip(1e-3))
+    (800, 128, 1024)
+    """
     mean_thickness = shapely.Polygon(ring).area  # the box has length 1
     return int(np.clip(np.ceil(_CELLS_ACROSS / mean_thickness), AUTO_RESOLUTION.lo,
                        AUTO_RESOLUTION.hi))
@@ -458,7 +476,7 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     ring_g = oriented.to_local(ring)
     watch.lap("frame")
 
-    cells = resolution if resolution is not None else auto_resolution(ring_g)
+    cells = resolution if resolution is not None else _auto_resolution(ring_g)
     grid = cartesian_grid(ring_g, cells, normalised.then(oriented))
     if admit is not None:
         admit(grid_plan(grid, ring_g, cells))

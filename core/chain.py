@@ -32,6 +32,15 @@ def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     step : ndarray of int
         Each cell's number of steps from the first end; cells of a two-cell-wide ridge share
         a step.
+
+    Examples
+    --------
+    A row with a two-cell fork up from its middle, and a lone cell apart: both fall away.
+
+    >>> mask = np.zeros((3, 7), dtype=bool)
+    >>> mask[2, :] = mask[1, 3] = mask[0, 3] = mask[0, 6] = True
+    >>> [part.tolist() for part in longest_chain(mask)]
+    [[2, 2, 2, 1, 2, 2, 2, 2], [0, 1, 2, 3, 3, 4, 5, 6], [0, 1, 2, 3, 3, 4, 5, 6]]
     """
     rows, cols = np.nonzero(mask)
     if not len(rows):
@@ -88,6 +97,33 @@ def chain_points(grid: Grid, distance: np.ndarray, mask: np.ndarray, offset: np.
     """Ridge chain as points (grid frame) and their distances, in chain order.
 
     Cells of a two-cell-wide stretch of ridge share a step along the chain and are averaged.
+
+    Parameters
+    ----------
+    grid : Grid
+    distance : ndarray, shape (ny, nx)
+        Distance field on the grid.
+    mask : ndarray of bool, shape (ny, nx)
+        Ridge cells (:func:`core.ridge.ridge_cells`).
+    offset : ndarray, shape (ny, nx)
+        The crest's height in rows relative to each ridge cell.
+
+    Returns
+    -------
+    points : ndarray, shape (k, 2)
+        One point per step of :func:`longest_chain`, from one end to the other.
+    distance : ndarray, shape (k,)
+        The distance field, averaged over each point's cells.
+
+    Examples
+    --------
+    >>> from core.frame import Frame
+    >>> grid = Grid(np.zeros(2), 0.5, (3, 4), Frame(np.zeros(2), np.eye(2), 1.0))
+    >>> mask = np.zeros((3, 4), dtype=bool)
+    >>> mask[1] = True
+    >>> points, distance = chain_points(grid, np.ones((3, 4)), mask, np.full((3, 4), 0.2))
+    >>> points.tolist(), distance.tolist()
+    ([[0.0, 0.6], [0.5, 0.6], [1.0, 0.6], [1.5, 0.6]], [1.0, 1.0, 1.0, 1.0])
     """
     rows, cols, step = longest_chain(mask)
     if len(rows) == 0:

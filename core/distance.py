@@ -27,6 +27,18 @@ def fast_marching(phi: np.ndarray, spacing: float) -> np.ndarray:
         Level-set function; its zero crossings between cells locate the contour.
     spacing : float
         Cell size.
+
+    Returns
+    -------
+    ndarray, shape (ny, nx)
+
+    Examples
+    --------
+    Only where ``phi`` changes sign matters, not its scale: a contour at x = 0.05.
+
+    >>> phi = np.tile(0.2 * np.arange(5) - 0.05, (3, 1))
+    >>> fast_marching(10.0 * phi, 0.2)[1].round(6).tolist()
+    [-0.05, 0.15, 0.35, 0.55, 0.75]
     """
     return np.asarray(skfmm.distance(phi, dx=spacing, order=2))
 
@@ -45,6 +57,19 @@ def heat(inside: np.ndarray, spacing: float) -> np.ndarray:
         Cells inside the section; the grid's border cells must be outside.
     spacing : float
         Cell size ``h``; with k = 1 the time step is ``sigma h^2``.
+
+    Returns
+    -------
+    ndarray, shape (ny, nx)
+
+    Examples
+    --------
+    A square of 5 x 5 interior cells: the field peaks in the middle, zero outside.
+
+    >>> inside = np.zeros((7, 7), dtype=bool)
+    >>> inside[1:-1, 1:-1] = True
+    >>> heat(inside, 1.0)[3].round(2).tolist()
+    [0.0, 0.63, 1.11, 1.32, 1.11, 0.63, 0.0]
     """
     u = np.where(inside, 0.0, 1.0)
     core = u[1:-1, 1:-1]  # a view: updated in place

@@ -223,7 +223,13 @@ class RoundEdge:
 
 
 def end_direction(ridge: np.ndarray) -> np.ndarray:
-    """Unit direction of the chain's last stretch (its last 15 %), towards its end."""
+    """Unit direction of the chain's last stretch (its last 15 %), towards its end.
+
+    Examples
+    --------
+    >>> end_direction(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 1.0]])).round(6).tolist()
+    [0.707107, 0.707107]
+    """
     tail = ridge[min(int(0.85 * len(ridge)), len(ridge) - 2)]
     direction = ridge[-1] - tail
     return direction / np.hypot(*direction)
@@ -365,7 +371,28 @@ def _midpoint_edge(ring: np.ndarray, corners: tuple[int, int], direction: np.nda
 
 
 def farthest_vertex(ring: np.ndarray, point: np.ndarray, exclude: tuple[int, int]) -> int:
-    """Index of the ring vertex farthest from ``point``, outside the base ``exclude``."""
+    """Index of the ring vertex farthest from ``point``, outside the base ``exclude``.
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+    point : ndarray, shape (2,)
+    exclude : tuple of int
+        A base's first and last vertex, walked forward (:attr:`TrailingEdge.corners`); the
+        same vertex twice excludes none.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> ring = np.array([[0.0, 0.0], [0.5, -0.1], [1.0, -0.05], [1.0, 0.06], [0.5, 0.12]])
+    >>> farthest_vertex(ring, np.array([1.0, 0.005]), (2, 3))
+    0
+    >>> farthest_vertex(ring, ring[0], (0, 0)), farthest_vertex(ring, ring[0], (2, 3))
+    (3, 4)
+    """
     first, last = exclude
     distance = np.hypot(*(ring - point).T)
     base = (np.arange(len(ring)) - first) % len(ring) <= (last - first) % len(ring)
@@ -419,6 +446,21 @@ def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
     Side, Side
         The side walked forward from the nose (to the trailing edge's first corner) and the
         side walked backward (from its last corner).
+
+    Examples
+    --------
+    An ellipse, nose at (0, 0) and trailing edge at (1, 0): the sides are its two halves.
+
+    >>> from core.options import Outline
+    >>> from core.outline import nearest_points, read_outline
+    >>> t = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    >>> curve = read_outline(np.column_stack([0.5 + 0.5 * np.cos(t), 0.1 * np.sin(t)]),
+    ...                      Outline.SMOOTH)
+    >>> nose = (curve.knots[32], curve.knots[32])  # vertex 32 is (0, 0), vertex 0 is (1, 0)
+    >>> sides = split_sides(curve, nose, TrailingEdge(curve.vertices[0], (0, 0)))
+    >>> lower, upper = nearest_points(sides, np.array([[0.5, -0.05]]))
+    >>> round(float(lower.distance[0]), 9), round(float(upper.distance[0]), 9)
+    (0.05, 0.15)
     """
     period = curve.length
     if trailing.split is None:
@@ -455,6 +497,26 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         Unit vector, normalised frame, from the leading edge into the section.
     point : ndarray, shape (2,)
         The leading edge.
+
+    Examples
+    --------
+    An ellipse bent on the camber line ``y = 0.2 x (1 - x)``: the leading edge lies a little
+    below its tip, where the outline's normal is the line's direction (12 degrees up).
+
+    >>> from core.options import Outline
+    >>> from core.outline import read_outline
+    >>> t = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    >>> x = 0.5 + 0.5 * np.cos(t)
+    >>> curve = read_outline(np.column_stack([x, 0.1 * np.sin(t) + 0.2 * x * (1 - x)]),
+    ...                      Outline.SMOOTH)
+    >>> xs = np.linspace(0.05, 0.95, 19)
+    >>> ridge = np.column_stack([xs, 0.2 * xs * (1 - xs)])  # nose end first
+    >>> nose = SectionEnd(EndKind.ROUND, (-1, -1), ridge[0], np.array([-1.0, 0.0]), 0.03,
+    ...                   np.pi, 0.0)
+    >>> _, tangent, point = leading_edge(curve, nose, TrailingEdge(curve.vertices[0], (0, 0)),
+    ...                                  ridge)
+    >>> point.round(3).tolist(), round(float(np.degrees(np.arctan2(*tangent[::-1]))))
+    ([0.0, -0.004], 12)
     """
     ring = curve.vertices
     if nose.kind is EndKind.SHARP:

@@ -66,6 +66,22 @@ def normalising_frame(points: np.ndarray) -> Frame:
 
     Everything geometric runs in such a frame, so that chords from 1e-300 to 1e300 see the
     same floating-point arithmetic.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2)
+        Input coordinates.
+
+    Returns
+    -------
+    Frame
+        Axes those of the input; the points span local [-0.5, 0.5] along their longer extent.
+
+    Examples
+    --------
+    >>> frame = normalising_frame(np.array([[2.0, 1.0], [6.0, 3.0]]))
+    >>> frame.origin.tolist(), frame.scale, frame.to_local(np.array([6.0, 3.0])).tolist()
+    ([4.0, 2.0], 4.0, [0.5, 0.25])
     """
     lo, hi = points.min(axis=0), points.max(axis=0)
     return Frame(origin=(lo + hi) / 2, axes=np.eye(2), scale=float(np.max(hi - lo)))
@@ -117,6 +133,15 @@ def oriented_frame(ring: np.ndarray) -> Frame:
     -------
     Frame
         Local +x along the box's long side; the ring spans local x in [0, 1] and y from 0.
+
+    Examples
+    --------
+    A 2 x 0.5 rectangle turned by 45 degrees, first corner at the origin:
+
+    >>> ring = np.array([[0.0, 0.0], [2.0, 2.0], [1.5, 2.5], [-0.5, 0.5]]) / np.sqrt(2)
+    >>> frame = oriented_frame(ring)
+    >>> round(frame.angle_deg, 6), round(frame.scale, 6), frame.to_local(ring[2]).round(6).tolist()
+    (45.0, 2.0, [1.0, 0.25])
     """
     sides = _box_sides(ring)
     lengths = np.hypot(sides[:, 0], sides[:, 1])
@@ -133,7 +158,14 @@ def oriented_frame(ring: np.ndarray) -> Frame:
 
 
 def chord_frame(leading_edge: np.ndarray, trailing_edge: np.ndarray) -> Frame:
-    """Frame with the leading edge at (0, 0) and the trailing edge at (1, 0)."""
+    """Frame with the leading edge at (0, 0) and the trailing edge at (1, 0).
+
+    Examples
+    --------
+    >>> frame = chord_frame(np.array([1.0, 1.0]), np.array([1.0, 3.0]))
+    >>> frame.angle_deg, frame.scale, frame.to_local(np.array([1.0, 2.0])).tolist()
+    (90.0, 2.0, [0.5, 0.0])
+    """
     chord = trailing_edge - leading_edge
     return Frame(origin=leading_edge, axes=_rotation(chord), scale=float(np.hypot(*chord)))
 

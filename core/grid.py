@@ -113,6 +113,19 @@ def cartesian_grid(ring: np.ndarray, cells_along: int, frame: Frame) -> Grid:
         Cells per unit length (the oriented box has length 1).
     frame : Frame
         Grid frame -> input coordinates, stored on the grid.
+
+    Returns
+    -------
+    Grid
+        Centred on the ring's bounding box, :data:`MARGIN_CELLS` cells beyond it each side.
+
+    Examples
+    --------
+    >>> from core.frame import Frame
+    >>> strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
+    >>> grid = cartesian_grid(strip, 4, Frame(np.zeros(2), np.eye(2), 1.0))
+    >>> grid.shape, grid.spacing, grid.x[[0, -1]].tolist(), grid.y[[0, -1]].round(6).tolist()
+    ((9, 11), 0.25, [-0.75, 1.75], [-0.85, 1.15])
     """
     h = 1.0 / cells_along
     lo, hi = ring.min(axis=0), ring.max(axis=0)
@@ -122,14 +135,32 @@ def cartesian_grid(ring: np.ndarray, cells_along: int, frame: Frame) -> Grid:
 
 
 def inside_mask(grid: Grid, ring: np.ndarray) -> np.ndarray:
-    """Cells whose centre lies inside the ring."""
+    """Cells whose centre lies inside the ring (a centre on the ring is outside).
+
+    Examples
+    --------
+    >>> from core.frame import Frame
+    >>> strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
+    >>> grid = cartesian_grid(strip, 4, Frame(np.zeros(2), np.eye(2), 1.0))
+    >>> inside = inside_mask(grid, strip)
+    >>> grid.x[inside.any(axis=0)].tolist(), grid.y[inside.any(axis=1)].round(6).tolist()
+    ([0.25, 0.5, 0.75], [0.15])
+    """
     polygon = shapely.Polygon(ring)
     shapely.prepare(polygon)
     return shapely.contains_xy(polygon, grid.x[None, :], grid.y[:, None])
 
 
 def interface_cells(inside: np.ndarray) -> np.ndarray:
-    """Cells with a 4-neighbour on the other side of the contour."""
+    """Cells with a 4-neighbour on the other side of the contour.
+
+    Examples
+    --------
+    >>> inside = np.zeros((3, 4), dtype=bool)
+    >>> inside[1, 1:3] = True
+    >>> interface_cells(inside).astype(int).tolist()
+    [[0, 1, 1, 0], [1, 1, 1, 1], [0, 1, 1, 0]]
+    """
     edge = np.zeros_like(inside)
     across_x = inside[:, 1:] != inside[:, :-1]
     across_y = inside[1:, :] != inside[:-1, :]
@@ -145,6 +176,29 @@ def signed_level_set(grid: Grid, ring: np.ndarray, inside: np.ndarray) -> np.nda
 
     Positive inside. Only the values next to a sign change locate the zero level set for the
     fast-marching solver, so the exact distance is computed there alone.
+
+    Parameters
+    ----------
+    grid : Grid
+    ring : ndarray, shape (n, 2)
+        Outline in the grid frame.
+    inside : ndarray of bool, shape (ny, nx)
+        :func:`inside_mask` of the ring.
+
+    Returns
+    -------
+    ndarray, shape (ny, nx)
+
+    Examples
+    --------
+    The column through the middle of a strip 0.3 thick, cells of 0.25:
+
+    >>> from core.frame import Frame
+    >>> strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
+    >>> grid = cartesian_grid(strip, 4, Frame(np.zeros(2), np.eye(2), 1.0))
+    >>> phi = signed_level_set(grid, strip, inside_mask(grid, strip))
+    >>> phi[2:7, 5].round(6).tolist()
+    [-0.25, -0.1, 0.15, -0.1, -0.25]
     """
     phi = np.where(inside, grid.spacing, -grid.spacing)
     rows, cols = np.nonzero(interface_cells(inside))

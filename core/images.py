@@ -70,6 +70,11 @@ def viridis_lut(n: int = 256) -> np.ndarray:
     -------
     ndarray of uint8, shape (n, 3)
         RGB colours from dark purple (low) to yellow (high), close to perceptually uniform.
+
+    Examples
+    --------
+    >>> viridis_lut(3).tolist(), viridis_lut().shape
+    ([[68, 1, 84], [33, 145, 140], [253, 231, 37]], (256, 3))
     """
     t = np.linspace(0.0, 1.0, n)
     knots = np.linspace(0.0, 1.0, len(_VIRIDIS_ANCHORS))

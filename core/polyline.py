@@ -29,7 +29,14 @@ def dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Start and end points of the edges of a closed ring given without its closing vertex."""
+    """Start and end points of the edges of a closed ring given without its closing vertex.
+
+    Examples
+    --------
+    >>> starts, ends = ring_segments(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
+    >>> ends.tolist()
+    [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
+    """
     return ring, np.roll(ring, -1, axis=0)
 
 
@@ -39,6 +46,27 @@ def project_onto_segments(px: np.ndarray, py: np.ndarray, starts: np.ndarray, en
 
     Point coordinates ``px``, ``py`` broadcast against the segments' ``starts``/``ends``
     (which carry a trailing axis of 2), e.g. shape (m, 1) against (n, 2) for all pairs.
+
+    Parameters
+    ----------
+    px, py : ndarray
+        The points' coordinates.
+    starts, ends : ndarray, shape (..., 2)
+        The segments' end points.
+
+    Returns
+    -------
+    distance2, x, y : ndarray
+        Squared distance to each segment and the nearest point on it, in the broadcast shape.
+
+    Examples
+    --------
+    The point (0.5, -1) against each edge of a triangle:
+
+    >>> triangle = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    >>> distance2, x, y = project_onto_segments(0.5, -1.0, *ring_segments(triangle))
+    >>> distance2.round(6).tolist(), x.tolist(), y.tolist()
+    ([1.0, 1.25, 1.25], [0.5, 1.0, 0.0], [0.0, 0.0, 0.0])
     """
     ax, ay = starts[..., 0], starts[..., 1]
     ex, ey = ends[..., 0] - ax, ends[..., 1] - ay
@@ -70,6 +98,19 @@ def distance_near_ring(
         Cell size.
     ring : ndarray, shape (n, 2)
         Closed ring without its closing vertex.
+
+    Returns
+    -------
+    ndarray, shape (m,)
+
+    Examples
+    --------
+    Two cells of 0.1, centred at (-0.05, -0.05) and (0.05, 0.05), by a triangle's corner:
+
+    >>> triangle = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    >>> cells = np.array([0, 1])
+    >>> distance_near_ring(cells, cells, np.array([-0.05, -0.05]), 0.1, triangle).round(6).tolist()
+    [0.070711, 0.05]
     """
     if not len(rows):
         return np.empty(0)

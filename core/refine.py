@@ -89,6 +89,26 @@ def chord_normal_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray
     The chord-normal convention (XFOIL, AeroSandbox): the camber point halfway between the
     upper and lower surface at the same chord station, the cut's length as thickness. The
     cut is the interior interval holding the guess (else the widest); NaN where none.
+
+    Parameters
+    ----------
+    xs : ndarray, shape (m,)
+        Stations, chord frame.
+    guess : ndarray, shape (m,)
+        A height inside the section at each station (from the ridge).
+    ring : ndarray, shape (n, 2)
+        The closed outline's vertices, chord frame.
+
+    Returns
+    -------
+    height, thickness : ndarray, shape (m,)
+
+    Examples
+    --------
+    >>> kite = np.array([[0.0, 0.0], [0.5, -0.05], [1.0, 0.0], [0.5, 0.15]])
+    >>> height, thickness = chord_normal_points(np.array([0.25, 0.5, 1.5]), np.zeros(3), kite)
+    >>> height.round(6).tolist(), thickness.round(6).tolist()
+    ([0.025, 0.05, nan], [0.1, 0.2, nan])
     """
     lo, hi = _interval(ring, xs, guess)
     return 0.5 * (lo + hi), hi - lo
@@ -358,6 +378,25 @@ def ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
     """Ridge height at stations ``xs``, continued straight to the leading and trailing edge.
 
     Only the ridge points that advance along the chord are used.
+
+    Parameters
+    ----------
+    ridge_c : ndarray, shape (k, 2)
+        The ridge chain, chord frame, leading edge end first.
+    xs : ndarray, shape (m,)
+        Stations.
+
+    Returns
+    -------
+    ndarray, shape (m,)
+
+    Examples
+    --------
+    The third ridge point steps back along the chord and is left out:
+
+    >>> ridge_c = np.array([[0.2, 0.03], [0.5, 0.05], [0.45, 0.9], [0.8, 0.02]])
+    >>> ridge_guess(ridge_c, np.array([0.1, 0.35, 0.9])).round(6).tolist()
+    [0.015, 0.04, 0.01]
     """
     x, y = ridge_c[:, 0], ridge_c[:, 1]
     advancing = (x > 0) & (x < 1)

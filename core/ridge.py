@@ -15,7 +15,16 @@ RIDGE_MAX_SLOPE = 0.95
 
 
 def central_gradient(distance: np.ndarray, spacing: float) -> np.ndarray:
-    """Central-difference derivative ``(d/dx, d/dy)``, shape (2, ny, nx)."""
+    """Central-difference derivative ``(d/dx, d/dy)``, shape (2, ny, nx) (one-sided at the
+    border).
+
+    Examples
+    --------
+    >>> distance = np.tile([[0.0], [1.0], [2.0], [1.5], [0.5]], (1, 3))  # a crest along row 2
+    >>> gradient = central_gradient(distance, 1.0)
+    >>> gradient.shape, gradient[1, :, 0].tolist(), bool(gradient[0].any())
+    ((2, 5, 3), [1.0, 1.0, 0.25, -0.75, -1.0], False)
+    """
     d_dy, d_dx = np.gradient(distance, spacing)
     return np.stack([d_dx, d_dy])
 
@@ -44,6 +53,17 @@ def ridge_cells(
     offset : ndarray, shape (ny, nx)
         For marked cells, the crest's height in rows relative to the marked cell (in
         (-1, 1)); zero elsewhere.
+
+    Examples
+    --------
+    ``d/dy`` falls from 0.25 to -0.75 between rows 2 and 3: the crest is a quarter row above
+    row 2.
+
+    >>> distance = np.tile([[0.0], [1.0], [2.0], [1.5], [0.5]], (1, 3))
+    >>> gradient = central_gradient(distance, 1.0)
+    >>> mask, offset = ridge_cells(distance, gradient, np.ones((5, 3), dtype=bool))
+    >>> mask[:, 1].tolist(), offset[:, 1].tolist()
+    ([False, False, True, False, False], [0.0, 0.0, 0.25, 0.0, 0.0])
     """
     d_dx, d_dy = gradient
     below, above = d_dy[:-1], d_dy[1:]
