@@ -16,6 +16,7 @@ __all__ = [
     "vertical_crossings",
 ]
 
+
 def dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Dot products of 2-vectors along the last axis (component by component: several times
     faster than a sum over an axis of two).
@@ -40,8 +41,8 @@ def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ring, np.roll(ring, -1, axis=0)
 
 
-def project_onto_segments(px: np.ndarray, py: np.ndarray, starts: np.ndarray, ends: np.ndarray
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def project_onto_segments(px: np.ndarray, py: np.ndarray, starts: np.ndarray,
+                          ends: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Squared distance and nearest point (its x and y) from points to segments.
 
     Point coordinates ``px``, ``py`` broadcast against the segments' ``starts``/``ends``

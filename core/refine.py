@@ -44,10 +44,10 @@ _NOSE_REACH = 0.4
 """Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
 radius is 0.40 chord)."""
 _JOINT_ITERATIONS = 5
+"""Newton steps on height and feet together before the bracketed iteration takes over."""
 _START_STEPS = 1
 """Newton steps of the nearest-point search that starts the joint iteration (which goes on
 refining the feet)."""
-"""Newton steps on height and feet together before the bracketed iteration takes over."""
 
 
 @dataclass(frozen=True, eq=False)
