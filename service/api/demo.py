@@ -22,7 +22,7 @@ import core
 
 from .schemas import CamberOptions
 
-__all__ = ["POLICY", "STATIC", "install_demo", "option_tags", "render_page"]
+__all__ = ["POLICY", "PROBLEM_PANEL", "STATIC", "install_demo", "option_tags", "render_page"]
 
 STATIC = Path(__file__).with_name("static")
 _PAGE = Path(__file__).with_name("demo.html")
@@ -31,6 +31,14 @@ _PAGE = Path(__file__).with_name("demo.html")
 # URLs): injected markup stays inert and a stray CDN link would fail loudly.
 POLICY = ("default-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'; "
            "form-action 'self'; frame-ancestors 'none'")
+
+PROBLEM_PANEL = """\
+      <div id="error" class="problem" role="alert" hidden>
+        <h2 id="error-title">Error</h2>
+        <p><code id="error-code"></code> <span id="error-detail"></span></p>
+        <ul id="error-fields"></ul>
+      </div>"""
+"""The problem panel of both pages, which ``showProblem`` in ``static/common.js`` fills."""
 
 # How the page names a choice; one without a label here shows its value.
 _LABELS: dict[type[StrEnum], dict[str, str]] = {
@@ -65,6 +73,7 @@ def render_page(max_resolution: int) -> str:
         method=option_tags(core.Method, defaults.method),
         convention=option_tags(core.Convention, defaults.convention),
         outline=option_tags(core.Outline, defaults.outline),
+        problem_panel=PROBLEM_PANEL,
         resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
                    "empty: chosen from its thickness",
         images="\n".join(

@@ -16,7 +16,7 @@ from fastapi.responses import HTMLResponse
 
 import core
 
-from .demo import POLICY, option_tags
+from .demo import POLICY, PROBLEM_PANEL, option_tags
 from .surface_schemas import SurfaceOptions
 
 __all__ = ["SURFACE_PAGE", "install_surface_page", "render_surface_page"]
@@ -43,6 +43,7 @@ def render_surface_page(max_resolution: int) -> str:
         resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along each "
                    "section; empty: chosen from its thickness",
         export=option_tags(core.MeshFormat, defaults.export),
+        problem_panel=PROBLEM_PANEL,
     )
 
 
