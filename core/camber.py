@@ -416,12 +416,12 @@ def extract_camber(
     nose, tail = section_ends(ring, find_corners(ring), ridge.points, ridge.radius,
                               _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
-    te = trailing_edge(ring, tail)
-    if kept is not None:
-        kept, nose, te = _thinned_ends(contour.ring, kept, nose, tail, te)
+    if kept is None:
+        te = whole_te = trailing_edge(ring, tail)
+    else:
+        kept, nose, te, whole_te = _thinned_ends(contour.ring, kept, nose, tail)
         ring = contour.ring[kept]
-    _check_whole(contour, te if kept is None else dataclasses.replace(
-        te, corners=(int(kept[te.corners[0]]), int(kept[te.corners[1]]))), ridge)
+    _check_whole(contour, whole_te, ridge)
     if plain:
         line = _plain_line(ring, te, ridge, watch)
     else:
@@ -599,25 +599,27 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                  te_thickness=te_thickness, warnings=tuple(notes))
 
 
-def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: SectionEnd,
-                  te: TrailingEdge) -> tuple[np.ndarray, SectionEnd, TrailingEdge]:
-    """The ends of a thinned outline (``kept`` of ``ring``'s vertices) on its own vertices: a
-    round tail's trailing edge is read off the steep edges round its tip, which the thinned
-    vertices may sample unevenly (a symmetric section read asymmetrically), so it is read
-    off all of them, its corners then kept too. Returns the vertices kept and both ends
-    numbered among them."""
+def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: SectionEnd
+                  ) -> tuple[np.ndarray, SectionEnd, TrailingEdge, TrailingEdge]:
+    """The ends of a thinned outline (``kept`` of ``ring``'s vertices, on which ``nose`` and
+    ``tail`` were found): a round tail's trailing edge is read off the steep edges round its
+    tip, which the thinned vertices may sample unevenly (a symmetric section read
+    asymmetrically), so it is read off all of them, its corners then kept too. Returns the
+    vertices kept, the nose and the trailing edge numbered among them, and the trailing
+    edge numbered among all of ``ring``'s."""
     if tail.kind is EndKind.ROUND:
-        te = trailing_edge(ring, tail)
+        whole = trailing_edge(ring, tail)
     else:
-        te = dataclasses.replace(te, corners=(int(kept[te.corners[0]]),
-                                              int(kept[te.corners[1]])))
-    more = np.union1d(kept, te.corners)
+        thinned = trailing_edge(ring[kept], tail)
+        whole = dataclasses.replace(thinned, corners=tuple(
+            int(kept[c]) for c in thinned.corners))
+    more = np.union1d(kept, whole.corners)
     if nose.kind is not EndKind.ROUND:
         nose = dataclasses.replace(nose, corners=tuple(
             int(np.searchsorted(more, kept[c])) for c in nose.corners))
-    te = dataclasses.replace(te, corners=tuple(
-        int(np.searchsorted(more, c)) for c in te.corners))
-    return more, nose, te
+    te = dataclasses.replace(whole, corners=tuple(
+        int(np.searchsorted(more, c)) for c in whole.corners))
+    return more, nose, te, whole
 
 
 def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,
