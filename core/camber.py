@@ -44,7 +44,14 @@ from .options import (
     Method,
     Outline,
 )
-from .outline import Curve, find_corners, find_spikes, read_outline, thin_outline
+from .outline import (
+    Curve,
+    find_corners,
+    find_spikes,
+    nearest_points,
+    read_outline,
+    thin_outline,
+)
 from .parameters import extremum
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
@@ -592,7 +599,7 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     points = np.column_stack([x, height])
     if (outline_points is None and convention is Convention.MEDIAL
             and curve.reading is Outline.SMOOTH):
-        notes.extend(_readings_disagree(curve, nose, te, chord, ring_c, points,
+        notes.extend(_readings_disagree(curve, nose, te, chord, points,
                                         float(np.nanmax(thickness))))
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
@@ -623,28 +630,30 @@ def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: Se
 
 
 def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,
-                       ring_c: np.ndarray, points: np.ndarray, thickness: float
-                       ) -> list[AnswerWarning]:
-    """Compare the smooth reading's line with the polygon reading's at the same stations
-    (5-95 % chord, the same edges): a warning when they differ by more than
-    :data:`_READINGS_TOLERANCE`. Readings of the outline closer than
+                       points: np.ndarray, thickness: float) -> list[AnswerWarning]:
+    """Measure the smooth reading's line against the polygon reading (5-95 % chord, the
+    same edges): a warning when its points are off the polygon's medial axis by more than
+    :data:`_READINGS_TOLERANCE`, by the medial error ``|d_a - d_b| / 2`` (the distance
+    between the lines where the sides run along the chord, and no more than the height
+    error where they do not: ahead of a nose's centre of curvature, where the height of an
+    equidistant point is ill-conditioned). Readings of the outline closer than
     :func:`_readings_apart` allows cannot put their lines that far apart, and are not
-    solved again."""
+    measured."""
     polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
     if _readings_apart(curve, polygon, chord, thickness) <= _APART_SHARE * _READINGS_TOLERANCE:
         return []
     sides = split_sides(polygon.moved(chord), nose, te)
-    keep = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
-    keep[np.flatnonzero(keep)[1::2]] = False  # every other point: the gap is smooth
-    other = medial_points(points[keep, 0], points[keep, 1], ring_c, *sides).y
-    gap = np.abs(other - points[keep, 1])
+    checked = points[(points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)]
+    near_a, near_b = nearest_points(sides, checked)
+    gap = 0.5 * np.abs(near_a.distance - near_b.distance)
     if not len(gap) or not np.nanmax(gap, initial=0.0) > _READINGS_TOLERANCE:
         return []
     worst = int(np.nanargmax(gap))
     return [AnswerWarning(WarningCode.READINGS_DISAGREE, (
-        f"the polygon through the points puts the camber line up to {gap[worst]:.1e} chord "
-        f"from the smooth reading's (at {points[keep, 0][worst]:.2f} chord): the points are "
-        f"too sparse for the line to be known to {_READINGS_TOLERANCE:.0e} chord"))]
+        f"the smooth reading's camber line is up to {gap[worst]:.1e} chord off the medial "
+        f"axis of the polygon through the points (at {checked[worst, 0]:.2f} chord): the "
+        f"points are too sparse for the line to be known to {_READINGS_TOLERANCE:.0e} "
+        "chord"))]
 
 
 def _readings_apart(curve: Curve, polygon: Curve, chord: Frame, thickness: float) -> float:

@@ -13,13 +13,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.interpolate import CubicSpline
-from scipy.spatial import cKDTree
 
 from .frame import Frame
 from .options import Outline
-from .polyline import dot
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
            "read_outline", "thin_outline", "turn_angles"]
@@ -37,6 +36,8 @@ _MAX_SAMPLE_SPACING = 0.01
 _CANDIDATES = 2
 """Nearest samples whose intervals are searched: near a centre of curvature the distance
 is flat along the curve, and the nearest sample may lie an interval off the foot."""
+_BLOCK = 32
+"""Samples per block of the nearest-point search, which skips a block wholly too far."""
 _NEWTON_STEPS = 2
 """Newton steps from a sample interval's chord to the nearest point (cubic convergence of
 the distance: 1e-12 from intervals a quarter piece long)."""
@@ -355,54 +356,21 @@ class Side:
         # The same, by power first, each power's rows contiguous: what the searches evaluate.
         self._by_power = np.ascontiguousarray(np.moveaxis(self.coefficients, 1, 0))
         self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
-        lengths = self.t_hi - self.t_lo
-        count = np.maximum(_SAMPLES_PER_PIECE, np.ceil(lengths / _MAX_SAMPLE_SPACING)).astype(int)
-        self._sample_piece = np.append(np.repeat(np.arange(len(pieces)), count), len(pieces) - 1)
-        offset = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-        self._sample_t = np.append(np.repeat(self.t_lo, count) + offset * np.repeat(
-            lengths / count, count), self.t_hi[-1])
-        samples = self.evaluate(self._sample_piece, self._sample_t)[0]
-        self._tree = cKDTree(samples)
-        # The interval from each sample to the next one of its piece (or the piece's end),
-        # with its chord: where the nearest-point searches start.
-        following = np.minimum(np.arange(len(samples)) + 1, len(samples) - 1)
-        self._sample_hi = np.where(self._sample_piece[following] == self._sample_piece,
-                                   self._sample_t[following], self.t_hi[self._sample_piece])
-        chord = self.evaluate(self._sample_piece, self._sample_hi)[0] - samples
-        length2 = (chord * chord).sum(axis=-1)
-        # One column per interval, gathered at once: piece, ends, start point and chord over
-        # its squared length.
-        self._intervals = np.vstack([
-            self._sample_piece, self._sample_t, self._sample_hi, samples.T,
-            (chord / np.where(length2 > 0, length2, np.inf)[:, None]).T])
+        self.arrays = (self._by_power, *_samples(self._by_power, self.t_lo, self.t_hi))
+        """What :func:`nearest_points`' compiled search reads: the pieces' coefficients
+        and :func:`_samples`."""
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Point, first and second derivative at offsets ``t`` of the side's pieces."""
         return _cubic(self._by_power.take(piece, axis=1), t)
 
-    def _starts(self, points: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Where the nearest-point search starts: the intervals from the sample before and
-        at each of the nearest samples, shape (2 * candidates, m), as piece, bounds of the
-        offset and the offset itself (the projection onto the interval's chord, exact on a
-        straight piece), and the pieces' coefficients by power."""
-        _, q = self._tree.query(points, k=_CANDIDATES)
-        q = np.minimum(q.T, len(self._sample_t) - 1)
-        first = np.concatenate([np.maximum(q - 1, 0), q])
-        piece, lo, hi, x, y, across, up = self._intervals.take(first, axis=1)
-        piece = piece.astype(int)
-        share = (points[:, 0] - x) * across + (points[:, 1] - y) * up
-        # (np.minimum of np.maximum: np.clip's own, without its wrappers' cost per call.)
-        t = lo + np.minimum(np.maximum(share, 0.0), 1.0) * (hi - lo)
-        return piece, lo, hi, t, self._by_power.take(piece, axis=1)
-
 
 def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NEWTON_STEPS
                    ) -> list[NearestPoints]:
     """Nearest points of each side to ``points``, shape (m, 2): the two nearest dense samples
     of the side, then ``steps`` of Newton's method on the sample intervals either side of
-    each (fewer give a start for a search that refines the feet itself). The sides are
-    searched together: the search's cost is mostly per call.
+    each.
 
     Examples
     --------
@@ -413,27 +381,119 @@ def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NE
     >>> [f.foot.tolist() for f in found], [f.distance.tolist() for f in found]
     ([[[0.25, 0.0]], [[0.25, 1.0]]], [[0.25], [0.75]])
     """
-    starts = [side._starts(points) for side in sides]
-    piece, lo, hi, t = (np.concatenate([start[k] for start in starts]) for k in range(4))
-    coefficients = np.concatenate([start[4] for start in starts], axis=1)
-    target = points[None]
-    with np.errstate(divide="ignore", invalid="ignore"):
+    points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
+    return [NearestPoints(*_nearest_many(side.arrays, points, steps)) for side in sides]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _samples(by_power, t_lo, t_hi):
+    """Dense samples of a side's pieces for the nearest-point searches: at least
+    :data:`_SAMPLES_PER_PIECE` a piece, at most :data:`_MAX_SAMPLE_SPACING` apart in the
+    parameter, and the side's end. For each, its piece, its offset, the end of its interval
+    (the next sample of its piece, or the piece's end) and the interval's chord over its
+    squared length (where the searches start); then the circles round blocks of
+    :data:`_BLOCK` consecutive samples (which the searches skip when too far)."""
+    counts = np.maximum(_SAMPLES_PER_PIECE,
+                        np.ceil((t_hi - t_lo) / _MAX_SAMPLE_SPACING)).astype(np.int64)
+    total = counts.sum() + 1
+    piece, t, t_end = np.empty(total, np.int64), np.empty(total), np.empty(total)
+    points, across = np.empty((total, 2)), np.empty((total, 2))
+    i = 0
+    for k in range(len(counts)):
+        step = (t_hi[k] - t_lo[k]) / counts[k]
+        for j in range(counts[k]):
+            piece[i], t[i] = k, t_lo[k] + j * step
+            t_end[i] = t_lo[k] + (j + 1) * step if j + 1 < counts[k] else t_hi[k]
+            i += 1
+    piece[i], t[i], t_end[i] = len(counts) - 1, t_hi[-1], t_hi[-1]
+    for i in range(total):
+        x, y, _, _, _, _ = _cubic_at(by_power, piece[i], t[i])
+        x_end, y_end, _, _, _, _ = _cubic_at(by_power, piece[i], t_end[i])
+        points[i, 0], points[i, 1] = x, y
+        length2 = (x_end - x) ** 2 + (y_end - y) ** 2
+        scale = 1.0 / length2 if length2 > 0 else 0.0
+        across[i, 0], across[i, 1] = (x_end - x) * scale, (y_end - y) * scale
+    blocks = (total + _BLOCK - 1) // _BLOCK
+    centres, radii = np.empty((blocks, 2)), np.empty(blocks)
+    for b in range(blocks):
+        block = points[b * _BLOCK:(b + 1) * _BLOCK]
+        for axis in range(2):
+            centres[b, axis] = 0.5 * (block[:, axis].min() + block[:, axis].max())
+        radii[b] = np.sqrt(((block - centres[b]) ** 2).sum(axis=1).max())
+    return piece, t, t_end, points, across, centres, radii
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _nearest_many(arrays, points, steps):
+    """:func:`nearest_points` of one side, compiled: a loop of :func:`_nearest`."""
+    m = len(points)
+    distance, foot = np.empty(m), np.empty((m, 2))
+    piece, t = np.empty(m, dtype=np.int64), np.empty(m)
+    for i in range(m):
+        distance[i], foot[i, 0], foot[i, 1], piece[i], t[i] = _nearest(
+            arrays, points[i, 0], points[i, 1], steps)
+    return distance, foot, piece, t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _nearest(arrays, px, py, steps):
+    """Nearest point of a side (:attr:`Side.arrays`) to ``(px, py)``: distance, foot, piece
+    and offset. The two nearest samples are found by brute force over the blocks of samples
+    that may hold them; Newton's method then runs from the projection onto the intervals
+    before and after each, and the nearest of the four feet wins."""
+    by_power, sample_piece, sample_t, sample_hi, samples, across, centres, radii = arrays
+    count = len(samples)
+    # The block whose circle is nearest first, then the others that may hold a sample
+    # nearer than the second nearest so far.
+    gaps = np.hypot(px - centres[:, 0], py - centres[:, 1]) - radii
+    nearest_block = np.argmin(gaps)
+    best, second, first_at, second_at = np.inf, np.inf, -1, -1
+    for turn in range(len(radii)):
+        block = nearest_block if turn == 0 else turn - (turn <= nearest_block)
+        if turn and gaps[block] > 0.0 and gaps[block] ** 2 >= second:
+            continue
+        for i in range(block * _BLOCK, min(block * _BLOCK + _BLOCK, count)):
+            d2 = (px - samples[i, 0]) ** 2 + (py - samples[i, 1]) ** 2
+            if d2 < second:
+                if d2 < best:
+                    best, second, first_at, second_at = d2, best, i, first_at
+                else:
+                    second, second_at = d2, i
+    result = (np.inf, np.nan, np.nan, -1, np.nan)
+    starts = (max(first_at - 1, 0), max(second_at - 1, 0), first_at, second_at)
+    for turn in range(4):
+        start, repeated = starts[turn], False
+        for earlier in range(turn):
+            repeated |= starts[earlier] == start
+        if repeated:
+            continue  # the nearest samples are usually neighbours: an interval twice
+        k, lo, hi = sample_piece[start], sample_t[start], sample_hi[start]
+        share = (px - samples[start, 0]) * across[start, 0] + (
+            py - samples[start, 1]) * across[start, 1]
+        t = lo + min(max(share, 0.0), 1.0) * (hi - lo)
         for _ in range(steps):
-            position, d1, d2 = _cubic(coefficients, t)
-            away = position - target
-            slope = dot(away, d1)
-            bend = dot(d1, d1) + dot(away, d2)
-            step = np.where(bend > 0, slope / bend, np.copysign(np.inf, slope))
-            t = np.minimum(np.maximum(t - step, lo), hi)
-    foot = _cubic(coefficients, t, derivatives=False)[0]
-    distance = np.hypot(*(foot - target).transpose(2, 0, 1))
-    rows = np.arange(len(points))
-    found = []
-    for block in np.split(np.arange(len(piece)), len(sides)):
-        best = block[np.argmin(distance[block], axis=0)]
-        found.append(NearestPoints(distance[best, rows], foot[best, rows], piece[best, rows],
-                                   t[best, rows]))
-    return found
+            x, y, dx, dy, ddx, ddy = _cubic_at(by_power, k, t)
+            slope = (x - px) * dx + (y - py) * dy
+            bend = dx * dx + dy * dy + (x - px) * ddx + (y - py) * ddy
+            t = t - slope / bend if bend > 0.0 else (lo if np.copysign(1.0, slope) > 0 else hi)
+            t = min(max(t, lo), hi)
+        x, y, _, _, _, _ = _cubic_at(by_power, k, t)
+        d = np.sqrt((x - px) ** 2 + (y - py) ** 2)
+        if d < result[0]:
+            result = (d, x, y, k, t)
+    return result
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _cubic_at(by_power, k, t):
+    """Point, first and second derivative of piece ``k`` at offset ``t``, as six floats."""
+    c0x, c0y = by_power[0, k, 0], by_power[0, k, 1]
+    c1x, c1y = by_power[1, k, 0], by_power[1, k, 1]
+    c2x, c2y = by_power[2, k, 0], by_power[2, k, 1]
+    c3x, c3y = by_power[3, k, 0], by_power[3, k, 1]
+    return (((c0x * t + c1x) * t + c2x) * t + c3x, ((c0y * t + c1y) * t + c2y) * t + c3y,
+            (3.0 * c0x * t + 2.0 * c1x) * t + c2x, (3.0 * c0y * t + 2.0 * c1y) * t + c2y,
+            6.0 * c0x * t + 2.0 * c1x, 6.0 * c0y * t + 2.0 * c1y)
 
 
 def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True

@@ -10,10 +10,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
-from .outline import Side, nearest_points
-from .polyline import dot, ring_segments, vertical_crossings
+from .outline import _NEWTON_STEPS, Side, _nearest, nearest_points
+from .polyline import ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -40,16 +41,12 @@ much better than the segment does."""
 TOLERANCE = 1e-12
 """Converged when the two distances agree to this (chord-frame units, i.e. chords)."""
 MAX_ITERATIONS = 64
+_CLEAR_SLOPE = 0.5
+"""Where the distances' difference changes this fast along a line, its direction orients
+the search; elsewhere the bracket's bottom end is measured."""
 _NOSE_REACH = 0.4
 """Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
 radius is 0.40 chord)."""
-_JOINT_ITERATIONS = 5
-"""Newton steps on height and feet together before the bracketed iteration takes over."""
-_START_STEPS = 1
-"""Newton steps of the nearest-point search that starts the joint iteration (which goes on
-refining the feet)."""
-
-
 @dataclass(frozen=True, eq=False)
 class MedialPoints:
     """Equidistant points found on chord-normal lines.
@@ -159,16 +156,8 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     radius = np.full(len(xs), np.nan)
     nose = _on_leading_normal(xs, y, radius, valid, side_a, side_b)
     rest = np.flatnonzero(valid & ~nose)
-    y[rest], radius[rest], found = _equidistant(xs[rest], y[rest], lo[rest], hi[rest], side_a,
-                                                side_b)
-    # Newton's feet are nearest points of their pieces: check that they are the sides'
-    # nearest points, and bracket the root afresh where they are not or did not settle.
-    points = np.column_stack([xs[rest], y[rest]])
-    near_a, near_b = nearest_points((side_a, side_b), points)
-    nearest = np.minimum(near_a.distance, near_b.distance)
-    again = rest[~found | ~(nearest >= radius[rest] - 1e3 * TOLERANCE)]
-    y[again], radius[again] = _bracketed(xs[again], y[again], lo[again], hi[again],
-                                         _Sides(side_a, side_b))
+    y[rest], radius[rest] = _equidistant(xs[rest], y[rest], lo[rest], hi[rest],
+                                         side_a.arrays, side_b.arrays)
     found = np.isfinite(radius)
     return MedialPoints(y=np.where(found, y, np.nan), radius=radius)
 
@@ -210,168 +199,80 @@ def _cross(u: np.ndarray, v: np.ndarray) -> float:
     return float(u[0] * v[1] - u[1] * v[0])
 
 
-def _bracketed(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, sides: _Sides
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """The equidistant point by safeguarded iteration on the height alone, the distances
-    measured afresh each step: slower, but it keeps a bracket on the root. Each step is the
-    secant through the last two heights (Newton's at first), else bisection."""
-    if not len(xs):
-        return y, np.full(0, np.nan)
-    y = np.where((y > lo) & (y < hi), y, 0.5 * (lo + hi))
-    # Orient f = d_a - d_b per line to be positive at the bottom of its interval: there the
-    # bottom side is at distance zero and the other one is not.
-    ends = sides.difference(np.concatenate([xs, xs]), np.concatenate([lo, hi]))[0]
-    sign = np.where(ends[:len(xs)] > 0, 1.0, -1.0)
-    below, above = lo.copy(), hi.copy()  # f > 0 at `below`, < 0 at `above`
-    f_below, f_above = sign * ends[:len(xs)], sign * ends[len(xs):]
-    f = np.full(len(xs), np.inf)
-    radius = np.full(len(xs), np.nan)
-    last_y, last_f = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
-    # A line on which f keeps its sign holds no root (the smooth outline bulging past the
-    # polygon's interval, at a thin trailing edge): it is not searched.
-    active = np.flatnonzero(f_above <= 1e3 * TOLERANCE)
-    for _ in range(MAX_ITERATIONS):
-        if not len(active):
-            break
-        f_now, slope, radius[active] = sides.difference(xs[active], y[active])
-        f[active], slope = sign[active] * f_now, sign[active] * slope
-        positive = f[active] > 0
-        below[active] = np.where(positive, y[active], below[active])
-        above[active] = np.where(positive, above[active], y[active])
-        f_below[active] = np.where(positive, f[active], f_below[active])
-        f_above[active] = np.where(positive, f_above[active], f[active])
-        # f is 2-Lipschitz (a difference of distances): once the bracket is too short for f
-        # to fall from its ends to the acceptance level, no height in it is accepted (f
-        # keeps its sign on the line, or jumps: near a nose's centre of curvature the
-        # nearest-point search can leave f a step of 1e-7). A bracket closed to round-off
-        # ends the search too.
-        width = above[active] - below[active]
-        hopeless = f_below[active] - f_above[active] - 2.0 * width > 2e3 * TOLERANCE
-        converged = (np.abs(f[active]) <= TOLERANCE) | (width <= TOLERANCE) | hopeless
-        keep = ~converged
-        active, slope = active[keep], slope[keep]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            secant = (f[active] - last_f[active]) / (y[active] - last_y[active])
-            slope = np.where(np.isfinite(secant) & (secant < 0), secant, slope)
-            step = y[active] - f[active] / slope
-        last_y[active], last_f[active] = y[active], f[active]
-        usable = (slope < 0) & (step > below[active]) & (step < above[active])
-        y[active] = np.where(usable, step, 0.5 * (below[active] + above[active]))
-    found = np.abs(f) <= 1e3 * TOLERANCE
-    return y, np.where(found, radius, np.nan)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _equidistant(xs, y, lo, hi, side_a, side_b):
+    """The equidistant point on each line ``x = xs`` inside ``(lo, hi)``, from ``y``, by
+    safeguarded iteration on the height, both distances measured afresh each step: each
+    step is the secant through the last two heights (Newton's at first, the distances'
+    derivative along the line following from the feet), else bisection, keeping a bracket
+    on the root. Heights, and radii (NaN where the line holds no equidistant point)."""
+    heights, radii = y.copy(), np.full(len(xs), np.nan)
+    for i in range(len(xs)):
+        x, below, above = xs[i], lo[i], hi[i]
+        height = heights[i] if below < heights[i] < above else 0.5 * (below + above)
+        f, slope, radius = _difference(x, height, side_a, side_b)
+        # Orient f = d_a - d_b to fall along the line (positive at the bottom, where the
+        # bottom side is at distance zero): the feet tell, where they lie clearly above
+        # and below the point (the slope's terms are the sines of their directions).
+        f_below, f_above = np.nan, np.nan  # f at the bracket's ends, measured when needed
+        if abs(slope) >= _CLEAR_SLOPE:
+            sign = -np.sign(slope)
+        else:
+            f_below = _difference(x, below, side_a, side_b)[0]
+            sign = 1.0 if f_below > 0 else -1.0
+            f_below *= sign
+        last_y, last_f = np.nan, np.nan
+        for _ in range(MAX_ITERATIONS):
+            f, slope = sign * f, sign * slope
+            if f > 0:
+                below, f_below = height, f
+            else:
+                above, f_above = height, f
+            # f is 2-Lipschitz (a difference of distances): once the bracket is too short
+            # for f to fall from its ends to the acceptance level, no height in it is
+            # accepted (f keeps its sign on the line, or jumps: near a nose's centre of
+            # curvature the nearest point can leave f a step of 1e-7). A bracket closed to
+            # round-off ends the search too.
+            width = above - below
+            if (abs(f) <= TOLERANCE or width <= TOLERANCE
+                    or f_below - f_above - 2.0 * width > 2e3 * TOLERANCE):
+                break
+            secant = (f - last_f) / (height - last_y)
+            if np.isfinite(secant) and secant < 0:
+                slope = secant
+            step = height - f / slope
+            last_y, last_f = height, f
+            if slope < 0 and below < step < above:
+                height = step
+            else:
+                # Bisection needs f's sign at both ends: a line on which f keeps its sign
+                # holds no root (the smooth outline bulging past the polygon's interval,
+                # at a thin trailing edge).
+                if np.isnan(f_above):
+                    f_above = sign * _difference(x, above, side_a, side_b)[0]
+                if np.isnan(f_below):
+                    f_below = sign * _difference(x, below, side_a, side_b)[0]
+                if f_above > 1e3 * TOLERANCE or f_below < -1e3 * TOLERANCE:
+                    break
+                height = 0.5 * (below + above)
+            f, slope, radius = _difference(x, height, side_a, side_b)
+        heights[i] = height
+        if abs(f) <= 1e3 * TOLERANCE:
+            radii[i] = radius
+    return heights, radii
 
 
-class _Sides:
-    """The two sides, measured together."""
-
-    def __init__(self, side_a: Side, side_b: Side) -> None:
-        self.sides = (side_a, side_b)
-
-    def difference(self, xs: np.ndarray, y: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``d_a - d_b`` at ``(xs, y)``, its derivative in y, and the smaller distance."""
-        points = np.column_stack([xs, y])
-        a, b = nearest_points(self.sides, points)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            slope = (y - a.foot[:, 1]) / a.distance - (y - b.foot[:, 1]) / b.distance
-        return (a.distance - b.distance, np.nan_to_num(slope),
-                np.minimum(a.distance, b.distance))
-
-
-@dataclass(eq=False)
-class _Feet:
-    """Where the nearest point of a side to each query point is being sought: its piece and
-    the offset in it."""
-
-    side: Side
-    piece: np.ndarray
-    t: np.ndarray
-
-    def measure(self, points: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, ...]:
-        """For the feet of ``rows``: offset from the query point to the foot, the curve's
-        tangent there, ``g`` (half the squared distance's derivative along the curve), its
-        derivative ``g'``, and whether the foot is held at a piece's end it cannot leave (a
-        corner or the side's end). A foot at a smooth join moves to the next piece first."""
-        side, count = self.side, len(self.side.t_lo)
-        piece, t = self.piece[rows], self.t[rows]
-        position, d1, d2 = side.evaluate(piece, t)
-        away = position - points
-        g = dot(away, d1)
-        held = np.zeros(len(rows), dtype=bool)
-        moved = False
-        for step, here, there in ((-1, side.t_lo, side.t_hi), (1, side.t_hi, side.t_lo)):
-            k = np.flatnonzero((t == here[piece]) & (step * g < 0))
-            if not len(k):
-                continue  # the usual case: every foot inside its piece
-            neighbour = piece[k] + step
-            inside = (neighbour >= 0) & (neighbour < count)
-            held[k[~inside]] = True
-            k, neighbour = k[inside], neighbour[inside]
-            _, n1, _ = side.evaluate(neighbour, there[neighbour])
-            moves = step * dot(away[k], n1) < 0  # descends into the neighbour
-            held[k[~moves]] = True
-            piece[k[moves]], t[k[moves]] = neighbour[moves], there[neighbour[moves]]
-            moved = moved or bool(moves.any())
-        if moved:
-            self.piece[rows], self.t[rows] = piece, t
-            position, d1, d2 = side.evaluate(piece, t)
-            away = position - points
-            g = dot(away, d1)
-        g_prime = dot(d1, d1) + dot(away, d2)
-        return away, d1, g, g_prime, held
-
-    def move(self, rows: np.ndarray, step: np.ndarray) -> None:
-        piece = self.piece[rows]
-        self.t[rows] = np.minimum(np.maximum(self.t[rows] + step, self.side.t_lo[piece]),
-                                  self.side.t_hi[piece])
-
-
-def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray, side_a: Side,
-                 side_b: Side) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Newton's method on the height and both feet at once: each foot makes the distance
-    stationary along its side (``g = 0``, unless held at a corner or an end), the two
-    squared distances are equal, and the height stays inside the interior interval."""
-    y = y.copy()
-    start = np.column_stack([xs, y])
-    feet = [_Feet(side, found.piece, found.t) for side, found in zip(
-        (side_a, side_b), nearest_points((side_a, side_b), start, _START_STEPS), strict=True)]
-    radius = np.full(len(xs), np.nan)
-    done = np.zeros(len(xs), dtype=bool)
-    active = np.arange(len(xs))
-    for _ in range(_JOINT_ITERATIONS):
-        if not len(active):
-            break
-        points = np.column_stack([xs[active], y[active]])
-        measured = [foot.measure(points, active) for foot in feet]
-        (away_a, d1_a, g_a, gp_a, held_a), (away_b, d1_b, g_b, gp_b, held_b) = measured
-        d2_a, d2_b = dot(away_a, away_a), dot(away_b, away_b)
-        free_a, free_b = ~held_a & (gp_a > 0), ~held_b & (gp_b > 0)
-        # Each free foot steps dt = -(g - tangent_y dy) / g'; eliminated from the
-        # equidistance equation h + h_y dy + 2 g_a dt_a - 2 g_b dt_b = 0, it leaves dy.
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r_a, r_b = np.where(free_a, g_a / gp_a, 0.0), np.where(free_b, g_b / gp_b, 0.0)
-            q_a = np.where(free_a, d1_a[:, 1] / gp_a, 0.0)
-            q_b = np.where(free_b, d1_b[:, 1] / gp_b, 0.0)
-            h_y = -2.0 * (away_a[:, 1] - away_b[:, 1]) - 2 * g_a * q_a + 2 * g_b * q_b
-            dy = (-(d2_a - d2_b) + 2 * g_a * r_a - 2 * g_b * r_b) / h_y
-        dy = np.where(np.isfinite(dy), dy, 0.0)
-        new_y = np.minimum(np.maximum(y[active] + dy, lo[active]), hi[active])
-        dy = new_y - y[active]
-        y[active] = new_y
-        for foot, free, held, r, q, g, d1 in ((feet[0], free_a, held_a, r_a, q_a, g_a, d1_a),
-                                              (feet[1], free_b, held_b, r_b, q_b, g_b, d1_b)):
-            # A foot with g' <= 0 is past its centre of curvature: it slides downhill.
-            slide = -g / np.maximum(dot(d1, d1), 1e-300)
-            foot.move(active, np.where(free, -(r - q * dy), np.where(held, 0.0, slide)))
-        distance_a, distance_b = np.sqrt(d2_a), np.sqrt(d2_b)
-        radius[active] = np.minimum(distance_a, distance_b)
-        speed_a, speed_b = np.sqrt(dot(d1_a, d1_a)), np.sqrt(dot(d1_b, d1_b))
-        settled = ((np.abs(distance_a - distance_b) <= TOLERANCE) & (np.abs(dy) <= TOLERANCE)
-                   & (held_a | (np.abs(g_a) <= TOLERANCE * speed_a * (distance_a + 1.0)))
-                   & (held_b | (np.abs(g_b) <= TOLERANCE * speed_b * (distance_b + 1.0))))
-        done[active[settled]] = True
-        active = active[~settled]
-    return y, radius, done
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _difference(x, y, side_a, side_b):
+    """``d_a - d_b`` at ``(x, y)``, its derivative in y, and the smaller distance."""
+    d_a, _, foot_a, _, _ = _nearest(side_a, x, y, _NEWTON_STEPS)
+    d_b, _, foot_b, _, _ = _nearest(side_b, x, y, _NEWTON_STEPS)
+    slope = (y - foot_a) / d_a - (y - foot_b) / d_b
+    if np.isnan(slope):
+        slope = 0.0
+    elif np.isinf(slope):
+        slope = np.copysign(1.7976931348623157e308, slope)
+    return d_a - d_b, slope, min(d_a, d_b)
 
 
 def ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
