@@ -386,7 +386,8 @@ def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NE
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _samples(by_power, t_lo, t_hi):
+def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
+             ) -> tuple[np.ndarray, ...]:
     """Dense samples of a side's pieces for the nearest-point searches: at least
     :data:`_SAMPLES_PER_PIECE` a piece, at most :data:`_MAX_SAMPLE_SPACING` apart in the
     parameter, and the side's end. For each, its piece, its offset, the end of its interval
@@ -424,7 +425,8 @@ def _samples(by_power, t_lo, t_hi):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _nearest_many(arrays, points, steps):
+def _nearest_many(arrays: tuple[np.ndarray, ...], points: np.ndarray, steps: int
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`nearest_points` of one side, compiled: a loop of :func:`_nearest`."""
     m = len(points)
     distance, foot = np.empty(m), np.empty((m, 2))
@@ -436,7 +438,8 @@ def _nearest_many(arrays, points, steps):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _nearest(arrays, px, py, steps):
+def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float, steps: int
+             ) -> tuple[float, float, float, int, float]:
     """Nearest point of a side (:attr:`Side.arrays`) to ``(px, py)``: distance, foot, piece
     and offset. The two nearest samples are found by brute force over the blocks of samples
     that may hold them; Newton's method then runs from the projection onto the intervals
@@ -485,7 +488,7 @@ def _nearest(arrays, px, py, steps):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _cubic_at(by_power, k, t):
+def _cubic_at(by_power: np.ndarray, k: int, t: float) -> tuple[float, ...]:
     """Point, first and second derivative of piece ``k`` at offset ``t``, as six floats."""
     c0x, c0y = by_power[0, k, 0], by_power[0, k, 1]
     c1x, c1y = by_power[1, k, 0], by_power[1, k, 1]

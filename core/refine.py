@@ -200,7 +200,9 @@ def _cross(u: np.ndarray, v: np.ndarray) -> float:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _equidistant(xs, y, lo, hi, side_a, side_b):
+def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                 side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """The equidistant point on each line ``x = xs`` inside ``(lo, hi)``, from ``y``, by
     safeguarded iteration on the height, both distances measured afresh each step: each
     step is the secant through the last two heights (Newton's at first, the distances'
@@ -263,7 +265,8 @@ def _equidistant(xs, y, lo, hi, side_a, side_b):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _difference(x, y, side_a, side_b):
+def _difference(x: float, y: float, side_a: tuple[np.ndarray, ...],
+                side_b: tuple[np.ndarray, ...]) -> tuple[float, float, float]:
     """``d_a - d_b`` at ``(x, y)``, its derivative in y, and the smaller distance."""
     d_a, _, foot_a, _, _ = _nearest(side_a, x, y, _NEWTON_STEPS)
     d_b, _, foot_b, _, _ = _nearest(side_b, x, y, _NEWTON_STEPS)

@@ -30,10 +30,15 @@ RUN pip install . && pip uninstall --yes pip
 # --- runtime: the venv only, as an unprivileged user ----------------------------------------
 FROM ${PYTHON_IMAGE} AS runtime
 
+# numba caches the core's compiled kernels beside their source unless told otherwise; the
+# venv is read-only to the service's user, and so is the root filesystem under compose and
+# Kubernetes, which mount a writable /tmp. The fork server compiles them once at start-up
+# (about 8 s on a cold cache), before the first worker forks.
 ENV PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
     VIRTUAL_ENV=/opt/venv \
     PATH=/opt/venv/bin:$PATH \
+    NUMBA_CACHE_DIR=/tmp/numba-cache \
     CAMBER_WORKERS=2 \
     CAMBER_TASK_TIMEOUT_S=10
 

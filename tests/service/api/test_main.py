@@ -146,5 +146,9 @@ def test_sigterm_stops_server_and_workers() -> None:
         # uvicorn shuts down gracefully (lifespan: pool closed), then re-raises the signal.
         assert running.process.wait(timeout=15) == -signal.SIGTERM
         assert "Application shutdown complete" in running.output()
-    time.sleep(0.3)
+    # The fork server goes when the server's end of its pipe closes, after tearing down its
+    # interpreter (numba's compiler with it: about 0.4 s).
+    deadline = time.monotonic() + 5
+    while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
     assert not any(alive(pid) for pid in workers)
