@@ -341,6 +341,9 @@ class Side:
         The stretch of each piece on the side (the whole piece, but at the side's ends).
     start : ndarray, shape (p,)
         The curve parameter where each piece's offset is zero.
+    arrays : tuple of ndarray
+        What the compiled searches read: the pieces' coefficients, highest power first,
+        then :func:`_samples`.
     """
 
     def __init__(self, curve: Curve, lo: float, hi: float) -> None:
@@ -357,8 +360,6 @@ class Side:
         self._by_power = np.ascontiguousarray(np.moveaxis(self.coefficients, 1, 0))
         self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
         self.arrays = (self._by_power, *_samples(self._by_power, self.t_lo, self.t_hi))
-        """What :func:`nearest_points`' compiled search reads: the pieces' coefficients
-        and :func:`_samples`."""
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -47,6 +47,8 @@ the search; elsewhere the bracket's bottom end is measured."""
 _NOSE_REACH = 0.4
 """Chords: no nose's centre of curvature lies farther from its leading edge (NACA 0060's
 radius is 0.40 chord)."""
+
+
 @dataclass(frozen=True, eq=False)
 class MedialPoints:
     """Equidistant points found on chord-normal lines.
