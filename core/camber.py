@@ -535,7 +535,8 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
     the leading edge is the vertex farthest from the trailing edge."""
     leading = farthest_vertex(ring, te.point, te.corners)
     chord = chord_frame(ring[leading], te.point)
-    nose, _ = le_radius(read_outline(ring, Outline.POLYGON), leading)
+    polygon = read_outline(ring, Outline.POLYGON)
+    nose, _ = le_radius(polygon, float(polygon.knots[leading]))  # at the vertex's parameter
     watch.lap("edges")
     thickness = 2.0 * ridge.distance * ridge.oriented.scale / chord.scale
     line = _Line(chord=chord, points=chord.to_local(ridge.points), thickness=thickness,

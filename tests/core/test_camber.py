@@ -167,6 +167,16 @@ def test_plain_recipe_is_the_papers_cell_accuracy() -> None:
     assert np.allclose(offsets, np.round(offsets), atol=1e-6)
 
 
+@pytest.mark.parametrize("code", ["0012", "4412", "23018"])
+def test_plain_recipe_fits_the_nose_circle(code: str) -> None:
+    """The plain recipe's leading-edge radius is a circle through the polygon's vertices
+    round its nose: near the nominal 1.1019 t^2 (it was once fitted at the parameter equal
+    to the vertex's index, 1.3 chords for NACA 4412)."""
+    nominal = 1.1019 * (int(code[-2:]) / 100) ** 2
+    plain = core.extract_camber(core.naca(code), plain=True)
+    assert plain.le_radius == pytest.approx(nominal, rel=0.25)
+
+
 def test_thickness_distribution_matches_inscribed_circles() -> None:
     points = core.naca("0012", 201)  # odd: both surfaces at the same stations, symmetric
     result = core.extract_camber(points)
