@@ -33,9 +33,6 @@ _SAMPLES_PER_PIECE = 4
 """Samples of each piece kept for the nearest-point searches."""
 _MAX_SAMPLE_SPACING = 0.01
 """...and at most this far apart (normalised frame, section length 1), for long edges."""
-_CANDIDATES = 2
-"""Nearest samples whose intervals are searched: near a centre of curvature the distance
-is flat along the curve, and the nearest sample may lie an interval off the foot."""
 _BLOCK = 32
 """Samples per block of the nearest-point search, which skips a block wholly too far."""
 _NEWTON_STEPS = 2
@@ -367,11 +364,10 @@ class Side:
         return _cubic(self._by_power.take(piece, axis=1), t)
 
 
-def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NEWTON_STEPS
-                   ) -> list[NearestPoints]:
+def nearest_points(sides: tuple[Side, ...], points: np.ndarray) -> list[NearestPoints]:
     """Nearest points of each side to ``points``, shape (m, 2): the two nearest dense samples
-    of the side, then ``steps`` of Newton's method on the sample intervals either side of
-    each.
+    of the side, then :data:`_NEWTON_STEPS` of Newton's method on the sample intervals
+    either side of each.
 
     Examples
     --------
@@ -383,7 +379,7 @@ def nearest_points(sides: tuple[Side, ...], points: np.ndarray, steps: int = _NE
     ([[[0.25, 0.0]], [[0.25, 1.0]]], [[0.25], [0.75]])
     """
     points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
-    return [NearestPoints(*_nearest_many(side.arrays, points, steps)) for side in sides]
+    return [NearestPoints(*_nearest_many(side.arrays, points)) for side in sides]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -426,7 +422,7 @@ def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _nearest_many(arrays: tuple[np.ndarray, ...], points: np.ndarray, steps: int
+def _nearest_many(arrays: tuple[np.ndarray, ...], points: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """:func:`nearest_points` of one side, compiled: a loop of :func:`_nearest`."""
     m = len(points)
@@ -434,17 +430,19 @@ def _nearest_many(arrays: tuple[np.ndarray, ...], points: np.ndarray, steps: int
     piece, t = np.empty(m, dtype=np.int64), np.empty(m)
     for i in range(m):
         distance[i], foot[i, 0], foot[i, 1], piece[i], t[i] = _nearest(
-            arrays, points[i, 0], points[i, 1], steps)
+            arrays, points[i, 0], points[i, 1])
     return distance, foot, piece, t
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float, steps: int
+def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float
              ) -> tuple[float, float, float, int, float]:
     """Nearest point of a side (:attr:`Side.arrays`) to ``(px, py)``: distance, foot, piece
     and offset. The two nearest samples are found by brute force over the blocks of samples
-    that may hold them; Newton's method then runs from the projection onto the intervals
-    before and after each, and the nearest of the four feet wins."""
+    that may hold them (two: near a centre of curvature the distance is flat along the
+    curve, and the nearest sample may lie an interval off the foot); Newton's method then
+    runs from the projection onto the intervals before and after each, and the nearest of
+    the four feet wins."""
     by_power, sample_piece, sample_t, sample_hi, samples, across, centres, radii = arrays
     count = len(samples)
     # The block whose circle is nearest first, then the others that may hold a sample
@@ -475,7 +473,7 @@ def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float, steps: int
         share = (px - samples[start, 0]) * across[start, 0] + (
             py - samples[start, 1]) * across[start, 1]
         t = lo + min(max(share, 0.0), 1.0) * (hi - lo)
-        for _ in range(steps):
+        for _ in range(_NEWTON_STEPS):
             x, y, dx, dy, ddx, ddy = _cubic_at(by_power, k, t)
             slope = (x - px) * dx + (y - py) * dy
             bend = dx * dx + dy * dy + (x - px) * ddx + (y - py) * ddy
@@ -500,15 +498,12 @@ def _cubic_at(by_power: np.ndarray, k: int, t: float) -> tuple[float, ...]:
             6.0 * c0x * t + 2.0 * c1x, 6.0 * c0y * t + 2.0 * c1y)
 
 
-def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True
-           ) -> tuple[np.ndarray, ...]:
-    """Point (and first and second derivative) of cubic pieces at offsets ``t`` (shape
-    (...)): ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
+def _cubic(by_power: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Point, first and second derivative of cubic pieces at offsets ``t`` (shape (...)):
+    ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
     :attr:`Curve.coefficients` with its powers' axis first)."""
     c0, c1, c2, c3 = by_power
     t = t[..., None]
     point = ((c0 * t + c1) * t + c2) * t + c3
-    if not derivatives:
-        return (point,)
     cubic = 3 * c0 * t
     return point, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)

@@ -10,23 +10,10 @@ import numpy as np
 
 __all__ = [
     "distance_near_ring",
-    "dot",
     "project_onto_segments",
     "ring_segments",
     "vertical_crossings",
 ]
-
-
-def dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Dot products of 2-vectors along the last axis (component by component: several times
-    faster than a sum over an axis of two).
-
-    Examples
-    --------
-    >>> dot(np.array([[1.0, 2.0], [3.0, 4.0]]), np.array([[1.0, 1.0], [0.0, 2.0]])).tolist()
-    [3.0, 8.0]
-    """
-    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1]
 
 
 def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

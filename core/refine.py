@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from .outline import _NEWTON_STEPS, Side, _nearest, nearest_points
+from .outline import Side, _nearest, nearest_points
 from .polyline import ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
@@ -153,8 +153,7 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     """
     lo, hi = _interval(ring, xs, guess)
     valid = np.isfinite(lo)
-    lo, hi = np.where(valid, lo, 0.0), np.where(valid, hi, 0.0)
-    y = np.where((guess > lo) & (guess < hi), guess, 0.5 * (lo + hi))
+    y = np.array(guess, dtype=float)  # the search starts inside the interval (_equidistant)
     radius = np.full(len(xs), np.nan)
     nose = _on_leading_normal(xs, y, radius, valid, side_a, side_b)
     rest = np.flatnonzero(valid & ~nose)
@@ -270,8 +269,8 @@ def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray,
 def _difference(x: float, y: float, side_a: tuple[np.ndarray, ...],
                 side_b: tuple[np.ndarray, ...]) -> tuple[float, float, float]:
     """``d_a - d_b`` at ``(x, y)``, its derivative in y, and the smaller distance."""
-    d_a, _, foot_a, _, _ = _nearest(side_a, x, y, _NEWTON_STEPS)
-    d_b, _, foot_b, _, _ = _nearest(side_b, x, y, _NEWTON_STEPS)
+    d_a, _, foot_a, _, _ = _nearest(side_a, x, y)
+    d_b, _, foot_b, _, _ = _nearest(side_b, x, y)
     slope = (y - foot_a) / d_a - (y - foot_b) / d_b
     if np.isnan(slope):
         slope = 0.0
