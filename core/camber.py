@@ -580,23 +580,22 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     if convention is Convention.MEDIAL:
         sides = split_sides(curve.moved(chord), nose, te)
 
-        def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-            guess = ridge_guess(ridge_c, xs) if guess is None else guess
+        def measure(xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             medial = medial_points(xs, guess, ring_c, *sides)
             return medial.y, 2.0 * medial.radius
     else:
 
-        def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-            guess = ridge_guess(ridge_c, xs) if guess is None else guess
+        def measure(xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             return chord_normal_points(xs, guess, ring_c)
 
+    def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        return measure(xs, ridge_guess(ridge_c, xs) if guess is None else guess)
+
     ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
-    if n_points is None:
-        x, height, thickness = until_straight(solve, cosine_spacing(_FIRST_STATIONS)[1:-1],
-                                              ends, N_POINTS_RANGE.hi)
-    else:
-        x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
-                                              n_points)
+    # Automatic: as many stations as keep the line straight, from a first cosine set.
+    first, most = (_FIRST_STATIONS, N_POINTS_RANGE.hi) if n_points is None else (n_points,
+                                                                                 n_points)
+    x, height, thickness = until_straight(solve, cosine_spacing(first)[1:-1], ends, most)
     points = np.column_stack([x, height])
     if (outline_points is None and convention is Convention.MEDIAL
             and curve.reading is Outline.SMOOTH):
@@ -686,8 +685,7 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
     if opening <= _OPENING_EDGES * float(np.median(edges)):
         return  # a ring given without its closing vertex: its last edge is an edge
     thickness = 2.0 * float(ridge.radius.max())
-    at_base = te.corners in ((n - 1, 0), (0, n - 1)) or (
-        set(te.corners) <= {n - 1, 0} and te.corners[0] != te.corners[1])
+    at_base = te.corners in ((n - 1, 0), (0, n - 1))
     if at_base and opening <= _OPENING_THICKNESS * thickness:
         return
     where = "" if at_base else ", not across its trailing edge"
