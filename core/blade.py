@@ -27,6 +27,7 @@ from .camber import CamberResult
 from .edges import MIN_ARC_POINTS, RoundEdge, round_edges, surface_polynomial
 from .errors import OptionError
 from .frame import Frame, chord_frame
+from .outline import turn_angles
 
 __all__ = ["MIN_ARC_POINTS", "BladeParameters", "EdgeCircle", "blade_parameters"]
 
@@ -314,7 +315,7 @@ def _pointed_edge(ring: np.ndarray, nearest: int, point: np.ndarray) -> _Edge:
     n = len(ring)
     offsets = np.arange(n)
     near = np.hypot(*(ring - point).T) <= _CORNER_REACH
-    turning = _turning(ring)
+    turning = np.abs(turn_angles(ring))
     surfaces = []
     for step in (1, -1):
         walk = (nearest + step * offsets) % n
@@ -332,14 +333,6 @@ def _surface_direction(ring: np.ndarray, corner: int, step: int) -> np.ndarray:
     along, across, surface = surface_polynomial(path, _SHARP_SURFACE)
     tangent = along + surface.deriv()(0.0) * across
     return tangent / np.hypot(*tangent)
-
-
-def _turning(ring: np.ndarray) -> np.ndarray:
-    """Exterior angle at each vertex (radians, unsigned)."""
-    before = ring - np.roll(ring, 1, axis=0)
-    after = np.roll(ring, -1, axis=0) - ring
-    cross = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
-    return np.abs(np.arctan2(cross, (before * after).sum(axis=1)))
 
 
 def _bisector(surfaces: np.ndarray) -> np.ndarray:

@@ -238,19 +238,13 @@ def end_direction(ridge: np.ndarray) -> np.ndarray:
 def _read_end(ring: np.ndarray, corners: np.ndarray, point: np.ndarray, direction: np.ndarray,
               radius: float, margin: float) -> SectionEnd:
     """Classify the outline's cap ahead of a chain end."""
-    n = len(ring)
     offset = ring - point
     across = offset[:, 0] * direction[1] - offset[:, 1] * direction[0]
     cap = (offset @ direction >= 0) & (np.abs(across) <= _CAP_REACH * radius + margin)
     turn = turn_angles(ring)
     tip = int(np.argmax(offset @ direction))
     cap[tip] = True
-    # The contiguous stretch of the cap round its tip, in ring order.
-    ahead = np.flatnonzero(~cap[(tip + np.arange(n)) % n])
-    behind = np.flatnonzero(~cap[(tip - np.arange(n)) % n])
-    forward = int(ahead[0]) if len(ahead) else n
-    backward = int(behind[0]) if len(behind) else n
-    run = (tip + np.arange(-backward + 1, forward)) % n
+    run = _run(cap, tip)  # the contiguous stretch of the cap round its tip
     found = run[corners[run] & (turn[run] > 0)]
     if len(found) >= 2:
         first, last = int(found[0]), int(found[-1])
@@ -846,13 +840,17 @@ def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
 def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
     """Ring indices, walked forward, of the run of ``mask`` holding ``nearest``; None when it
     has fewer than :data:`MIN_ARC_POINTS` or is the whole ring."""
+    run = _run(mask, nearest)
+    return None if len(run) < MIN_ARC_POINTS or len(run) >= len(mask) else run
+
+
+def _run(mask: np.ndarray, index: int) -> np.ndarray:
+    """Ring indices, walked forward, of the run of ``mask`` round ``index``: empty if the
+    mask leaves it out, the ring twice over less ``index`` once if it holds the whole ring."""
     n = len(mask)
-    offsets = np.arange(n)
-    ahead = int(np.argmin(mask[(nearest + offsets) % n]))
-    behind = int(np.argmin(mask[(nearest - offsets) % n]))
-    if not (ahead and behind) or ahead + behind - 1 < MIN_ARC_POINTS or ahead + behind > n:
-        return None
-    return (nearest + np.arange(-behind + 1, ahead)) % n
+    walks = mask[(index + np.outer([1, -1], np.arange(n))) % n]
+    ahead, behind = (int(np.argmin(walk)) if not walk.all() else n for walk in walks)
+    return (index + np.arange(-behind + 1, ahead)) % n
 
 
 def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
