@@ -332,12 +332,9 @@ class Side:
 
     Attributes
     ----------
-    coefficients : ndarray, shape (p, 4, 2)
-        The side's pieces in order, as :attr:`Curve.coefficients`.
     t_lo, t_hi : ndarray, shape (p,)
-        The stretch of each piece on the side (the whole piece, but at the side's ends).
-    start : ndarray, shape (p,)
-        The curve parameter where each piece's offset is zero.
+        The stretch of each piece on the side (the whole piece, but at the side's ends), as
+        offsets from the piece's start.
     arrays : tuple of ndarray
         What the compiled searches read: the pieces' coefficients, highest power first,
         then :func:`_samples`.
@@ -351,11 +348,11 @@ class Side:
         edges = np.concatenate([[lo], knots[(knots > lo + snap) & (knots < hi - snap)], [hi]])
         middle = 0.5 * (edges[:-1] + edges[1:])
         pieces, _ = curve.piece(middle)
-        self.start = curve.knots[pieces] + period * np.floor(middle / period)
-        self.coefficients = curve.coefficients[pieces]
-        # The same, by power first, each power's rows contiguous: what the searches evaluate.
-        self._by_power = np.ascontiguousarray(np.moveaxis(self.coefficients, 1, 0))
-        self.t_lo, self.t_hi = edges[:-1] - self.start, edges[1:] - self.start
+        start = curve.knots[pieces] + period * np.floor(middle / period)
+        # The pieces' coefficients by power first, each power's rows contiguous: what the
+        # searches evaluate.
+        self._by_power = np.ascontiguousarray(np.moveaxis(curve.coefficients[pieces], 1, 0))
+        self.t_lo, self.t_hi = edges[:-1] - start, edges[1:] - start
         self.arrays = (self._by_power, *_samples(self._by_power, self.t_lo, self.t_hi))
 
     def evaluate(self, piece: np.ndarray, t: np.ndarray
