@@ -624,8 +624,8 @@ def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
     if curve.reading == "polygon":
         return s
     for _ in range(8):  # Newton on (c - p) . c' = 0, a maximum of the distance
-        away = curve.at(np.array(s)) - point
-        d1, d2 = curve.at(np.array(s), 1), curve.at(np.array(s), 2)
+        position, d1, d2 = curve.jet(np.array(s))
+        away = position - point
         slope, bend = away @ d1, d1 @ d1 + away @ d2
         if bend >= 0:
             break
@@ -665,8 +665,8 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
     s = anchor + np.union1d(np.linspace(-allowed, allowed, 65), offset[np.abs(offset) <= allowed])
     best = float(s[np.argmin(curve.at(s) @ tangent)])
     for _ in range(6):  # Newton on c' . t = 0, kept within the allowed stretch
-        slope = curve.at(np.array(best), 1) @ tangent
-        bend = curve.at(np.array(best), 2) @ tangent
+        _, d1, d2 = curve.jet(np.array(best))
+        slope, bend = d1 @ tangent, d2 @ tangent
         if bend <= 0:
             break
         best = float(np.clip(best - slope / bend, anchor - allowed, anchor + allowed))

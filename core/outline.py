@@ -156,18 +156,25 @@ class Curve:
         >>> curve.at(np.array([0.5, 2.25, 4.0])).tolist()
         [[0.5, 0.0], [0.75, 1.0], [0.0, 0.0]]
         """
+        return self.jet(s)[derivative]
+
+    def jet(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Points, first and second derivatives at parameters ``s``, each shape (..., 2): one
+        lookup of the pieces for the three (a search's step needs all of them).
+
+        Examples
+        --------
+        >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+        >>> curve = read_outline(square, Outline.POLYGON)
+        >>> [d.tolist() for d in curve.jet(np.array(1.5))]  # up the right-hand side
+        [[1.0, 0.5], [0.0, 1.0], [0.0, 0.0]]
+        """
         k, t = self.piece(np.asarray(s, dtype=float))
-        c = self.coefficients[k]
-        t = t[..., None]
-        if derivative == 0:
-            return ((c[..., 0, :] * t + c[..., 1, :]) * t + c[..., 2, :]) * t + c[..., 3, :]
-        if derivative == 1:
-            return (3 * c[..., 0, :] * t + 2 * c[..., 1, :]) * t + c[..., 2, :]
-        return 6 * c[..., 0, :] * t + 2 * c[..., 1, :]
+        return _cubic(np.moveaxis(self.coefficients[k], -2, 0), t)
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
         """Signed curvature at parameters ``s`` (positive where the outline is convex)."""
-        d1, d2 = self.at(s, 1), self.at(s, 2)
+        _, d1, d2 = self.jet(s)
         cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
         return cross / np.hypot(d1[..., 0], d1[..., 1]) ** 3
 
