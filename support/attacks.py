@@ -106,9 +106,10 @@ class Reply:
     """What one request got back."""
 
     status: int | None
-    """None: the connection ended without an answer."""
+    """None: no answer came (the connection ended without one, or is held open still)."""
     code: str | None
-    """The problem's code, for a problem document."""
+    """The problem's code, for a problem document; without an answer, how the connection
+    ended (``closed``, ``reset``, ``timeout``) or ``open``."""
     body_bytes: int
     seconds: float
     """From the first byte sent to the end of the answer (or of the connection)."""
@@ -145,9 +146,7 @@ async def exchange(url: str, request: Iterable[bytes], timeout_s: float = 60.0) 
                 return Reply(None, ended, 0, time.perf_counter() - started)
             status, headers = _parse_head(head)
             body = await reader.readexactly(int(headers.get("content-length", "0")))
-            code = (orjson.loads(body).get("code")
-                    if "problem+json" in headers.get("content-type", "") else None)
-            return Reply(status, code, len(body), time.perf_counter() - started)
+            return _reply(status, headers, body, time.perf_counter() - started)
         finally:
             writer.close()
             with contextlib.suppress(ConnectionError):
@@ -165,6 +164,12 @@ def _parse_head(head: bytes) -> tuple[int, dict[str, str]]:
     status_line, *lines = head.decode("latin-1").split("\r\n")
     headers = dict(line.lower().split(": ", 1) for line in lines if ": " in line)
     return int(status_line.split()[1]), headers
+
+
+def _reply(status: int, headers: dict[str, str], body: bytes, seconds: float) -> Reply:
+    """An answer's reply, with the problem's code of a problem document."""
+    problem = "problem+json" in headers.get("content-type", "")
+    return Reply(status, orjson.loads(body).get("code") if problem else None, len(body), seconds)
 
 
 async def flood(url: str, requests: Sequence[Iterable[bytes]], timeout_s: float = 60.0
@@ -248,17 +253,16 @@ class Held:
     def outcomes(self) -> Counter[str]:
         """What each connection got: ``status code`` of its answer, ``closed`` without one,
         or ``open``."""
-        found: Counter[str] = Counter()
-        for received, ended in zip(self.received, self.ended, strict=True):
-            if received:
-                head, _, body = bytes(received).partition(b"\r\n\r\n")
-                status, headers = _parse_head(head + b"\r\n")
-                code = (orjson.loads(body).get("code")
-                        if "problem+json" in headers.get("content-type", "") else None)
-                found[f"{status} {code}" if code else str(status)] += 1
-            else:
-                found["closed" if ended else "open"] += 1
-        return found
+        return tally(self._reply(received, ended)
+                     for received, ended in zip(self.received, self.ended, strict=True))
+
+    @staticmethod
+    def _reply(received: bytearray, ended: bool) -> Reply:
+        untimed = float("nan")  # a held connection's answer is read when polled, not timed
+        if not received:
+            return Reply(None, "closed" if ended else "open", 0, untimed)
+        head, _, body = bytes(received).partition(b"\r\n\r\n")
+        return _reply(*_parse_head(head), body, untimed)
 
     def largest_answer_bytes(self) -> int:
         """The longest body of an answer received."""
