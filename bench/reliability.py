@@ -38,6 +38,8 @@ from support.server import Server, camber_service
 MIB = 2**20
 SETTLE_S = 1.5
 """Wait before counting the connections still open: what the server closes lingers 1 s."""
+PROBE_WAIT_S = 30.0
+"""Longest wait for the probe's first answer, before each attack."""
 
 
 def answers(tally: stress.Tally) -> str:
@@ -248,8 +250,8 @@ def run_attacks() -> None:
         with camber_service("--workers", "2") as server:
             pid, attack = server.process.pid, Attack()
             with stress.HealthProbe(server.url, pid) as probe:
-                while not probe.latencies_s:  # its connection opened before the attack
-                    time.sleep(0.01)
+                if not probe.wait_first(PROBE_WAIT_S):  # its connection opened before the attack
+                    raise RuntimeError(f"no /healthz answer within {PROBE_WAIT_S:g} s")
                 with attacks.niced(), attacks.RssPeak(pid) as memory:
                     started = time.monotonic()
                     run(server, attack)

@@ -135,6 +135,7 @@ class HealthProbe:
         self.peak_rss = rss_bytes(server_pid)
         self._prober: subprocess.Popen[str] | None = None
         self._thread = threading.Thread(target=self._read, daemon=True)
+        self._answered = threading.Event()
 
     def __enter__(self) -> HealthProbe:
         self._prober = subprocess.Popen(
@@ -159,11 +160,17 @@ class HealthProbe:
     def max_latency_s(self) -> float:
         return max(self.latencies_s, default=float("nan"))
 
+    def wait_first(self, timeout_s: float) -> bool:
+        """Wait for the first answered probe (its connection is then open); whether one came
+        within ``timeout_s``."""
+        return self._answered.wait(timeout_s)
+
     def _read(self) -> None:
         assert self._prober is not None and self._prober.stdout is not None
         for line in self._prober.stdout:
             if line.startswith("ok "):
                 self.latencies_s.append(float(line.split()[1]))
+                self._answered.set()
             else:
                 self.failures += 1
             self.peak_rss = max(self.peak_rss, rss_bytes(self.server_pid))

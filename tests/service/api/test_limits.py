@@ -54,9 +54,7 @@ def probe(server: Server) -> Iterator[HealthProbe]:
     (the cap would refuse it later); asserted after it to have answered each time, within
     100 ms."""
     with HealthProbe(server.url, server.process.pid) as probing:
-        deadline = time.monotonic() + 5
-        while not probing.latencies_s and time.monotonic() < deadline:
-            time.sleep(0.01)
+        probing.wait_first(5)
         yield probing
     assert probing.failures == 0
     assert probing.max_latency_s < 0.1, f"/healthz took {probing.max_latency_s:.3f} s"
