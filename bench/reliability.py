@@ -127,21 +127,23 @@ def slow_connections(server: Server, attack: Attack) -> None:
                            for _ in range(10))
         attack.extra["/healthz on new connections"] = ", ".join(
             f"{status} x {count}" for status, count in sorted(statuses.items()))
-        closed_s = held.wait_closed(60)
-        attack.extra["all closed after"] = "not within 60 s" if closed_s is None else (
-            f"{closed_s + 1.0:.1f} s")
-        attack.answers.update(held.outcomes())
-        attack.largest_error_bytes = held.largest_answer_bytes()
+        closed_by_server(held, attack, 60)
 
 
 def slow_heads(server: Server, attack: Attack) -> None:
     with attacks.slow_heads(server.url, 900) as held:
         attack.sent += 900
-        closed_s = held.wait_closed(30)
-        attack.extra["all closed after"] = "not within 30 s" if closed_s is None else (
-            f"{closed_s:.1f} s")
-        attack.answers.update(held.outcomes())
-        attack.largest_error_bytes = held.largest_answer_bytes()
+        closed_by_server(held, attack, 30)
+
+
+def closed_by_server(held: attacks.Held, attack: Attack, within_s: float) -> None:
+    """Wait up to ``within_s`` for the server to close every held connection; note when
+    (from their opening), what each got and the largest answer."""
+    closed_s = held.wait_closed(within_s)
+    attack.extra["all closed after"] = (f"not within {within_s:g} s" if closed_s is None
+                                        else f"{closed_s:.1f} s")
+    attack.answers.update(held.outcomes())
+    attack.largest_error_bytes = held.largest_answer_bytes()
 
 
 def leaving_clients(server: Server, attack: Attack) -> None:

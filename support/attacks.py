@@ -214,6 +214,8 @@ class Held:
 
     def __init__(self, connections: list[socket.socket]) -> None:
         self.connections = connections
+        self.opened = time.monotonic()
+        """When every connection was open (``time.monotonic()``)."""
         self.received = [bytearray() for _ in connections]
         self.ended = [False] * len(connections)
 
@@ -241,12 +243,12 @@ class Held:
         return self.ended.count(False)
 
     def wait_closed(self, within_s: float) -> float | None:
-        """Seconds until the server has closed every connection; None if it has not within
-        ``within_s`` (polled every 0.1 s)."""
+        """Seconds from :attr:`opened` until the server had closed every connection; None if
+        it has not within ``within_s`` from now (polled every 0.1 s)."""
         started = time.monotonic()
         while time.monotonic() - started < within_s:
             if self.still_open() == 0:
-                return time.monotonic() - started
+                return time.monotonic() - self.opened
             time.sleep(0.1)
         return None
 
