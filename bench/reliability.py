@@ -100,9 +100,13 @@ def attack_report(name: str, attack: Attack, probe: stress.HealthProbe, memory: 
         print(f"  {key:<20} {value}")
 
 
+def json_post(path: str, body: object) -> list[bytes]:
+    """A POST request of ``body`` encoded as httpx encodes JSON, as the chunks to send."""
+    return attacks.post(path, httpx.Request("POST", path, json=body).content)
+
+
 def post_json(server: Server, path: str, body: object) -> attacks.Reply:
-    return asyncio.run(attacks.exchange(server.url, attacks.post(path, httpx.Request(
-        "POST", server.url, json=body).content)))
+    return asyncio.run(attacks.exchange(server.url, json_post(path, body)))
 
 
 def hostile_bodies(server: Server, attack: Attack, body: bytes, path: str = "/v1/camber",
@@ -166,9 +170,7 @@ def costly(server: Server, attack: Attack) -> None:
     reply = post_json(server, "/v1/camber", slow)
     attack.add([reply])
     attack.extra["heat 2048 answered in"] = f"{1e3 * reply.seconds:.0f} ms"
-    batch = asyncio.run(attacks.exchange(server.url, attacks.post(
-        "/v1/camber/batch", httpx.Request("POST", server.url,
-                                          json={"items": [slow] * 8}).content)))
+    batch = post_json(server, "/v1/camber/batch", {"items": [slow] * 8})
     attack.add([batch], errors_inside=True)
     attack.extra["batch of 8 answered in"] = f"{1e3 * batch.seconds:.0f} ms"
 
@@ -182,13 +184,12 @@ def batch_beside_singles(server: Server, attack: Attack) -> None:
     item = {"points": naca_points(), "options": {"method": "heat", "resolution": largest}}
 
     async def run() -> tuple[attacks.Reply, list[float]]:
-        body = httpx.Request("POST", server.url, json={"items": [item] * 3}).content
-        batch = asyncio.ensure_future(attacks.exchange(server.url,
-                                                       attacks.post("/v1/camber/batch", body)))
-        quick = httpx.Request("POST", server.url, json={"points": naca_points()}).content
+        batch = asyncio.ensure_future(attacks.exchange(
+            server.url, json_post("/v1/camber/batch", {"items": [item] * 3})))
+        quick = json_post("/v1/camber", {"points": naca_points()})
         latencies = []
         while not batch.done():
-            reply = await attacks.exchange(server.url, attacks.post("/v1/camber", quick))
+            reply = await attacks.exchange(server.url, quick)
             latencies.append(reply.seconds)
             attack.add([reply])
         return await batch, latencies
