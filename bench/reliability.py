@@ -33,7 +33,7 @@ import httpx
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from support import attacks, stress
 from support.sections import naca_points
-from support.server import Server, camber_service
+from support.server import Server, camber_service, requests_total
 
 MIB = 2**20
 SETTLE_S = 1.5
@@ -156,13 +156,10 @@ def leaving_clients(server: Server, attack: Attack) -> None:
     time.sleep(0.5)
     held.reset()
     time.sleep(1.0)
-    counted = {status: 0 for status in ("400", "499")}
-    for line in httpx.get(server.url + "/metrics").text.splitlines():
-        if match := re.match(r'camber_http_requests_total\{method="POST",route="/v1/camber",'
-                             r'status="(\d+)"\} (\S+)', line):
-            counted[match[1]] = int(float(match[2]))
+    counted = requests_total(server.url)
     attack.answers["reset by the client"] += 200
-    attack.extra["/metrics"] = f"{counted['499']} counted 499, {counted['400']} counted 400"
+    attack.extra["/metrics"] = (f"{counted['POST', '/v1/camber', '499']} counted 499, "
+                                f"{counted['POST', '/v1/camber', '400']} counted 400")
 
 
 def costly(server: Server, attack: Attack) -> None:

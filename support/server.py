@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import socket
 import subprocess
 import sys
 import tempfile
 import time
+from collections import Counter
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -17,7 +19,8 @@ from typing import IO
 
 import httpx
 
-__all__ = ["COMMAND", "Server", "camber_service", "free_port"]
+__all__ = ["COMMAND", "Server", "camber_service", "free_port", "refused_total",
+           "requests_total"]
 
 COMMAND = str(Path(sys.executable).with_name("camber-service"))
 """The installed ``camber-service`` script, beside this interpreter (an unactivated venv)."""
@@ -78,3 +81,23 @@ def _wait_ready(server: Server) -> None:
             pass
         time.sleep(0.1)
     raise AssertionError("camber-service did not become ready in 30 s")
+
+
+def requests_total(url: str) -> Counter[tuple[str, str, str]]:
+    """The server's ``camber_http_requests_total`` by method, route and status."""
+    found: Counter[tuple[str, str, str]] = Counter()
+    for line in httpx.get(url + "/metrics", timeout=5).text.splitlines():
+        if match := re.match(r'camber_http_requests_total\{method="(\w+)",route="([^"]+)",'
+                             r'status="(\d+)"\} (\S+)', line):
+            method, route, status, value = match.groups()
+            found[method, route, status] = int(float(value))
+    return found
+
+
+def refused_total(url: str) -> Counter[str]:
+    """The server's ``camber_http_refused_total`` by code."""
+    found: Counter[str] = Counter()
+    for line in httpx.get(url + "/metrics", timeout=5).text.splitlines():
+        if match := re.match(r'camber_http_refused_total\{code="(\w+)"\} (\S+)', line):
+            found[match[1]] = int(float(match[2]))
+    return found

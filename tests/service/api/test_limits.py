@@ -11,7 +11,6 @@ import asyncio
 import re
 import socket
 import time
-from collections import Counter
 from collections.abc import Iterator
 
 import httpx
@@ -20,7 +19,7 @@ import pytest
 from service.api.protocol import ConnectionLimits
 from support import attacks
 from support.sections import naca_points
-from support.server import Server, camber_service
+from support.server import Server, camber_service, refused_total, requests_total
 from support.stress import HealthProbe
 
 HEAD_BYTES = 8192
@@ -60,29 +59,9 @@ def probe(server: Server) -> Iterator[HealthProbe]:
     assert probing.max_latency_s < 0.1, f"/healthz took {probing.max_latency_s:.3f} s"
 
 
-def requests(url: str) -> Counter[tuple[str, str, str]]:
-    """``camber_http_requests_total`` by method, route and status."""
-    found: Counter[tuple[str, str, str]] = Counter()
-    for line in httpx.get(url + "/metrics", timeout=5).text.splitlines():
-        if match := re.match(r'camber_http_requests_total\{method="(\w+)",route="([^"]+)",'
-                             r'status="(\d+)"\} (\S+)', line):
-            method, route, status, value = match.groups()
-            found[method, route, status] = int(float(value))
-    return found
-
-
-def refused(url: str) -> Counter[str]:
-    """``camber_http_refused_total`` by code."""
-    found: Counter[str] = Counter()
-    for line in httpx.get(url + "/metrics", timeout=5).text.splitlines():
-        if match := re.match(r'camber_http_refused_total\{code="(\w+)"\} (\S+)', line):
-            found[match[1]] = int(float(match[2]))
-    return found
-
-
 def test_a_head_over_the_limit_is_refused_before_it_is_read(server: Server,
                                                             probe: HealthProbe) -> None:
-    before = refused(server.url)
+    before = refused_total(server.url)
     with attacks.niced(), attacks.RssPeak(server.process.pid) as memory:
         replies = asyncio.run(attacks.flood(
             server.url, [attacks.head_request("/healthz", 20 * MIB) for _ in range(4)]))
@@ -90,7 +69,7 @@ def test_a_head_over_the_limit_is_refused_before_it_is_read(server: Server,
         assert reply.outcome in ("431 headers_too_large", "reset", "closed"), reply
         assert reply.seconds < 2 and reply.body_bytes < 1000
     assert any(reply.status == 431 for reply in replies)
-    assert refused(server.url)["headers_too_large"] - before["headers_too_large"] == 4
+    assert refused_total(server.url)["headers_too_large"] - before["headers_too_large"] == 4
     assert memory.peak - memory.start < 30 * MIB  # four 20 MB heads were never held
     under = asyncio.run(attacks.exchange(server.url,
                                          attacks.head_request("/healthz", HEAD_BYTES - 200)))
@@ -99,7 +78,7 @@ def test_a_head_over_the_limit_is_refused_before_it_is_read(server: Server,
 
 def test_idle_and_slow_connections_end_at_their_deadlines(server: Server,
                                                           probe: HealthProbe) -> None:
-    before, refused_before = requests(server.url), refused(server.url)
+    before, refused_before = requests_total(server.url), refused_total(server.url)
     with attacks.niced(), attacks.hold(server.url, 40) as idle, \
             attacks.slow_heads(server.url, 40) as heads, \
             attacks.slow_bodies(server.url, 40) as bodies:
@@ -111,10 +90,10 @@ def test_idle_and_slow_connections_end_at_their_deadlines(server: Server,
         assert idle.outcomes() == {"closed": 40}  # nothing came: no answer
         assert heads.outcomes() == {"408 header_timeout": 40}
         assert bodies.outcomes() == {"408 body_timeout": 40}
-    after = requests(server.url)
+    after = requests_total(server.url)
     assert after["POST", "/v1/camber", "408"] - before["POST", "/v1/camber", "408"] == 40
     assert after["POST", "/v1/camber", "400"] == before["POST", "/v1/camber", "400"]
-    assert refused(server.url)["header_timeout"] - refused_before["header_timeout"] == 40
+    assert refused_total(server.url)["header_timeout"] - refused_before["header_timeout"] == 40
 
 
 def test_connections_past_the_cap_are_refused_but_for_the_probes(server: Server,
@@ -156,17 +135,18 @@ def test_an_idle_kept_alive_connection_is_closed(server: Server) -> None:
 
 def test_a_client_that_leaves_mid_body_counts_as_499(server: Server,
                                                      probe: HealthProbe) -> None:
-    before = requests(server.url)
+    before = requests_total(server.url)
     with attacks.niced():
         held = attacks.slow_bodies(server.url, 20)
         time.sleep(0.3)
         held.reset()
     deadline = time.monotonic() + 2
-    while (left := requests(server.url)["POST", "/v1/camber", "499"]
+    while (left := requests_total(server.url)["POST", "/v1/camber", "499"]
            - before["POST", "/v1/camber", "499"]) < 20 and time.monotonic() < deadline:
         time.sleep(0.05)
     assert left == 20
-    assert requests(server.url)["POST", "/v1/camber", "400"] == before["POST", "/v1/camber", "400"]
+    assert (requests_total(server.url)["POST", "/v1/camber", "400"]
+            == before["POST", "/v1/camber", "400"])
 
 
 @pytest.mark.parametrize(("path", "body", "errors"), [
