@@ -42,8 +42,6 @@ async function extract(event) {
 }
 
 function showAnswer(answer, options) {
-  $("error").hidden = true;
-  $("result").hidden = false;
   $("result-title").textContent = `Section: ${answer.input_kind.replace("_", " ")}, ` +
     `${answer.points_used} points`;
   drawPlot(answer);

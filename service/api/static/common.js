@@ -33,8 +33,8 @@ function showProblem(response, problem) {
   $("error").hidden = false;
 }
 
-// POST to the service, the submit button held and the status line kept meanwhile; the answer
-// goes to onAnswer, a problem to the problem panel.
+// POST to the service, the submit button held and the status line kept meanwhile; an answer
+// shows the result (the problem panel hidden) for onAnswer to fill, a problem the problem panel.
 async function post(path, request, onAnswer) {
   const started = performance.now();
   $("submit").disabled = true;
@@ -47,6 +47,8 @@ async function post(path, request, onAnswer) {
     });
     const body = await response.json().catch(() => null);
     if (response.ok) {
+      $("error").hidden = true;
+      $("result").hidden = false;
       onAnswer(body);
       $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
     } else {

@@ -80,8 +80,6 @@ async function compute(event) {
 }
 
 function showAnswer(answer, name) {
-  $("error").hidden = true;
-  $("result").hidden = false;
   const ok = answer.errors.filter((error) => error === null).length;
   $("result-title").textContent = `${name}: ${ok} of ${answer.stations.length} stations, ` +
     `${answer.cut} cuts`;
