@@ -164,9 +164,15 @@ function fillBladeTable(blade) {
     ["solidity", "Solidity", blade.solidity === null ? "no pitch given"
                                                       : blade.solidity.toFixed(4)],
   ];
-  $("blade-params").tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
+  fillRows($("blade-params"), rows, "data-blade");
+}
+
+function fillRows(table, rows, attribute) {
+  // A row for each [key, label, value]; the value's cell carries the key as attribute
+  // (data-param, data-blade), by which it is found.
+  table.tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
     const row = document.createElement("tr");
-    row.append(element("th", label, { scope: "row" }), element("td", value, { "data-blade": key }));
+    row.append(element("th", label, { scope: "row" }), element("td", value, { [attribute]: key }));
     return row;
   }));
 }
@@ -253,11 +259,7 @@ function fillTable(answer) {
     ...answer.warnings.map((warning, index) =>
       [`warning-${index}`, `Warning: ${warning.code}`, warning.detail]),
   ];
-  $("params").tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
-    const row = document.createElement("tr");
-    row.append(element("th", label, { scope: "row" }), element("td", value, { "data-param": key }));
-    return row;
-  }));
+  fillRows($("params"), rows, "data-param");
 }
 
 function showImages(images) {
