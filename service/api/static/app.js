@@ -9,7 +9,6 @@ const PLOT_MAX_HEIGHT = 560;
 const CASCADE_MAX_HEIGHT = 720;
 const DISTRIBUTION_HEIGHT = 320;
 const PAD = 24;
-const downloads = { json: null, csv: null }; // object URLs of the answer shown
 
 function readOptions() {
   const resolution = $("resolution").value.trim();
@@ -233,10 +232,9 @@ function offerDownloads(answer) {
                   { type: "text/csv" }),
   };
   for (const [kind, blob] of Object.entries(files)) {
-    if (downloads[kind]) URL.revokeObjectURL(downloads[kind]);
-    downloads[kind] = URL.createObjectURL(blob);
     const link = $(`download-${kind}`);
-    link.href = downloads[kind];
+    if (link.href) URL.revokeObjectURL(link.href);
+    link.href = URL.createObjectURL(blob);
     link.download = `${name}.${kind}`;
   }
 }
