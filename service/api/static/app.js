@@ -11,13 +11,11 @@ const DISTRIBUTION_HEIGHT = 320;
 const PAD = 24;
 
 function readOptions() {
-  const resolution = $("resolution").value.trim();
   return {
     method: $("method").value,
     convention: $("convention").value,
     outline: $("outline-reading").value,
-    // Sent as typed: the service, not the page, says what is out of range.
-    resolution: resolution === "" ? null : Number(resolution),
+    resolution: optionalNumber("resolution"),
     plain: $("plain").checked,
     images: [...document.querySelectorAll("input[name=image]:checked")].map((box) => box.value),
     contour: true,
@@ -26,9 +24,11 @@ function readOptions() {
 }
 
 function readBlade() {
-  // Sent as typed, as above: an empty box is null, which the service names as missing.
-  const number = (id) => ($(id).value.trim() === "" ? null : Number($(id).value));
-  return { axial: [number("axial-x"), number("axial-y")], pitch: number("pitch") };
+  // An empty box is null, which the service names as missing.
+  return {
+    axial: [optionalNumber("axial-x"), optionalNumber("axial-y")],
+    pitch: optionalNumber("pitch"),
+  };
 }
 
 async function extract(event) {
@@ -203,18 +203,14 @@ function drawDistribution(answer) {
     const [gx, top] = at(x, hi);
     const [, bottom] = at(x, lo);
     svg.append(svgElement("line", { class: "grid", x1: gx, y1: top, x2: gx, y2: bottom }));
-    const label = svgElement("text", { class: "tick", x: gx,
-                                       y: (Number(bottom) + 16).toFixed(2) });
-    label.textContent = String(x);
-    svg.append(label);
+    svg.append(svgElement("text", { class: "tick", x: gx, y: (Number(bottom) + 16).toFixed(2) },
+                          String(x)));
   }
   const [x0, zero] = at(0, 0);
   const [x1] = at(1, 0);
-  const top = svgElement("text", { class: "tick value", x: x0, y: (PAD - 6).toFixed(2) });
-  top.textContent = hi.toFixed(4);
   svg.append(
     svgElement("line", { id: "distribution-zero", x1: x0, y1: zero, x2: x1, y2: zero }),
-    top,
+    svgElement("text", { class: "tick value", x: x0, y: (PAD - 6).toFixed(2) }, hi.toFixed(4)),
     svgElement("polyline", { id: "thickness-curve", points: points(thickness) }),
     svgElement("polyline", { id: "camber-curve", points: points(camber) }),
   );

@@ -21,6 +21,12 @@ function svgElement(tag, attributes = {}, text = null) {
   return node;
 }
 
+// A number box as typed, null when empty: the service, not the page, says what is out of range.
+function optionalNumber(id) {
+  const text = $(id).value.trim();
+  return text === "" ? null : Number(text);
+}
+
 function showProblem(response, problem) {
   // Errors are application/problem+json with a stable code; anything else is shown as HTTP.
   const known = problem && typeof problem.code === "string";

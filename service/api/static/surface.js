@@ -28,20 +28,18 @@ function readStations() {
 }
 
 function readOptions() {
-  const resolution = $("resolution").value.trim();
-  const pitch = $("pitch").value.trim();
   return {
     method: $("method").value,
     convention: $("convention").value,
     outline: $("outline").value || null,
-    resolution: resolution === "" ? null : Number(resolution),
+    resolution: optionalNumber("resolution"),
     plain: $("plain").checked,
     stations: readStations(),
     cut: $("cut").value,
     span_axis: optionalVector("span-axis"),
     axis_point: optionalVector("axis-point"),
     blade: $("blade").checked
-      ? { axial: optionalVector("axial") || [1, 0], pitch: pitch === "" ? null : Number(pitch) }
+      ? { axial: optionalVector("axial") || [1, 0], pitch: optionalNumber("pitch") }
       : null,
     export: $("export").value || null,
   };
