@@ -38,7 +38,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core  # noqa: E402
-from support.truth import SAMPLE, medial_errors, spline_truth  # noqa: E402
+from support.truth import SAMPLE, checked_points, medial_errors, spline_truth  # noqa: E402
 
 
 @dataclass
@@ -74,10 +74,7 @@ def errors_of(answer: Answer, points: np.ndarray) -> np.ndarray:
     camber, leading, trailing = answer.camber, answer.leading, answer.trailing
     chord = float(np.hypot(*(trailing - leading)))
     along = (camber - leading) @ (trailing - leading) / chord**2
-    checked = np.concatenate([camber, 0.5 * (camber[1:] + camber[:-1])])
-    at = np.concatenate([along, 0.5 * (along[1:] + along[:-1])])
-    keep = (at >= 0.05) & (at <= 0.95)
-    return medial_errors(checked[keep], *spline_truth(points), chord)
+    return medial_errors(checked_points(camber, along), *spline_truth(points), chord)
 
 
 def ends_of(answer: Answer, points: np.ndarray) -> float:

@@ -85,9 +85,10 @@ def spline_truth(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return dense[: leading + 1], dense[leading:]
 
 
-def checked_points(result: CamberResult, lo: float = 0.05, hi: float = 0.95) -> np.ndarray:
-    """The camber line's vertices and segment midpoints within ``[lo, hi]`` chord."""
-    camber, fraction = result.camber, result.chord_fraction
+def checked_points(camber: np.ndarray, fraction: np.ndarray, lo: float = 0.05,
+                   hi: float = 0.95) -> np.ndarray:
+    """A camber line's vertices and segment midpoints within ``[lo, hi]`` chord, its vertices
+    at chord fractions ``fraction``."""
     points = np.concatenate([camber, 0.5 * (camber[1:] + camber[:-1])])
     at = np.concatenate([fraction, 0.5 * (fraction[1:] + fraction[:-1])])
     return points[(at >= lo) & (at <= hi)]
@@ -107,7 +108,7 @@ def medial_error(result: CamberResult, upper: np.ndarray, lower: np.ndarray, lo:
     """Largest medial error over the camber line's vertices (and, by default, its segment
     midpoints) in ``[lo, hi]`` chord, as a fraction of the chord."""
     if midpoints:
-        points = checked_points(result, lo, hi)
+        points = checked_points(result.camber, result.chord_fraction, lo, hi)
     else:
         keep = (result.chord_fraction >= lo) & (result.chord_fraction <= hi)
         points = result.camber[keep]

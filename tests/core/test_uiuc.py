@@ -34,7 +34,8 @@ def outcomes() -> dict[str, tuple[np.ndarray, float, float] | str]:
         leading = points[np.argmin(points[:, 0])]
         trailing = (points[0] + points[-1]) / 2
         found[path.name] = (
-            medial_errors(checked_points(result), upper, lower, result.chord),
+            medial_errors(checked_points(result.camber, result.chord_fraction), upper, lower,
+                          result.chord),
             np.hypot(*(result.leading_edge - leading)) / result.chord,
             np.hypot(*(result.trailing_edge - trailing)) / result.chord,
         )
