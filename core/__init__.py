@@ -22,7 +22,7 @@ from .errors import (
 from .frame import Frame
 from .grid import Grid, GridPlan
 from .images import RIDGE_LEGEND, render_images
-from .naca import naca, naca_surfaces
+from .naca import naca, naca_half_thickness, naca_surfaces
 from .options import (
     AUTO_RESOLUTION,
     DEFAULT_N_POINTS,
@@ -95,6 +95,7 @@ __all__ = [
     "decode_text",
     "extract_camber",
     "naca",
+    "naca_half_thickness",
     "naca_surfaces",
     "prepare_contour",
     "read_dat",

@@ -10,7 +10,7 @@ import numpy as np
 
 from .spacing import cosine_spacing
 
-__all__ = ["mean_line", "naca", "naca_surfaces"]
+__all__ = ["mean_line", "naca", "naca_half_thickness", "naca_surfaces"]
 
 # Non-reflexed 5-digit mean lines, indexed by the second digit (max-camber position):
 # (m, k1) for a design lift coefficient of 0.3.
@@ -57,6 +57,31 @@ def mean_line(code: str, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return yc, slope
 
 
+def naca_half_thickness(x: np.ndarray, thickness: float, *, closed_te: bool = True
+                        ) -> np.ndarray:
+    """Half-thickness of the NACA four-digit thickness form at chord stations ``x``: each
+    surface's offset from the mean line.
+
+    Parameters
+    ----------
+    x : ndarray
+        Chord stations, fractions of the chord in [0, 1].
+    thickness : float
+        Largest thickness, a fraction of the chord (0.12 for NACA 0012).
+    closed_te : bool
+        Use the closed-trailing-edge coefficient (-0.1036) instead of -0.1015.
+
+    Examples
+    --------
+    >>> naca_half_thickness(np.array([0.0, 0.3]), 0.12).round(4).tolist()  # thickest at 0.3
+    [0.0, 0.06]
+    """
+    x = np.asarray(x, dtype=float)
+    a4 = -0.1036 if closed_te else -0.1015
+    return 5 * thickness * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2 + 0.2843 * x**3
+                            + a4 * x**4)
+
+
 def naca_surfaces(
     code: str, x: np.ndarray, *, closed_te: bool = True
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -70,8 +95,7 @@ def naca_surfaces(
     """
     _, t = _parse(code)
     x = np.asarray(x, dtype=float)
-    a4 = -0.1036 if closed_te else -0.1015
-    yt = 5 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2 + 0.2843 * x**3 + a4 * x**4)
+    yt = naca_half_thickness(x, t, closed_te=closed_te)
     yc, slope = mean_line(code, x)
     theta = np.arctan(slope)
     upper = np.stack([x - yt * np.sin(theta), yc + yt * np.cos(theta)], axis=1)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.naca import naca_surfaces
+from core.naca import naca_half_thickness, naca_surfaces
 from core.spacing import cosine_spacing
 
 
@@ -85,7 +85,6 @@ def cambered_blade(turning_deg: float, thickness: float, n: int = 80) -> np.ndar
     angle = -half + 2 * half * s
     normal = np.column_stack([np.sin(angle), np.cos(angle)])
     line = np.array([0.5, -radius * np.cos(half)]) + radius * normal
-    t = thickness / 0.2 * (0.2969 * np.sqrt(s) - 0.1260 * s - 0.3516 * s**2 + 0.2843 * s**3
-                           - 0.1036 * s**4)
+    t = naca_half_thickness(s, thickness)
     upper, lower = line + t[:, None] * normal, line - t[:, None] * normal
     return np.concatenate([upper[::-1], lower[1:]])
