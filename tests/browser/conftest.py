@@ -72,3 +72,17 @@ def open_page(browser: Any, server: Server) -> Iterator[Callable[..., tuple[Any,
         assert errors == []
         assert [url for url in requests  # no CDN, nothing else
                 if not url.startswith((server.url + "/", "data:", *also))] == []
+
+
+def submit(page: Any, endpoint: str) -> dict:
+    """Click the button; the API's answer (or problem) from ``endpoint`` (the end of its URL)
+    once the page has shown it."""
+    # Imported here: without playwright the tests skip (see ``browser``), this module loads.
+    from playwright.sync_api import expect
+
+    with page.expect_response(lambda response: response.url.endswith(endpoint)) as sent:
+        page.click("#submit")
+    # Locator waits run outside the page's world: a string evaluated in it would break the
+    # page's Content-Security-Policy (no eval), as wait_for_function's polling does.
+    expect(page.locator("#submit")).to_be_enabled()
+    return sent.value.json()

@@ -13,22 +13,14 @@ import core
 from support.sections import PRITCHARD_SAMPLE, blade_dat
 from support.truth import DATA
 
+from .conftest import submit
+
 sync_api = pytest.importorskip("playwright.sync_api")
 
 @pytest.fixture
 def page(open_page) -> sync_api.Page:
     """The demo page, loaded."""
     return open_page("/", 1000)[0]
-
-
-def submit(page: sync_api.Page) -> dict:
-    """Click the button; the API's answer (or problem) once the page has shown it."""
-    with page.expect_response(lambda response: response.url.endswith("/v1/camber")) as sent:
-        page.click("#submit")
-    # Locator waits run outside the page's world: a string evaluated in it would break the
-    # page's Content-Security-Policy (no eval), as wait_for_function's polling does.
-    sync_api.expect(page.locator("#submit")).to_be_enabled()
-    return sent.value.json()
 
 
 def shown(page: sync_api.Page, param: str) -> list[float]:
@@ -45,7 +37,7 @@ def svg_point(text: str) -> tuple[float, float]:
 def test_uploaded_file_is_drawn_and_tabulated(page: sync_api.Page) -> None:
     page.set_input_files("#file", str(DATA / "e694.dat"))
     sync_api.expect(page.locator("#dat")).not_to_have_value("")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber")
     assert page.is_visible("#result") and page.is_hidden("#error")
     expected = core.extract_camber(core.read_dat((DATA / "e694.dat").read_text()))
     value, at = shown(page, "max_camber")
@@ -78,7 +70,7 @@ def test_pasted_naca_4412(page: sync_api.Page) -> None:
     text = "NACA 4412\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in core.naca("4412"))
     page.fill("#dat", text)
     page.select_option("#convention", "chord-normal")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber")
     expected = core.extract_camber(core.read_dat(text), convention="chord-normal")
     assert answer["convention"] == "chord-normal"
     assert shown(page, "max_camber")[0] == pytest.approx(expected.max_camber, abs=5e-4)
@@ -97,7 +89,7 @@ def test_problems_are_shown_with_their_code(page: sync_api.Page, text, act, code
     page.fill("#dat", text or (DATA / "e694.dat").read_text())
     if act:
         act(page)
-    problem = submit(page)
+    problem = submit(page, "/v1/camber")
     assert problem["code"] == code
     assert page.is_visible("#error") and page.is_hidden("#result")
     assert page.text_content("#error-code") == code
@@ -128,7 +120,7 @@ def test_blade_cascade_is_drawn_and_tabulated(page: sync_api.Page, tmp_path: Pat
     page.fill("#axial-y", f"{axial[1]:.12f}")
     page.fill("#pitch", str(pitch))  # a pitch asks for the blade parameters
     assert page.is_checked("#blade")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber")
     blade = answer["blade"]
     assert page.is_visible("#blade-view")
     page.screenshot(path=str(tmp_path / "cascade.png"), full_page=True)
@@ -176,7 +168,7 @@ def test_blade_cascade_is_drawn_and_tabulated(page: sync_api.Page, tmp_path: Pat
 def test_blade_without_pitch_is_a_single_section(page: sync_api.Page) -> None:
     page.fill("#dat", (DATA / "e694.dat").read_text())
     page.check("#blade")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber")
     assert answer["blade"]["throat"] is None
     assert page.locator("#cascade polygon.neighbour").count() == 0
     assert page.locator("#throat").count() == 0 and page.locator("#te-circle").count() == 0
@@ -194,14 +186,14 @@ def test_blade_problems_are_shown(page: sync_api.Page, axial, pitch: str, code: 
     page.fill("#axial-x", axial[0])
     page.fill("#axial-y", axial[1])
     page.fill("#pitch", pitch)
-    problem = submit(page)
+    problem = submit(page, "/v1/camber")
     assert problem["code"] == code and page.text_content("#error-code") == code
 
 
 def test_distribution_and_downloads(page: sync_api.Page) -> None:
     page.set_input_files("#file", str(DATA / "e694.dat"))
     sync_api.expect(page.locator("#dat")).not_to_have_value("")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber")
     assert answer["blade"] is None and page.is_hidden("#blade-view")
 
     # Camber and thickness against the chord: the heights read back off the drawing.

@@ -16,6 +16,8 @@ import pytest
 from support.server import Server
 from support.wings import RotorBlade, Wing
 
+from .conftest import submit
+
 sync_api = pytest.importorskip("playwright.sync_api")
 
 WING = Wing()
@@ -29,14 +31,6 @@ def page(open_page) -> sync_api.Page:
     page, response = open_page("/surface", 1200, also=("blob:",))
     assert "default-src 'self'" in response.headers["content-security-policy"]
     return page
-
-
-def submit(page: sync_api.Page) -> dict:
-    """Click the button; the API's answer (or problem) once the page has shown it."""
-    with page.expect_response(lambda r: r.url.endswith("/v1/camber/surface")) as sent:
-        page.click("#submit")
-    sync_api.expect(page.locator("#submit")).to_be_enabled()
-    return sent.value.json()
 
 
 def canvas_pixels(page: sync_api.Page) -> tuple[int, int]:
@@ -62,7 +56,7 @@ def test_a_wing_mesh_is_plotted_and_turned(page: sync_api.Page, tmp_path: Path) 
     page.fill("#stations", "16")
     page.fill("#span-axis", "0, 0, 1")
     page.select_option("#export", "obj")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber/surface")
     assert page.is_visible("#result") and page.is_hidden("#error")
     assert page.text_content("#result-title") == "wing.stl: 16 of 16 stations, plane cuts"
 
@@ -118,7 +112,7 @@ def test_a_blade_sections_file_with_a_failed_station(page: sync_api.Page,
     page.select_option("#cut", "cylinder")
     page.fill("#span-axis", "0,0,1")
     page.check("#blade")
-    answer = submit(page)
+    answer = submit(page, "/v1/camber/surface")
     assert [error and error["code"] for error in answer["errors"]] == [
         None, None, None, "not_on_cylinder", *[None] * 7]
     assert page.text_content("#result-title") == "blade.json: 10 of 11 stations, cylinder cuts"
@@ -138,7 +132,7 @@ def test_a_file_that_is_not_a_mesh_shows_its_code(page: sync_api.Page, tmp_path:
     path = tmp_path / "notes.stl"
     path.write_text("not a mesh")
     page.set_input_files("#file", str(path))
-    assert submit(page)["code"] == "not_a_mesh"
+    assert submit(page, "/v1/camber/surface")["code"] == "not_a_mesh"
     assert page.is_visible("#error") and page.is_hidden("#result")
     assert page.text_content("#error-code") == "not_a_mesh"
 
