@@ -137,10 +137,8 @@ def test_a_file_that_is_not_a_mesh_shows_its_code(page: sync_api.Page, tmp_path:
     assert page.text_content("#error-code") == "not_a_mesh"
 
 
-def test_the_main_page_links_here(browser: sync_api.Browser, server: Server) -> None:
-    page = browser.new_page()
-    page.goto(server.url + "/")
+def test_the_main_page_links_here(open_page, server: Server) -> None:
+    page, _ = open_page("/", 720)  # a new page's default viewport
     page.click("#surface-link")
     page.wait_for_url(server.url + "/surface")
     assert page.text_content("h1") == "Camber surface"
-    page.close()
