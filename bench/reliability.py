@@ -33,11 +33,13 @@ import httpx
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from support import attacks, stress
 from support.sections import naca_points
-from support.server import Server, camber_service
+from support.server import Server, camber_service, requests_total
 
 MIB = 2**20
 SETTLE_S = 1.5
 """Wait before counting the connections still open: what the server closes lingers 1 s."""
+PROBE_WAIT_S = 30.0
+"""Longest wait for the probe's first answer, before each attack."""
 
 
 def answers(tally: stress.Tally) -> str:
@@ -98,9 +100,13 @@ def attack_report(name: str, attack: Attack, probe: stress.HealthProbe, memory: 
         print(f"  {key:<20} {value}")
 
 
+def json_post(path: str, body: object) -> list[bytes]:
+    """A POST request of ``body`` encoded as httpx encodes JSON, as the chunks to send."""
+    return attacks.post(path, httpx.Request("POST", path, json=body).content)
+
+
 def post_json(server: Server, path: str, body: object) -> attacks.Reply:
-    return asyncio.run(attacks.exchange(server.url, attacks.post(path, httpx.Request(
-        "POST", server.url, json=body).content)))
+    return asyncio.run(attacks.exchange(server.url, json_post(path, body)))
 
 
 def hostile_bodies(server: Server, attack: Attack, body: bytes, path: str = "/v1/camber",
@@ -125,21 +131,23 @@ def slow_connections(server: Server, attack: Attack) -> None:
                            for _ in range(10))
         attack.extra["/healthz on new connections"] = ", ".join(
             f"{status} x {count}" for status, count in sorted(statuses.items()))
-        closed_s = held.wait_closed(60)
-        attack.extra["all closed after"] = "not within 60 s" if closed_s is None else (
-            f"{closed_s + 1.0:.1f} s")
-        attack.answers.update(held.outcomes())
-        attack.largest_error_bytes = held.largest_answer_bytes()
+        closed_by_server(held, attack, 60)
 
 
 def slow_heads(server: Server, attack: Attack) -> None:
     with attacks.slow_heads(server.url, 900) as held:
         attack.sent += 900
-        closed_s = held.wait_closed(30)
-        attack.extra["all closed after"] = "not within 30 s" if closed_s is None else (
-            f"{closed_s:.1f} s")
-        attack.answers.update(held.outcomes())
-        attack.largest_error_bytes = held.largest_answer_bytes()
+        closed_by_server(held, attack, 30)
+
+
+def closed_by_server(held: attacks.Held, attack: Attack, within_s: float) -> None:
+    """Wait up to ``within_s`` for the server to close every held connection; note when
+    (from their opening), what each got and the largest answer."""
+    closed_s = held.wait_closed(within_s)
+    attack.extra["all closed after"] = (f"not within {within_s:g} s" if closed_s is None
+                                        else f"{closed_s:.1f} s")
+    attack.answers.update(held.outcomes())
+    attack.largest_error_bytes = held.largest_answer_bytes()
 
 
 def leaving_clients(server: Server, attack: Attack) -> None:
@@ -148,13 +156,10 @@ def leaving_clients(server: Server, attack: Attack) -> None:
     time.sleep(0.5)
     held.reset()
     time.sleep(1.0)
-    counted = {status: 0 for status in ("400", "499")}
-    for line in httpx.get(server.url + "/metrics").text.splitlines():
-        if match := re.match(r'camber_http_requests_total\{method="POST",route="/v1/camber",'
-                             r'status="(\d+)"\} (\S+)', line):
-            counted[match[1]] = int(float(match[2]))
+    counted = requests_total(server.url)
     attack.answers["reset by the client"] += 200
-    attack.extra["/metrics"] = f"{counted['499']} counted 499, {counted['400']} counted 400"
+    attack.extra["/metrics"] = (f"{counted['POST', '/v1/camber', '499']} counted 499, "
+                                f"{counted['POST', '/v1/camber', '400']} counted 400")
 
 
 def costly(server: Server, attack: Attack) -> None:
@@ -162,9 +167,7 @@ def costly(server: Server, attack: Attack) -> None:
     reply = post_json(server, "/v1/camber", slow)
     attack.add([reply])
     attack.extra["heat 2048 answered in"] = f"{1e3 * reply.seconds:.0f} ms"
-    batch = asyncio.run(attacks.exchange(server.url, attacks.post(
-        "/v1/camber/batch", httpx.Request("POST", server.url,
-                                          json={"items": [slow] * 8}).content)))
+    batch = post_json(server, "/v1/camber/batch", {"items": [slow] * 8})
     attack.add([batch], errors_inside=True)
     attack.extra["batch of 8 answered in"] = f"{1e3 * batch.seconds:.0f} ms"
 
@@ -178,13 +181,12 @@ def batch_beside_singles(server: Server, attack: Attack) -> None:
     item = {"points": naca_points(), "options": {"method": "heat", "resolution": largest}}
 
     async def run() -> tuple[attacks.Reply, list[float]]:
-        body = httpx.Request("POST", server.url, json={"items": [item] * 3}).content
-        batch = asyncio.ensure_future(attacks.exchange(server.url,
-                                                       attacks.post("/v1/camber/batch", body)))
-        quick = httpx.Request("POST", server.url, json={"points": naca_points()}).content
+        batch = asyncio.ensure_future(attacks.exchange(
+            server.url, json_post("/v1/camber/batch", {"items": [item] * 3})))
+        quick = json_post("/v1/camber", {"points": naca_points()})
         latencies = []
         while not batch.done():
-            reply = await attacks.exchange(server.url, attacks.post("/v1/camber", quick))
+            reply = await attacks.exchange(server.url, quick)
             latencies.append(reply.seconds)
             attack.add([reply])
         return await batch, latencies
@@ -248,8 +250,8 @@ def run_attacks() -> None:
         with camber_service("--workers", "2") as server:
             pid, attack = server.process.pid, Attack()
             with stress.HealthProbe(server.url, pid) as probe:
-                while not probe.latencies_s:  # its connection opened before the attack
-                    time.sleep(0.01)
+                if not probe.wait_first(PROBE_WAIT_S):  # its connection opened before the attack
+                    raise RuntimeError(f"no /healthz answer within {PROBE_WAIT_S:g} s")
                 with attacks.niced(), attacks.RssPeak(pid) as memory:
                     started = time.monotonic()
                     run(server, attack)

@@ -9,16 +9,13 @@ const PLOT_MAX_HEIGHT = 560;
 const CASCADE_MAX_HEIGHT = 720;
 const DISTRIBUTION_HEIGHT = 320;
 const PAD = 24;
-const downloads = { json: null, csv: null }; // object URLs of the answer shown
 
 function readOptions() {
-  const resolution = $("resolution").value.trim();
   return {
     method: $("method").value,
     convention: $("convention").value,
     outline: $("outline-reading").value,
-    // Sent as typed: the service, not the page, says what is out of range.
-    resolution: resolution === "" ? null : Number(resolution),
+    resolution: optionalNumber("resolution"),
     plain: $("plain").checked,
     images: [...document.querySelectorAll("input[name=image]:checked")].map((box) => box.value),
     contour: true,
@@ -27,9 +24,11 @@ function readOptions() {
 }
 
 function readBlade() {
-  // Sent as typed, as above: an empty box is null, which the service names as missing.
-  const number = (id) => ($(id).value.trim() === "" ? null : Number($(id).value));
-  return { axial: [number("axial-x"), number("axial-y")], pitch: number("pitch") };
+  // An empty box is null, which the service names as missing.
+  return {
+    axial: [optionalNumber("axial-x"), optionalNumber("axial-y")],
+    pitch: optionalNumber("pitch"),
+  };
 }
 
 async function extract(event) {
@@ -42,8 +41,6 @@ async function extract(event) {
 }
 
 function showAnswer(answer, options) {
-  $("error").hidden = true;
-  $("result").hidden = false;
   $("result-title").textContent = `Section: ${answer.input_kind.replace("_", " ")}, ` +
     `${answer.points_used} points`;
   drawPlot(answer);
@@ -166,9 +163,15 @@ function fillBladeTable(blade) {
     ["solidity", "Solidity", blade.solidity === null ? "no pitch given"
                                                       : blade.solidity.toFixed(4)],
   ];
-  $("blade-params").tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
+  fillRows($("blade-params"), rows, "data-blade");
+}
+
+function fillRows(table, rows, attribute) {
+  // A row for each [key, label, value]; the value's cell carries the key as attribute
+  // (data-param, data-blade), by which it is found.
+  table.tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
     const row = document.createElement("tr");
-    row.append(element("th", label, { scope: "row" }), element("td", value, { "data-blade": key }));
+    row.append(element("th", label, { scope: "row" }), element("td", value, { [attribute]: key }));
     return row;
   }));
 }
@@ -200,18 +203,14 @@ function drawDistribution(answer) {
     const [gx, top] = at(x, hi);
     const [, bottom] = at(x, lo);
     svg.append(svgElement("line", { class: "grid", x1: gx, y1: top, x2: gx, y2: bottom }));
-    const label = svgElement("text", { class: "tick", x: gx,
-                                       y: (Number(bottom) + 16).toFixed(2) });
-    label.textContent = String(x);
-    svg.append(label);
+    svg.append(svgElement("text", { class: "tick", x: gx, y: (Number(bottom) + 16).toFixed(2) },
+                          String(x)));
   }
   const [x0, zero] = at(0, 0);
   const [x1] = at(1, 0);
-  const top = svgElement("text", { class: "tick value", x: x0, y: (PAD - 6).toFixed(2) });
-  top.textContent = hi.toFixed(4);
   svg.append(
     svgElement("line", { id: "distribution-zero", x1: x0, y1: zero, x2: x1, y2: zero }),
-    top,
+    svgElement("text", { class: "tick value", x: x0, y: (PAD - 6).toFixed(2) }, hi.toFixed(4)),
     svgElement("polyline", { id: "thickness-curve", points: points(thickness) }),
     svgElement("polyline", { id: "camber-curve", points: points(camber) }),
   );
@@ -229,10 +228,9 @@ function offerDownloads(answer) {
                   { type: "text/csv" }),
   };
   for (const [kind, blob] of Object.entries(files)) {
-    if (downloads[kind]) URL.revokeObjectURL(downloads[kind]);
-    downloads[kind] = URL.createObjectURL(blob);
     const link = $(`download-${kind}`);
-    link.href = downloads[kind];
+    if (link.href) URL.revokeObjectURL(link.href);
+    link.href = URL.createObjectURL(blob);
     link.download = `${name}.${kind}`;
   }
 }
@@ -255,11 +253,7 @@ function fillTable(answer) {
     ...answer.warnings.map((warning, index) =>
       [`warning-${index}`, `Warning: ${warning.code}`, warning.detail]),
   ];
-  $("params").tBodies[0].replaceChildren(...rows.map(([key, label, value]) => {
-    const row = document.createElement("tr");
-    row.append(element("th", label, { scope: "row" }), element("td", value, { "data-param": key }));
-    return row;
-  }));
+  fillRows($("params"), rows, "data-param");
 }
 
 function showImages(images) {

@@ -21,6 +21,12 @@ function svgElement(tag, attributes = {}, text = null) {
   return node;
 }
 
+// A number box as typed, null when empty: the service, not the page, says what is out of range.
+function optionalNumber(id) {
+  const text = $(id).value.trim();
+  return text === "" ? null : Number(text);
+}
+
 function showProblem(response, problem) {
   // Errors are application/problem+json with a stable code; anything else is shown as HTTP.
   const known = problem && typeof problem.code === "string";
@@ -33,8 +39,8 @@ function showProblem(response, problem) {
   $("error").hidden = false;
 }
 
-// POST to the service, the submit button held and the status line kept meanwhile; the answer
-// goes to onAnswer, a problem to the problem panel.
+// POST to the service, the submit button held and the status line kept meanwhile; an answer
+// shows the result (the problem panel hidden) for onAnswer to fill, a problem the problem panel.
 async function post(path, request, onAnswer) {
   const started = performance.now();
   $("submit").disabled = true;
@@ -47,6 +53,8 @@ async function post(path, request, onAnswer) {
     });
     const body = await response.json().catch(() => null);
     if (response.ok) {
+      $("error").hidden = true;
+      $("result").hidden = false;
       onAnswer(body);
       $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
     } else {

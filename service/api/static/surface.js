@@ -28,20 +28,18 @@ function readStations() {
 }
 
 function readOptions() {
-  const resolution = $("resolution").value.trim();
-  const pitch = $("pitch").value.trim();
   return {
     method: $("method").value,
     convention: $("convention").value,
     outline: $("outline").value || null,
-    resolution: resolution === "" ? null : Number(resolution),
+    resolution: optionalNumber("resolution"),
     plain: $("plain").checked,
     stations: readStations(),
     cut: $("cut").value,
     span_axis: optionalVector("span-axis"),
     axis_point: optionalVector("axis-point"),
     blade: $("blade").checked
-      ? { axial: optionalVector("axial") || [1, 0], pitch: pitch === "" ? null : Number(pitch) }
+      ? { axial: optionalVector("axial") || [1, 0], pitch: optionalNumber("pitch") }
       : null,
     export: $("export").value || null,
   };
@@ -80,8 +78,6 @@ async function compute(event) {
 }
 
 function showAnswer(answer, name) {
-  $("error").hidden = true;
-  $("result").hidden = false;
   const ok = answer.errors.filter((error) => error === null).length;
   $("result-title").textContent = `${name}: ${ok} of ${answer.stations.length} stations, ` +
     `${answer.cut} cuts`;
