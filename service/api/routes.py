@@ -16,7 +16,7 @@ from starlette.datastructures import UploadFile as ReceivedFile
 
 import core
 
-from ..compute import ComputePool
+from ..compute import ComputePool, in_lanes
 from ..compute.task import Limits, compute_json
 from ..problems import (
     FAILURES,
@@ -241,21 +241,10 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
         except FAILURES as error:
             results[index] = failed(error)
 
-    async def lanes(count: int) -> None:
-        queue = iter(enumerate(body.items))  # shared: each lane takes the next item
-
-        async def lane() -> None:
-            for index, one in queue:
-                await item(index, one)
-
-        # A task group: should a lane fail (a bug), the others stop before the slots go.
-        async with asyncio.TaskGroup() as group:
-            for _ in range(count):
-                group.create_task(lane())
-
     # One worker at least is left to single requests: a batch never holds them all.
     async with pool.reserve(min(len(body.items), max(1, pool.size - 1))) as count:
-        await unless_disconnected(request, lanes(count))
+        # Should a lane fail (a bug), the others stop before the slots go.
+        await unless_disconnected(request, in_lanes(body.items, count, item))
     return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")
 
 

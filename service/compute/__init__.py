@@ -11,6 +11,7 @@ from .pool import (
     Restart,
     TaskTimeoutError,
     WorkerLostError,
+    in_lanes,
     start_fork_server,
 )
 
@@ -21,5 +22,6 @@ __all__ = [
     "Restart",
     "TaskTimeoutError",
     "WorkerLostError",
+    "in_lanes",
     "start_fork_server",
 ]

@@ -24,7 +24,7 @@ import multiprocessing.forkserver
 import pickle
 import socket
 from collections import deque
-from collections.abc import AsyncIterator, Callable, Sequence
+from collections.abc import AsyncIterator, Awaitable, Callable, Sequence
 from contextlib import asynccontextmanager, suppress
 from enum import StrEnum
 from multiprocessing.process import BaseProcess
@@ -40,6 +40,7 @@ __all__ = [
     "Restart",
     "TaskTimeoutError",
     "WorkerLostError",
+    "in_lanes",
     "start_fork_server",
 ]
 
@@ -364,6 +365,39 @@ class ComputePool:
                 process.kill()
             raise
         return one
+
+
+async def in_lanes(items: Sequence[T], lanes: int,
+                   work: Callable[[int, T], Awaitable[None]]) -> None:
+    """Await ``work(index, item)`` for each of ``items``, ``lanes`` at once: each lane takes
+    the next item as it comes free (the tasks of a caller holding ``lanes`` slots, see
+    :meth:`ComputePool.reserve`).
+
+    Raises
+    ------
+    ExceptionGroup
+        What the lanes raised: they run in a task group, so should one fail, the others are
+        stopped before this returns (and the caller lets its slots go).
+
+    Examples
+    --------
+    >>> done = []
+    >>> async def square(index: int, number: int) -> None:
+    ...     await asyncio.sleep(0)
+    ...     done.append((index, number * number))
+    >>> asyncio.run(in_lanes([1, 2, 3], 2, square))
+    >>> sorted(done)
+    [(0, 1), (1, 4), (2, 9)]
+    """
+    queue = iter(enumerate(items))  # shared: each lane takes the next item
+
+    async def lane() -> None:
+        for index, item in queue:
+            await work(index, item)
+
+    async with asyncio.TaskGroup() as group:
+        for _ in range(lanes):
+            group.create_task(lane())
 
 
 def _ping() -> None:

@@ -10,7 +10,6 @@ is small: the stations' outlines, their results without the grid arrays, the ans
 
 from __future__ import annotations
 
-import asyncio
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -24,7 +23,7 @@ from core import Convention, Cut, MeshFormat, Method, OptionError, Outline
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
-from .pool import ComputePool
+from .pool import ComputePool, in_lanes
 from .task import Blade, Limits, admission
 
 __all__ = [
@@ -157,21 +156,17 @@ async def _stations(pool: ComputePool, lanes: int,
                     on_station: Callable[[], None] | None) -> list[core.SurfaceStation]:
     """Each outline's station, ``lanes`` of them computing at once, in the outlines' order."""
     done: list[core.SurfaceStation | None] = [None] * len(outlines)
-    queue = iter(enumerate(outlines))  # shared: each lane takes the next outline
 
-    async def lane() -> None:
-        for index, outline in queue:
-            done[index] = (core.SurfaceStation(error=outline)
-                           if isinstance(outline, core.CamberError)
-                           else await pool.call(compute_station, outline, options,
-                                                limits, background=True))
-            if on_station is not None:
-                on_station()
+    async def run_station(index: int, outline: np.ndarray | core.CamberError) -> None:
+        # A station the cut already failed needs no worker: the core answers it here.
+        done[index] = (core.camber_station(outline) if isinstance(outline, core.CamberError)
+                       else await pool.call(compute_station, outline, options, limits,
+                                            background=True))
+        if on_station is not None:
+            on_station()
 
     try:
-        async with asyncio.TaskGroup() as group:
-            for _ in range(max(1, lanes)):
-                group.create_task(lane())
+        await in_lanes(outlines, max(1, lanes), run_station)
     except ExceptionGroup as failed:
         # The first failure says why (an option every station refuses, a pool failure): the
         # other lanes were stopped.
