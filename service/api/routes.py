@@ -241,8 +241,7 @@ async def extract_camber_batch(body: BatchRequest, request: Request) -> Response
         except FAILURES as error:
             results[index] = failed(error)
 
-    # One worker at least is left to single requests: a batch never holds them all.
-    async with pool.reserve(min(len(body.items), max(1, pool.size - 1))) as count:
+    async with pool.reserve_background(len(body.items)) as count:
         # Should a lane fail (a bug), the others stop before the slots go.
         await unless_disconnected(request, in_lanes(body.items, count, item))
     return Response(b'{"items":[' + b",".join(results) + b"]}", media_type="application/json")

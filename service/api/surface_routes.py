@@ -65,7 +65,7 @@ async def _compute(request: Request, surface: Surface) -> Response:
                            max_triangles=settings.max_triangles)
     # Admitted (or refused with 503) as a whole, its stations then run as a batch's items do:
     # on every worker but one, behind single requests.
-    async with pool.reserve(min(surface.station_count, max(1, pool.size - 1))) as lanes:
+    async with pool.reserve_background(surface.station_count) as lanes:
         answer = await unless_disconnected(
             request, compute_surface(pool, surface, limits, lanes))
     return Response(answer, media_type="application/json")

@@ -25,7 +25,7 @@ import pickle
 import socket
 from collections import deque
 from collections.abc import AsyncIterator, Awaitable, Callable, Sequence
-from contextlib import asynccontextmanager, suppress
+from contextlib import AbstractAsyncContextManager, asynccontextmanager, suppress
 from enum import StrEnum
 from multiprocessing.process import BaseProcess
 from typing import Any, Protocol, TypeVar, cast
@@ -222,6 +222,12 @@ class ComputePool:
         finally:
             for _ in range(taken):
                 self._slots.release()
+
+    def reserve_background(self, wanted: int) -> AbstractAsyncContextManager[int]:
+        """:meth:`reserve` for background tasks (a batch's items, a surface's stations): up to
+        ``wanted`` slots, but one worker at least is left to single requests (unless the pool
+        has only one), so that background work never holds them all."""
+        return self.reserve(min(wanted, max(1, self.size - 1)))
 
     async def run(self, function: Callable[..., T], *args: Any) -> T:
         """``function(*args)`` in a worker, under a slot of its own (see :meth:`call`)."""
