@@ -24,7 +24,7 @@ from core import Convention, Cut, MeshFormat, Method, OptionError, Outline
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
 from .pool import ComputePool, in_lanes
-from .task import Blade, Limits, admission
+from .task import Blade, Limits, admission, ms_since
 
 __all__ = [
     "NO_SURFACE_LIMITS",
@@ -130,7 +130,7 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
     # Read as the cut advises (a mesh's as polygons) unless the options say otherwise.
     options = replace(surface.options, outline=surface.options.outline or found.reading)
     stations = await _stations(pool, lanes, found.outlines, options, limits, on_station)
-    timings["stations"] = _ms_since(started)
+    timings["stations"] = ms_since(started)
     return await pool.call(assemble, found, stations, surface.options, timings)
 
 
@@ -193,13 +193,13 @@ def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[
         if len(source.faces) > limits.max_triangles:
             raise TooManyTrianglesError(f"{len(source.faces)} triangles; this service accepts "
                                         f"at most {limits.max_triangles}")
-        timings["read"] = _ms_since(started)
+        timings["read"] = ms_since(started)
         started = time.perf_counter()
     else:
         source = surface.sections
     found = core.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
                              cut=options.cut, axis_point=options.axis_point)
-    timings["cut"] = _ms_since(started)
+    timings["cut"] = ms_since(started)
     return found, timings
 
 
@@ -232,12 +232,12 @@ def assemble(found: core.SurfaceCut, stations: Sequence[core.SurfaceStation],
     (encoded here, in a worker, as the section tasks do)."""
     started = time.perf_counter()
     surface = core.assemble_surface(found, stations)
-    timings["assemble"] = _ms_since(started)
+    timings["assemble"] = ms_since(started)
     mesh = None
     if options.export is not None:
         started = time.perf_counter()
         mesh = _mesh_file(surface, options.export)
-        timings["export"] = _ms_since(started)
+        timings["export"] = ms_since(started)
     return orjson.dumps(surface_answer(SurfaceExtraction(
         surface, timings, blade=options.blade is not None, mesh=mesh)))
 
@@ -247,7 +247,3 @@ def _mesh_file(surface: core.CamberSurface, file_type: MeshFormat) -> MeshFile:
     data = mesh.export(file_type=file_type)
     return MeshFile(format=file_type, data=data.encode() if isinstance(data, str) else data,
                     vertices=len(mesh.vertices), faces=len(mesh.faces))
-
-
-def _ms_since(started: float) -> float:
-    return 1e3 * (time.perf_counter() - started)

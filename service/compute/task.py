@@ -25,7 +25,7 @@ from ..problems import TooCostlyError, TooManyPointsError
 from .cost import REFERENCE, Budget, CostModel, refusal
 
 __all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "admission", "compute",
-           "compute_json", "extract"]
+           "compute_json", "extract", "ms_since"]
 
 
 @dataclass(frozen=True)
@@ -145,7 +145,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
     began = time.perf_counter()
     if section.dat is not None:
         points = core.read_dat(section.dat)
-        timings["parse"] = _ms_since(began)
+        timings["parse"] = ms_since(began)
     else:
         points = np.asarray(section.points, dtype=float).reshape(-1, 2)
     if len(points) > limits.max_points:
@@ -163,12 +163,12 @@ def extract(section: Section, limits: Limits) -> Extraction:
         started = time.perf_counter()
         blade = core.blade_parameters(result, axial=options.blade.axial,
                                       pitch=options.blade.pitch)
-        timings["blade"] = _ms_since(started)
+        timings["blade"] = ms_since(started)
     images = None
     if options.images:
         started = time.perf_counter()
         images = core.render_images(result, sorted(options.images))
-        timings["images"] = _ms_since(started)
+        timings["images"] = ms_since(started)
     return Extraction(result, {**result.timings_ms, **timings}, stations=stations,
                       images=images, contour=options.contour, blade=blade)
 
@@ -192,5 +192,12 @@ def compute_json(section: Section, limits: Limits) -> bytes:
     return orjson.dumps(compute(section, limits))
 
 
-def _ms_since(started: float) -> float:
+def ms_since(started: float) -> float:
+    """Milliseconds since ``started`` (:func:`time.perf_counter`): a phase's timing.
+
+    Examples
+    --------
+    >>> 0.0 <= ms_since(time.perf_counter()) < 1e3
+    True
+    """
     return 1e3 * (time.perf_counter() - started)
