@@ -19,7 +19,7 @@ import numpy as np
 import orjson
 
 import core
-from core import Convention, Cut, MeshFormat, Method, OptionError, Outline
+from core import Convention, Cut, MeshFormat, Method, Outline
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
@@ -136,9 +136,7 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
 
 def _check(surface: Surface, limits: SurfaceLimits) -> None:
     """The limits that the request itself shows, before any work."""
-    options = surface.options
-    if options.resolution is not None and options.resolution > limits.max_resolution:
-        raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
+    limits.check_resolution(surface.options.resolution)
     count = surface.station_count
     if count > limits.max_stations:
         raise core.SurfaceError(core.ErrorCode.TOO_MANY_STATIONS,

@@ -86,6 +86,25 @@ class Limits:
     cost: CostModel = field(default=REFERENCE, kw_only=True)
     """The cost model of the machine."""
 
+    def check_resolution(self, resolution: int | None) -> None:
+        """Refuse a resolution above :attr:`max_resolution` (None, chosen by the core, is
+        bounded by its own range).
+
+        Raises
+        ------
+        OptionError
+            ``resolution`` is above the limit.
+
+        Examples
+        --------
+        >>> Limits(max_points=1000, max_resolution=512).check_resolution(1024)
+        Traceback (most recent call last):
+        ...
+        core.errors.OptionError: resolution must be at most 512 on this service
+        """
+        if resolution is not None and resolution > self.max_resolution:
+            raise OptionError(f"resolution must be at most {self.max_resolution} on this service")
+
 
 NO_LIMITS = Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
 """A local run has no service limits: only the core's own option ranges apply."""
@@ -139,8 +158,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
     (0.12, ['refine', 'ridge'])
     """
     options = section.options
-    if options.resolution is not None and options.resolution > limits.max_resolution:
-        raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
+    limits.check_resolution(options.resolution)
     timings: dict[str, float] = {}
     began = time.perf_counter()
     if section.dat is not None:
