@@ -98,8 +98,7 @@ class SurfaceLimits(Limits):
     max_triangles: int = sys.maxsize
 
 
-NO_SURFACE_LIMITS = SurfaceLimits(max_points=sys.maxsize, max_resolution=sys.maxsize,
-                                  max_stations=sys.maxsize, max_triangles=sys.maxsize)
+NO_SURFACE_LIMITS = SurfaceLimits(max_points=sys.maxsize, max_resolution=sys.maxsize)
 """A local run has no service limits: only the core's own ranges apply."""
 
 
