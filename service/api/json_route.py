@@ -37,9 +37,10 @@ from fastapi.routing import APIRoute
 from pydantic import BaseModel, ValidationError
 
 from ..problems import UnsupportedMediaTypeError
+from .openapi import MULTIPART
 from .settings import BATCH_LIMIT_MAX
 
-__all__ = ["JSONRoute", "large_bodies"]
+__all__ = ["JSONRoute", "accepts", "large_bodies"]
 
 _LARGE_BODY_BYTES = 1 << 16  # a body this long takes a millisecond or more to decode
 _TURN_S = 0.001
@@ -50,7 +51,7 @@ _MAX_STRINGS = 50 * BATCH_LIMIT_MAX
 """More JSON strings than any request of the contract holds (a section's keys and choices:
 under 50), whose decode alone would hold the loop: 2 MB of them take 35 ms, and 15 more to
 free."""
-_JSON, _FORM = "application/json", "multipart/form-data"
+_JSON = "application/json"
 
 
 def large_bodies() -> asyncio.Lock:
@@ -120,7 +121,17 @@ async def _validated(request: _Request, model: type[BaseModel]) -> None:
     await asyncio.sleep(_TURN_S)
 
 
-def _accepts(expected: str, content_type: str | None) -> bool:
+def accepts(expected: str, content_type: str | None) -> bool:
+    """Whether a ``content_type`` header names the ``expected`` media type (any of
+    ``application/json`` and ``application/*+json`` for JSON, as FastAPI reads it).
+
+    Examples
+    --------
+    >>> accepts(MULTIPART, "Multipart/Form-Data; boundary=x"), accepts(MULTIPART, "text/plain")
+    (True, False)
+    >>> accepts("application/json", "application/merge-patch+json")
+    True
+    """
     media_type = (content_type or "").split(";", 1)[0].strip().lower()
     if expected == _JSON:  # as FastAPI reads JSON: application/json, application/*+json
         return media_type == _JSON or (media_type.startswith("application/")
@@ -135,13 +146,13 @@ class JSONRoute(APIRoute):
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         handler = super().get_route_handler()
         expected = None if self.body_field is None else (
-            _FORM if isinstance(self.body_field.field_info, params.Form) else _JSON)
+            MULTIPART if isinstance(self.body_field.field_info, params.Form) else _JSON)
         model = self.body_field.field_info.annotation if expected == _JSON else None
         assert model is None or issubclass(model, BaseModel)
 
         async def route_handler(request: Request) -> Response:
             content_type = request.headers.get("content-type")
-            if expected is not None and not _accepts(expected, content_type):
+            if expected is not None and not accepts(expected, content_type):
                 raise UnsupportedMediaTypeError(f"this endpoint takes a body of {expected}")
             ours = _Request(request.scope, request.receive)
             if model is not None and len(await ours.body()) >= _LARGE_BODY_BYTES:

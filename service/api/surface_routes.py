@@ -20,7 +20,7 @@ from starlette.datastructures import UploadFile
 from starlette.exceptions import HTTPException
 
 from ..compute.surface import Surface, SurfaceLimits, compute_surface
-from .json_route import JSONRoute
+from .json_route import JSONRoute, accepts
 from .openapi import MULTIPART
 from .routes import problem_responses, unless_disconnected
 from .settings import Settings
@@ -45,8 +45,7 @@ class _SurfaceRoute(JSONRoute):
         handler = super().get_route_handler()
 
         async def route_handler(request: Request) -> Response:
-            media_type = request.headers.get("content-type", "").partition(";")[0]
-            if media_type.strip().lower() == MULTIPART:
+            if accepts(MULTIPART, request.headers.get("content-type")):
                 return await _upload(request)
             return await handler(request)
 
