@@ -40,7 +40,7 @@ from ..problems import UnsupportedMediaTypeError
 from .openapi import MULTIPART
 from .settings import BATCH_LIMIT_MAX
 
-__all__ = ["JSONRoute", "accepts", "large_bodies"]
+__all__ = ["JSONRoute", "accepts", "body_error", "large_bodies"]
 
 _LARGE_BODY_BYTES = 1 << 16  # a body this long takes a millisecond or more to decode
 _TURN_S = 0.001
@@ -113,12 +113,28 @@ async def _validated(request: _Request, model: type[BaseModel]) -> None:
             try:
                 request._json = model.model_validate(data)
             except ValidationError as error:
-                raise RequestValidationError(
-                    [{**e, "loc": ("body", *e["loc"])} for e in error.errors()]) from None
+                raise body_error(error) from None
             finally:
                 await asyncio.sleep(_TURN_S)
                 del data  # the lists go while the collector still sleeps
     await asyncio.sleep(_TURN_S)
+
+
+def body_error(error: ValidationError) -> RequestValidationError:
+    """A body model's validation ``error`` as FastAPI reports a body's: each location under
+    ``body``.
+
+    Examples
+    --------
+    >>> class Point(BaseModel):
+    ...     x: float
+    >>> try:
+    ...     Point.model_validate({})
+    ... except ValidationError as error:
+    ...     print(body_error(error).errors()[0]["loc"])
+    ('body', 'x')
+    """
+    return RequestValidationError([{**e, "loc": ("body", *e["loc"])} for e in error.errors()])
 
 
 def accepts(expected: str, content_type: str | None) -> bool:

@@ -13,14 +13,13 @@ from pathlib import PurePath
 from typing import Any
 
 from fastapi import APIRouter, Request
-from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from pydantic import ValidationError
 from starlette.datastructures import UploadFile
 from starlette.exceptions import HTTPException
 
 from ..compute.surface import Surface, SurfaceLimits, compute_surface
-from .json_route import JSONRoute, accepts
+from .json_route import JSONRoute, accepts, body_error
 from .openapi import MULTIPART
 from .routes import problem_responses, unless_disconnected
 from .settings import Settings
@@ -86,8 +85,7 @@ async def _upload(request: Request) -> Response:
     try:
         upload = SurfaceUpload.model_validate(fields)
     except ValidationError as error:
-        raise RequestValidationError(
-            [{**e, "loc": ("body", *e["loc"])} for e in error.errors()]) from None
+        raise body_error(error) from None
     return await _compute(request, Surface(mesh=upload.file,
                                            file_type=PurePath(name or "").suffix,
                                            options=upload.options.to_options()))
