@@ -10,7 +10,7 @@ from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 from core import RESOLUTION_RANGE, STATIONS_RANGE
 
 from ..compute.cost import REFERENCE, Budget
-from ..compute.task import Limits
+from ..compute.surface import SurfaceLimits
 
 __all__ = ["BATCH_LIMIT_MAX", "POINTS_LIMIT_MAX", "Settings"]
 
@@ -108,13 +108,15 @@ class Settings(BaseSettings):
             return [origin.strip() for origin in value.split(",") if origin.strip()]
         return value
 
-    def limits(self) -> Limits:
-        """What a computation may take under these settings."""
+    def limits(self) -> SurfaceLimits:
+        """What a computation may take under these settings: a section's limits, and a
+        surface's besides."""
         admit_all = self.cost_scale == 0
-        return Limits(max_points=self.max_points, max_resolution=self.max_resolution,
-                      budget=None if admit_all else Budget(self.task_timeout_s,
-                                                           self.max_grid_cells),
-                      cost=REFERENCE.scaled(self.cost_scale))
+        return SurfaceLimits(max_points=self.max_points, max_resolution=self.max_resolution,
+                             max_stations=self.max_stations, max_triangles=self.max_triangles,
+                             budget=None if admit_all else Budget(self.task_timeout_s,
+                                                                  self.max_grid_cells),
+                             cost=REFERENCE.scaled(self.cost_scale))
 
     @property
     def capacity(self) -> int:

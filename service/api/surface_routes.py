@@ -22,7 +22,6 @@ from ..compute.surface import Surface, SurfaceLimits, compute_surface
 from .json_route import JSONRoute, accepts, body_error
 from .openapi import MULTIPART
 from .routes import problem_responses, unless_disconnected
-from .settings import Settings
 from .surface_schemas import SurfaceRequest, SurfaceResponse, SurfaceUpload
 
 __all__ = ["SURFACE_PATH", "router"]
@@ -55,12 +54,9 @@ router = APIRouter(route_class=_SurfaceRoute)
 
 
 async def _compute(request: Request, surface: Surface) -> Response:
-    settings: Settings = request.app.state.settings
     pool = request.app.state.pool
     # Each station is admitted by its cost as a single section is.
-    limits = SurfaceLimits(**vars(request.app.state.limits),
-                           max_stations=settings.max_stations,
-                           max_triangles=settings.max_triangles)
+    limits: SurfaceLimits = request.app.state.limits
     # Admitted (or refused with 503) as a whole, its stations then run as a batch's items do:
     # on every worker but one, behind single requests.
     async with pool.reserve_background(surface.station_count) as lanes:
