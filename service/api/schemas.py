@@ -375,6 +375,9 @@ class SectionOptions(RequestPart):
     """How each section's camber line is extracted: the options that ``/v1/camber`` and
     ``/v1/camber/surface`` share."""
 
+    _task_options: ClassVar[type]
+    """The compute task's options class, of the same fields (a subclass names its own)."""
+
     method: Method = Field(
         core.Method.FMM,
         description="Distance field solver: fast marching (fmm) or heat equation (heat).",
@@ -399,6 +402,14 @@ class SectionOptions(RequestPart):
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
         "plain.",
     )
+
+    def to_options(self) -> Any:
+        """The compute task's options (of :attr:`_task_options`): the same fields, validated,
+        the blade option as the task's :class:`~service.compute.task.Blade`."""
+        fields = dict(self)
+        if fields.get("blade") is not None:
+            fields["blade"] = fields["blade"].to_blade()
+        return self._task_options(**fields)
 
 
 class CamberOptions(SectionOptions):
@@ -436,10 +447,7 @@ class CamberOptions(SectionOptions):
         examples=[None, {"axial": [1.0, 0.0], "pitch": 0.8}],
     )
 
-    def to_options(self) -> Options:
-        """The compute task's options: the same fields, validated."""
-        blade = None if self.blade is None else self.blade.to_blade()
-        return Options(**{**dict(self), "blade": blade})
+    _task_options: ClassVar[type[Options]] = Options
 
 
 class CamberRequest(RequestPart):

@@ -4,7 +4,7 @@ surfaces, as strict as :mod:`.schemas` (whose building blocks it uses), held to
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, ClassVar
 
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Json, Tag
 
@@ -105,10 +105,7 @@ class SurfaceOptions(SectionOptions):
         examples=[None, "obj"],
     )
 
-    def to_options(self) -> task.SurfaceOptions:
-        """The compute task's options: the same fields, validated."""
-        blade = None if self.blade is None else self.blade.to_blade()
-        return task.SurfaceOptions(**{**dict(self), "blade": blade})
+    _task_options: ClassVar[type[task.SurfaceOptions]] = task.SurfaceOptions
 
 
 class SurfaceRequest(RequestPart):
