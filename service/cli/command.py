@@ -23,6 +23,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Mapping, Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import orjson  # noqa: E402
 from PIL import Image  # noqa: E402
@@ -89,11 +90,16 @@ def _blade(args: argparse.Namespace) -> Blade | None:
     return Blade(axial=args.axial or _BLADE.axial, pitch=args.pitch) if asked else None
 
 
+def _shared_options(args: argparse.Namespace) -> dict[str, Any]:
+    # The extraction options of _add_options that a section and a surface take alike.
+    return {"method": core.Method(args.method), "resolution": args.resolution,
+            "plain": args.plain, "convention": core.Convention(args.convention),
+            "blade": _blade(args)}
+
+
 def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) -> Options:
-    return Options(method=core.Method(args.method), resolution=args.resolution,
-                   plain=args.plain, convention=core.Convention(args.convention),
-                   outline=core.Outline(args.outline),
-                   images=frozenset(images), blade=_blade(args))
+    return Options(**_shared_options(args), outline=core.Outline(args.outline),
+                   images=frozenset(images))
 
 
 def table(name: str, result: core.CamberResult) -> str:
@@ -312,11 +318,10 @@ def _surface(argv: Sequence[str]) -> int:
     if args.workers < 1:
         parser.error("--workers must be at least 1")
     options = SurfaceOptions(
-        method=core.Method(args.method), resolution=args.resolution, plain=args.plain,
-        convention=core.Convention(args.convention),
+        **_shared_options(args),
         outline=None if args.outline is None else core.Outline(args.outline),
         stations=args.stations, span_axis=args.axis, cut=core.Cut(args.cut),
-        axis_point=args.axis_point, blade=_blade(args))
+        axis_point=args.axis_point)
     return surface.run(args.file, options, workers=args.workers, out=args.out,
                        json_out=args.json)
 
