@@ -79,8 +79,8 @@ def _add_options(parser: argparse.ArgumentParser, outline_default: str | None = 
 
 def _direction(text: str) -> tuple[float, float]:
     try:
-        ax, ay = (float(part) for part in text.split(","))
-    except ValueError:
+        ax, ay = surface.parse_vector(text)
+    except ValueError:  # a number that is none, or not two of them
         raise argparse.ArgumentTypeError(f"{text!r} is not two numbers AX,AY") from None
     return ax, ay
 
