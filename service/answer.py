@@ -191,7 +191,7 @@ def _stations(found: core.Stations) -> dict[str, list[Any]]:
     # NaN (a station beyond the plain line's ends) is null: JSON has no NaN.
     return {
         "chord_fraction": found.chord_fraction.tolist(),
-        "point": [None if math.isnan(px) else [px, py] for px, py in found.camber.tolist()],
+        "point": _nullable_points(found.camber),
         "camber": _nullable(found.height),
         "thickness": _nullable(found.thickness),
     }
