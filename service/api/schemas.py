@@ -182,9 +182,7 @@ def _points(value: Any, dims: int) -> np.ndarray:
     """
     if type(value) is not list:
         raise PydanticKnownError("list_type")
-    if len(value) > POINTS_LIMIT_MAX:
-        raise PydanticKnownError("too_long", {"field_type": "List", "max_length": POINTS_LIMIT_MAX,
-                                              "actual_length": len(value)})
+    _at_most(POINTS_LIMIT_MAX)(value)
     if _all_floats(value, dims) or not (count := _count_point_errors(value, dims)):
         points = np.fromiter(itertools.chain.from_iterable(value), dtype=float,
                              count=dims * len(value)).reshape(-1, dims)
