@@ -20,8 +20,9 @@ protocol here adds, below the app:
   process alive while a flood holds every connection (the oldest in the reserve that has not
   yet sent its request line makes room for a new one);
 - a deadline for a body that still arrives after its answer (a 413, or the 408 of the
-  app's own deadline for reading it, ``RequestGuard``, which answers through the app and
-  its metrics): what comes is dropped until then, and the connection closed.
+  app's own deadline for reading it, :class:`~.body_limit.BodyLimitMiddleware`, which answers
+  through the app and its metrics): what comes is dropped until then, and the connection
+  closed.
 
 A connection is closed after its answer has gone out whole: the server's side is shut down
 first and what the client still sends is read and dropped for up to a second, so that the
