@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import asyncio
-from collections.abc import Awaitable
+from collections.abc import Awaitable, Iterable
 from typing import Annotated, Any, TypeVar
 
 import orjson
@@ -12,7 +12,7 @@ from fastapi.responses import Response
 from prometheus_client import CONTENT_TYPE_LATEST
 from pydantic import BeforeValidator, Json
 from pydantic_core import PydanticCustomError
-from starlette.datastructures import UploadFile as ReceivedFile
+from starlette.datastructures import FormData
 
 import core
 
@@ -38,10 +38,11 @@ from .schemas import (
     CamberResponse,
     Problem,
     Status,
+    file_part,
 )
 from .settings import Settings
 
-__all__ = ["PROBE_PATHS", "problem_responses", "router", "unless_disconnected"]
+__all__ = ["PROBE_PATHS", "problem_responses", "refuse_repeated", "router", "unless_disconnected"]
 
 HEALTH_PATH, READY_PATH = "/healthz", "/readyz"
 PROBE_PATHS = frozenset({HEALTH_PATH, READY_PATH})
@@ -147,12 +148,27 @@ async def extract_camber(body: CamberRequest, request: Request) -> Response:
 _FORM_PARTS = ("file", "options")
 
 
-def _file_part(value: Any) -> Any:
-    # FastAPI's own message for a text field names Python's type for it.
-    if not isinstance(value, ReceivedFile):
-        raise PydanticCustomError("file_type", "Expected a file part (with a filename), not a "
-                                  "text field")
-    return value
+def refuse_repeated(form: FormData, names: Iterable[str]) -> None:
+    """Refuse a multipart form that holds a part of one of ``names`` more than once:
+    whoever reads it (FastAPI, :meth:`FormData.get`) would take the last, the others unseen.
+
+    Raises
+    ------
+    InvalidRequestError
+        An error for each name repeated.
+
+    Examples
+    --------
+    >>> refuse_repeated(FormData([("file", "a"), ("options", "{}")]), ("file", "options"))
+    >>> refuse_repeated(FormData([("file", "a"), ("file", "b")]), ("file", "options"))
+    Traceback (most recent call last):
+    ...
+    service.problems.InvalidRequestError: the request does not match the schema (1 error(s))
+    """
+    if repeated := [name for name in names if len(form.getlist(name)) > 1]:
+        raise InvalidRequestError([
+            {"loc": ["body", name], "msg": f"Expected one {name} part, got "
+             f"{len(form.getlist(name))}", "type": "too_long"} for name in repeated])
 
 
 def _text_part(value: Any) -> Any:
@@ -172,7 +188,7 @@ def _text_part(value: Any) -> Any:
 )
 async def extract_camber_file(
     request: Request,
-    file: Annotated[UploadFile, BeforeValidator(_file_part),
+    file: Annotated[UploadFile, BeforeValidator(file_part),
                     File(description="A Selig or Lednicer .dat file.")],
     # A default factory rather than "| None = None": a multipart field cannot be null, and
     # the JSON text "null" is no options object, so the contract offers no null either.
@@ -187,11 +203,8 @@ async def extract_camber_file(
 
     ``curl -F file=@naca4412.dat -F 'options={"images": ["ridge"]}' <host>/v1/camber/file``
     """
-    form = await request.form()  # as FastAPI read it: its last part of a name would win
-    if repeated := [name for name in _FORM_PARTS if len(form.getlist(name)) > 1]:
-        raise InvalidRequestError([
-            {"loc": ["body", name], "msg": f"Expected one {name} part, got "
-             f"{len(form.getlist(name))}", "type": "too_long"} for name in repeated])
+    # As FastAPI read it: its last part of a name would win.
+    refuse_repeated(await request.form(), _FORM_PARTS)
     # As files come: a byte-order mark names UTF-16 or UTF-32, else UTF-8, else cp1252.
     text = core.decode_text(await file.read())
     return await _compute(request, CamberRequest(dat=text, options=options))

@@ -62,6 +62,7 @@ __all__ = [
     "ThicknessDistribution",
     "choice",
     "field_errors",
+    "file_part",
     "invalid_request",
     "point_array",
 ]
@@ -275,6 +276,27 @@ def _at_most(limit: int) -> Callable[[Any], Any]:
         return value
 
     return check
+
+
+def file_part(value: Any) -> Any:
+    """A multipart body's file part, refused if it is a text field (a form's values are
+    the one or the other): the ``BeforeValidator`` of an uploaded file.
+
+    Examples
+    --------
+    >>> file_part(b"solid wing")
+    b'solid wing'
+    >>> try:
+    ...     file_part("solid wing")
+    ... except PydanticCustomError as refusal:
+    ...     print(refusal.type, "-", refusal.message())
+    file_type - Expected a file part (with a filename), not a text field
+    """
+    # FastAPI's own message for a text field names Python's type for it.
+    if isinstance(value, str):
+        raise PydanticCustomError("file_type", "Expected a file part (with a filename), not a "
+                                  "text field")
+    return value
 
 
 class RequestPart(BaseModel):

@@ -21,7 +21,7 @@ from starlette.exceptions import HTTPException
 from ..compute.surface import Surface, SurfaceLimits, compute_surface
 from .json_route import JSONRoute, accepts, body_error
 from .openapi import MULTIPART
-from .routes import problem_responses, unless_disconnected
+from .routes import problem_responses, refuse_repeated, unless_disconnected
 from .surface_schemas import SurfaceRequest, SurfaceResponse, SurfaceUpload
 
 __all__ = ["SURFACE_PATH", "router"]
@@ -82,6 +82,7 @@ async def _upload(request: Request) -> Response:
         upload = SurfaceUpload.model_validate(fields)
     except ValidationError as error:
         raise body_error(error) from None
+    refuse_repeated(form, SurfaceUpload.model_fields)  # as /v1/camber/file, after the fields
     return await _compute(request, Surface(mesh=upload.file,
                                            file_type=PurePath(name or "").suffix,
                                            options=upload.options.to_options()))

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Annotated, ClassVar
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Json, Tag
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Json, Tag
 
 import core
 
@@ -21,6 +21,7 @@ from .schemas import (
     RequestPart,
     SectionOptions,
     choice,
+    file_part,
     integer,
     point_array,
 )
@@ -135,7 +136,7 @@ class SurfaceRequest(RequestPart):
 class SurfaceUpload(BaseModel):
     """A wing or blade as a triangle mesh file (``multipart/form-data``), and options."""
 
-    file: bytes = Field(
+    file: Annotated[bytes, BeforeValidator(file_part)] = Field(
         description="The mesh file, its format told by the file name's suffix: .stl (binary "
         "or ASCII), .obj, .ply, .off or .glb. Its triangles share their vertices: a closed "
         "surface, or at least one closed around each station."

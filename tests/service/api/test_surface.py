@@ -215,6 +215,29 @@ async def test_upload_field_errors(client: httpx.AsyncClient) -> None:
     problem(broken, 400, "bad_request")
 
 
+async def test_a_text_field_is_no_mesh_file(client: httpx.AsyncClient) -> None:
+    # As /v1/camber/file refuses a text field for its file (test_limits).
+    body = problem(await client.post("/v1/camber/surface", files={"file": (None, "solid x")}),
+                   422, "invalid_request")
+    assert [(error["type"], error["loc"], error["msg"]) for error in body["errors"]] == [
+        ("file_type", ["body", "file"],
+         "Expected a file part (with a filename), not a text field")]
+
+
+async def test_a_repeated_part_is_refused(client: httpx.AsyncClient) -> None:
+    # As /v1/camber/file refuses one (test_limits): the first would go unseen.
+    two = await client.post("/v1/camber/surface", files=[
+        ("file", ("a.stl", WING_STL)), ("file", ("b.stl", WING_STL))])
+    assert problem(two, 422, "invalid_request")["errors"] == [
+        {"loc": ["body", "file"], "type": "too_long", "msg": "Expected one file part, got 2"}]
+    options = json.dumps({"stations": 3})
+    twice = await client.post("/v1/camber/surface", files={"file": ("a.stl", WING_STL)},
+                              data={"options": [options, options]})
+    assert problem(twice, 422, "invalid_request")["errors"] == [
+        {"loc": ["body", "options"], "type": "too_long",
+         "msg": "Expected one options part, got 2"}]
+
+
 async def test_json_request_errors(client: httpx.AsyncClient) -> None:
     flat = [[[0.0, 0.0], [1.0, 0.0], [0.5, 0.1]]]
     body = problem(await client.post("/v1/camber/surface", json={"sections": flat}), 422,
