@@ -62,6 +62,7 @@ __all__ = [
     "ThicknessDistribution",
     "choice",
     "field_errors",
+    "file_part",
     "invalid_request",
     "point_array",
 ]
@@ -182,9 +183,7 @@ def _points(value: Any, dims: int) -> np.ndarray:
     """
     if type(value) is not list:
         raise PydanticKnownError("list_type")
-    if len(value) > POINTS_LIMIT_MAX:
-        raise PydanticKnownError("too_long", {"field_type": "List", "max_length": POINTS_LIMIT_MAX,
-                                              "actual_length": len(value)})
+    _at_most(POINTS_LIMIT_MAX)(value)
     if _all_floats(value, dims) or not (count := _count_point_errors(value, dims)):
         points = np.fromiter(itertools.chain.from_iterable(value), dtype=float,
                              count=dims * len(value)).reshape(-1, dims)
@@ -277,6 +276,27 @@ def _at_most(limit: int) -> Callable[[Any], Any]:
         return value
 
     return check
+
+
+def file_part(value: Any) -> Any:
+    """A multipart body's file part, refused if it is a text field (a form's values are
+    the one or the other): the ``BeforeValidator`` of an uploaded file.
+
+    Examples
+    --------
+    >>> file_part(b"solid wing")
+    b'solid wing'
+    >>> try:
+    ...     file_part("solid wing")
+    ... except PydanticCustomError as refusal:
+    ...     print(refusal.type, "-", refusal.message())
+    file_type - Expected a file part (with a filename), not a text field
+    """
+    # FastAPI's own message for a text field names Python's type for it.
+    if isinstance(value, str):
+        raise PydanticCustomError("file_type", "Expected a file part (with a filename), not a "
+                                  "text field")
+    return value
 
 
 class RequestPart(BaseModel):
@@ -375,6 +395,9 @@ class SectionOptions(RequestPart):
     """How each section's camber line is extracted: the options that ``/v1/camber`` and
     ``/v1/camber/surface`` share."""
 
+    _task_options: ClassVar[type]
+    """The compute task's options class, of the same fields (a subclass names its own)."""
+
     method: Method = Field(
         core.Method.FMM,
         description="Distance field solver: fast marching (fmm) or heat equation (heat).",
@@ -399,6 +422,14 @@ class SectionOptions(RequestPart):
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
         "plain.",
     )
+
+    def to_options(self) -> Any:
+        """The compute task's options (of :attr:`_task_options`): the same fields, validated,
+        the blade option as the task's :class:`~service.compute.task.Blade`."""
+        fields = dict(self)
+        if fields.get("blade") is not None:
+            fields["blade"] = fields["blade"].to_blade()
+        return self._task_options(**fields)
 
 
 class CamberOptions(SectionOptions):
@@ -436,10 +467,7 @@ class CamberOptions(SectionOptions):
         examples=[None, {"axial": [1.0, 0.0], "pitch": 0.8}],
     )
 
-    def to_options(self) -> Options:
-        """The compute task's options: the same fields, validated."""
-        blade = None if self.blade is None else self.blade.to_blade()
-        return Options(**{**dict(self), "blade": blade})
+    _task_options: ClassVar[type[Options]] = Options
 
 
 class CamberRequest(RequestPart):

@@ -13,17 +13,15 @@ from pathlib import PurePath
 from typing import Any
 
 from fastapi import APIRouter, Request
-from fastapi.exceptions import RequestValidationError
 from fastapi.responses import Response
 from pydantic import ValidationError
 from starlette.datastructures import UploadFile
 from starlette.exceptions import HTTPException
 
 from ..compute.surface import Surface, SurfaceLimits, compute_surface
-from .json_route import JSONRoute
+from .json_route import JSONRoute, accepts, body_error
 from .openapi import MULTIPART
-from .routes import problem_responses, unless_disconnected
-from .settings import Settings
+from .routes import problem_responses, refuse_repeated, unless_disconnected
 from .surface_schemas import SurfaceRequest, SurfaceResponse, SurfaceUpload
 
 __all__ = ["SURFACE_PATH", "router"]
@@ -45,8 +43,7 @@ class _SurfaceRoute(JSONRoute):
         handler = super().get_route_handler()
 
         async def route_handler(request: Request) -> Response:
-            media_type = request.headers.get("content-type", "").partition(";")[0]
-            if media_type.strip().lower() == MULTIPART:
+            if accepts(MULTIPART, request.headers.get("content-type")):
                 return await _upload(request)
             return await handler(request)
 
@@ -57,15 +54,12 @@ router = APIRouter(route_class=_SurfaceRoute)
 
 
 async def _compute(request: Request, surface: Surface) -> Response:
-    settings: Settings = request.app.state.settings
     pool = request.app.state.pool
     # Each station is admitted by its cost as a single section is.
-    limits = SurfaceLimits(**vars(request.app.state.limits),
-                           max_stations=settings.max_stations,
-                           max_triangles=settings.max_triangles)
+    limits: SurfaceLimits = request.app.state.limits
     # Admitted (or refused with 503) as a whole, its stations then run as a batch's items do:
     # on every worker but one, behind single requests.
-    async with pool.reserve(min(surface.station_count, max(1, pool.size - 1))) as lanes:
+    async with pool.reserve_background(surface.station_count) as lanes:
         answer = await unless_disconnected(
             request, compute_surface(pool, surface, limits, lanes))
     return Response(answer, media_type="application/json")
@@ -87,8 +81,8 @@ async def _upload(request: Request) -> Response:
     try:
         upload = SurfaceUpload.model_validate(fields)
     except ValidationError as error:
-        raise RequestValidationError(
-            [{**e, "loc": ("body", *e["loc"])} for e in error.errors()]) from None
+        raise body_error(error) from None
+    refuse_repeated(form, SurfaceUpload.model_fields)  # as /v1/camber/file, after the fields
     return await _compute(request, Surface(mesh=upload.file,
                                            file_type=PurePath(name or "").suffix,
                                            options=upload.options.to_options()))

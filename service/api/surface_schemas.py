@@ -4,9 +4,9 @@ surfaces, as strict as :mod:`.schemas` (whose building blocks it uses), held to
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, ClassVar
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Json, Tag
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Json, Tag
 
 import core
 
@@ -21,6 +21,7 @@ from .schemas import (
     RequestPart,
     SectionOptions,
     choice,
+    file_part,
     integer,
     point_array,
 )
@@ -105,10 +106,7 @@ class SurfaceOptions(SectionOptions):
         examples=[None, "obj"],
     )
 
-    def to_options(self) -> task.SurfaceOptions:
-        """The compute task's options: the same fields, validated."""
-        blade = None if self.blade is None else self.blade.to_blade()
-        return task.SurfaceOptions(**{**dict(self), "blade": blade})
+    _task_options: ClassVar[type[task.SurfaceOptions]] = task.SurfaceOptions
 
 
 class SurfaceRequest(RequestPart):
@@ -138,7 +136,7 @@ class SurfaceRequest(RequestPart):
 class SurfaceUpload(BaseModel):
     """A wing or blade as a triangle mesh file (``multipart/form-data``), and options."""
 
-    file: bytes = Field(
+    file: Annotated[bytes, BeforeValidator(file_part)] = Field(
         description="The mesh file, its format told by the file name's suffix: .stl (binary "
         "or ASCII), .obj, .ply, .off or .glb. Its triangles share their vertices: a closed "
         "surface, or at least one closed around each station."

@@ -10,7 +10,6 @@ is small: the stations' outlines, their results without the grid arrays, the ans
 
 from __future__ import annotations
 
-import asyncio
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -20,12 +19,12 @@ import numpy as np
 import orjson
 
 import core
-from core import Convention, Cut, MeshFormat, Method, OptionError, Outline
+from core import Convention, Cut, MeshFormat, Method, Outline
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
-from .pool import ComputePool
-from .task import Blade, Limits, admission
+from .pool import ComputePool, in_lanes
+from .task import Blade, Limits, admission, ms_since
 
 __all__ = [
     "NO_SURFACE_LIMITS",
@@ -99,8 +98,7 @@ class SurfaceLimits(Limits):
     max_triangles: int = sys.maxsize
 
 
-NO_SURFACE_LIMITS = SurfaceLimits(max_points=sys.maxsize, max_resolution=sys.maxsize,
-                                  max_stations=sys.maxsize, max_triangles=sys.maxsize)
+NO_SURFACE_LIMITS = SurfaceLimits(max_points=sys.maxsize, max_resolution=sys.maxsize)
 """A local run has no service limits: only the core's own ranges apply."""
 
 
@@ -131,15 +129,13 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
     # Read as the cut advises (a mesh's as polygons) unless the options say otherwise.
     options = replace(surface.options, outline=surface.options.outline or found.reading)
     stations = await _stations(pool, lanes, found.outlines, options, limits, on_station)
-    timings["stations"] = _ms_since(started)
+    timings["stations"] = ms_since(started)
     return await pool.call(assemble, found, stations, surface.options, timings)
 
 
 def _check(surface: Surface, limits: SurfaceLimits) -> None:
     """The limits that the request itself shows, before any work."""
-    options = surface.options
-    if options.resolution is not None and options.resolution > limits.max_resolution:
-        raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
+    limits.check_resolution(surface.options.resolution)
     count = surface.station_count
     if count > limits.max_stations:
         raise core.SurfaceError(core.ErrorCode.TOO_MANY_STATIONS,
@@ -157,21 +153,17 @@ async def _stations(pool: ComputePool, lanes: int,
                     on_station: Callable[[], None] | None) -> list[core.SurfaceStation]:
     """Each outline's station, ``lanes`` of them computing at once, in the outlines' order."""
     done: list[core.SurfaceStation | None] = [None] * len(outlines)
-    queue = iter(enumerate(outlines))  # shared: each lane takes the next outline
 
-    async def lane() -> None:
-        for index, outline in queue:
-            done[index] = (core.SurfaceStation(error=outline)
-                           if isinstance(outline, core.CamberError)
-                           else await pool.call(compute_station, outline, options,
-                                                limits, background=True))
-            if on_station is not None:
-                on_station()
+    async def run_station(index: int, outline: np.ndarray | core.CamberError) -> None:
+        # A station the cut already failed needs no worker: the core answers it here.
+        done[index] = (core.camber_station(outline) if isinstance(outline, core.CamberError)
+                       else await pool.call(compute_station, outline, options, limits,
+                                            background=True))
+        if on_station is not None:
+            on_station()
 
     try:
-        async with asyncio.TaskGroup() as group:
-            for _ in range(max(1, lanes)):
-                group.create_task(lane())
+        await in_lanes(outlines, max(1, lanes), run_station)
     except ExceptionGroup as failed:
         # The first failure says why (an option every station refuses, a pool failure): the
         # other lanes were stopped.
@@ -198,13 +190,13 @@ def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[
         if len(source.faces) > limits.max_triangles:
             raise TooManyTrianglesError(f"{len(source.faces)} triangles; this service accepts "
                                         f"at most {limits.max_triangles}")
-        timings["read"] = _ms_since(started)
+        timings["read"] = ms_since(started)
         started = time.perf_counter()
     else:
         source = surface.sections
     found = core.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
                              cut=options.cut, axis_point=options.axis_point)
-    timings["cut"] = _ms_since(started)
+    timings["cut"] = ms_since(started)
     return found, timings
 
 
@@ -237,12 +229,12 @@ def assemble(found: core.SurfaceCut, stations: Sequence[core.SurfaceStation],
     (encoded here, in a worker, as the section tasks do)."""
     started = time.perf_counter()
     surface = core.assemble_surface(found, stations)
-    timings["assemble"] = _ms_since(started)
+    timings["assemble"] = ms_since(started)
     mesh = None
     if options.export is not None:
         started = time.perf_counter()
         mesh = _mesh_file(surface, options.export)
-        timings["export"] = _ms_since(started)
+        timings["export"] = ms_since(started)
     return orjson.dumps(surface_answer(SurfaceExtraction(
         surface, timings, blade=options.blade is not None, mesh=mesh)))
 
@@ -252,7 +244,3 @@ def _mesh_file(surface: core.CamberSurface, file_type: MeshFormat) -> MeshFile:
     data = mesh.export(file_type=file_type)
     return MeshFile(format=file_type, data=data.encode() if isinstance(data, str) else data,
                     vertices=len(mesh.vertices), faces=len(mesh.faces))
-
-
-def _ms_since(started: float) -> float:
-    return 1e3 * (time.perf_counter() - started)

@@ -25,7 +25,7 @@ from ..problems import TooCostlyError, TooManyPointsError
 from .cost import REFERENCE, Budget, CostModel, refusal
 
 __all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "admission", "compute",
-           "compute_json", "extract"]
+           "compute_json", "extract", "ms_since"]
 
 
 @dataclass(frozen=True)
@@ -86,6 +86,25 @@ class Limits:
     cost: CostModel = field(default=REFERENCE, kw_only=True)
     """The cost model of the machine."""
 
+    def check_resolution(self, resolution: int | None) -> None:
+        """Refuse a resolution above :attr:`max_resolution` (None, chosen by the core, is
+        bounded by its own range).
+
+        Raises
+        ------
+        OptionError
+            ``resolution`` is above the limit.
+
+        Examples
+        --------
+        >>> Limits(max_points=1000, max_resolution=512).check_resolution(1024)
+        Traceback (most recent call last):
+        ...
+        core.errors.OptionError: resolution must be at most 512 on this service
+        """
+        if resolution is not None and resolution > self.max_resolution:
+            raise OptionError(f"resolution must be at most {self.max_resolution} on this service")
+
 
 NO_LIMITS = Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
 """A local run has no service limits: only the core's own option ranges apply."""
@@ -139,13 +158,12 @@ def extract(section: Section, limits: Limits) -> Extraction:
     (0.12, ['refine', 'ridge'])
     """
     options = section.options
-    if options.resolution is not None and options.resolution > limits.max_resolution:
-        raise OptionError(f"resolution must be at most {limits.max_resolution} on this service")
+    limits.check_resolution(options.resolution)
     timings: dict[str, float] = {}
     began = time.perf_counter()
     if section.dat is not None:
         points = core.read_dat(section.dat)
-        timings["parse"] = _ms_since(began)
+        timings["parse"] = ms_since(began)
     else:
         points = np.asarray(section.points, dtype=float).reshape(-1, 2)
     if len(points) > limits.max_points:
@@ -163,12 +181,12 @@ def extract(section: Section, limits: Limits) -> Extraction:
         started = time.perf_counter()
         blade = core.blade_parameters(result, axial=options.blade.axial,
                                       pitch=options.blade.pitch)
-        timings["blade"] = _ms_since(started)
+        timings["blade"] = ms_since(started)
     images = None
     if options.images:
         started = time.perf_counter()
         images = core.render_images(result, sorted(options.images))
-        timings["images"] = _ms_since(started)
+        timings["images"] = ms_since(started)
     return Extraction(result, {**result.timings_ms, **timings}, stations=stations,
                       images=images, contour=options.contour, blade=blade)
 
@@ -192,5 +210,12 @@ def compute_json(section: Section, limits: Limits) -> bytes:
     return orjson.dumps(compute(section, limits))
 
 
-def _ms_since(started: float) -> float:
+def ms_since(started: float) -> float:
+    """Milliseconds since ``started`` (:func:`time.perf_counter`): a phase's timing.
+
+    Examples
+    --------
+    >>> 0.0 <= ms_since(time.perf_counter()) < 1e3
+    True
+    """
     return 1e3 * (time.perf_counter() - started)
