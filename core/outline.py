@@ -156,7 +156,7 @@ class Curve:
         >>> curve.at(np.array([0.5, 2.25, 4.0])).tolist()
         [[0.5, 0.0], [0.75, 1.0], [0.0, 0.0]]
         """
-        return self.jet(s)[derivative]
+        return self._evaluate(s, derivative > 0)[derivative]
 
     def jet(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Points, first and second derivatives at parameters ``s``, each shape (..., 2): one
@@ -169,8 +169,11 @@ class Curve:
         >>> [d.tolist() for d in curve.jet(np.array(1.5))]  # up the right-hand side
         [[1.0, 0.5], [0.0, 1.0], [0.0, 0.0]]
         """
+        return self._evaluate(s, True)
+
+    def _evaluate(self, s: np.ndarray, derivatives: bool) -> tuple[np.ndarray, ...]:
         k, t = self.piece(np.asarray(s, dtype=float))
-        return _cubic(np.moveaxis(self.coefficients[k], -2, 0), t)
+        return _cubic(np.moveaxis(self.coefficients[k], -2, 0), t, derivatives)
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
         """Signed curvature at parameters ``s`` (positive where the outline is convex)."""
@@ -502,12 +505,15 @@ def _cubic_at(by_power: np.ndarray, k: int, t: float) -> tuple[float, ...]:
             6.0 * c0x * t + 2.0 * c1x, 6.0 * c0y * t + 2.0 * c1y)
 
 
-def _cubic(by_power: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Point, first and second derivative of cubic pieces at offsets ``t`` (shape (...)):
-    ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
+def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True
+           ) -> tuple[np.ndarray, ...]:
+    """Point (and first and second derivative) of cubic pieces at offsets ``t`` (shape
+    (...)): ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
     :attr:`Curve.coefficients` with its powers' axis first)."""
     c0, c1, c2, c3 = by_power
     t = t[..., None]
     point = ((c0 * t + c1) * t + c2) * t + c3
+    if not derivatives:
+        return (point,)
     cubic = 3 * c0 * t
     return point, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)
