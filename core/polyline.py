@@ -6,6 +6,7 @@ exact contour (:mod:`core.refine`). Polylines are given as segment start and end
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 __all__ = [
@@ -130,6 +131,7 @@ def distance_near_ring(
     return np.sqrt(best)
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> np.ndarray:
     """Heights at which segments cross the vertical lines ``x = xs``.
 
@@ -148,19 +150,24 @@ def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> 
     >>> vertical_crossings(*ring_segments(square), np.array([0.5, 2.0])).tolist()
     [[0.0, 1.0], [inf, inf]]
     """
-    x0, y0 = starts[:, 0], starts[:, 1]
-    x1, y1 = ends[:, 0], ends[:, 1]
-    lo, hi = np.minimum(x0, x1), np.maximum(x0, x1)
-    # Each segment's lines, found among the sorted stations (not a lines x segments table).
-    order = np.argsort(xs, kind="stable")
-    first = np.searchsorted(xs[order], lo, side="left")
-    count = np.searchsorted(xs[order], hi, side="left") - first
-    segment = np.repeat(np.arange(len(starts)), count)
-    line = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
-    y = y0[segment] + (xs[line] - x0[segment]) * (y1 - y0)[segment] / (x1 - x0)[segment]
-    ranked = np.lexsort((y, line))
-    line, y = line[ranked], y[ranked]
-    per_line = np.bincount(line, minlength=len(xs))
-    crossings = np.full((len(xs), max(int(per_line.max(initial=0)), 1)), np.inf)
-    crossings[line, np.arange(len(line)) - np.repeat(np.cumsum(per_line) - per_line, per_line)] = y
+    # Each segment's lines, found among the sorted stations (not a lines x segments loop).
+    order = np.argsort(xs, kind="mergesort")
+    ranked = xs[order]
+    first = np.searchsorted(ranked, np.minimum(starts[:, 0], ends[:, 0]), side="left")
+    stop = np.searchsorted(ranked, np.maximum(starts[:, 0], ends[:, 0]), side="left")
+    count = np.zeros(len(xs), dtype=np.int64)
+    for segment in range(len(starts)):
+        for j in range(first[segment], stop[segment]):
+            count[order[j]] += 1
+    crossings = np.full((len(xs), max(count.max() if len(xs) else 0, 1)), np.inf)
+    count[:] = 0
+    for segment in range(len(starts)):
+        x0, y0 = starts[segment, 0], starts[segment, 1]
+        x1, y1 = ends[segment, 0], ends[segment, 1]
+        for j in range(first[segment], stop[segment]):
+            line = order[j]
+            crossings[line, count[line]] = y0 + (xs[line] - x0) * (y1 - y0) / (x1 - x0)
+            count[line] += 1
+    for line in range(len(xs)):
+        crossings[line, : count[line]] = np.sort(crossings[line, : count[line]])
     return crossings

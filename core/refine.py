@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from .outline import Side, _nearest, nearest_points
+from .outline import Side, _cubic_at, _nearest
 from .polyline import ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
@@ -65,20 +65,27 @@ class MedialPoints:
     radius: np.ndarray
 
 
-def _interval(ring: np.ndarray, xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The interior interval of each chord-normal line: the one holding the guess, else the
-    widest."""
-    crossings = vertical_crossings(*ring_segments(ring), xs)
-    if crossings.shape[1] % 2:
-        crossings = np.pad(crossings, ((0, 0), (0, 1)), constant_values=np.inf)
-    lo, hi = crossings[:, 0::2], crossings[:, 1::2]
-    finite = np.isfinite(hi)  # crossings are sorted: a finite upper end has a finite lower
-    width = np.where(finite, np.where(finite, hi, 0.0) - np.where(finite, lo, 0.0), -1.0)
-    holds = finite & (lo < guess[:, None]) & (guess[:, None] < hi)
-    pick = np.argmax(np.where(holds, np.inf, width), axis=1)
-    rows = np.arange(len(xs))
-    found = finite[rows, pick]
-    return np.where(found, lo[rows, pick], np.nan), np.where(found, hi[rows, pick], np.nan)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _interval(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, guess: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """The interior interval of each chord-normal line across a ring's edges (their starts
+    and ends): the one holding the guess, else the widest; NaN where the line crosses no
+    interior."""
+    crossings = vertical_crossings(starts, ends, xs)
+    lo, hi = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+    for i in range(len(xs)):
+        widest = -1.0
+        # Crossings are sorted, padded with inf: pairs with a finite top are intervals.
+        for j in range(0, crossings.shape[1] - 1, 2):
+            bottom, top = crossings[i, j], crossings[i, j + 1]
+            if not np.isfinite(top):
+                break
+            if bottom < guess[i] < top:
+                lo[i], hi[i] = bottom, top
+                break
+            if top - bottom > widest:
+                widest, lo[i], hi[i] = top - bottom, bottom, top
+    return lo, hi
 
 
 def chord_normal_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray
@@ -109,7 +116,7 @@ def chord_normal_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray
     >>> height.round(6).tolist(), thickness.round(6).tolist()
     ([0.025, 0.05, nan], [0.1, 0.2, nan])
     """
-    lo, hi = _interval(ring, xs, guess)
+    lo, hi = _interval(*ring_segments(ring), xs, guess)
     return 0.5 * (lo + hi), hi - lo
 
 
@@ -151,118 +158,118 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     >>> bool(np.abs(medial.y).max() < 1e-12), medial.radius.round(4).tolist()
     (True, [0.0913, 0.1])
     """
-    lo, hi = _interval(ring, xs, guess)
-    valid = np.isfinite(lo)
-    y = np.array(guess, dtype=float)  # the search starts inside the interval (_equidistant)
-    radius = np.full(len(xs), np.nan)
-    nose = _on_leading_normal(xs, y, radius, valid, side_a, side_b)
-    rest = np.flatnonzero(valid & ~nose)
-    y[rest], radius[rest] = _equidistant(xs[rest], y[rest], lo[rest], hi[rest],
-                                         side_a.arrays, side_b.arrays)
-    found = np.isfinite(radius)
-    return MedialPoints(y=np.where(found, y, np.nan), radius=radius)
-
-
-def _on_leading_normal(xs: np.ndarray, y: np.ndarray, radius: np.ndarray, valid: np.ndarray,
-                       side_a: Side, side_b: Side) -> np.ndarray:
-    """Stations ahead of the nose's centre of curvature, on which the equidistant point lies
-    on the outline's normal at the leading edge (both sides' nearest point is the leading
-    edge itself: a double root of ``d_a - d_b`` that Newton's method would only creep up
-    to). Sets their height and radius; returns which they are, of the ``valid`` ones."""
-    position, leaving, bending = side_a.evaluate(np.zeros(1, dtype=int), side_a.t_lo[:1])
-    other, arriving, turning = side_b.evaluate(np.array([len(side_b.t_hi) - 1]),
-                                               side_b.t_hi[-1:])
-    position, other = position[0], other[0]
-    # The outline's tangent there; at a polygon's vertex, the middle of its two edges'.
-    tangent = leaving[0] / np.hypot(*leaving[0]) + arriving[0] / np.hypot(*arriving[0])
-    if abs(tangent[1]) <= 1e-12 * np.hypot(*tangent) or np.hypot(*(other - position)) > 1e-9:
-        return np.zeros(len(xs), dtype=bool)  # no shared leading edge (a base at the nose)
-    height = position[1] - (xs - position[0]) * tangent[0] / tangent[1]
-    points = np.column_stack([xs, height])
-    reach = np.hypot(*(points - position).T)
-    # Past the nose's centre of curvature the leading edge is no nearest point: only
-    # stations within twice the larger radius of curvature there are tested (a polygon's
-    # vertex, of radius zero, is bounded by the nose's reach alone).
-    curvature = min(abs(_cross(d1, d2)) / np.hypot(*d1) ** 3
-                    for d1, d2 in ((leaving[0], bending[0]), (arriving[0], turning[0])))
-    limit = _NOSE_REACH if curvature <= 2.0 / _NOSE_REACH else 2.0 / curvature
-    near = np.flatnonzero(valid & (reach <= limit))
-    nose = np.zeros(len(xs), dtype=bool)
-    if len(near):
-        near_a, near_b = nearest_points((side_a, side_b), points[near])
-        nose[near] = ((near_a.distance >= reach[near] - 1e3 * TOLERANCE)
-                      & (near_b.distance >= reach[near] - 1e3 * TOLERANCE))
-    y[nose], radius[nose] = height[nose], reach[nose]
-    return nose
-
-
-def _cross(u: np.ndarray, v: np.ndarray) -> float:
-    return float(u[0] * v[1] - u[1] * v[0])
+    y, radius = _medial(*ring_segments(ring), np.asarray(xs, dtype=float),
+                        np.asarray(guess, dtype=float), side_a.arrays, side_b.arrays)
+    return MedialPoints(y=y, radius=radius)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _equidistant(xs: np.ndarray, y: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+def _medial(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, guess: np.ndarray,
+            side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`medial_points` compiled, on the ring's edges and the sides' arrays: heights and
+    radii, NaN where a line holds no equidistant point."""
+    lo, hi = _interval(starts, ends, xs, guess)
+    height, reach, nose = _on_leading_normal(xs, np.isfinite(lo), side_a, side_b)
+    y, radius = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+    for i in range(len(xs)):
+        if nose[i]:
+            y[i], radius[i] = height[i], reach[i]
+        elif np.isfinite(lo[i]):
+            y[i], radius[i] = _equidistant(xs[i], guess[i], lo[i], hi[i], side_a, side_b)
+    return np.where(np.isfinite(radius), y, np.nan), radius
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _on_leading_normal(xs: np.ndarray, valid: np.ndarray, side_a: tuple[np.ndarray, ...],
+                       side_b: tuple[np.ndarray, ...]
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stations ahead of the nose's centre of curvature, on which the equidistant point lies
+    on the outline's normal at the leading edge (both sides' nearest point is the leading
+    edge itself: a double root of ``d_a - d_b`` that Newton's method would only creep up
+    to), of the ``valid`` ones: the height and radius on that normal, and which they are."""
+    nose = np.zeros(len(xs), dtype=np.bool_)
+    # Where the sides leave the leading edge: side_a's first sample, side_b's last.
+    px, py, lx, ly, bx, by = _cubic_at(side_a[0], side_a[1][0], side_a[2][0])
+    qx, qy, ax, ay, tx, ty = _cubic_at(side_b[0], side_b[1][-1], side_b[2][-1])
+    # The outline's tangent there; at a polygon's vertex, the middle of its two edges'.
+    along_x = lx / np.hypot(lx, ly) + ax / np.hypot(ax, ay)
+    along_y = ly / np.hypot(lx, ly) + ay / np.hypot(ax, ay)
+    height = py - (xs - px) * along_x / along_y
+    reach = np.hypot(xs - px, height - py)
+    if abs(along_y) <= 1e-12 * np.hypot(along_x, along_y) or np.hypot(qx - px, qy - py) > 1e-9:
+        return height, reach, nose  # no shared leading edge (a base at the nose)
+    # Past the nose's centre of curvature the leading edge is no nearest point: only
+    # stations within twice the larger radius of curvature there are tested (a polygon's
+    # vertex, of radius zero, is bounded by the nose's reach alone).
+    curvature = min(abs(lx * by - ly * bx) / np.hypot(lx, ly) ** 3,
+                    abs(ax * ty - ay * tx) / np.hypot(ax, ay) ** 3)
+    limit = _NOSE_REACH if curvature <= 2.0 / _NOSE_REACH else 2.0 / curvature
+    for i in range(len(xs)):
+        if valid[i] and reach[i] <= limit:
+            nose[i] = (_nearest(side_a, xs[i], height[i])[0] >= reach[i] - 1e3 * TOLERANCE
+                       and _nearest(side_b, xs[i], height[i])[0] >= reach[i] - 1e3 * TOLERANCE)
+    return height, reach, nose
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _equidistant(x: float, height: float, below: float, above: float,
                  side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """The equidistant point on each line ``x = xs`` inside ``(lo, hi)``, from ``y``, by
-    safeguarded iteration on the height, both distances measured afresh each step: each
+                 ) -> tuple[float, float]:
+    """The equidistant point on the line at ``x`` inside ``(below, above)``, from ``height``,
+    by safeguarded iteration on the height, both distances measured afresh each step: each
     step is the secant through the last two heights (Newton's at first, the distances'
     derivative along the line following from the feet), else bisection, keeping a bracket
-    on the root. Heights, and radii (NaN where the line holds no equidistant point)."""
-    heights, radii = y.copy(), np.full(len(xs), np.nan)
-    for i in range(len(xs)):
-        x, below, above = xs[i], lo[i], hi[i]
-        height = heights[i] if below < heights[i] < above else 0.5 * (below + above)
-        f, slope, radius = _difference(x, height, side_a, side_b)
-        # Orient f = d_a - d_b to fall along the line (positive at the bottom, where the
-        # bottom side is at distance zero): the feet tell, where they lie clearly above
-        # and below the point (the slope's terms are the sines of their directions).
-        f_below, f_above = np.nan, np.nan  # f at the bracket's ends, measured when needed
-        if abs(slope) >= _CLEAR_SLOPE:
-            sign = -np.sign(slope)
+    on the root. Its height, and radius (NaN where the line holds no equidistant point)."""
+    if not below < height < above:
+        height = 0.5 * (below + above)
+    f, slope, radius = _difference(x, height, side_a, side_b)
+    # Orient f = d_a - d_b to fall along the line (positive at the bottom, where the
+    # bottom side is at distance zero): the feet tell, where they lie clearly above
+    # and below the point (the slope's terms are the sines of their directions).
+    f_below, f_above = np.nan, np.nan  # f at the bracket's ends, measured when needed
+    if abs(slope) >= _CLEAR_SLOPE:
+        sign = -np.sign(slope)
+    else:
+        f_below = _difference(x, below, side_a, side_b)[0]
+        sign = 1.0 if f_below > 0 else -1.0
+        f_below *= sign
+    last_y, last_f = np.nan, np.nan
+    for _ in range(MAX_ITERATIONS):
+        f, slope = sign * f, sign * slope
+        if f > 0:
+            below, f_below = height, f
         else:
-            f_below = _difference(x, below, side_a, side_b)[0]
-            sign = 1.0 if f_below > 0 else -1.0
-            f_below *= sign
-        last_y, last_f = np.nan, np.nan
-        for _ in range(MAX_ITERATIONS):
-            f, slope = sign * f, sign * slope
-            if f > 0:
-                below, f_below = height, f
-            else:
-                above, f_above = height, f
-            # f is 2-Lipschitz (a difference of distances): once the bracket is too short
-            # for f to fall from its ends to the acceptance level, no height in it is
-            # accepted (f keeps its sign on the line, or jumps: near a nose's centre of
-            # curvature the nearest point can leave f a step of 1e-7). A bracket closed to
-            # round-off ends the search too.
-            width = above - below
-            if (abs(f) <= TOLERANCE or width <= TOLERANCE
-                    or f_below - f_above - 2.0 * width > 2e3 * TOLERANCE):
+            above, f_above = height, f
+        # f is 2-Lipschitz (a difference of distances): once the bracket is too short
+        # for f to fall from its ends to the acceptance level, no height in it is
+        # accepted (f keeps its sign on the line, or jumps: near a nose's centre of
+        # curvature the nearest point can leave f a step of 1e-7). A bracket closed to
+        # round-off ends the search too.
+        width = above - below
+        if (abs(f) <= TOLERANCE or width <= TOLERANCE
+                or f_below - f_above - 2.0 * width > 2e3 * TOLERANCE):
+            break
+        secant = (f - last_f) / (height - last_y)
+        if np.isfinite(secant) and secant < 0:
+            slope = secant
+        step = height - f / slope
+        last_y, last_f = height, f
+        if slope < 0 and below < step < above:
+            height = step
+        else:
+            # Bisection needs f's sign at both ends: a line on which f keeps its sign
+            # holds no root (the smooth outline bulging past the polygon's interval,
+            # at a thin trailing edge).
+            if np.isnan(f_above):
+                f_above = sign * _difference(x, above, side_a, side_b)[0]
+            if np.isnan(f_below):
+                f_below = sign * _difference(x, below, side_a, side_b)[0]
+            if f_above > 1e3 * TOLERANCE or f_below < -1e3 * TOLERANCE:
                 break
-            secant = (f - last_f) / (height - last_y)
-            if np.isfinite(secant) and secant < 0:
-                slope = secant
-            step = height - f / slope
-            last_y, last_f = height, f
-            if slope < 0 and below < step < above:
-                height = step
-            else:
-                # Bisection needs f's sign at both ends: a line on which f keeps its sign
-                # holds no root (the smooth outline bulging past the polygon's interval,
-                # at a thin trailing edge).
-                if np.isnan(f_above):
-                    f_above = sign * _difference(x, above, side_a, side_b)[0]
-                if np.isnan(f_below):
-                    f_below = sign * _difference(x, below, side_a, side_b)[0]
-                if f_above > 1e3 * TOLERANCE or f_below < -1e3 * TOLERANCE:
-                    break
-                height = 0.5 * (below + above)
-            f, slope, radius = _difference(x, height, side_a, side_b)
-        heights[i] = height
-        if abs(f) <= 1e3 * TOLERANCE:
-            radii[i] = radius
-    return heights, radii
+            height = 0.5 * (below + above)
+        f, slope, radius = _difference(x, height, side_a, side_b)
+    return height, radius if abs(f) <= 1e3 * TOLERANCE else np.nan
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
