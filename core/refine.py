@@ -388,14 +388,12 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
         budget = max_points - len(x)
         within = np.cumsum(pieces) <= budget  # a kink's vertex may join each split's
         bent, pieces = bent[within], pieces[within]
-        vertices = []
-        for k, n in zip(bent, pieces, strict=True):
-            # A first segment bent by a kink is split there and at its middle, not evenly.
-            kink = _kink(x, y, k, None if round_ else mid_y[k])
-            split = _split(x, k, 2 if kink is not None else n)
-            vertices.append(split if kink is None else np.append(split, kink))
+        # A first segment bent by a kink is split there and at its middle, not evenly.
+        kinks = _kinks(x, y, bent, None if round_ else mid_y[bent])
+        kinked = np.isfinite(kinks)
+        splits = _splits(x, bent[~kinked], pieces[~kinked])
         # The bent segments' middles are solved already: they join the line as they are.
-        x_new = np.concatenate([x, middle[bent], *vertices])
+        x_new = np.concatenate([x, middle[bent], splits, kinks[kinked]])
         y_new = np.concatenate([y, mid_y[bent], np.full(len(x_new) - len(x) - len(bent),
                                                         np.nan)])
         v_new = np.concatenate([v, mid_v[bent], np.full(len(y_new) - len(x) - len(bent),
@@ -428,34 +426,40 @@ def _pieces(gap: np.ndarray, tolerance: float) -> np.ndarray:
     return 2 * np.ceil(wanted / 2).astype(int)
 
 
-def _split(x: np.ndarray, k: int, pieces: int) -> np.ndarray:
-    """Stations splitting segment ``k`` into equal pieces, its middle left out."""
-    inner = np.arange(1, pieces)
-    inner = inner[2 * inner != pieces]
-    return x[k] + (x[k + 1] - x[k]) * inner / pieces
+def _splits(x: np.ndarray, segments: np.ndarray, pieces: np.ndarray) -> np.ndarray:
+    """Stations splitting each of the segments into equal pieces, its middle left out."""
+    segment = np.repeat(segments, pieces - 1)
+    count = np.repeat(pieces, pieces - 1)
+    inner = np.arange(len(segment)) - np.repeat(np.cumsum(pieces - 1) - (pieces - 1),
+                                                pieces - 1) + 1
+    keep = 2 * inner != count
+    segment, count, inner = segment[keep], count[keep], inner[keep]
+    return x[segment] + (x[segment + 1] - x[segment]) * inner / count
 
 
-def _kink(x: np.ndarray, y: np.ndarray, k: int, middle: float | None = None) -> float | None:
-    """Where the lines through the neighbours of segment ``k`` meet, if that is inside it
-    (apart from its ends and middle): a kink there. Given the height solved at the
-    segment's middle, only if those lines foretell it better than the segment does."""
-    if k == 0 or k + 2 >= len(x):
-        return None
+def _kinks(x: np.ndarray, y: np.ndarray, segments: np.ndarray,
+           middle: np.ndarray | None = None) -> np.ndarray:
+    """Where the lines through each segment's neighbours meet, if that is inside it (apart
+    from its ends and middle): a kink there; NaN where not. Given the heights solved at the
+    segments' middles, only where those lines foretell them better than the segment
+    does."""
+    inner = (segments > 0) & (segments + 2 < len(x))
+    if not inner.any():  # the line's end segments have no neighbour on one side
+        return np.full(len(segments), np.nan)
+    k = np.where(inner, segments, segments[inner][0])
     left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
     right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
-    if left == right:
-        return None
-    meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
     halfway = 0.5 * (x[k] + x[k + 1])
-    apart = np.abs(np.array([x[k], x[k + 1], halfway]) - meet)
-    if not x[k] < meet < x[k + 1] or apart.min() <= _KINK_APART * (x[k + 1] - x[k]):
-        return None
+    apart = np.min(np.abs(np.stack([x[k], x[k + 1], halfway]) - meet), axis=0)
+    found = (inner & (left != right) & (x[k] < meet) & (meet < x[k + 1])
+             & (apart > _KINK_APART * (x[k + 1] - x[k])))
     if middle is not None:
-        foretold = y[k] + left * (halfway - x[k]) if halfway < meet else (
-            y[k + 1] + right * (halfway - x[k + 1]))
-        if abs(middle - foretold) > _KINK_FIT * abs(middle - 0.5 * (y[k] + y[k + 1])):
-            return None
-    return float(meet)
+        foretold = np.where(halfway < meet, y[k] + left * (halfway - x[k]),
+                            y[k + 1] + right * (halfway - x[k + 1]))
+        found &= np.abs(middle - foretold) <= _KINK_FIT * np.abs(middle - 0.5 * (y[k] + y[k + 1]))
+    return np.where(found, meet, np.nan)
 
 
 def _polyline(x: np.ndarray, y: np.ndarray, middle: np.ndarray, known: np.ndarray,
