@@ -172,8 +172,9 @@ class Curve:
         return self._evaluate(s, True)
 
     def _evaluate(self, s: np.ndarray, derivatives: bool) -> tuple[np.ndarray, ...]:
-        k, t = self.piece(np.asarray(s, dtype=float))
-        return _cubic(np.moveaxis(self.coefficients[k], -2, 0), t, derivatives)
+        s = np.asarray(s, dtype=float)
+        found = _curve_points(self.knots, self.coefficients, s.ravel(), derivatives)
+        return tuple(values.reshape(*s.shape, 2) for values in found[:3 if derivatives else 1])
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
         """Signed curvature at parameters ``s`` (positive where the outline is convex)."""
@@ -229,7 +230,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     corners = find_corners(ring)
     if not corners.any():
         spline = CubicSpline(knots, np.concatenate([ring, ring[:1]]), bc_type="periodic")
-        coefficients = np.moveaxis(spline.c, 0, 1)
+        coefficients = np.ascontiguousarray(np.moveaxis(spline.c, 0, 1))
     else:
         starts = np.flatnonzero(corners)
         for first, last in zip(starts, np.roll(starts, -1), strict=True):
@@ -361,14 +362,9 @@ class Side:
         start = curve.knots[pieces] + period * np.floor(middle / period)
         # The pieces' coefficients by power first, each power's rows contiguous: what the
         # searches evaluate.
-        self._by_power = np.ascontiguousarray(np.moveaxis(curve.coefficients[pieces], 1, 0))
+        by_power = np.ascontiguousarray(np.moveaxis(curve.coefficients[pieces], 1, 0))
         self.t_lo, self.t_hi = edges[:-1] - start, edges[1:] - start
-        self.arrays = (self._by_power, *_samples(self._by_power, self.t_lo, self.t_hi))
-
-    def evaluate(self, piece: np.ndarray, t: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Point, first and second derivative at offsets ``t`` of the side's pieces."""
-        return _cubic(self._by_power.take(piece, axis=1), t)
+        self.arrays = (by_power, *_samples(by_power, self.t_lo, self.t_hi))
 
 
 def nearest_points(sides: tuple[Side, ...], points: np.ndarray) -> list[NearestPoints]:
@@ -505,15 +501,35 @@ def _cubic_at(by_power: np.ndarray, k: int, t: float) -> tuple[float, ...]:
             6.0 * c0x * t + 2.0 * c1x, 6.0 * c0y * t + 2.0 * c1y)
 
 
-def _cubic(by_power: np.ndarray, t: np.ndarray, derivatives: bool = True
-           ) -> tuple[np.ndarray, ...]:
-    """Point (and first and second derivative) of cubic pieces at offsets ``t`` (shape
-    (...)): ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
+def _cubic(by_power: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Point, first and second derivative of cubic pieces at offsets ``t`` (shape (...)):
+    ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
     :attr:`Curve.coefficients` with its powers' axis first)."""
     c0, c1, c2, c3 = by_power
     t = t[..., None]
-    point = ((c0 * t + c1) * t + c2) * t + c3
-    if not derivatives:
-        return (point,)
     cubic = 3 * c0 * t
-    return point, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)
+    return ((c0 * t + c1) * t + c2) * t + c3, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _curve_points(knots: np.ndarray, coefficients: np.ndarray, s: np.ndarray,
+                  derivatives: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Points of a :class:`Curve` at parameters ``s`` (flat, taken modulo the period), and
+    their first and second derivatives (empty unless asked for), each shape (m, 2): the
+    arithmetic of :func:`_cubic`, one piece lookup per parameter."""
+    m, last = len(s), len(coefficients) - 1
+    asked = m if derivatives else 0
+    point, d1, d2 = np.empty((m, 2)), np.empty((asked, 2)), np.empty((asked, 2))
+    for i in range(m):
+        u = np.mod(s[i], knots[-1])
+        k = min(max(np.searchsorted(knots, u, side="right") - 1, 0), last)
+        t = u - knots[k]
+        for axis in range(2):
+            c0, c1 = coefficients[k, 0, axis], coefficients[k, 1, axis]
+            c2, c3 = coefficients[k, 2, axis], coefficients[k, 3, axis]
+            point[i, axis] = ((c0 * t + c1) * t + c2) * t + c3
+            if derivatives:
+                cubic = 3.0 * c0 * t
+                d1[i, axis] = (cubic + 2.0 * c1) * t + c2
+                d2[i, axis] = 2.0 * (cubic + c1)
+    return point, d1, d2

@@ -19,7 +19,7 @@ from core.edges import (
     trailing_edge,
 )
 from core.options import Outline
-from core.outline import find_corners, read_outline
+from core.outline import find_corners, nearest_points, read_outline
 from support import shapes
 from support.blades import circular_arc, round_edged_blade
 
@@ -210,12 +210,13 @@ def test_split_sides() -> None:
         leading, corners = (-k) % n, ((first - k) % n, (last - k) % n)
         s = curve.knots[leading]
         forward, backward = split_sides(curve, (s, s), TrailingEdge(rolled[corners[0]], corners))
-        for points, end in ((forward, [1.0, -0.02]), (backward, [1.0, 0.03])):
-            start = points.evaluate(np.array([0]), points.t_lo[:1])[0][0]
-            stop = points.evaluate(np.array([len(points.t_hi) - 1]), points.t_hi[-1:])[0][0]
-            ends = (start, stop) if points is forward else (stop, start)
-            np.testing.assert_allclose(ends[0], [0.0, 0.0], atol=EXACT)
-            np.testing.assert_allclose(ends[1], end, atol=EXACT)
+        for side, end in ((forward, [1.0, -0.02]), (backward, [1.0, 0.03])):
+            # The side's first and last point, by the pieces and offsets of its feet there.
+            first_last = ([0.0, 0.0], end) if side is forward else (end, [0.0, 0.0])
+            (found,) = nearest_points((side,), np.array(first_last))
+            np.testing.assert_allclose(found.distance, 0.0, atol=EXACT)
+            assert found.piece.tolist() == [0, len(side.t_hi) - 1]
+            np.testing.assert_allclose(found.t, [side.t_lo[0], side.t_hi[-1]], atol=EXACT)
         assert len(forward.t_lo) + len(backward.t_lo) + 4 == n  # 4 base edges between
 
 
