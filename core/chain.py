@@ -7,15 +7,16 @@ trailing edge or a noisy outline fall away.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components, shortest_path
 
 from .grid import Grid
 
 __all__ = ["chain_points", "longest_chain"]
 
-_NEIGHBOURS = ((0, 1), (1, -1), (1, 0), (1, 1))  # half of the 8-neighbourhood
+_ROW_SHIFTS = np.array([-1, -1, -1, 0, 0, 1, 1, 1])
+_COL_SHIFTS = np.array([-1, 0, 1, -1, 1, -1, 0, 1])
+"""The 8-neighbourhood, as (row, column) shifts."""
 
 
 def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -46,50 +47,81 @@ def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     if not len(rows):
         empty = np.empty(0, dtype=int)
         return empty, empty, empty
-    graph = _adjacency(mask.shape, rows, cols)
-    _, labels = connected_components(graph, directed=False)
-    members = np.flatnonzero(labels == np.bincount(labels).argmax())
-    rows, cols = rows[members], cols[members]
-    graph = graph[members][:, members]
+    neighbours = _neighbours(mask.shape, rows, cols)
+    members = _largest_component(neighbours)
     # Double sweep: the cell farthest from any cell ends a longest path. Start from the
     # leftmost and rightmost cells, usually the two ends already, and sweep again if not.
-    left, right = int(np.argmin(cols)), int(np.argmax(cols))
-    from_left, from_right = _steps(graph, [left, right])
+    # Steps are -1 off the component, so argmax and the path test pick only its cells.
+    left, right = members[np.argmin(cols[members])], members[np.argmax(cols[members])]
+    from_left, from_right = _steps(neighbours, left), _steps(neighbours, right)
     first = int(np.argmax(from_right))
     if first == left:
         from_first = from_left
         last = int(np.argmax(from_first))
-        from_last = from_right if last == right else _steps(graph, [last])[0]
+        from_last = from_right if last == right else _steps(neighbours, last)
     else:
-        (from_first,) = _steps(graph, [first])
+        from_first = _steps(neighbours, first)
         last = int(np.argmax(from_first))
-        (from_last,) = _steps(graph, [last])
+        from_last = _steps(neighbours, last)
     on_path = np.flatnonzero(from_first + from_last == from_first[last])
     order = on_path[np.argsort(from_first[on_path], kind="stable")]
-    return rows[order], cols[order], from_first[order].astype(int)
+    return rows[order], cols[order], from_first[order]
 
 
-def _adjacency(shape: tuple[int, int], rows: np.ndarray, cols: np.ndarray) -> csr_matrix:
-    """8-neighbour graph of the given cells, from four shifted look-ups (not a cell loop)."""
-    index = -np.ones(shape, dtype=np.int64)
-    index[rows, cols] = np.arange(len(rows))
-    ny, nx = shape
-    sources, targets = [], []
-    for dr, dc in _NEIGHBOURS:
-        r, c = rows + dr, cols + dc
-        ok = (r < ny) & (c >= 0) & (c < nx)
-        neighbour = np.full(len(rows), -1)
-        neighbour[ok] = index[r[ok], c[ok]]
-        linked = neighbour >= 0
-        sources.append(np.flatnonzero(linked))
-        targets.append(neighbour[linked])
-    source, target = np.concatenate(sources), np.concatenate(targets)
-    return csr_matrix((np.ones(len(source)), (source, target)), shape=(len(rows),) * 2)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _neighbours(shape: tuple[int, int], rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Each cell's 8-neighbours among the cells, as cell numbers (-1: none), shape (n, 8)."""
+    index = np.full(shape, -1)
+    for cell in range(len(rows)):
+        index[rows[cell], cols[cell]] = cell
+    neighbours = np.full((len(rows), 8), -1)
+    for cell in range(len(rows)):
+        for k in range(8):
+            row, col = rows[cell] + _ROW_SHIFTS[k], cols[cell] + _COL_SHIFTS[k]
+            if 0 <= row < shape[0] and 0 <= col < shape[1]:
+                neighbours[cell, k] = index[row, col]
+    return neighbours
 
 
-def _steps(graph: csr_matrix, sources: list[int]) -> np.ndarray:
-    """Breadth-first steps from each source to every cell, shape (len(sources), n)."""
-    return np.atleast_2d(shortest_path(graph, directed=False, unweighted=True, indices=sources))
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _flood(neighbours: np.ndarray, source: int, steps: np.ndarray, queue: np.ndarray) -> int:
+    """Breadth-first from the source through the cells not reached yet (step -1): writes
+    their steps from it and puts them at the queue's front, in the order reached; returns
+    how many it reached."""
+    queue[0], steps[source] = source, 0
+    head, tail = 0, 1
+    while head < tail:
+        cell = queue[head]
+        head += 1
+        for other in neighbours[cell]:
+            if other >= 0 and steps[other] < 0:
+                steps[other] = steps[cell] + 1
+                queue[tail] = other
+                tail += 1
+    return tail
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _largest_component(neighbours: np.ndarray) -> np.ndarray:
+    """Cells of the largest 8-connected component, ascending. Of equally large ones, the one
+    holding the lowest-numbered cell wins (components found in order of their first cell)."""
+    steps = np.full(len(neighbours), -1)
+    queue = np.empty(len(neighbours), dtype=np.int64)
+    largest = np.empty(0, dtype=np.int64)
+    for seed in range(len(neighbours)):
+        if steps[seed] < 0:
+            reached = _flood(neighbours, seed, steps, queue)
+            if reached > len(largest):
+                largest = queue[:reached].copy()
+    return np.sort(largest)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _steps(neighbours: np.ndarray, source: int) -> np.ndarray:
+    """Breadth-first steps from the source to every cell (-1 where it does not reach)."""
+    steps = np.full(len(neighbours), -1)
+    _flood(neighbours, source, steps, np.empty(len(neighbours), dtype=np.int64))
+    return steps
 
 
 def chain_points(grid: Grid, distance: np.ndarray, mask: np.ndarray, offset: np.ndarray
