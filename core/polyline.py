@@ -1,7 +1,8 @@
-"""Vectorised distances and crossings between points, lines and polylines.
+"""Distances and crossings between grid cells, lines and polygons (compiled loops: the
+grid's cells and stations are many, the edges each meets few).
 
 Shared by the level-set initialisation (:mod:`core.grid`) and the refinement against the
-exact contour (:mod:`core.refine`). Polylines are given as segment start and end arrays.
+exact contour (:mod:`core.refine`).
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ import numpy as np
 
 __all__ = [
     "distance_near_ring",
-    "project_onto_segments",
     "ring_segments",
     "vertical_crossings",
 ]
@@ -27,43 +27,6 @@ def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
     return ring, np.roll(ring, -1, axis=0)
-
-
-def project_onto_segments(px: np.ndarray, py: np.ndarray, starts: np.ndarray,
-                          ends: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Squared distance and nearest point (its x and y) from points to segments.
-
-    Point coordinates ``px``, ``py`` broadcast against the segments' ``starts``/``ends``
-    (which carry a trailing axis of 2), e.g. shape (m, 1) against (n, 2) for all pairs.
-
-    Parameters
-    ----------
-    px, py : ndarray
-        The points' coordinates.
-    starts, ends : ndarray, shape (..., 2)
-        The segments' end points.
-
-    Returns
-    -------
-    distance2, x, y : ndarray
-        Squared distance to each segment and the nearest point on it, in the broadcast shape.
-
-    Examples
-    --------
-    The point (0.5, -1) against each edge of a triangle:
-
-    >>> triangle = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
-    >>> distance2, x, y = project_onto_segments(0.5, -1.0, *ring_segments(triangle))
-    >>> distance2.round(6).tolist(), x.tolist(), y.tolist()
-    ([1.0, 1.25, 1.25], [0.5, 1.0, 0.0], [0.0, 0.0, 0.0])
-    """
-    ax, ay = starts[..., 0], starts[..., 1]
-    ex, ey = ends[..., 0] - ax, ends[..., 1] - ay
-    length2 = ex * ex + ey * ey
-    safe = np.where(length2 == 0, 1.0, length2)  # a zero-length segment is its start: t = 0
-    t = np.clip(((px - ax) * ex + (py - ay) * ey) / safe, 0.0, 1.0)
-    fx, fy = ax + t * ex, ay + t * ey
-    return (px - fx) ** 2 + (py - fy) ** 2, fx, fy
 
 
 def distance_near_ring(
@@ -103,31 +66,40 @@ def distance_near_ring(
     """
     if not len(rows):
         return np.empty(0)
-    starts, ends = ring_segments(ring)
-    lengths = np.hypot(*(ends - starts).T)
-    pieces = np.maximum(np.ceil(lengths / spacing), 1).astype(int)
-    edge = np.repeat(np.arange(len(ring)), pieces)
-    first = np.repeat(np.cumsum(pieces) - pieces, pieces)
-    fraction = (np.arange(len(edge)) - first) / np.repeat(pieces, pieces)
-    samples = starts[edge] + fraction[:, None] * (ends - starts)[edge]
-    cell = np.rint((samples - origin) / spacing).astype(np.int64)
-    shift = np.arange(-2, 3)
-    stamp_row = (cell[:, 1:] + np.repeat(shift, 5)).ravel()
-    stamp_col = (cell[:, :1] + np.tile(shift, 5)).ravel()
-    stamp_edge = np.repeat(edge, 25)
-    # Keep the stamps that land on a wanted cell, numbered by its position in rows/cols.
-    width = max(int(cols.max(initial=0)), int(stamp_col.max(initial=0))) + 3
-    key = (rows.astype(np.int64) + 2) * width + cols + 2
-    order = np.argsort(key)
-    stamp_key = (stamp_row + 2) * width + stamp_col + 2
-    found = np.minimum(np.searchsorted(key[order], stamp_key), len(key) - 1)
-    hit = key[order][found] == stamp_key
-    target = order[found[hit]]
-    x = origin[0] + spacing * cols[target]
-    y = origin[1] + spacing * rows[target]
-    dist2, _, _ = project_onto_segments(x, y, starts[stamp_edge[hit]], ends[stamp_edge[hit]])
+    return _distance_near_ring(rows, cols, np.asarray(origin, dtype=float), float(spacing),
+                               np.ascontiguousarray(ring, dtype=float))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _distance_near_ring(rows: np.ndarray, cols: np.ndarray, origin: np.ndarray,
+                        spacing: float, ring: np.ndarray) -> np.ndarray:
+    """:func:`distance_near_ring`, compiled: the stamps are looked up in an image of the
+    cells' numbers over the box that holds the cells."""
+    top, left = rows.min(), cols.min()
+    number = np.full((rows.max() - top + 1, cols.max() - left + 1), -1)
+    for cell in range(len(rows)):
+        number[rows[cell] - top, cols[cell] - left] = cell
     best = np.full(len(rows), np.inf)
-    np.minimum.at(best, target, dist2)
+    n = len(ring)
+    for edge in range(n):
+        ax, ay = ring[edge, 0], ring[edge, 1]
+        ex, ey = ring[(edge + 1) % n, 0] - ax, ring[(edge + 1) % n, 1] - ay
+        length2 = ex * ex + ey * ey
+        safe = 1.0 if length2 == 0 else length2  # a zero-length edge is its start: t = 0
+        pieces = max(np.ceil(np.hypot(ex, ey) / spacing), 1.0)
+        for j in range(int(pieces)):
+            fraction = j / pieces
+            row = int(np.rint((ay + fraction * ey - origin[1]) / spacing)) - top
+            col = int(np.rint((ax + fraction * ex - origin[0]) / spacing)) - left
+            for r in range(max(row - 2, 0), min(row + 3, number.shape[0])):
+                for c in range(max(col - 2, 0), min(col + 3, number.shape[1])):
+                    cell = number[r, c]
+                    if cell < 0:
+                        continue
+                    px, py = origin[0] + spacing * cols[cell], origin[1] + spacing * rows[cell]
+                    t = min(max(((px - ax) * ex + (py - ay) * ey) / safe, 0.0), 1.0)
+                    best[cell] = min(best[cell], (px - (ax + t * ex)) ** 2
+                                     + (py - (ay + t * ey)) ** 2)
     return np.sqrt(best)
 
 

@@ -1,4 +1,4 @@
-"""Tests for core.polyline: point-segment distances, near-ring distances, vertical crossings."""
+"""Tests for core.polyline: near-ring distances, vertical crossings."""
 
 from __future__ import annotations
 
@@ -9,7 +9,6 @@ import shapely
 from core.naca import naca
 from core.polyline import (
     distance_near_ring,
-    project_onto_segments,
     ring_segments,
     vertical_crossings,
 )
@@ -18,17 +17,6 @@ from core.polyline import (
 # exact to a few ulps (~1e-16), so 1e-12 leaves plenty of room and still catches any wrong
 # segment or foot.
 EXACT = 1e-12
-
-
-def nearest_on_segments(points: np.ndarray, starts: np.ndarray, ends: np.ndarray
-                        ) -> tuple[np.ndarray, np.ndarray]:
-    """Brute force over all pairs with :func:`project_onto_segments`: distance to the
-    nearest segment and the nearest point."""
-    dist2, fx, fy = project_onto_segments(points[:, :1], points[:, 1:], starts, ends)
-    best = np.argmin(dist2, axis=1)
-    rows = np.arange(len(points))
-    foot = np.column_stack([fx[rows, best], fy[rows, best]])
-    return np.sqrt(dist2[rows, best]), foot
 
 
 def circle_ring(n: int, radius: float = 0.4, centre: tuple[float, float] = (0.5, 0.1)
@@ -45,62 +33,11 @@ def star_ring(n: int, seed: int) -> np.ndarray:
     return np.column_stack([r * np.cos(t), r * np.sin(t)])
 
 
-def points_near(ring: np.ndarray, within: float, count: int, seed: int) -> np.ndarray:
-    """Random points at most ``within`` from the ring: a random point of a random edge,
-    displaced by a random vector no longer than ``within``."""
-    rng = np.random.default_rng(seed)
-    starts, ends = ring_segments(ring)
-    edge = rng.integers(len(ring), size=count)
-    on_ring = starts[edge] + rng.uniform(0, 1, (count, 1)) * (ends - starts)[edge]
-    angle, length = rng.uniform(0, 2 * np.pi, count), within * np.sqrt(rng.uniform(0, 1, count))
-    return on_ring + length[:, None] * np.column_stack([np.cos(angle), np.sin(angle)])
-
-
 def test_ring_segments_close_the_ring() -> None:
     ring = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
     starts, ends = ring_segments(ring)
     np.testing.assert_array_equal(starts, ring)
     np.testing.assert_array_equal(ends, [[1, 0], [1, 1], [0, 0]])
-
-
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_project_onto_segments_matches_shapely(seed: int) -> None:
-    ring = star_ring(40, seed)
-    polyline = ring[:25]  # an open polyline: its ends are true segment ends
-    points = np.random.default_rng(seed + 10).uniform(-1.5, 1.5, (500, 2))
-    distance, foot = nearest_on_segments(points, polyline[:-1], polyline[1:])
-    line = shapely.LineString(polyline)
-    expected = shapely.distance(line, shapely.points(points))
-    np.testing.assert_allclose(distance, expected, rtol=0, atol=EXACT)
-    # The foot is at that distance from the point and lies on the polyline.
-    np.testing.assert_allclose(np.hypot(*(points - foot).T), distance, rtol=0, atol=EXACT)
-    assert np.max(shapely.distance(line, shapely.points(foot))) <= EXACT
-
-
-def test_project_onto_segments_clamps_to_ends_and_handles_zero_length() -> None:
-    starts = np.array([[0.0, 0.0], [5.0, 5.0]])
-    ends = np.array([[1.0, 0.0], [5.0, 5.0]])  # the second segment is a point
-    points = np.array([[-3.0, 4.0], [0.25, -2.0], [2.0, 0.0], [5.0, 8.0]])
-    distance, foot = nearest_on_segments(points, starts, ends)
-    np.testing.assert_allclose(distance, [5.0, 2.0, 1.0, 3.0], atol=EXACT)
-    np.testing.assert_allclose(foot, [[0, 0], [0.25, 0], [1, 0], [5, 5]], atol=EXACT)
-
-
-def test_project_onto_segments_broadcasting() -> None:
-    """(m, 1) points against (n, 2) segments give all pairs; (m,) against (m, 2), one
-    segment per point -- the same numbers."""
-    rng = np.random.default_rng(7)
-    points, starts, ends = rng.normal(size=(5, 2)), rng.normal(size=(3, 2)), rng.normal(size=(3, 2))
-    dist2, fx, fy = project_onto_segments(points[:, :1], points[:, 1:], starts, ends)
-    assert dist2.shape == fx.shape == fy.shape == (5, 3)
-    for j in range(3):
-        pair = project_onto_segments(points[:, 0], points[:, 1], np.tile(starts[j], (5, 1)),
-                                     np.tile(ends[j], (5, 1)))
-        np.testing.assert_array_equal(pair[0], dist2[:, j])
-        np.testing.assert_array_equal(pair[1], fx[:, j])
-        np.testing.assert_array_equal(pair[2], fy[:, j])
-    np.testing.assert_allclose(dist2, (points[:, :1] - fx) ** 2 + (points[:, 1:] - fy) ** 2,
-                               rtol=0, atol=EXACT)
 
 
 def interface(ring: np.ndarray, origin: np.ndarray, spacing: float, shape: tuple[int, int]
@@ -128,17 +65,27 @@ def interface(ring: np.ndarray, origin: np.ndarray, spacing: float, shape: tuple
     ],
     ids=["circle200", "circle12", "naca4412", "naca0012-dense", "star"],
 )
-def test_distance_near_ring_equals_brute_force(ring: np.ndarray, spacing: float) -> None:
+def test_distance_near_ring_matches_shapely(ring: np.ndarray, spacing: float) -> None:
     """The cells next to the ring (what the level set asks for): exact, not approximate."""
     origin = ring.min(axis=0) - 3 * spacing + 0.37 * spacing  # cells off the vertices
     shape = tuple(np.ceil((ring.max(axis=0) - origin) / spacing).astype(int)[::-1] + 4)
     rows, cols = interface(ring, origin, spacing, shape)
     got = distance_near_ring(rows, cols, origin, spacing, ring)
     points = origin + spacing * np.column_stack([cols, rows])
-    brute, _ = nearest_on_segments(points, *ring_segments(ring))
     assert len(points) > 20
-    np.testing.assert_allclose(got, brute, rtol=0, atol=EXACT)
     expected = shapely.distance(shapely.LinearRing(ring), shapely.points(points))
+    np.testing.assert_allclose(got, expected, rtol=0, atol=EXACT)
+
+
+def test_distance_near_ring_with_a_repeated_vertex() -> None:
+    """A zero-length edge (a vertex given twice) is a point: it neither hides the edges
+    round it nor divides by zero."""
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    origin, spacing = np.array([-0.07, -0.13]), 0.1
+    rows, cols = interface(square, origin, spacing, (14, 14))
+    got = distance_near_ring(rows, cols, origin, spacing, square)
+    points = origin + spacing * np.column_stack([cols, rows])
+    expected = shapely.distance(shapely.LinearRing(square), shapely.points(points))
     np.testing.assert_allclose(got, expected, rtol=0, atol=EXACT)
 
 
