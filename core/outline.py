@@ -362,7 +362,7 @@ class Side:
         start = curve.knots[pieces] + period * np.floor(middle / period)
         # The pieces' coefficients by power first, each power's rows contiguous: what the
         # searches evaluate.
-        by_power = np.ascontiguousarray(np.moveaxis(curve.coefficients[pieces], 1, 0))
+        by_power = curve.coefficients[pieces].transpose(1, 0, 2).copy()
         self.t_lo, self.t_hi = edges[:-1] - start, edges[1:] - start
         self.arrays = (by_power, *_samples(by_power, self.t_lo, self.t_hi))
 
@@ -450,12 +450,17 @@ def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float
     count = len(samples)
     # The block whose circle is nearest first, then the others that may hold a sample
     # nearer than the second nearest so far.
-    gaps = np.hypot(px - centres[:, 0], py - centres[:, 1]) - radii
-    nearest_block = np.argmin(gaps)
+    # (Scalars, not an array of the gaps: an allocation costs as much as the blocks' test.)
+    nearest_block, nearest_gap = 0, np.inf
+    for block in range(len(radii)):
+        gap = np.hypot(px - centres[block, 0], py - centres[block, 1]) - radii[block]
+        if gap < nearest_gap:
+            nearest_block, nearest_gap = block, gap
     best, second, first_at, second_at = np.inf, np.inf, -1, -1
     for turn in range(len(radii)):
         block = nearest_block if turn == 0 else turn - (turn <= nearest_block)
-        if turn and gaps[block] > 0.0 and gaps[block] ** 2 >= second:
+        gap = np.hypot(px - centres[block, 0], py - centres[block, 1]) - radii[block]
+        if turn and gap > 0.0 and gap ** 2 >= second:
             continue
         for i in range(block * _BLOCK, min(block * _BLOCK + _BLOCK, count)):
             d2 = (px - samples[i, 0]) ** 2 + (py - samples[i, 1]) ** 2
