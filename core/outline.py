@@ -139,13 +139,6 @@ class Curve:
         """The parameter's period."""
         return float(self.knots[-1])
 
-    def piece(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The piece holding each parameter (taken modulo the period) and the offset in it."""
-        s = np.mod(s, self.length)
-        k = np.minimum(np.maximum(np.searchsorted(self.knots, s, side="right") - 1, 0),
-                       len(self.vertices) - 1)
-        return k, s - self.knots[k]
-
     def at(self, s: np.ndarray, derivative: int = 0) -> np.ndarray:
         """Points (or their first or second derivative) at parameters ``s``, shape (..., 2).
 
@@ -352,18 +345,8 @@ class Side:
     """
 
     def __init__(self, curve: Curve, lo: float, hi: float) -> None:
-        period = curve.length
-        laps = np.arange(np.floor(lo / period), np.floor(hi / period) + 1)
-        knots = (curve.knots[:-1][None, :] + period * laps[:, None]).ravel()
-        snap = 1e-12 * period  # a knot that round-off puts a hair inside an end is that end
-        edges = np.concatenate([[lo], knots[(knots > lo + snap) & (knots < hi - snap)], [hi]])
-        middle = 0.5 * (edges[:-1] + edges[1:])
-        pieces, _ = curve.piece(middle)
-        start = curve.knots[pieces] + period * np.floor(middle / period)
-        # The pieces' coefficients by power first, each power's rows contiguous: what the
-        # searches evaluate.
-        by_power = curve.coefficients[pieces].transpose(1, 0, 2).copy()
-        self.t_lo, self.t_hi = edges[:-1] - start, edges[1:] - start
+        by_power, self.t_lo, self.t_hi = _side_pieces(curve.knots, curve.coefficients,
+                                                      float(lo), float(hi))
         self.arrays = (by_power, *_samples(by_power, self.t_lo, self.t_hi))
 
 
@@ -383,6 +366,30 @@ def nearest_points(sides: tuple[Side, ...], points: np.ndarray) -> list[NearestP
     """
     points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
     return [NearestPoints(*_nearest_many(side.arrays, points)) for side in sides]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _side_pieces(knots: np.ndarray, coefficients: np.ndarray, lo: float, hi: float
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pieces of a curve (its knots and coefficients) on the stretch ``[lo, hi]``: their
+    coefficients by power first, each power's rows contiguous (what the searches evaluate),
+    and the stretch of each piece as offsets from its start."""
+    period = knots[-1]
+    laps = np.arange(np.floor(lo / period), np.floor(hi / period) + 1)
+    laid = (knots[:-1].reshape(1, -1) + period * laps.reshape(-1, 1)).ravel()
+    snap = 1e-12 * period  # a knot that round-off puts a hair inside an end is that end
+    inner = laid[(laid > lo + snap) & (laid < hi - snap)]
+    edges = np.empty(len(inner) + 2)
+    edges[0], edges[1:-1], edges[-1] = lo, inner, hi
+    by_power = np.empty((4, len(edges) - 1, 2))
+    t_lo, t_hi = np.empty(len(edges) - 1), np.empty(len(edges) - 1)
+    for j in range(len(edges) - 1):
+        middle = 0.5 * (edges[j] + edges[j + 1])
+        k, _ = _piece(knots, middle)
+        start = knots[k] + period * np.floor(middle / period)
+        by_power[:, j] = coefficients[k]
+        t_lo[j], t_hi[j] = edges[j] - start, edges[j + 1] - start
+    return by_power, t_lo, t_hi
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -516,19 +523,26 @@ def _cubic(by_power: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, ...]:
     return ((c0 * t + c1) * t + c2) * t + c3, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _piece(knots: np.ndarray, s: float) -> tuple[int, float]:
+    """The piece of a curve (by its knots) holding parameter ``s``, taken modulo the period,
+    and the offset in it."""
+    u = np.mod(s, knots[-1])
+    k = min(max(np.searchsorted(knots, u, side="right") - 1, 0), len(knots) - 2)
+    return k, u - knots[k]
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _curve_points(knots: np.ndarray, coefficients: np.ndarray, s: np.ndarray,
                   derivatives: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Points of a :class:`Curve` at parameters ``s`` (flat, taken modulo the period), and
     their first and second derivatives (empty unless asked for), each shape (m, 2): the
     arithmetic of :func:`_cubic`, one piece lookup per parameter."""
-    m, last = len(s), len(coefficients) - 1
+    m = len(s)
     asked = m if derivatives else 0
     point, d1, d2 = np.empty((m, 2)), np.empty((asked, 2)), np.empty((asked, 2))
     for i in range(m):
-        u = np.mod(s[i], knots[-1])
-        k = min(max(np.searchsorted(knots, u, side="right") - 1, 0), last)
-        t = u - knots[k]
+        k, t = _piece(knots, s[i])
         for axis in range(2):
             c0, c1 = coefficients[k, 0, axis], coefficients[k, 1, axis]
             c2, c3 = coefficients[k, 2, axis], coefficients[k, 3, axis]
