@@ -293,7 +293,7 @@ def _drop_repeats(path: np.ndarray) -> np.ndarray:
 
 
 def _looks_unordered(path: np.ndarray) -> bool:
-    perimeter = shapely.MultiPoint(path).convex_hull.length
+    perimeter = float(shapely.length(shapely.convex_hull(shapely.multipoints(path))))
     if perimeter == 0:
         raise ContourError(ErrorCode.ZERO_AREA, "all points lie on one line")
     length = float(np.hypot(*np.diff(path, axis=0, append=path[:1]).T).sum())
