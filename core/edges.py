@@ -103,7 +103,8 @@ _INTERPOLATED_SCATTER = 1e-7
 """Scatter (outline units, about chords) below which the outline is taken as exact:
 coordinates printed to seven digits scatter about this much."""
 _CURVATURE_MEDIAN = 5
-"""Vertices over which a scattered outline's curvature is taken as the median."""
+"""Vertices over which a scattered outline's curvature (or the local cubics', see
+:func:`round_edges`) is taken as the median."""
 _SURFACE_RADII = 4.0
 _SURFACE_DEGREE = 3
 """A surface's direction where it leaves an edge circle is that of a cubic through this many
@@ -708,7 +709,8 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     """Circles fitted to a ring's round edges, one at the vertex nearest each point.
 
     The edge's arc is first the run of vertices around it that bend at least half as hard
-    (the curvature of a periodic spline through the ring), less a tenth at each end, where a
+    (the curvature of a periodic spline through the ring; ``drawn_only``, that of the cubics
+    through each seven vertices, as the median of five), less a tenth at each end, where a
     smoothed curvature steps down to the surfaces'. A circle (:func:`circle_fit`) is fitted
     to it, the arc becomes the run of vertices within four times the outline's scatter of
     the circle (or twice the fit's residual), and the circle is fitted again until the run
@@ -724,7 +726,7 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
         Near each edge.
     drawn_only : bool
         Keep only the circles the outline is drawn on (:attr:`RoundEdge.drawn`), sparing the
-        others the fits of their surfaces.
+        others the fits of their surfaces and every arc the smoothing spline.
 
     Returns
     -------
@@ -747,9 +749,17 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     ([0.9, 0.0], 0.05, [-1.0, 0.0])
     >>> round(float(np.degrees(tail.span)))
     180
+    >>> drawn, = round_edges(ring, np.array([[1.0, 0.0]]), drawn_only=True)
+    >>> drawn.arc.tolist() == tail.arc.tolist(), drawn.centre.round(9).tolist()
+    (True, [0.9, 0.0])
     """
-    noise = _noise(ring)
-    curvature = _curvature(ring, noise)
+    noise, bend = _local_cubics(ring)
+    # A drawn circle's arc bends evenly, so the local cubics' bends find the same arc as the
+    # smoothing spline's curvature (on every UIUC and generated section tried) without its
+    # smoothing iterations, half a millisecond on a UIUC file; on a nose that is no circle
+    # the seed decides where the fit settles, and the spline's smoother curvature is kept.
+    curvature = (median_filter(bend, size=_CURVATURE_MEDIAN, mode="wrap") if drawn_only
+                 else _curvature(ring, noise))
     found = []
     for point in points:
         nearest = _nearest_vertex(ring, point)
@@ -787,10 +797,11 @@ _RIDGE = 1e-12
 """Added to the diagonal of each run's normal matrix, whose entries are of order one."""
 
 
-def _noise(ring: np.ndarray) -> float:
-    """Robust estimate of the outline's scatter: the median residual of cubics fitted to each
-    run of seven vertices (the few runs across a corner or a step in curvature do not move
-    the median)."""
+def _local_cubics(ring: np.ndarray) -> tuple[float, np.ndarray]:
+    """Cubics fitted to each run of seven vertices: a robust estimate of the outline's
+    scatter, their median residual (the few runs across a corner or a step in curvature do
+    not move the median), and the signed curvature of each at its run's middle vertex
+    (positive where a counter-clockwise ring is convex)."""
     n = len(ring)
     runs = ring[(np.arange(n)[:, None] + np.arange(-3, 4)) % n]  # (n, 7, 2)
     chord = runs[:, -1] - runs[:, 0]
@@ -806,7 +817,13 @@ def _noise(ring: np.ndarray) -> float:
     coefficients = np.linalg.solve(normal, np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
     residual = v - np.einsum("nki,ni->nk", powers, coefficients)
     # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
-    return float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
+    scatter = float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
+    _, c1, c2, c3 = coefficients.T
+    width = scale[:, 0]
+    x = u[:, 3] / width  # the middle vertex, in the cubic's variable
+    slope = (c1 + 2 * c2 * x + 3 * c3 * x * x) / width
+    second = (2 * c2 + 6 * c3 * x) / width**2
+    return scatter, second / (1 + slope * slope) ** 1.5
 
 
 def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
@@ -861,7 +878,10 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
     trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
     arc = arc[trim : len(arc) - trim]
     for _ in range(_ARC_ITERATIONS):
-        centre, radius = circle_fit(ring[arc])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            centre, radius = circle_fit(ring[arc])
+        if not np.isfinite(radius):  # the arc is straight (a base between corners)
+            return None
         residual = float(np.sqrt(np.mean((np.hypot(*(ring[arc] - centre).T) - radius) ** 2)))
         if residual > _MAX_ROUND_RESIDUAL * radius:
             return None
