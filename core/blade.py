@@ -28,6 +28,7 @@ from .edges import MIN_ARC_POINTS, RoundEdge, round_edges, surface_polynomial
 from .errors import OptionError
 from .frame import Frame, chord_frame
 from .outline import turn_angles
+from .polyline import cyclic_shift
 
 __all__ = ["MIN_ARC_POINTS", "BladeParameters", "EdgeCircle", "blade_parameters"]
 
@@ -375,7 +376,7 @@ def _area_properties(ring: np.ndarray, axial: np.ndarray
     origin = ring.mean(axis=0)  # near the centroid: keeps the sums well conditioned
     tangential = np.array([-axial[1], axial[0]])
     x, y = (ring - origin) @ axial, (ring - origin) @ tangential
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    xn, yn = cyclic_shift(x, -1), cyclic_shift(y, -1)
     cross = x * yn - xn * y
     area = cross.sum() / 2
     cx = ((x + xn) * cross).sum() / (6 * area)

@@ -31,6 +31,7 @@ from scipy.optimize import brentq
 
 from .frame import chord_frame
 from .outline import SHARP_TURN, Curve, Side, turn_angles
+from .polyline import cyclic_shift
 from .refine import medial_points, ridge_guess
 
 __all__ = [
@@ -337,9 +338,10 @@ def trailing_edge(ring: np.ndarray, tail: SectionEnd) -> TrailingEdge:
     along = ring @ direction
     aft_region = along > along.max() - _AFT_REGION
     first = last = int(np.argmax(along))
-    edges = np.roll(ring, -1, axis=0) - ring  # edge k runs from vertex k to vertex k + 1
+    edges = cyclic_shift(ring, -1) - ring  # edge k runs from vertex k to vertex k + 1
     lengths = np.hypot(edges[:, 0], edges[:, 1])
-    steep = (np.abs(edges @ direction) < _STEEP * lengths) & aft_region & np.roll(aft_region, -1)
+    steep = ((np.abs(edges @ direction) < _STEEP * lengths) & aft_region
+             & cyclic_shift(aft_region, -1))
     forward = steep[(last + np.arange(n)) % n]
     backward = steep[(first - 1 - np.arange(n)) % n]
     if forward.all():  # the whole outline cannot be a base

@@ -19,6 +19,7 @@ from scipy.interpolate import CubicSpline
 
 from .frame import Frame
 from .options import Outline
+from .polyline import cyclic_shift
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
            "read_outline", "thin_outline", "turn_angles"]
@@ -56,8 +57,8 @@ def turn_angles(ring: np.ndarray) -> np.ndarray:
     >>> np.degrees(turn_angles(square)).tolist()
     [90.0, 90.0, 90.0, 90.0]
     """
-    incoming = ring - np.roll(ring, 1, axis=0)
-    outgoing = np.roll(ring, -1, axis=0) - ring
+    incoming = ring - cyclic_shift(ring, 1)
+    outgoing = cyclic_shift(ring, -1) - ring
     cross = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
     dot = (incoming * outgoing).sum(axis=1)
     return np.arctan2(cross, dot)
@@ -84,8 +85,9 @@ def find_corners(ring: np.ndarray) -> np.ndarray:
     """
     turn = np.abs(turn_angles(ring))
     sharp = turn >= SHARP_TURN
-    neighbours = np.stack([np.roll(turn, 1), np.roll(turn, -1)])
-    louder = np.where(sharp & np.stack([np.roll(sharp, 1), np.roll(sharp, -1)]), 0.0, neighbours)
+    neighbours = np.stack([cyclic_shift(turn, 1), cyclic_shift(turn, -1)])
+    louder = np.where(sharp & np.stack([cyclic_shift(sharp, 1), cyclic_shift(sharp, -1)]), 0.0,
+                      neighbours)
     return (turn >= CORNER_TURN) & (turn >= CORNER_RATIO * louder.max(axis=0))
 
 
@@ -103,7 +105,7 @@ def find_spikes(ring: np.ndarray) -> np.ndarray:
     ([10], [29])
     """
     turn = turn_angles(ring)
-    before, after = np.roll(turn, 1), np.roll(turn, -1)
+    before, after = cyclic_shift(turn, 1), cyclic_shift(turn, -1)
     back = (np.sign(before) == -np.sign(turn)) & (np.sign(after) == -np.sign(turn))
     strong = np.minimum(np.abs(before), np.abs(after)) >= 0.25 * np.abs(turn)
     return np.flatnonzero((np.abs(turn) >= SHARP_TURN) & back & strong)
@@ -212,7 +214,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     True
     """
     n = len(ring)
-    ends = np.roll(ring, -1, axis=0)
+    ends = cyclic_shift(ring, -1)
     lengths = np.hypot(*(ends - ring).T)
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
     coefficients = np.zeros((n, 4, 2))
@@ -226,7 +228,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
         coefficients = np.ascontiguousarray(np.moveaxis(spline.c, 0, 1))
     else:
         starts = np.flatnonzero(corners)
-        for first, last in zip(starts, np.roll(starts, -1), strict=True):
+        for first, last in zip(starts, cyclic_shift(starts, -1), strict=True):
             pieces = (first + np.arange((last - first - 1) % n + 1)) % n
             if len(pieces) < 2:
                 continue  # one straight edge between two corners
@@ -273,7 +275,7 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
     corners = find_corners(ring)
     keep = corners.copy()
     keep[np.linspace(0, n - 1, min(n, _THIN_START)).astype(int)] = True
-    length = np.concatenate([[0.0], np.cumsum(np.hypot(*(np.roll(ring, -1, axis=0) - ring).T))])
+    length = np.concatenate([[0.0], np.cumsum(np.hypot(*(cyclic_shift(ring, -1) - ring).T))])
     for _ in range(_THIN_ROUNDS):
         kept = np.flatnonzero(keep)
         curve = read_outline(ring[kept], Outline.SMOOTH)
@@ -283,7 +285,7 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
         off = _off_reading(curve, kept, length, piece, ring, length[:n])
         bad = off > tolerance
         if not bad.any():
-            halfway = 0.5 * (ring + np.roll(ring, -1, axis=0))
+            halfway = 0.5 * (ring + cyclic_shift(ring, -1))
             strays = _off_reading(curve, kept, length, piece, halfway,
                                   0.5 * (length[:n] + length[1:]))
             return kept if strays.max() <= sagitta else None

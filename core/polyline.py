@@ -11,10 +11,25 @@ import numba
 import numpy as np
 
 __all__ = [
+    "cyclic_shift",
     "distance_near_ring",
     "ring_segments",
     "vertical_crossings",
 ]
+
+
+def cyclic_shift(values: np.ndarray, shift: int) -> np.ndarray:
+    """``np.roll(values, shift, axis=0)``: a ring's values moved ``shift`` places along it,
+    without np.roll's generic axis handling, five times its cost on a ring of a hundred
+    points (and rings are rolled a score of times an extraction).
+
+    Examples
+    --------
+    >>> cyclic_shift(np.arange(5), 1).tolist(), cyclic_shift(np.arange(5), -2).tolist()
+    ([4, 0, 1, 2, 3], [2, 3, 4, 0, 1])
+    """
+    cut = -shift % len(values) if len(values) else 0
+    return np.concatenate((values[cut:], values[:cut]))
 
 
 def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -26,7 +41,7 @@ def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     >>> ends.tolist()
     [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
-    return ring, np.roll(ring, -1, axis=0)
+    return ring, cyclic_shift(ring, -1)
 
 
 def distance_near_ring(
