@@ -118,13 +118,14 @@ class Curve:
     Piece ``k`` runs from vertex ``k`` to vertex ``k + 1`` (the last back to vertex 0) over
     the parameter interval ``knots[k] <= s <= knots[k + 1]``, the parameter being the
     cumulative length of the ring's edges; on it the curve is
-    ``((c[k, 0] t + c[k, 1]) t + c[k, 2]) t + c[k, 3]`` with ``t = s - knots[k]``.
+    ``((c[0, k] t + c[1, k]) t + c[2, k]) t + c[3, k]`` with ``t = s - knots[k]``.
 
     Attributes
     ----------
     vertices : ndarray, shape (n, 2)
     knots : ndarray, shape (n + 1,)
-    coefficients : ndarray, shape (n, 4, 2)
+    coefficients : ndarray, shape (4, n, 2)
+        By power, highest first (as :attr:`scipy.interpolate.PPoly.c`).
     corners : ndarray of bool, shape (n,)
         Vertices where the curve's tangent may jump (every vertex of a polygon).
     reading : Outline
@@ -168,7 +169,7 @@ class Curve:
 
     def _evaluate(self, s: np.ndarray, derivatives: bool) -> tuple[np.ndarray, ...]:
         s = np.asarray(s, dtype=float)
-        found = _curve_points(self.knots, self.coefficients, s.ravel(), derivatives)
+        found = _points_on(self.coefficients, *_locate(self.knots, s.ravel()), derivatives)
         return tuple(values.reshape(*s.shape, 2) for values in found[:3 if derivatives else 1])
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
@@ -180,7 +181,7 @@ class Curve:
     def moved(self, frame: Frame) -> Curve:
         """The same curve in ``frame``'s local coordinates (the parameter unchanged)."""
         coefficients = self.coefficients @ frame.axes.T / frame.scale
-        coefficients[:, 3] = frame.to_local(self.coefficients[:, 3])
+        coefficients[3] = frame.to_local(self.coefficients[3])
         return Curve(frame.to_local(self.vertices), self.knots, coefficients, self.corners,
                      self.reading)
 
@@ -217,15 +218,15 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     ends = cyclic_shift(ring, -1)
     lengths = np.hypot(*(ends - ring).T)
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
-    coefficients = np.zeros((n, 4, 2))
-    coefficients[:, 2] = (ends - ring) / lengths[:, None]
-    coefficients[:, 3] = ring
+    coefficients = np.zeros((4, n, 2))
+    coefficients[2] = (ends - ring) / lengths[:, None]
+    coefficients[3] = ring
     if reading is Outline.POLYGON:
         return Curve(ring, knots, coefficients, np.ones(n, dtype=bool), reading)
     corners = find_corners(ring)
     if not corners.any():
         spline = CubicSpline(knots, np.concatenate([ring, ring[:1]]), bc_type="periodic")
-        coefficients = np.ascontiguousarray(np.moveaxis(spline.c, 0, 1))
+        coefficients = spline.c
     else:
         starts = np.flatnonzero(corners)
         for first, last in zip(starts, cyclic_shift(starts, -1), strict=True):
@@ -235,7 +236,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
             s = knots[pieces[0]] + np.concatenate([[0.0], np.cumsum(lengths[pieces])])
             points = ring[np.append(pieces, (pieces[-1] + 1) % n)]
             spline = CubicSpline(s - s[0], points, bc_type="not-a-knot")
-            coefficients[pieces] = np.moveaxis(spline.c, 0, 1)
+            coefficients[:, pieces] = spline.c
     return Curve(ring, knots, coefficients, corners, reading)
 
 
@@ -308,7 +309,7 @@ def _off_reading(curve: Curve, kept: np.ndarray, length: np.ndarray, piece: np.n
     start = length[kept][piece]
     span = np.append(length[kept[1:]], length[-1])[piece] - start
     t = (along - start) / span * np.diff(curve.knots)[piece]
-    position, tangent, _ = _cubic(np.moveaxis(curve.coefficients, 1, 0).take(piece, axis=1), t)
+    position, tangent, _ = _points_on(curve.coefficients, piece, t, True)
     away = position - points
     return np.abs(away[:, 0] * tangent[:, 1] - away[:, 1] * tangent[:, 0]) / np.hypot(
         tangent[:, 0], tangent[:, 1])
@@ -389,7 +390,7 @@ def _side_pieces(knots: np.ndarray, coefficients: np.ndarray, lo: float, hi: flo
         middle = 0.5 * (edges[j] + edges[j + 1])
         k, _ = _piece(knots, middle)
         start = knots[k] + period * np.floor(middle / period)
-        by_power[:, j] = coefficients[k]
+        by_power[:, j] = coefficients[:, k]
         t_lo[j], t_hi[j] = edges[j] - start, edges[j + 1] - start
     return by_power, t_lo, t_hi
 
@@ -515,16 +516,6 @@ def _cubic_at(by_power: np.ndarray, k: int, t: float) -> tuple[float, ...]:
             6.0 * c0x * t + 2.0 * c1x, 6.0 * c0y * t + 2.0 * c1y)
 
 
-def _cubic(by_power: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Point, first and second derivative of cubic pieces at offsets ``t`` (shape (...)):
-    ``by_power`` holds their coefficients highest power first, shape (4, ..., 2) (as
-    :attr:`Curve.coefficients` with its powers' axis first)."""
-    c0, c1, c2, c3 = by_power
-    t = t[..., None]
-    cubic = 3 * c0 * t
-    return ((c0 * t + c1) * t + c2) * t + c3, (cubic + 2 * c1) * t + c2, 2 * (cubic + c1)
-
-
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _piece(knots: np.ndarray, s: float) -> tuple[int, float]:
     """The piece of a curve (by its knots) holding parameter ``s``, taken modulo the period,
@@ -535,22 +526,25 @@ def _piece(knots: np.ndarray, s: float) -> tuple[int, float]:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _curve_points(knots: np.ndarray, coefficients: np.ndarray, s: np.ndarray,
-                  derivatives: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Points of a :class:`Curve` at parameters ``s`` (flat, taken modulo the period), and
-    their first and second derivatives (empty unless asked for), each shape (m, 2): the
-    arithmetic of :func:`_cubic`, one piece lookup per parameter."""
-    m = len(s)
+def _locate(knots: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_piece` of each parameter: pieces and offsets."""
+    piece, t = np.empty(len(s), dtype=np.int64), np.empty(len(s))
+    for i in range(len(s)):
+        piece[i], t[i] = _piece(knots, s[i])
+    return piece, t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _points_on(by_power: np.ndarray, piece: np.ndarray, t: np.ndarray, derivatives: bool
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Points of cubic pieces (coefficients by power first) at offsets ``t`` in them, and
+    their first and second derivatives (empty unless asked for), each shape (m, 2)."""
+    m = len(t)
     asked = m if derivatives else 0
     point, d1, d2 = np.empty((m, 2)), np.empty((asked, 2)), np.empty((asked, 2))
     for i in range(m):
-        k, t = _piece(knots, s[i])
-        for axis in range(2):
-            c0, c1 = coefficients[k, 0, axis], coefficients[k, 1, axis]
-            c2, c3 = coefficients[k, 2, axis], coefficients[k, 3, axis]
-            point[i, axis] = ((c0 * t + c1) * t + c2) * t + c3
-            if derivatives:
-                cubic = 3.0 * c0 * t
-                d1[i, axis] = (cubic + 2.0 * c1) * t + c2
-                d2[i, axis] = 2.0 * (cubic + c1)
+        x, y, dx, dy, ddx, ddy = _cubic_at(by_power, piece[i], t[i])
+        point[i, 0], point[i, 1] = x, y
+        if derivatives:
+            d1[i, 0], d1[i, 1], d2[i, 0], d2[i, 1] = dx, dy, ddx, ddy
     return point, d1, d2
