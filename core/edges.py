@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 
+import numba
 import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
@@ -30,7 +31,7 @@ from scipy.ndimage import median_filter
 from scipy.optimize import brentq
 
 from .frame import chord_frame
-from .outline import SHARP_TURN, Curve, Side, turn_angles
+from .outline import SHARP_TURN, Curve, Side, _cubic_at, _piece, turn_angles
 from .polyline import cyclic_shift
 from .refine import medial_points, ridge_guess
 
@@ -626,10 +627,19 @@ def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
     s = float(curve.knots[vertex])
     if curve.reading == "polygon":
         return s
-    for _ in range(8):  # Newton on (c - p) . c' = 0, a maximum of the distance
-        position, d1, d2 = curve.jet(np.array(s))
-        away = position - point
-        slope, bend = away @ d1, d1 @ d1 + away @ d2
+    return _farthest_newton(curve.knots, curve.coefficients, s, float(point[0]), float(point[1]))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _farthest_newton(knots: np.ndarray, coefficients: np.ndarray, s: float, px: float,
+                     py: float) -> float:
+    """Newton's method on ``(c - p) . c' = 0`` from ``s``, while it climbs to a maximum of
+    the distance from ``p``."""
+    for _ in range(8):
+        k, t = _piece(knots, s)
+        x, y, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
+        slope = (x - px) * dx + (y - py) * dy
+        bend = (dx * dx + dy * dy) + ((x - px) * ddx + (y - py) * ddy)
         if bend >= 0:
             break
         s -= slope / bend
@@ -667,13 +677,23 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
         return float(s[np.argmin(curve.at(s) @ tangent)])
     s = anchor + np.union1d(np.linspace(-allowed, allowed, 65), offset[np.abs(offset) <= allowed])
     best = float(s[np.argmin(curve.at(s) @ tangent)])
-    for _ in range(6):  # Newton on c' . t = 0, kept within the allowed stretch
-        _, d1, d2 = curve.jet(np.array(best))
-        slope, bend = d1 @ tangent, d2 @ tangent
+    return _extreme_newton(curve.knots, curve.coefficients, best, float(tangent[0]),
+                           float(tangent[1]), anchor - allowed, anchor + allowed)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, s: float, tx: float,
+                    ty: float, lo: float, hi: float) -> float:
+    """Newton's method on ``c' . t = 0`` from ``s``, kept within ``[lo, hi]``, while it
+    descends to a minimum of ``c . t``."""
+    for _ in range(6):
+        k, t = _piece(knots, s)
+        _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
+        slope, bend = dx * tx + dy * ty, ddx * tx + ddy * ty
         if bend <= 0:
             break
-        best = float(np.clip(best - slope / bend, anchor - allowed, anchor + allowed))
-    return best
+        s = min(max(s - slope / bend, lo), hi)
+    return s
 
 
 def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
