@@ -449,11 +449,12 @@ def _kinks(x: np.ndarray, y: np.ndarray, segments: np.ndarray,
     k = np.where(inner, segments, segments[inner][0])
     left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
     right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
+    apart_slopes = left != right  # parallel lines meet nowhere
+    meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / np.where(apart_slopes,
+                                                                          left - right, 1.0)
     halfway = 0.5 * (x[k] + x[k + 1])
     apart = np.min(np.abs(np.stack([x[k], x[k + 1], halfway]) - meet), axis=0)
-    found = (inner & (left != right) & (x[k] < meet) & (meet < x[k + 1])
+    found = (inner & apart_slopes & (x[k] < meet) & (meet < x[k + 1])
              & (apart > _KINK_APART * (x[k + 1] - x[k])))
     if middle is not None:
         foretold = np.where(halfway < meet, y[k] + left * (halfway - x[k]),
