@@ -48,7 +48,7 @@ def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
         empty = np.empty(0, dtype=int)
         return empty, empty, empty
     neighbours = _neighbours(mask.shape, rows, cols)
-    members = _largest_component(neighbours)
+    members = np.flatnonzero(_largest_component(neighbours))
     # Double sweep: the cell farthest from any cell ends a longest path. Start from the
     # leftmost and rightmost cells, usually the two ends already, and sweep again if not.
     # Steps are -1 off the component, so argmax and the path test pick only its cells.
@@ -103,17 +103,25 @@ def _flood(neighbours: np.ndarray, source: int, steps: np.ndarray, queue: np.nda
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _largest_component(neighbours: np.ndarray) -> np.ndarray:
-    """Cells of the largest 8-connected component, ascending. Of equally large ones, the one
-    holding the lowest-numbered cell wins (components found in order of their first cell)."""
+    """Whether each cell is in the largest 8-connected component. Of equally large ones, the
+    one holding the lowest-numbered cell wins (components found in order of their first
+    cell)."""
     steps = np.full(len(neighbours), -1)
     queue = np.empty(len(neighbours), dtype=np.int64)
-    largest = np.empty(0, dtype=np.int64)
+    component = np.empty(len(neighbours), dtype=np.int64)
+    largest, size, found = -1, 0, 0
     for seed in range(len(neighbours)):
         if steps[seed] < 0:
             reached = _flood(neighbours, seed, steps, queue)
-            if reached > len(largest):
-                largest = queue[:reached].copy()
-    return np.sort(largest)
+            for j in range(reached):
+                component[queue[j]] = found
+            if reached > size:
+                largest, size = found, reached
+            found += 1
+    member = np.zeros(len(neighbours), dtype=np.bool_)
+    for cell in range(len(neighbours)):
+        member[cell] = component[cell] == largest
+    return member
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

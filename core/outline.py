@@ -378,19 +378,28 @@ def _side_pieces(knots: np.ndarray, coefficients: np.ndarray, lo: float, hi: flo
     coefficients by power first, each power's rows contiguous (what the searches evaluate),
     and the stretch of each piece as offsets from its start."""
     period = knots[-1]
-    laps = np.arange(np.floor(lo / period), np.floor(hi / period) + 1)
-    laid = (knots[:-1].reshape(1, -1) + period * laps.reshape(-1, 1)).ravel()
     snap = 1e-12 * period  # a knot that round-off puts a hair inside an end is that end
-    inner = laid[(laid > lo + snap) & (laid < hi - snap)]
-    edges = np.empty(len(inner) + 2)
-    edges[0], edges[1:-1], edges[-1] = lo, inner, hi
+    first_lap, last_lap = np.floor(lo / period), np.floor(hi / period)
+    edges = np.empty(int(last_lap - first_lap + 1) * (len(knots) - 1) + 2)
+    edges[0], count = lo, 1
+    lap = first_lap
+    while lap <= last_lap:  # loops, not an array expression: seconds less of compiling
+        for knot in knots[:-1]:
+            laid = knot + period * lap
+            if lo + snap < laid < hi - snap:
+                edges[count], count = laid, count + 1
+        lap += 1.0
+    edges[count] = hi
+    edges = edges[: count + 1]
     by_power = np.empty((4, len(edges) - 1, 2))
     t_lo, t_hi = np.empty(len(edges) - 1), np.empty(len(edges) - 1)
     for j in range(len(edges) - 1):
         middle = 0.5 * (edges[j] + edges[j + 1])
         k, _ = _piece(knots, middle)
         start = knots[k] + period * np.floor(middle / period)
-        by_power[:, j] = coefficients[:, k]
+        for power in range(4):
+            by_power[power, j, 0] = coefficients[power, k, 0]
+            by_power[power, j, 1] = coefficients[power, k, 1]
         t_lo[j], t_hi[j] = edges[j] - start, edges[j + 1] - start
     return by_power, t_lo, t_hi
 
@@ -404,8 +413,10 @@ def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
     (the next sample of its piece, or the piece's end) and the interval's chord over its
     squared length (where the searches start); then the circles round blocks of
     :data:`_BLOCK` consecutive samples (which the searches skip when too far)."""
-    counts = np.maximum(_SAMPLES_PER_PIECE,
-                        np.ceil((t_hi - t_lo) / _MAX_SAMPLE_SPACING)).astype(np.int64)
+    # Loops rather than array expressions here and below: seconds less of compiling.
+    counts = np.empty(len(t_lo), dtype=np.int64)
+    for k in range(len(t_lo)):
+        counts[k] = max(_SAMPLES_PER_PIECE, np.ceil((t_hi[k] - t_lo[k]) / _MAX_SAMPLE_SPACING))
     total = counts.sum() + 1
     piece, t, t_end = np.empty(total, np.int64), np.empty(total), np.empty(total)
     points, across = np.empty((total, 2)), np.empty((total, 2))
@@ -429,8 +440,15 @@ def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
     for b in range(blocks):
         block = points[b * _BLOCK:(b + 1) * _BLOCK]
         for axis in range(2):
-            centres[b, axis] = 0.5 * (block[:, axis].min() + block[:, axis].max())
-        radii[b] = np.sqrt(((block - centres[b]) ** 2).sum(axis=1).max())
+            low, high = np.inf, -np.inf
+            for i in range(len(block)):
+                low, high = min(low, block[i, axis]), max(high, block[i, axis])
+            centres[b, axis] = 0.5 * (low + high)
+        reach = 0.0
+        for i in range(len(block)):
+            reach = max(reach, (block[i, 0] - centres[b, 0]) ** 2
+                        + (block[i, 1] - centres[b, 1]) ** 2)
+        radii[b] = np.sqrt(reach)
     return piece, t, t_end, points, across, centres, radii
 
 

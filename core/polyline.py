@@ -140,10 +140,12 @@ def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> 
     # Each segment's lines, found among the sorted stations (not a lines x segments loop).
     order = np.argsort(xs, kind="mergesort")
     ranked = xs[order]
-    first = np.searchsorted(ranked, np.minimum(starts[:, 0], ends[:, 0]), side="left")
-    stop = np.searchsorted(ranked, np.maximum(starts[:, 0], ends[:, 0]), side="left")
+    first, stop = np.empty(len(starts), np.int64), np.empty(len(starts), np.int64)
     count = np.zeros(len(xs), dtype=np.int64)
     for segment in range(len(starts)):
+        x0, x1 = starts[segment, 0], ends[segment, 0]
+        first[segment] = np.searchsorted(ranked, min(x0, x1), side="left")
+        stop[segment] = np.searchsorted(ranked, max(x0, x1), side="left")
         for j in range(first[segment], stop[segment]):
             count[order[j]] += 1
     crossings = np.full((len(xs), max(count.max() if len(xs) else 0, 1)), np.inf)
@@ -153,8 +155,13 @@ def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> 
         x1, y1 = ends[segment, 0], ends[segment, 1]
         for j in range(first[segment], stop[segment]):
             line = order[j]
-            crossings[line, count[line]] = y0 + (xs[line] - x0) * (y1 - y0) / (x1 - x0)
+            y = y0 + (xs[line] - x0) * (y1 - y0) / (x1 - x0)
+            # Inserted in order: a line crosses a ring a few times (a generic sort of each
+            # line's few would cost seconds more of compiling).
+            k = count[line]
+            while k > 0 and crossings[line, k - 1] > y:
+                crossings[line, k] = crossings[line, k - 1]
+                k -= 1
+            crossings[line, k] = y
             count[line] += 1
-    for line in range(len(xs)):
-        crossings[line, : count[line]] = np.sort(crossings[line, : count[line]])
     return crossings

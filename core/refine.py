@@ -177,7 +177,9 @@ def _medial(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, guess: np.ndar
             y[i], radius[i] = height[i], reach[i]
         elif np.isfinite(lo[i]):
             y[i], radius[i] = _equidistant(xs[i], guess[i], lo[i], hi[i], side_a, side_b)
-    return np.where(np.isfinite(radius), y, np.nan), radius
+            if np.isnan(radius[i]):
+                y[i] = np.nan
+    return y, radius
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -195,8 +197,10 @@ def _on_leading_normal(xs: np.ndarray, valid: np.ndarray, side_a: tuple[np.ndarr
     # The outline's tangent there; at a polygon's vertex, the middle of its two edges'.
     along_x = lx / np.hypot(lx, ly) + ax / np.hypot(ax, ay)
     along_y = ly / np.hypot(lx, ly) + ay / np.hypot(ax, ay)
-    height = py - (xs - px) * along_x / along_y
-    reach = np.hypot(xs - px, height - py)
+    height, reach = np.empty(len(xs)), np.empty(len(xs))
+    for i in range(len(xs)):
+        height[i] = py - (xs[i] - px) * along_x / along_y
+        reach[i] = np.hypot(xs[i] - px, height[i] - py)
     if abs(along_y) <= 1e-12 * np.hypot(along_x, along_y) or np.hypot(qx - px, qy - py) > 1e-9:
         return height, reach, nose  # no shared leading edge (a base at the nose)
     # Past the nose's centre of curvature the leading edge is no nearest point: only
