@@ -68,6 +68,8 @@ def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return rows[order], cols[order], from_first[order]
 
 
+# Compiled floods, not scipy.sparse.csgraph: a mask holds a few hundred cells, on which
+# building and slicing sparse graphs cost ten times the search (0.4 ms a mask).
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _neighbours(shape: tuple[int, int], rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
     """Each cell's 8-neighbours among the cells, as cell numbers (-1: none), shape (n, 8)."""

@@ -19,7 +19,7 @@ from scipy.interpolate import CubicSpline
 
 from .frame import Frame
 from .options import Outline
-from .polyline import cyclic_shift
+from .polyline import cyclic_shift, group_offsets
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
            "read_outline", "thin_outline", "turn_angles"]
@@ -155,8 +155,8 @@ class Curve:
         return self._evaluate(s, derivative > 0)[derivative]
 
     def jet(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Points, first and second derivatives at parameters ``s``, each shape (..., 2): one
-        lookup of the pieces for the three (a search's step needs all of them).
+        """Points, first and second derivatives at parameters ``s``, each shape (..., 2), from
+        one lookup of the pieces.
 
         Examples
         --------
@@ -296,9 +296,8 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
         # The gap of a cubic spline falls as the fourth power of its knots' spacing.
         parts = np.ceil(_THIN_MARGIN * (worst[split] / tolerance) ** 0.25).astype(int)
         first, count = kept[split], np.append(kept[1:], n)[split] - kept[split]
-        rows = np.repeat(np.arange(len(split)), parts - 1)
-        step = np.arange(len(rows)) - np.repeat(np.cumsum(parts - 1) - (parts - 1), parts - 1) + 1
-        keep[first[rows] + (step * count[rows]) // parts[rows]] = True
+        rows, step = group_offsets(parts - 1)
+        keep[first[rows] + ((step + 1) * count[rows]) // parts[rows]] = True
     return None
 
 
@@ -348,8 +347,10 @@ class Side:
     """
 
     def __init__(self, curve: Curve, lo: float, hi: float) -> None:
-        by_power, self.t_lo, self.t_hi = _side_pieces(curve.knots, curve.coefficients,
-                                                      float(lo), float(hi))
+        lo, hi = float(lo), float(hi)
+        if not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
+            raise ValueError(f"a side's stretch must be finite and ordered: [{lo}, {hi}]")
+        by_power, self.t_lo, self.t_hi = _side_pieces(curve.knots, curve.coefficients, lo, hi)
         self.arrays = (by_power, *_samples(by_power, self.t_lo, self.t_hi))
 
 

@@ -1,8 +1,9 @@
-"""Distances and crossings between grid cells, lines and polygons (compiled loops: the
-grid's cells and stations are many, the edges each meets few).
+"""Arrays along rings and polylines: shifts along a ring, runs of groups, and the distances
+and crossings between grid cells, lines and a ring's edges.
 
-Shared by the level-set initialisation (:mod:`core.grid`) and the refinement against the
-exact contour (:mod:`core.refine`).
+The distances serve the level-set initialisation (:mod:`core.grid`), the crossings the
+refinement against the exact contour (:mod:`core.refine`); both are compiled loops, since
+the cells and stations are many and the edges each meets few.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import numpy as np
 __all__ = [
     "cyclic_shift",
     "distance_near_ring",
+    "group_offsets",
     "ring_segments",
     "vertical_crossings",
 ]
@@ -27,9 +29,25 @@ def cyclic_shift(values: np.ndarray, shift: int) -> np.ndarray:
     --------
     >>> cyclic_shift(np.arange(5), 1).tolist(), cyclic_shift(np.arange(5), -2).tolist()
     ([4, 0, 1, 2, 3], [2, 3, 4, 0, 1])
+    >>> triangle = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    >>> cyclic_shift(triangle, -1).tolist()  # each vertex's successor
+    [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
     cut = -shift % len(values) if len(values) else 0
     return np.concatenate((values[cut:], values[:cut]))
+
+
+def group_offsets(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For groups of ``counts[i]`` consecutive items, each item's group and its offset in it.
+
+    Examples
+    --------
+    >>> group, offset = group_offsets(np.array([2, 0, 3]))
+    >>> group.tolist(), offset.tolist()
+    ([0, 0, 2, 2, 2], [0, 1, 0, 1, 2])
+    """
+    group = np.repeat(np.arange(len(counts)), counts)
+    return group, np.arange(len(group)) - np.repeat(np.cumsum(counts) - counts, counts)
 
 
 def ring_segments(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

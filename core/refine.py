@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from .outline import Side, _cubic_at, _nearest
-from .polyline import ring_segments, vertical_crossings
+from .polyline import group_offsets, ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -116,8 +116,18 @@ def chord_normal_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray
     >>> height.round(6).tolist(), thickness.round(6).tolist()
     ([0.025, 0.05, nan], [0.1, 0.2, nan])
     """
+    xs, guess = _stations(xs, guess)
     lo, hi = _interval(*ring_segments(ring), xs, guess)
     return 0.5 * (lo + hi), hi - lo
+
+
+def _stations(xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Stations and their guesses as float arrays of one length (the compiled loops read
+    both by the stations' index, unchecked)."""
+    xs, guess = np.asarray(xs, dtype=float), np.asarray(guess, dtype=float)
+    if xs.shape != guess.shape or xs.ndim != 1:
+        raise ValueError(f"{xs.shape} stations but {guess.shape} guesses")
+    return xs, guess
 
 
 def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: Side,
@@ -158,11 +168,13 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     >>> bool(np.abs(medial.y).max() < 1e-12), medial.radius.round(4).tolist()
     (True, [0.0913, 0.1])
     """
-    y, radius = _medial(*ring_segments(ring), np.asarray(xs, dtype=float),
-                        np.asarray(guess, dtype=float), side_a.arrays, side_b.arrays)
+    y, radius = _medial(*ring_segments(ring), *_stations(xs, guess), side_a.arrays,
+                        side_b.arrays)
     return MedialPoints(y=y, radius=radius)
 
 
+# Compiled, stations one by one: a line's interval, its nose test and its iteration are a
+# few dozen scalar steps, which numpy would spend its per-call overhead on each.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _medial(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, guess: np.ndarray,
             side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
@@ -191,18 +203,20 @@ def _on_leading_normal(xs: np.ndarray, valid: np.ndarray, side_a: tuple[np.ndarr
     edge itself: a double root of ``d_a - d_b`` that Newton's method would only creep up
     to), of the ``valid`` ones: the height and radius on that normal, and which they are."""
     nose = np.zeros(len(xs), dtype=np.bool_)
-    # Where the sides leave the leading edge: side_a's first sample, side_b's last.
-    px, py, lx, ly, bx, by = _cubic_at(side_a[0], side_a[1][0], side_a[2][0])
-    qx, qy, ax, ay, tx, ty = _cubic_at(side_b[0], side_b[1][-1], side_b[2][-1])
+    height, reach = np.empty(len(xs)), np.empty(len(xs))
+    # Where the sides leave the leading edge: side_a's first sample, side_b's last (the
+    # arrays are the coefficients, then the samples' pieces and offsets: Side.arrays).
+    (by_power_a, piece_a, t_a), (by_power_b, piece_b, t_b) = side_a[:3], side_b[:3]
+    px, py, lx, ly, bx, by = _cubic_at(by_power_a, piece_a[0], t_a[0])
+    qx, qy, ax, ay, tx, ty = _cubic_at(by_power_b, piece_b[-1], t_b[-1])
     # The outline's tangent there; at a polygon's vertex, the middle of its two edges'.
     along_x = lx / np.hypot(lx, ly) + ax / np.hypot(ax, ay)
     along_y = ly / np.hypot(lx, ly) + ay / np.hypot(ax, ay)
-    height, reach = np.empty(len(xs)), np.empty(len(xs))
+    if abs(along_y) <= 1e-12 * np.hypot(along_x, along_y) or np.hypot(qx - px, qy - py) > 1e-9:
+        return height, reach, nose  # no shared leading edge (a base at the nose)
     for i in range(len(xs)):
         height[i] = py - (xs[i] - px) * along_x / along_y
         reach[i] = np.hypot(xs[i] - px, height[i] - py)
-    if abs(along_y) <= 1e-12 * np.hypot(along_x, along_y) or np.hypot(qx - px, qy - py) > 1e-9:
-        return height, reach, nose  # no shared leading edge (a base at the nose)
     # Past the nose's centre of curvature the leading edge is no nearest point: only
     # stations within twice the larger radius of curvature there are tested (a polygon's
     # vertex, of radius zero, is bounded by the nose's reach alone).
@@ -273,7 +287,7 @@ def _equidistant(x: float, height: float, below: float, above: float,
                 break
             height = 0.5 * (below + above)
         f, slope, radius = _difference(x, height, side_a, side_b)
-    return height, radius if abs(f) <= 1e3 * TOLERANCE else np.nan
+    return height, (radius if abs(f) <= 1e3 * TOLERANCE else np.nan)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -432,10 +446,8 @@ def _pieces(gap: np.ndarray, tolerance: float) -> np.ndarray:
 
 def _splits(x: np.ndarray, segments: np.ndarray, pieces: np.ndarray) -> np.ndarray:
     """Stations splitting each of the segments into equal pieces, its middle left out."""
-    segment = np.repeat(segments, pieces - 1)
-    count = np.repeat(pieces, pieces - 1)
-    inner = np.arange(len(segment)) - np.repeat(np.cumsum(pieces - 1) - (pieces - 1),
-                                                pieces - 1) + 1
+    group, offset = group_offsets(pieces - 1)
+    segment, count, inner = segments[group], pieces[group], offset + 1
     keep = 2 * inner != count
     segment, count, inner = segment[keep], count[keep], inner[keep]
     return x[segment] + (x[segment + 1] - x[segment]) * inner / count
@@ -450,7 +462,7 @@ def _kinks(x: np.ndarray, y: np.ndarray, segments: np.ndarray,
     inner = (segments > 0) & (segments + 2 < len(x))
     if not inner.any():  # the line's end segments have no neighbour on one side
         return np.full(len(segments), np.nan)
-    k = np.where(inner, segments, segments[inner][0])
+    k = np.where(inner, segments, segments[inner][0])  # in range; ``inner`` drops the rest
     left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
     right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
     apart_slopes = left != right  # parallel lines meet nowhere

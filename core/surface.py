@@ -30,6 +30,7 @@ from .blade import BladeParameters, blade_parameters
 from .camber import CamberResult, extract_camber
 from .errors import CamberError, ContourError, ErrorCode, OptionError
 from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat, Outline
+from .polyline import group_offsets
 from .spacing import cosine_spacing
 from .stations import sample_stations
 
@@ -860,8 +861,7 @@ def _crossed(low: np.ndarray, high: np.ndarray, levels: np.ndarray
     """Pairs (item, level index) for every level in (low, high] of each item."""
     first = np.searchsorted(levels, low, side="right")
     count = np.searchsorted(levels, high, side="right") - first
-    item = np.repeat(np.arange(len(low)), count)
-    offset = np.arange(len(item)) - np.repeat(np.cumsum(count) - count, count)
+    item, offset = group_offsets(count)
     return item, first[item] + offset
 
 

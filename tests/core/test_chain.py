@@ -126,3 +126,14 @@ def test_mask_touching_the_border() -> None:
     np.testing.assert_array_equal(rows, cols)
     assert abs(rows[0] - rows[-1]) == 3
     np.testing.assert_array_equal(step, np.arange(4))
+
+
+def test_equally_large_components_the_first_cell_wins() -> None:
+    """Two lines of eight cells: the one holding the first cell in row-major order is kept,
+    the top one, whichever columns it takes."""
+    for top, bottom in ((slice(4, 12), slice(0, 8)), (slice(0, 8), slice(4, 12))):
+        mask = np.zeros((5, 12), dtype=bool)
+        mask[0, top] = mask[4, bottom] = True
+        rows, cols, _ = longest_chain(mask)
+        assert set(rows.tolist()) == {0}
+        assert sorted(cols.tolist()) == list(range(12))[top]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -19,7 +21,7 @@ from core.edges import (
     trailing_edge,
 )
 from core.options import Outline
-from core.outline import find_corners, nearest_points, read_outline
+from core.outline import Side, find_corners, nearest_points, read_outline
 from support import shapes
 from support.blades import circular_arc, round_edged_blade
 
@@ -218,6 +220,36 @@ def test_split_sides() -> None:
             assert found.piece.tolist() == [0, len(side.t_hi) - 1]
             np.testing.assert_allclose(found.t, [side.t_lo[0], side.t_hi[-1]], atol=EXACT)
         assert len(forward.t_lo) + len(backward.t_lo) + 4 == n  # 4 base edges between
+
+
+def test_side_over_more_than_a_period() -> None:
+    """A square walked from half an edge before its first vertex to a lap and an edge past
+    it: one piece per edge it covers, the first entered halfway."""
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    side = Side(read_outline(square, Outline.POLYGON), -0.5, 5.0)
+    np.testing.assert_allclose(side.t_lo, [0.5, 0.0, 0.0, 0.0, 0.0, 0.0], atol=EXACT)
+    np.testing.assert_allclose(side.t_hi, np.ones(6), atol=EXACT)
+    (found,) = nearest_points((side,), np.array([[0.0, 0.75], [0.5, -0.1]]))
+    np.testing.assert_allclose(found.distance, [0.0, 0.1], atol=EXACT)
+
+
+@pytest.mark.parametrize(("lo", "hi"), [(0.0, np.inf), (np.nan, 1.0), (2.0, 1.0)])
+def test_side_refuses_a_stretch_that_is_no_stretch(lo: float, hi: float) -> None:
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    with pytest.raises(ValueError, match="finite and ordered"):
+        Side(read_outline(square, Outline.POLYGON), lo, hi)
+
+
+@pytest.mark.parametrize("points", [shapes.square_plate(0.05), shapes.wedge_with_base(0.1)],
+                         ids=["square plate", "wedge with base"])
+def test_drawn_circles_at_every_vertex_of_straight_ends(points: np.ndarray) -> None:
+    """The drawn-circle check finds none at a flat end or a sharp tip, and a straight arc
+    fits no circle quietly (no division warning)."""
+    ring = prepare_contour(points).ring
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        found = round_edges(ring, ring, drawn_only=True)
+    assert all(circle is None for circle in found)
 
 
 def _edge_circles(points: np.ndarray) -> tuple:

@@ -1,4 +1,5 @@
-"""Tests for core.polyline: near-ring distances, vertical crossings."""
+"""Tests for core.polyline: shifts along a ring, groups, near-ring distances, vertical
+crossings."""
 
 from __future__ import annotations
 
@@ -8,7 +9,9 @@ import shapely
 
 from core.naca import naca
 from core.polyline import (
+    cyclic_shift,
     distance_near_ring,
+    group_offsets,
     ring_segments,
     vertical_crossings,
 )
@@ -155,3 +158,16 @@ def test_vertical_crossings_match_shapely_on_star(seed: int) -> None:
         finite = heights[np.isfinite(heights)]
         assert len(finite) % 2 == 0
         np.testing.assert_allclose(finite, expected, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("shape", [(0,), (1,), (2,), (7,), (5, 2)])
+@pytest.mark.parametrize("shift", [-9, -1, 0, 1, 3, 12])
+def test_cyclic_shift_is_np_roll(shape: tuple[int, ...], shift: int) -> None:
+    values = np.arange(int(np.prod(shape)), dtype=float).reshape(shape)
+    np.testing.assert_array_equal(cyclic_shift(values, shift), np.roll(values, shift, axis=0))
+
+
+def test_group_offsets_number_each_group_from_zero() -> None:
+    group, offset = group_offsets(np.array([3, 0, 1, 2]))
+    assert group.tolist() == [0, 0, 0, 2, 3, 3]
+    assert offset.tolist() == [0, 1, 2, 0, 0, 1]

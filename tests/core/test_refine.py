@@ -10,7 +10,7 @@ from core.edges import TrailingEdge, split_sides
 from core.naca import naca_surfaces
 from core.options import Outline
 from core.outline import Side, read_outline
-from core.refine import TOLERANCE, medial_points
+from core.refine import TOLERANCE, chord_normal_points, medial_points
 from core.spacing import cosine_spacing
 
 # The iteration stops when |d_a - d_b| <= TOLERANCE (1e-12); the difference falls at a rate
@@ -141,6 +141,18 @@ def test_station_outside_outline_is_nan() -> None:
     assert np.isnan(medial.y[[0, 2, 3]]).all() and np.isnan(medial.radius[[0, 2, 3]]).all()
     assert np.isfinite(medial.y[1]) and np.isfinite(medial.radius[1])
     assert_equidistant(xs[1:2], medial.y[1:2], medial.radius[1:2], upper, lower)
+
+
+def test_stations_and_guesses_of_different_lengths_are_refused() -> None:
+    """The compiled loops read a guess per station unchecked: a short guess is an error, not
+    an answer made of whatever lies past its end."""
+    upper, lower, ring = naca_4412()
+    with pytest.raises(ValueError, match="guesses"):
+        medial_points(np.array([0.2, 0.5, 0.8]), np.zeros(2), ring, *polygon_sides(upper, lower))
+    with pytest.raises(ValueError, match="guesses"):
+        chord_normal_points(np.array([0.2, 0.5, 0.8]), np.zeros(2), ring)
+    height, _ = chord_normal_points([0.5], [0.0], ring)  # lists are arrays
+    assert np.isfinite(height).all()
 
 
 def test_orientation_independent_of_vertex_density() -> None:
