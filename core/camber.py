@@ -53,7 +53,7 @@ from .outline import (
     thin_outline,
 )
 from .parameters import extremum
-from .polyline import cyclic_shift
+from .polyline import edge_lengths
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
 from .spacing import cosine_spacing
@@ -681,7 +681,7 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
     ring, n = contour.ring, len(contour.ring)
     if not contour.open_gap:
         return
-    edges = np.hypot(*(cyclic_shift(ring, -1) - ring).T)
+    edges = edge_lengths(ring)
     opening = float(edges[-1])
     if opening <= _OPENING_EDGES * float(np.median(edges)):
         return  # a ring given without its closing vertex: its last edge is an edge

@@ -17,7 +17,7 @@ from scipy.spatial import cKDTree
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .options import InputKind
-from .polyline import cyclic_shift
+from .polyline import cyclic_shift, edge_lengths
 
 __all__ = ["MIN_POINTS", "Contour", "decode_text", "prepare_contour", "read_dat"]
 
@@ -289,15 +289,14 @@ def prepare_contour(points: np.ndarray) -> Contour:
 
 def _drop_repeats(path: np.ndarray) -> np.ndarray:
     """Remove consecutive repeated points, including a closing copy of the first point."""
-    step = np.hypot(*np.diff(path, axis=0, append=path[:1]).T)
-    return path[step > _DUPLICATE]
+    return path[edge_lengths(path) > _DUPLICATE]
 
 
 def _looks_unordered(path: np.ndarray) -> bool:
     perimeter = float(shapely.length(shapely.convex_hull(shapely.multipoints(path))))
     if perimeter == 0:
         raise ContourError(ErrorCode.ZERO_AREA, "all points lie on one line")
-    length = float(np.hypot(*np.diff(path, axis=0, append=path[:1]).T).sum())
+    length = float(edge_lengths(path).sum())
     return length > _CLOUD_PATH_RATIO * perimeter
 
 

@@ -19,7 +19,7 @@ from scipy.interpolate import CubicSpline
 
 from .frame import Frame
 from .options import Outline
-from .polyline import cyclic_shift, group_offsets
+from .polyline import cyclic_shift, edge_lengths, group_offsets
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
            "read_outline", "thin_outline", "turn_angles"]
@@ -215,11 +215,10 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     True
     """
     n = len(ring)
-    ends = cyclic_shift(ring, -1)
-    lengths = np.hypot(*(ends - ring).T)
+    lengths = edge_lengths(ring)
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
     coefficients = np.zeros((4, n, 2))
-    coefficients[2] = (ends - ring) / lengths[:, None]
+    coefficients[2] = (cyclic_shift(ring, -1) - ring) / lengths[:, None]
     coefficients[3] = ring
     if reading is Outline.POLYGON:
         return Curve(ring, knots, coefficients, np.ones(n, dtype=bool), reading)
@@ -276,7 +275,7 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
     corners = find_corners(ring)
     keep = corners.copy()
     keep[np.linspace(0, n - 1, min(n, _THIN_START)).astype(int)] = True
-    length = np.concatenate([[0.0], np.cumsum(np.hypot(*(cyclic_shift(ring, -1) - ring).T))])
+    length = np.concatenate([[0.0], np.cumsum(edge_lengths(ring))])
     for _ in range(_THIN_ROUNDS):
         kept = np.flatnonzero(keep)
         curve = read_outline(ring[kept], Outline.SMOOTH)

@@ -14,6 +14,7 @@ import numpy as np
 __all__ = [
     "cyclic_shift",
     "distance_near_ring",
+    "edge_lengths",
     "group_offsets",
     "ring_segments",
     "vertical_crossings",
@@ -35,6 +36,18 @@ def cyclic_shift(values: np.ndarray, shift: int) -> np.ndarray:
     """
     cut = -shift % len(values) if len(values) else 0
     return np.concatenate((values[cut:], values[:cut]))
+
+
+def edge_lengths(ring: np.ndarray) -> np.ndarray:
+    """Length of each edge of a closed ring given without its closing vertex, edge ``k``
+    running from vertex ``k`` to vertex ``k + 1`` (the last back to vertex 0).
+
+    Examples
+    --------
+    >>> edge_lengths(np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 4.0]])).tolist()
+    [3.0, 4.0, 5.0]
+    """
+    return np.hypot(*(cyclic_shift(ring, -1) - ring).T)
 
 
 def group_offsets(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
