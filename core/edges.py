@@ -608,8 +608,7 @@ def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
         away = curve.at(t) - centre
         return away[..., 0] * axis[1] - away[..., 1] * axis[0]
 
-    offsets = _offsets(curve, anchor)
-    s = anchor + np.union1d(np.linspace(-reach, reach, 129), offsets[np.abs(offsets) <= reach])
+    s = _samples_near(curve, anchor, reach, 129)
     side, ahead = np.sign(across(s)), (curve.at(s) - centre) @ axis < 0
     flips = np.flatnonzero((side[:-1] != side[1:]) & ahead[:-1] & ahead[1:])
     if not len(flips):  # a guard: the arc the circle was fitted to holds the crossing
@@ -652,6 +651,14 @@ def _offsets(curve: Curve, s: float) -> np.ndarray:
     return np.mod(curve.knots[:-1] - s + period / 2, period) - period / 2
 
 
+def _samples_near(curve: Curve, anchor: float, reach: float, count: int) -> np.ndarray:
+    """Parameters within ``reach`` of ``anchor``, in order: ``count`` evenly spaced, and the
+    vertices' own (where a polygon, or a curve's corner, turns)."""
+    offsets = _offsets(curve, anchor)
+    return anchor + np.union1d(np.linspace(-reach, reach, count),
+                               offsets[np.abs(offsets) <= reach])
+
+
 def _radius_estimate(curve: Curve, s: float) -> float:
     """First estimate of the radius of curvature at ``s``: the curve's own on a smooth curve,
     the circle through the nearest vertex and its neighbours on a polygon."""
@@ -675,7 +682,7 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
         near = offset[(offset >= before) & (offset <= after)]
         s = anchor + near
         return float(s[np.argmin(curve.at(s) @ tangent)])
-    s = anchor + np.union1d(np.linspace(-allowed, allowed, 65), offset[np.abs(offset) <= allowed])
+    s = _samples_near(curve, anchor, allowed, 65)
     best = float(s[np.argmin(curve.at(s) @ tangent)])
     return _extreme_newton(curve.knots, curve.coefficients, best, float(tangent[0]),
                            float(tangent[1]), anchor - allowed, anchor + allowed)
