@@ -412,10 +412,9 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
         splits = _splits(x, bent[~kinked], pieces[~kinked])
         # The bent segments' middles are solved already: they join the line as they are.
         x_new = np.concatenate([x, middle[bent], splits, kinks[kinked]])
-        y_new = np.concatenate([y, mid_y[bent], np.full(len(x_new) - len(x) - len(bent),
-                                                        np.nan)])
-        v_new = np.concatenate([v, mid_v[bent], np.full(len(y_new) - len(x) - len(bent),
-                                                        np.nan)])
+        unsolved = np.full(len(splits) + int(kinked.sum()), np.nan)
+        y_new = np.concatenate([y, mid_y[bent], unsolved])
+        v_new = np.concatenate([v, mid_v[bent], unsolved])
         order = np.argsort(x_new, kind="stable")
         x_new, y_new, v_new = x_new[order], y_new[order], v_new[order]
         fresh = np.isnan(y_new)
