@@ -23,17 +23,19 @@ import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
-import shapely  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import core  # noqa: E402
 from support.blades import (  # noqa: E402
     PritchardParameters,
+    angle_error,
+    centre_figures,
     circular_arc,
     double_circular_arc,
     parabolic_arc,
     pritchard_blade,
     round_edged_blade,
+    scattered,
 )
 
 FIELDS = ("inlet", "outlet", "stagger", "le wedge", "te wedge", "le r %", "te r %", "throat %",
@@ -74,18 +76,15 @@ def blades(n: int) -> list[tuple[str, object, float | None]]:
     return cases
 
 
-def _wrap(degrees: float) -> float:
-    return abs((degrees + 180.0) % 360.0 - 180.0)
-
-
 def errors(blade, parameters: core.BladeParameters, result: core.CamberResult) -> list[float]:
     if np.hypot(*(result.leading_edge - blade.leading_edge)) > 0.5:  # a symmetric DCA
         inlet, outlet = blade.outlet_angle_deg + 180, blade.inlet_angle_deg + 180
         stagger = blade.stagger_deg + 180
     else:
         inlet, outlet, stagger = blade.inlet_angle_deg, blade.outlet_angle_deg, blade.stagger_deg
-    row = [_wrap(parameters.inlet_angle_deg - inlet), _wrap(parameters.outlet_angle_deg - outlet),
-           _wrap(parameters.stagger_deg - stagger),
+    row = [angle_error(parameters.inlet_angle_deg, inlet),
+           angle_error(parameters.outlet_angle_deg, outlet),
+           angle_error(parameters.stagger_deg, stagger),
            abs(parameters.le_wedge_deg - blade.le_wedge_deg),
            abs(parameters.te_wedge_deg - blade.te_wedge_deg)]
     for circle, radius in ((parameters.le_circle, blade.le_radius),
@@ -96,23 +95,6 @@ def errors(blade, parameters: core.BladeParameters, result: core.CamberResult) -
             row.append(np.inf if circle is None else 100 * abs(circle.radius / radius - 1))
     row.append(100 * abs(parameters.throat / blade.throat - 1) if blade.throat else 0.0)
     return row
-
-
-def centre_figures(parameters: core.BladeParameters, result: core.CamberResult
-                   ) -> tuple[float, float]:
-    """Largest miss of an edge circle's centre by the camber line (radii) and largest turn
-    of the line there (degrees), over both edges."""
-    line = shapely.LineString(result.camber)
-    miss = turn = 0.0
-    for circle, edge, metal, sign in (
-            (parameters.le_circle, result.leading_edge, parameters.inlet_angle_deg, 1.0),
-            (parameters.te_circle, result.trailing_edge, parameters.outlet_angle_deg, -1.0)):
-        if circle is None:
-            continue
-        miss = max(miss, shapely.distance(line, shapely.Point(circle.centre)) / circle.radius)
-        run = sign * (circle.centre - edge)
-        turn = max(turn, _wrap(np.degrees(np.arctan2(run[1], run[0])) - metal))
-    return miss, turn
 
 
 def main() -> None:
@@ -134,8 +116,7 @@ def main() -> None:
     for n, scatter, decimals in variants:
         worst, swapped, seconds, calls = np.zeros(len(FIELDS)), [], 0.0, 0
         for name, blade, pitch in blades(n):
-            ring = blade.outline[:-1] + scatter * rng.standard_normal(blade.outline[:-1].shape)
-            points = np.vstack([ring, ring[:1]])
+            points = scattered(blade.outline, scatter, rng)
             if decimals is not None:
                 points = np.round(points, decimals)
             result = core.extract_camber(points)

@@ -29,16 +29,21 @@ from numpy.polynomial import Polynomial
 from scipy.optimize import brentq
 from scipy.spatial import cKDTree
 
+import core
+
 __all__ = [
     "Blade",
     "ConicArc",
     "PritchardParameters",
+    "angle_error",
+    "centre_figures",
     "circular_arc",
     "double_circular_arc",
     "parabolic_arc",
     "pritchard_blade",
     "round_edged_blade",
     "round_nosed_wedge",
+    "scattered",
 ]
 
 _FINE = 8193
@@ -516,3 +521,33 @@ def _cubic(start: np.ndarray, start_angle: float, end: np.ndarray, end_angle: fl
 def _cubic_points(coefficients: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Points ``(x, y(x))`` of a cubic."""
     return np.column_stack([x, Polynomial(coefficients)(x)])
+
+
+def angle_error(measured: float, true: float) -> float:
+    """How far apart two directions are, in degrees (at most 180)."""
+    return abs((measured - true + 180.0) % 360.0 - 180.0)
+
+
+def scattered(outline: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
+    """A closed outline (last point repeating the first) with Gaussian scatter ``sigma`` on
+    each of its points, closed again."""
+    ring = outline[:-1] + sigma * rng.standard_normal(outline[:-1].shape)
+    return np.vstack([ring, ring[:1]])
+
+
+def centre_figures(parameters: core.BladeParameters, result: core.CamberResult
+                   ) -> tuple[float, float]:
+    """How far the camber line misses each edge circle's centre (radii), and how sharply it
+    turns there (degrees): between its straight run from the edge point to the centre and
+    the metal angle it leaves the centre with. The larger over the edges that have a circle."""
+    line = shapely.LineString(result.camber)
+    miss = turn = 0.0
+    for circle, edge, metal, sign in (
+            (parameters.le_circle, result.leading_edge, parameters.inlet_angle_deg, 1.0),
+            (parameters.te_circle, result.trailing_edge, parameters.outlet_angle_deg, -1.0)):
+        if circle is None:
+            continue
+        miss = max(miss, shapely.distance(line, shapely.Point(circle.centre)) / circle.radius)
+        run = sign * (circle.centre - edge)
+        turn = max(turn, angle_error(np.degrees(np.arctan2(run[1], run[0])), metal))
+    return miss, turn

@@ -19,12 +19,15 @@ import shapely
 import core
 from support.blades import (
     PritchardParameters,
+    angle_error,
+    centre_figures,
     circular_arc,
     double_circular_arc,
     parabolic_arc,
     pritchard_blade,
     round_edged_blade,
     round_nosed_wedge,
+    scattered,
 )
 
 METAL_DEG = 0.5
@@ -93,10 +96,6 @@ def pritchard_parameters(name: str) -> PritchardParameters:
     pitch = 2 * np.pi * values["radius"] / values["blades"]
     throat = pitch * np.cos(np.radians(values["outlet_angle_deg"])) - 2 * values["te_radius"]
     return PritchardParameters(**values, throat=throat)
-
-
-def angle_error(measured: float, true: float) -> float:
-    return abs((measured - true + 180.0) % 360.0 - 180.0)
 
 
 def check_blade(blade, parameters: core.BladeParameters) -> None:
@@ -266,20 +265,12 @@ ROUND_EDGED = {
 
 
 def _centre_figures(outline: np.ndarray) -> tuple[float, float]:
-    """How far the camber line misses each edge circle's centre (radii), and how sharply it
-    turns there (degrees): between its straight run from the edge point to the centre and
-    the metal angle it leaves the centre with. The larger of the two edges, each."""
+    """:func:`support.blades.centre_figures` of an outline's camber line, both edge circles
+    found (a missing one is a failure, not a figure left out)."""
     result = core.extract_camber(outline)
     parameters = core.blade_parameters(result)
-    line = shapely.LineString(result.camber)
-    miss, kink = 0.0, 0.0
-    for circle, edge, metal, sign in (
-            (parameters.le_circle, result.leading_edge, parameters.inlet_angle_deg, 1.0),
-            (parameters.te_circle, result.trailing_edge, parameters.outlet_angle_deg, -1.0)):
-        miss = max(miss, shapely.distance(line, shapely.Point(circle.centre)) / circle.radius)
-        run = sign * (circle.centre - edge)
-        kink = max(kink, angle_error(np.degrees(np.arctan2(run[1], run[0])), metal))
-    return miss, kink
+    assert parameters.le_circle is not None and parameters.te_circle is not None
+    return centre_figures(parameters, result)
 
 
 @pytest.mark.parametrize("name", ROUND_EDGED)
@@ -301,14 +292,12 @@ def test_scattered_outline_keeps_its_edge_circles(name):
     blades of bench/blade_bench.py), and the camber line still runs through their centres
     without turning."""
     blade = ROUND_EDGED[name]
-    ring = blade.outline[:-1] + SCATTER * np.random.default_rng(1234).standard_normal(
-        blade.outline[:-1].shape)
-    outline = np.vstack([ring, ring[:1]])
-    parameters = core.blade_parameters(core.extract_camber(outline))
+    result = core.extract_camber(scattered(blade.outline, SCATTER, np.random.default_rng(1234)))
+    parameters = core.blade_parameters(result)
     for circle, radius in ((parameters.le_circle, blade.le_radius),
                            (parameters.te_circle, blade.te_radius)):
         assert circle is not None and abs(circle.radius / radius - 1) <= RADIUS
-    miss, kink = _centre_figures(outline)
+    miss, kink = centre_figures(parameters, result)
     assert miss <= THROUGH_CENTRE and kink <= SMOOTH_DEG
 
 
