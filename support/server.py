@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import re
 import signal
 import socket
 import subprocess
@@ -18,9 +17,10 @@ from pathlib import Path
 from typing import IO
 
 import httpx
+from prometheus_client.parser import text_string_to_metric_families
 
-__all__ = ["COMMAND", "Server", "camber_service", "free_port", "refused_total",
-           "requests_total"]
+__all__ = ["COMMAND", "Server", "camber_service", "free_port", "metric_counts",
+           "refused_total", "requests_total"]
 
 COMMAND = str(Path(sys.executable).with_name("camber-service"))
 """The installed ``camber-service`` script, beside this interpreter (an unactivated venv)."""
@@ -83,21 +83,25 @@ def _wait_ready(server: Server) -> None:
     raise AssertionError("camber-service did not become ready in 30 s")
 
 
-def requests_total(url: str) -> Counter[tuple[str, str, str]]:
-    """The server's ``camber_http_requests_total`` by method, route and status."""
-    found: Counter[tuple[str, str, str]] = Counter()
-    for line in httpx.get(url + "/metrics", timeout=5).text.splitlines():
-        if match := re.match(r'camber_http_requests_total\{method="(\w+)",route="([^"]+)",'
-                             r'status="(\d+)"\} (\S+)', line):
-            method, route, status, value = match.groups()
-            found[method, route, status] = int(float(value))
+def metric_counts(url: str, name: str, *labels: str, timeout: float = 5.0
+                  ) -> Counter[tuple[str, ...]]:
+    """The server's counter ``name`` (its ``_total`` samples) from ``/metrics``, by the
+    values of ``labels``."""
+    found: Counter[tuple[str, ...]] = Counter()
+    text = httpx.get(url + "/metrics", timeout=timeout).text
+    for family in text_string_to_metric_families(text):
+        for sample in family.samples:
+            if sample.name == name:
+                found[tuple(sample.labels[label] for label in labels)] += int(sample.value)
     return found
+
+
+def requests_total(url: str) -> Counter[tuple[str, ...]]:
+    """The server's ``camber_http_requests_total`` by method, route and status."""
+    return metric_counts(url, "camber_http_requests_total", "method", "route", "status")
 
 
 def refused_total(url: str) -> Counter[str]:
     """The server's ``camber_http_refused_total`` by code."""
-    found: Counter[str] = Counter()
-    for line in httpx.get(url + "/metrics", timeout=5).text.splitlines():
-        if match := re.match(r'camber_http_refused_total\{code="(\w+)"\} (\S+)', line):
-            found[match[1]] = int(float(match[2]))
-    return found
+    counts = metric_counts(url, "camber_http_refused_total", "code")
+    return Counter({code: count for (code,), count in counts.items()})

@@ -26,7 +26,7 @@ import psutil
 
 from .processes import alive, descendants
 from .sections import ADMIT_ALL, SLOW_OPTIONS, naca_points
-from .server import camber_service
+from .server import camber_service, metric_counts
 
 __all__ = [
     "Figures", "HealthProbe", "Tally", "client_vanishing", "hammer", "killed_worker",
@@ -247,13 +247,8 @@ def rss_bytes(server_pid: int) -> int:
 
 def restarts(url: str) -> Counter[str]:
     """``camber_worker_restarts_total`` by reason, from ``/metrics``."""
-    prefix = 'camber_worker_restarts_total{reason="'
-    found: Counter[str] = Counter()
-    for line in httpx.get(url + "/metrics", timeout=10).text.splitlines():
-        if line.startswith(prefix):
-            reason, value = line.removeprefix(prefix).split('"} ')
-            found[reason] = int(float(value))
-    return found
+    counts = metric_counts(url, "camber_worker_restarts_total", "reason", timeout=10.0)
+    return Counter({reason: count for (reason,), count in counts.items()})
 
 
 async def killed_worker() -> Figures:

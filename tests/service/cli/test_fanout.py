@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
@@ -13,7 +12,7 @@ import pytest
 import core
 from service.cli.fanout import retry_after, sent_options
 from service.compute.task import Options
-from support.server import Server, camber_service, free_port
+from support.server import Server, camber_service, free_port, requests_total
 from support.truth import DATA
 
 from ..helpers import camber, result_lines
@@ -56,10 +55,7 @@ def test_answers_match_a_local_run_despite_503s(server: Server, folder: Path,
     assert (problem["status"], problem["code"]) == (422, "parse_error")
     assert problem["type"] == "urn:camberline:problem:parse_error"
     assert problem == expected["zz-bad.dat"]["error"]
-    metrics = httpx.get(server.url + "/metrics").text
-    refused = re.search(r'camber_http_requests_total\{method="POST",route="/v1/camber",'
-                        r'status="503"\} (\S+)', metrics)
-    assert refused and float(refused.group(1)) > 0  # the retries were needed
+    assert requests_total(server.url)["POST", "/v1/camber", "503"] > 0  # retries were needed
 
 
 def test_unreachable_service_fails_and_records_nothing(folder: Path, tmp_path: Path) -> None:
