@@ -45,7 +45,7 @@ from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
 
 from ..problems import PROBLEM_JSON, RETRY_AFTER_S, ServiceCode, problem_document
 
-__all__ = ["ConnectionLimits", "guarded_protocol", "refusal_bytes", "request_path"]
+__all__ = ["ConnectionLimits", "guarded_protocol", "refusal_bytes"]
 
 _LINGER_S = 1.0
 """How long a closing connection still drops what the client sends."""
@@ -69,12 +69,12 @@ class ConnectionLimits:
     """Connections past the cap kept for those paths."""
 
 
-def request_path(head: bytes) -> str | None:
+def _request_path(head: bytes) -> str | None:
     """The path of the request line that ``head`` begins with; None until the line is whole.
 
     Examples
     --------
-    >>> request_path(b"GET /healthz?full=1 HTTP/1.1\\r\\nHost: x"), request_path(b"GET /hea")
+    >>> _request_path(b"GET /healthz?full=1 HTTP/1.1\\r\\nHost: x"), _request_path(b"GET /hea")
     ('/healthz', None)
     """
     line, newline, _ = head.partition(b"\n")
@@ -151,7 +151,7 @@ class _GuardedProtocol(HttpToolsProtocol):
             return
         if self._request_line is not None:  # in the reserve: a probe, or refused
             data = self._request_line + data
-            path = request_path(data)
+            path = _request_path(data)
             if path is None and len(data) < self.limits.head_bytes:
                 self._request_line = data
                 return
