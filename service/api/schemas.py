@@ -183,7 +183,7 @@ def _points(value: Any, dims: int) -> np.ndarray:
     """
     if type(value) is not list:
         raise PydanticKnownError("list_type")
-    _at_most(POINTS_LIMIT_MAX)(value)
+    _points_at_most(value)
     if _all_floats(value, dims) or not (count := _count_point_errors(value, dims)):
         points = np.fromiter(itertools.chain.from_iterable(value), dtype=float,
                              count=dims * len(value)).reshape(-1, dims)
@@ -276,6 +276,10 @@ def _at_most(limit: int) -> Callable[[Any], Any]:
         return value
 
     return check
+
+
+_points_at_most = _at_most(POINTS_LIMIT_MAX)
+"""The points arrays' length check, built once (it runs on every array validated)."""
 
 
 def file_part(value: Any) -> Any:
