@@ -146,8 +146,9 @@ def closed_by_server(held: attacks.Held, attack: Attack, within_s: float) -> Non
     closed_s = held.wait_closed(within_s)
     attack.extra["all closed after"] = (f"not within {within_s:g} s" if closed_s is None
                                         else f"{closed_s:.1f} s")
-    attack.answers.update(held.outcomes())
-    attack.largest_error_bytes = held.largest_answer_bytes()
+    replies = held.replies()
+    attack.answers.update(attacks.tally(replies))
+    attack.largest_error_bytes = max((reply.body_bytes for reply in replies), default=0)
 
 
 def leaving_clients(server: Server, attack: Attack) -> None:

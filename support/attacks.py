@@ -252,11 +252,15 @@ class Held:
             time.sleep(0.1)
         return None
 
+    def replies(self) -> list[Reply]:
+        """What each connection got: its answer, or how it ended without one (``closed``,
+        ``open``)."""
+        return [self._reply(received, ended)
+                for received, ended in zip(self.received, self.ended, strict=True)]
+
     def outcomes(self) -> Counter[str]:
-        """What each connection got: ``status code`` of its answer, ``closed`` without one,
-        or ``open``."""
-        return tally(self._reply(received, ended)
-                     for received, ended in zip(self.received, self.ended, strict=True))
+        """:meth:`replies` by outcome: ``status code``, ``closed`` or ``open``."""
+        return tally(self.replies())
 
     @staticmethod
     def _reply(received: bytearray, ended: bool) -> Reply:
@@ -265,11 +269,6 @@ class Held:
             return Reply(None, "closed" if ended else "open", 0, untimed)
         head, _, body = bytes(received).partition(b"\r\n\r\n")
         return _reply(*_parse_head(head), body, untimed)
-
-    def largest_answer_bytes(self) -> int:
-        """The longest body of an answer received."""
-        return max((len(bytes(received).partition(b"\r\n\r\n")[2])
-                    for received in self.received), default=0)
 
     def reset(self) -> None:
         """Leave as a crashed client does: close every connection with a TCP reset."""
