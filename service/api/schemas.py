@@ -399,9 +399,6 @@ class SectionOptions(RequestPart):
     """How each section's camber line is extracted: the options that ``/v1/camber`` and
     ``/v1/camber/surface`` share."""
 
-    _task_options: ClassVar[type]
-    """The compute task's options class, of the same fields (a subclass names its own)."""
-
     method: Method = Field(
         core.Method.FMM,
         description="Distance field solver: fast marching (fmm) or heat equation (heat).",
@@ -427,13 +424,13 @@ class SectionOptions(RequestPart):
         "plain.",
     )
 
-    def to_options(self) -> Any:
-        """The compute task's options (of :attr:`_task_options`): the same fields, validated,
-        the blade option as the task's :class:`~service.compute.task.Blade`."""
+    def _task_fields(self) -> dict[str, Any]:
+        """The fields as the compute task's options take them: validated, the blade option
+        as the task's :class:`~service.compute.task.Blade`."""
         fields = dict(self)
         if fields.get("blade") is not None:
             fields["blade"] = fields["blade"].to_blade()
-        return self._task_options(**fields)
+        return fields
 
 
 class CamberOptions(SectionOptions):
@@ -471,7 +468,9 @@ class CamberOptions(SectionOptions):
         examples=[None, {"axial": [1.0, 0.0], "pitch": 0.8}],
     )
 
-    _task_options: ClassVar[type[Options]] = Options
+    def to_options(self) -> Options:
+        """The compute task's options."""
+        return Options(**self._task_fields())
 
 
 class CamberRequest(RequestPart):

@@ -4,7 +4,7 @@ surfaces, as strict as :mod:`.schemas` (whose building blocks it uses), held to
 
 from __future__ import annotations
 
-from typing import Annotated, ClassVar
+from typing import Annotated
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Json, Tag
 
@@ -106,7 +106,9 @@ class SurfaceOptions(SectionOptions):
         examples=[None, "obj"],
     )
 
-    _task_options: ClassVar[type[task.SurfaceOptions]] = task.SurfaceOptions
+    def to_options(self) -> task.SurfaceOptions:
+        """The compute task's options."""
+        return task.SurfaceOptions(**self._task_fields())
 
 
 class SurfaceRequest(RequestPart):
