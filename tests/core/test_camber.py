@@ -240,8 +240,9 @@ def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
     dense = core.extract_camber(core.naca("4412", count))
     sparse = core.extract_camber(core.naca("4412", 201))
     assert dense.points_used == len(dense.contour) == count - 1
-    assert medial_error(dense, upper, lower) <= 1e-5
-    assert medial_error(dense, upper, lower) <= 2 * medial_error(sparse, upper, lower) + 1e-7
+    error = medial_error(dense, upper, lower)
+    assert error <= 1e-5
+    assert error <= 2 * medial_error(sparse, upper, lower) + 1e-7
     assert dense.max_camber == pytest.approx(medial_camber("4412")[0], abs=1e-5)
     assert np.hypot(*dense.leading_edge) <= 1e-4
     assert dense.warnings == ()
