@@ -110,8 +110,9 @@ class Fields:
     ----------
     grid : Grid
     distance : ndarray, shape (ny, nx)
-        Distance to the contour in grid-frame units, positive inside (fmm: negative outside;
-        heat: zero outside).
+        Distance to the contour in grid-frame units, positive inside (fmm: negative on the
+        cells next to the contour outside, one cell's width farther out, where it is not
+        marched; heat: zero outside).
     gradient : ndarray, shape (2, ny, nx)
         Central-difference derivative ``(d/dx, d/dy)``.
     ridge_mask : ndarray of bool, shape (ny, nx)

@@ -10,6 +10,8 @@ import numpy as np
 import skfmm
 from scipy.special import erfcinv
 
+from .grid import interface_cells
+
 __all__ = ["HEAT_SIGMA", "HEAT_STOP", "fast_marching", "heat"]
 
 HEAT_SIGMA = 0.25
@@ -19,7 +21,12 @@ HEAT_STOP = 0.1
 
 
 def fast_marching(phi: np.ndarray, spacing: float) -> np.ndarray:
-    """Signed distance to the zero level set of ``phi`` (positive where ``phi`` is).
+    """Distance to the zero level set of ``phi`` where ``phi`` is positive (inside), and on
+    the cells next to it outside (negative there).
+
+    Only the inside is wanted, and the cells across the contour from it hold the zero level
+    set, so the march is kept to them: the inside's values are the same as the whole grid's,
+    in less than half the time. Farther outside the field is ``-spacing``.
 
     Parameters
     ----------
@@ -39,8 +46,13 @@ def fast_marching(phi: np.ndarray, spacing: float) -> np.ndarray:
     >>> phi = np.tile(0.2 * np.arange(5) - 0.05, (3, 1))
     >>> fast_marching(10.0 * phi, 0.2)[1].round(6).tolist()
     [-0.05, 0.15, 0.35, 0.55, 0.75]
+    >>> fast_marching(np.array([[-1.0, -1.0, -1.0, 1.0, 1.0]]), 1.0).round(6).tolist()
+    [[-1.0, -1.0, -0.5, 0.5, 1.5]]
     """
-    return np.asarray(skfmm.distance(phi, dx=spacing, order=2))
+    inside = phi > 0
+    marched = inside | interface_cells(inside)
+    distance = skfmm.distance(np.ma.MaskedArray(phi, mask=~marched), dx=spacing, order=2)
+    return np.where(marched, np.ma.getdata(distance), -spacing)
 
 
 def heat(inside: np.ndarray, spacing: float) -> np.ndarray:

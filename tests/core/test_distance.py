@@ -8,7 +8,7 @@ from scipy.special import erfc, erfcinv
 
 from core.distance import HEAT_SIGMA, HEAT_STOP, fast_marching, heat
 from core.frame import Frame
-from core.grid import Grid, cartesian_grid, inside_mask, signed_level_set
+from core.grid import Grid, cartesian_grid, inside_mask, interface_cells, signed_level_set
 
 IDENTITY = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
 
@@ -37,7 +37,9 @@ def test_fast_marching_flat_walls_exact_and_mask_offset(fraction: float) -> None
     y = np.broadcast_to(grid.y[:, None], (grid.shape[0], middle.sum()))
     to_lower, to_upper = y - lower, upper - y
     exact = np.minimum(to_lower, to_upper)  # signed: negative outside
-    near = np.abs(exact) < 0.05  # within the layer where the long sides are nearest
+    # Within the layer where the long sides are nearest, inside and on the cells next to the
+    # walls outside (farther out the field is not marched).
+    near = (np.abs(exact) < 0.05) & (exact > -h)
     np.testing.assert_allclose(exact_fmm[:, middle][near], exact[near], rtol=0, atol=1e-12 * h)
     offset = np.where(to_lower < to_upper, (fraction - 0.5) * h, (0.5 - 0.37) * h)
     np.testing.assert_allclose((mask_fmm[:, middle] - exact)[near], offset[near], rtol=0,
@@ -80,10 +82,12 @@ def test_fast_marching_circle_subcell_beats_mask(cells: int) -> None:
     assert mask_err.max() > 0.3  # the mask is markedly worse ...
     assert mask_err.mean() > 0.15
     assert mask_err.mean() > 4 * sub_err.mean()  # ... by a factor of four and more
-    # Signed: negative outside, with the same accuracy in the first cells out.
-    ring_out = ~inside & (r < radius + 3 * h)
+    # Signed: negative outside, with the same accuracy on the cells next to the outline,
+    # and not marched farther out.
+    next_to = interface_cells(inside) & ~inside
     assert np.all(subcell[~inside] < 0)
-    assert np.max(np.abs(subcell - exact)[ring_out]) < 0.2 * h
+    assert np.max(np.abs(subcell - exact)[next_to]) < 0.2 * h
+    np.testing.assert_array_equal(subcell[~inside & ~next_to], -h)
 
 
 def reference_heat(inside: np.ndarray, spacing: float) -> tuple[np.ndarray, int, int]:
