@@ -53,7 +53,7 @@ from .outline import (
     thin_outline,
 )
 from .parameters import extremum
-from .polyline import edge_lengths
+from .polyline import cyclic_shift, edge_lengths
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
 from .spacing import cosine_spacing
@@ -81,10 +81,9 @@ times the accuracy goal: files of 60 points differ by 1e-4 routinely, a sagitta'
 _APART_SHARE = 0.25
 """Readings of the outline closer than this share of :data:`_READINGS_TOLERANCE` have lines
 closer than that tolerance (:func:`_readings_apart`)."""
-_APART_SAMPLES = 15
-"""Samples inside each piece for the readings' distance..."""
-_APART_MARGIN = 1.1
-"""...taken this much larger, for the samples' miss of a cubic's peak."""
+_STRAY_MARGIN = 1.1
+"""A thinned outline's polygon strays from its smooth reading by this much more than at its
+edges' middles, where :func:`core.outline.thin_outline` measures it."""
 _TE_GAP_WARNING = 0.5
 """A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
@@ -95,7 +94,7 @@ _THIN_ABOVE = 500
 reading (:func:`core.outline.thin_outline`): scans and re-panelled sections..."""
 _THIN_TOLERANCE = 1e-8
 """...within this distance (normalised frame: section length 1) of every point..."""
-_THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _APART_MARGIN
+_THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _STRAY_MARGIN
 """...when their polygon strays less than this from the smooth reading: readings that
 :func:`_readings_apart` lets pass unsolved on a chord of a quarter of the section's length."""
 _FIRST_STATIONS = 65
@@ -641,9 +640,9 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
     equidistant point is ill-conditioned). Readings of the outline closer than
     :func:`_readings_apart` allows cannot put their lines that far apart, and are not
     measured."""
-    polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
-    if _readings_apart(curve, polygon, chord, thickness) <= _APART_SHARE * _READINGS_TOLERANCE:
+    if _readings_apart(curve, chord, thickness) <= _APART_SHARE * _READINGS_TOLERANCE:
         return []
+    polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
     sides = split_sides(polygon.moved(chord), nose, te)
     checked = points[(points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)]
     near_a, near_b = nearest_points(sides, checked)
@@ -658,22 +657,28 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
         "chord"))]
 
 
-def _readings_apart(curve: Curve, polygon: Curve, chord: Frame, thickness: float) -> float:
-    """Largest distance (chords) between the smooth and the polygon reading at the same
-    parameter, over the pieces that come within ``thickness`` of 5-95 % chord.
+def _readings_apart(curve: Curve, chord: Frame, thickness: float) -> float:
+    """A bound on the distance (chords) between the smooth and the polygon reading at the
+    same parameter, over the pieces that may come within ``thickness`` of 5-95 % chord.
 
-    Distances to two curves differ by at most the curves' distance, so each reading's
+    On a piece of length ``L`` both readings leave the same vertex and reach the next, so
+    their difference is ``t (t - L) (c0 t + c0 L + c1)`` (``c0``, ``c1``: the smooth piece's
+    cubic and square coefficients), at most ``L^2 / 4`` times the larger of the last factor's
+    ends. Distances to two curves differ by at most the curves' distance, so each reading's
     ``d_a - d_b`` is within twice that of the other's along a station's line; where it
     grows along the line at least half as fast as the distance does (sides within 75
     degrees of the chord), the lines' points are within four times that distance.
     """
-    share = np.linspace(0.0, 1.0, _APART_SAMPLES + 2)[1:-1]
-    s = curve.knots[:-1, None] + share * np.diff(curve.knots)[:, None]
-    smooth = chord.to_local(curve.at(s))
-    apart = np.hypot(*(smooth - chord.to_local(polygon.at(s))).transpose(2, 0, 1))
-    x = smooth[..., 0]
-    near = ((x >= 0.05 - thickness) & (x <= 0.95 + thickness)).any(axis=1)
-    return _APART_MARGIN * float(apart[near].max(initial=0.0))
+    length = np.diff(curve.knots)[:, None]
+    cubic, square = curve.coefficients[0], curve.coefficients[1]
+    ends = np.maximum(np.hypot(*(square + cubic * length).T),
+                      np.hypot(*(square + 2.0 * cubic * length).T))
+    bound = length[:, 0] ** 2 / 4.0 * ends / chord.scale
+    x = chord.to_local(curve.vertices)[:, 0]
+    x_next = cyclic_shift(x, -1)
+    near = ((np.maximum(x, x_next) + bound >= 0.05 - thickness)
+            & (np.minimum(x, x_next) - bound <= 0.95 + thickness))
+    return float(bound[near].max(initial=0.0))
 
 
 def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
