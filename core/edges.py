@@ -831,28 +831,83 @@ def _local_cubics(ring: np.ndarray) -> tuple[float, np.ndarray]:
     scatter, their median residual (the few runs across a corner or a step in curvature do
     not move the median), and the signed curvature of each at its run's middle vertex
     (positive where a counter-clockwise ring is convex)."""
-    n = len(ring)
-    runs = ring[(np.arange(n)[:, None] + np.arange(-3, 4)) % n]  # (n, 7, 2)
-    chord = runs[:, -1] - runs[:, 0]
-    along = chord / np.hypot(*chord.T)[:, None]
-    local = runs - runs[:, :1]
-    u = np.einsum("nkd,nd->nk", local, along)
-    v = np.einsum("nkd,nd->nk", local, along @ np.array([[0.0, 1.0], [-1.0, 0.0]]))
-    scale = np.abs(u).max(axis=1, keepdims=True)
-    powers = (u / scale)[..., None] ** np.arange(4)  # (n, 7, 4)
-    # A run whose seven points project onto fewer than four places (a corner folding back on
-    # itself) makes its normal matrix singular: a tiny ridge keeps the batch solvable.
-    normal = np.einsum("nki,nkj->nij", powers, powers) + _RIDGE * np.eye(4)
-    coefficients = np.linalg.solve(normal, np.einsum("nki,nk->ni", powers, v)[..., None])[..., 0]
-    residual = v - np.einsum("nki,ni->nk", powers, coefficients)
+    mean_square, bend = _run_cubics(np.ascontiguousarray(ring, dtype=float))
     # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
-    scatter = float(np.median(np.sqrt((residual**2).mean(axis=1) * 7 / 3)))
-    _, c1, c2, c3 = coefficients.T
-    width = scale[:, 0]
-    x = u[:, 3] / width  # the middle vertex, in the cubic's variable
-    slope = (c1 + 2 * c2 * x + 3 * c3 * x * x) / width
-    second = (2 * c2 + 6 * c3 * x) / width**2
-    return scatter, second / (1 + slope * slope) ** 1.5
+    return float(np.median(np.sqrt(mean_square * 7 / 3))), bend
+
+
+# Compiled: a 4 x 4 least-squares fit a vertex, which numpy's batched solve and einsums
+# spend ten times as long on in per-call overhead and temporaries.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _run_cubics(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For each vertex, the cubic ``v(u)`` fitted by least squares to the seven vertices
+    round it, in the axes of their chord (``u`` scaled by its largest value): its mean
+    square residual, and its signed curvature at the middle vertex."""
+    n = len(ring)
+    mean_square, bend = np.empty(n), np.empty(n)
+    u, v = np.empty(7), np.empty(7)
+    normal, rhs = np.empty((4, 4)), np.empty(4)
+    for i in range(n):
+        first, last = (i - 3) % n, (i + 3) % n
+        ax, ay = ring[last, 0] - ring[first, 0], ring[last, 1] - ring[first, 1]
+        norm = np.hypot(ax, ay)
+        ax, ay = ax / norm, ay / norm
+        scale = 0.0
+        for j in range(7):
+            k = (i - 3 + j) % n
+            dx, dy = ring[k, 0] - ring[first, 0], ring[k, 1] - ring[first, 1]
+            u[j], v[j] = dx * ax + dy * ay, dy * ax - dx * ay
+            scale = max(scale, abs(u[j]))
+        # A run whose seven points project onto fewer than four places (a corner folding
+        # back on itself) makes its normal matrix singular: a tiny ridge keeps it solvable.
+        for a in range(4):
+            rhs[a] = 0.0
+            for b in range(4):
+                normal[a, b] = _RIDGE if a == b else 0.0
+        for j in range(7):
+            x = u[j] / scale
+            for a in range(4):
+                rhs[a] += x**a * v[j]
+                for b in range(4):
+                    normal[a, b] += x ** (a + b)
+        c = _solve4(normal, rhs)
+        total = 0.0
+        for j in range(7):
+            x = u[j] / scale
+            total += (v[j] - (((c[3] * x + c[2]) * x + c[1]) * x + c[0])) ** 2
+        mean_square[i] = total / 7
+        x = u[3] / scale
+        slope = (c[1] + 2 * c[2] * x + 3 * c[3] * x * x) / scale
+        second = (2 * c[2] + 6 * c[3] * x) / scale**2
+        bend[i] = second / (1 + slope * slope) ** 1.5
+    return mean_square, bend
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solve4(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``matrix @ x = rhs`` for a 4 x 4 system, by Gaussian elimination with partial
+    pivoting (both arguments are overwritten)."""
+    for col in range(4):
+        pivot = col
+        for row in range(col + 1, 4):
+            if abs(matrix[row, col]) > abs(matrix[pivot, col]):
+                pivot = row
+        if pivot != col:
+            for k in range(4):
+                matrix[col, k], matrix[pivot, k] = matrix[pivot, k], matrix[col, k]
+            rhs[col], rhs[pivot] = rhs[pivot], rhs[col]
+        for row in range(col + 1, 4):
+            factor = matrix[row, col] / matrix[col, col]
+            for k in range(col, 4):
+                matrix[row, k] -= factor * matrix[col, k]
+            rhs[row] -= factor * rhs[col]
+    x = np.empty(4)
+    for row in range(3, -1, -1):
+        total = rhs[row]
+        for k in range(row + 1, 4):
+            total -= matrix[row, k] * x[k]
+        x[row] = total / matrix[row, row]
+    return x
 
 
 def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
