@@ -9,11 +9,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import shapely
 
 from .frame import Frame
-from .polyline import distance_near_ring
+from .polyline import distance_near_ring, ring_segments, vertical_crossings
 
 __all__ = [
     "Grid", "GridPlan", "cartesian_grid", "grid_plan", "inside_mask", "interface_cells",
@@ -22,6 +23,15 @@ __all__ = [
 
 MARGIN_CELLS = 3
 """Cells of outside space around the section's box, so the interface is never on the edge."""
+
+_OUTSIDE, _INSIDE, _UNSURE = np.uint8(0), np.uint8(1), np.uint8(2)
+"""A cell's state in the scanline fill: :func:`inside_mask` asks GEOS about the unsure ones."""
+
+_CROSSING_ERROR = 16 * np.finfo(float).eps
+"""A computed row crossing's error, over the ring's largest abscissa: ``x0 + (y - y0) (x1 - x0)
+/ (y1 - y0)`` is off by at most 5.5 eps of it (five roundings of a term no larger than
+``|x1 - x0|``, one of a sum no larger than the abscissa), for coordinates of order one; a
+cell this close to a crossing may lie on either side of it, or on the edge."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,6 +147,10 @@ def cartesian_grid(ring: np.ndarray, cells_along: int, frame: Frame) -> Grid:
 def inside_mask(grid: Grid, ring: np.ndarray) -> np.ndarray:
     """Cells whose centre lies inside the ring (a centre on the ring is outside).
 
+    GEOS's point-in-polygon test (``shapely.contains_xy``), as a scanline fill: each row is
+    inside between pairs of its crossings with the ring's edges; GEOS decides the few cells
+    within rounding of a crossing, or on a vertex or an edge along the row.
+
     Examples
     --------
     >>> from core.frame import Frame
@@ -146,9 +160,60 @@ def inside_mask(grid: Grid, ring: np.ndarray) -> np.ndarray:
     >>> grid.x[inside.any(axis=0)].tolist(), grid.y[inside.any(axis=1)].round(6).tolist()
     ([0.25, 0.5, 0.75], [0.15])
     """
-    polygon = shapely.Polygon(ring)
-    shapely.prepare(polygon)
-    return shapely.contains_xy(polygon, grid.x[None, :], grid.y[:, None])
+    xs, ys = grid.x, grid.y
+    # The rows are the vertical lines of the ring mirrored about y = x, whose crossings count
+    # an edge over [min y, max y), GEOS's rule: a row through a vertex meets it once, a
+    # horizontal edge never.
+    mirrored = np.ascontiguousarray(ring[:, ::-1], dtype=float)
+    tolerance = _CROSSING_ERROR * float(np.abs(mirrored[:, 1]).max())
+    state = _scan_rows(*ring_segments(mirrored), xs, ys, tolerance)
+    inside = state == _INSIDE
+    unsure = np.flatnonzero(state == _UNSURE)  # flat: a 2-d nonzero costs as much as the fill
+    if len(unsure):
+        rows, cols = np.divmod(unsure, len(xs))
+        inside.flat[unsure] = shapely.contains_xy(shapely.Polygon(ring), xs[cols], ys[rows])
+    return inside
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _scan_rows(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, ys: np.ndarray,
+               tolerance: float) -> np.ndarray:
+    """:func:`inside_mask`'s cell states, compiled, from the edges of the mirrored ring (x
+    and y swapped): inside between pairs of a row's crossings, unsure within ``tolerance`` of
+    a crossing, of a vertex on the row or of an edge along it."""
+    crossings = vertical_crossings(starts, ends, ys)
+    state = np.full((len(ys), len(xs)), _OUTSIDE, dtype=np.uint8)
+    for row in range(len(ys)):
+        # Sorted, padded with inf; a closed ring crosses a row an even number of times.
+        for k in range(0, crossings.shape[1] - 1, 2):
+            if crossings[row, k + 1] == np.inf:
+                break
+            _mark(state, row, xs, crossings[row, k], crossings[row, k + 1], _INSIDE)
+        for k in range(crossings.shape[1]):
+            if crossings[row, k] == np.inf:
+                break
+            _mark(state, row, xs, crossings[row, k] - tolerance,
+                  crossings[row, k] + tolerance, _UNSURE)
+    # A vertex on a row may be a peak, which the row does not cross; an edge along the row is
+    # boundary all along.
+    for edge in range(len(starts)):
+        y, x = starts[edge, 0], starts[edge, 1]
+        row = np.searchsorted(ys, y, side="left")
+        if row < len(ys) and ys[row] == y:
+            lo, hi = (min(x, ends[edge, 1]), max(x, ends[edge, 1])) if ends[edge, 0] == y \
+                else (x, x)
+            _mark(state, row, xs, lo - tolerance, hi + tolerance, _UNSURE)
+    return state
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _mark(state: np.ndarray, row: int, xs: np.ndarray, lo: float, hi: float,
+          value: np.uint8) -> None:
+    """Set the cells of ``row`` whose abscissa ``xs`` (ascending) lies in ``[lo, hi]``."""
+    for col in range(np.searchsorted(xs, lo, side="left"), len(xs)):
+        if xs[col] > hi:
+            break
+        state[row, col] = value
 
 
 def interface_cells(inside: np.ndarray) -> np.ndarray:

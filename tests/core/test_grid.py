@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 import shapely
 
+import core
+from core.contour import prepare_contour
 from core.frame import Frame, oriented_frame
 from core.grid import (
     MARGIN_CELLS,
@@ -16,6 +18,7 @@ from core.grid import (
     signed_level_set,
 )
 from core.naca import naca
+from support.truth import SAMPLE
 
 IDENTITY = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
 # Distances on O(1) coordinates, by a projection and a square root here and in GEOS: equal to
@@ -112,6 +115,101 @@ def test_inside_mask_circle_area_converges() -> None:
     grid = cartesian_grid(ring, 256, IDENTITY)
     inside = inside_mask(grid, ring)
     assert inside.sum() * grid.spacing**2 == pytest.approx(np.pi / 4, rel=3e-3)
+
+
+def contains_xy(grid: Grid, ring: np.ndarray) -> np.ndarray:
+    """Reference: GEOS's point-in-polygon test at every cell centre."""
+    return shapely.contains_xy(shapely.Polygon(ring), grid.x[None, :], grid.y[:, None])
+
+
+# Cell centres at multiples of 0.25 from 0 to 2, exactly: rings through them are degenerate.
+LATTICE = Grid(origin=np.zeros(2), spacing=0.25, shape=(9, 9), frame=IDENTITY)
+DEGENERATE = {
+    # Bottom and top edges on rows 2 and 5, sides between columns.
+    "edge-along-row": np.array([[0.4, 0.5], [1.6, 0.5], [1.6, 1.25], [0.4, 1.25]]),
+    # Vertices on rows, between columns: the top and bottom ones are peaks of the row.
+    "vertex-on-row": np.array([[1.1, 0.5], [1.6, 1.0], [1.1, 1.5], [0.6, 1.0]]),
+    # Every vertex a cell centre, every edge through centres (slope 1).
+    "centre-on-vertex": np.array([[1.0, 0.25], [1.75, 1.0], [1.0, 1.75], [0.25, 1.0]]),
+    # An edge of slope 1/2 through the centres (0.5, 0.75), (1, 1), (1.5, 1.25); vertices off.
+    "centre-on-edge": np.array([[0.0, 0.5], [2.0, 1.5], [2.1, 0.1]]),
+    "repeated-vertices": np.array([[0.5, 0.5], [0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [1.5, 1.5],
+                                   [1.5, 1.5], [0.5, 1.5], [0.5, 0.5]]),
+    # 2e-12 thick about row 4 (y = 1), holding its centres strictly.
+    "sliver-along-row": np.array([[0.1, 1.0], [1.9, 1.0 - 1e-12], [1.9, 1.0 + 1e-12]]),
+    # 1e-12 thick about the diagonal y = x, which holds a centre in every row.
+    "sliver-along-diagonal": np.array([[0.1, 0.1], [1.9, 1.9 - 1e-12], [1.9, 1.9 + 1e-12]]),
+}
+
+
+@pytest.mark.parametrize("ring", DEGENERATE.values(), ids=DEGENERATE.keys())
+def test_inside_mask_is_contains_xy_on_degenerate_rings(ring: np.ndarray) -> None:
+    np.testing.assert_array_equal(inside_mask(LATTICE, ring), contains_xy(LATTICE, ring))
+
+
+def test_inside_mask_centres_on_the_outline_are_outside() -> None:
+    rows_on_edges = inside_mask(LATTICE, DEGENERATE["edge-along-row"])[[2, 5]]
+    assert not rows_on_edges.any()
+    on_row = inside_mask(LATTICE, DEGENERATE["edge-along-row"])[3]
+    assert on_row.tolist() == [False] * 2 + [True] * 5 + [False] * 2  # 0.5 .. 1.5
+    diamond = inside_mask(LATTICE, DEGENERATE["centre-on-vertex"])
+    assert diamond.sum() == 13  # the centres |di| + |dj| < 3 cells from its own: 1 + 4 + 8
+    slanted = inside_mask(LATTICE, DEGENERATE["centre-on-edge"])
+    assert not slanted[[3, 4, 5], [2, 4, 6]].any()
+    assert inside_mask(LATTICE, DEGENERATE["sliver-along-row"])[4].tolist() == (
+        [False] + [True] * 7 + [False])
+
+
+def test_inside_mask_strip() -> None:
+    strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
+    # The doctest's; then the bottom edge on a row of centres (10, 100), both (40); the sides
+    # lie on columns at all but 40.
+    for cells in (4, 10, 40, 100):
+        grid = cartesian_grid(strip, cells, IDENTITY)
+        np.testing.assert_array_equal(inside_mask(grid, strip), contains_xy(grid, strip))
+
+
+def random_rings(rng: np.random.Generator, count: int) -> list[tuple[Grid, np.ndarray]]:
+    """Grids with rings over them: star-shaped, self-crossing, and with every vertex on a
+    cell centre of the grid (edges along rows and through centres)."""
+    found = []
+    for k in range(count):
+        n = int(rng.integers(3, 40))
+        if k % 3 == 0:
+            angle, radius = np.sort(rng.uniform(0, 2 * np.pi, n)), rng.uniform(0.05, 1.0, n)
+            ring = rng.uniform(-2, 2, 2) + np.column_stack([radius * np.cos(angle),
+                                                            radius * np.sin(angle)])
+            grid = cartesian_grid(ring, int(rng.integers(3, 60)), IDENTITY)
+        elif k % 3 == 1:
+            ring = rng.uniform(-1, 1, (n, 2))
+            grid = cartesian_grid(ring, int(rng.integers(3, 60)), IDENTITY)
+        else:
+            shape = (int(rng.integers(3, 15)), int(rng.integers(3, 15)))
+            grid = Grid(origin=np.full(2, -0.3), spacing=0.1, shape=shape, frame=IDENTITY)
+            ring = np.column_stack([grid.x[rng.integers(0, shape[1], n)],
+                                    grid.y[rng.integers(0, shape[0], n)]])
+        found.append((grid, ring))
+    return found
+
+
+def test_inside_mask_is_contains_xy_on_random_rings() -> None:
+    for grid, ring in random_rings(np.random.default_rng(1234), 600):
+        np.testing.assert_array_equal(inside_mask(grid, ring), contains_xy(grid, ring))
+
+
+UIUC = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
+
+
+@pytest.mark.skipif(not UIUC, reason=f"{SAMPLE} is absent")
+@pytest.mark.parametrize("cells", [128, 1024])
+def test_inside_mask_is_contains_xy_on_uiuc_grids(cells: int) -> None:
+    """The pipeline's grids: each file's outline in its oriented frame."""
+    for path in UIUC:
+        ring = prepare_contour(core.read_dat(core.decode_text(path.read_bytes()))).ring
+        ring_g = oriented_frame(ring).to_local(ring)
+        grid = cartesian_grid(ring_g, cells, IDENTITY)
+        np.testing.assert_array_equal(inside_mask(grid, ring_g), contains_xy(grid, ring_g),
+                                      err_msg=path.name)
 
 
 def brute_interface(inside: np.ndarray) -> np.ndarray:
