@@ -33,7 +33,7 @@ from .edges import (
     trailing_edge,
 )
 from .errors import AnswerWarning, ContourError, ErrorCode, OptionError, WarningCode
-from .frame import Frame, box_length, chord_frame, oriented_frame
+from .frame import Frame, chord_frame, oriented_box
 from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
@@ -480,7 +480,8 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
                     resolution: int | None, plain: bool,
                     admit: Callable[[GridPlan], None] | None, watch: _Stopwatch) -> _Ridge:
     """The report's grid stages: oriented frame, mesh, distance field, ridge, longest chain."""
-    oriented = oriented_frame(ring)
+    box = oriented_box(ring)
+    oriented = box.frame
     ring_g = oriented.to_local(ring)
     watch.lap("frame")
 
@@ -497,7 +498,7 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
     distance = solver.distance(phi, grid.spacing)
     watch.lap("distance")
     # Against the oriented box, whatever the grid's frame (a square's diameter is longer).
-    thickness = 2.0 * float(distance.max()) / box_length(ring_g)
+    thickness = 2.0 * float(distance.max()) / box.length
     if thickness > _NO_CHORD_THICKNESS:
         raise ContourError(
             ErrorCode.NO_CHORD,

@@ -13,7 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-__all__ = ["Frame", "box_length", "chord_frame", "normalising_frame", "oriented_frame"]
+__all__ = [
+    "Frame", "OrientedBox", "chord_frame", "normalising_frame", "oriented_box", "oriented_frame",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,18 +99,6 @@ def _box_sides(ring: np.ndarray) -> np.ndarray:
     return np.diff(box, axis=0, append=box[:1])
 
 
-def box_length(ring: np.ndarray) -> float:
-    """The long side of the ring's oriented (minimum-area) bounding box.
-
-    Examples
-    --------
-    >>> box_length(np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [0.0, 1.0]]))
-    3.0
-    """
-    sides = _box_sides(ring)
-    return float(np.hypot(sides[:, 0], sides[:, 1]).max())
-
-
 def _diameter(ring: np.ndarray) -> np.ndarray:
     """The vector between the ring's two farthest points, to within a quarter degree: the
     farthest of the pairs extreme along 360 directions (all pairs of a dense ring would cost
@@ -119,7 +109,24 @@ def _diameter(ring: np.ndarray) -> np.ndarray:
     return apart[np.argmax(np.hypot(apart[:, 0], apart[:, 1]))]
 
 
-def oriented_frame(ring: np.ndarray) -> Frame:
+@dataclass(frozen=True, eq=False)
+class OrientedBox:
+    """A ring's grid frame and its oriented (minimum-area) bounding box, measured once.
+
+    Attributes
+    ----------
+    frame : Frame
+        The grid frame, in which the ring spans local x in [0, 1].
+    length : float
+        The box's long side in the frame's units: 1 where the box gives the frame (to
+        rounding), less where the ring's diameter does.
+    """
+
+    frame: Frame
+    length: float
+
+
+def oriented_box(ring: np.ndarray) -> OrientedBox:
     """Grid frame from the oriented (minimum-area) bounding box of a closed ring; for a box
     more than half as wide as it is long, the ring's diameter (its two farthest points) gives
     the long axis instead.
@@ -131,17 +138,18 @@ def oriented_frame(ring: np.ndarray) -> Frame:
 
     Returns
     -------
-    Frame
-        Local +x along the box's long side; the ring spans local x in [0, 1] and y from 0.
+    OrientedBox
+        The frame: local +x along the box's long side, the ring spanning local x in [0, 1] and
+        y from 0; and the box's long side in it.
 
     Examples
     --------
-    A 2 x 0.5 rectangle turned by 45 degrees, first corner at the origin:
+    A square's diameter, its diagonal, gives the frame; its box is the square itself:
 
-    >>> ring = np.array([[0.0, 0.0], [2.0, 2.0], [1.5, 2.5], [-0.5, 0.5]]) / np.sqrt(2)
-    >>> frame = oriented_frame(ring)
-    >>> round(frame.angle_deg, 6), round(frame.scale, 6), frame.to_local(ring[2]).round(6).tolist()
-    (45.0, 2.0, [1.0, 0.25])
+    >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> box = oriented_box(square)
+    >>> round(abs(box.frame.angle_deg), 6), round(box.frame.scale**2, 6), round(box.length**2, 6)
+    (45.0, 2.0, 0.5)
     """
     sides = _box_sides(ring)
     lengths = np.hypot(sides[:, 0], sides[:, 1])
@@ -153,8 +161,24 @@ def oriented_frame(ring: np.ndarray) -> Frame:
     axes = _rotation(long_side)
     local = ring @ axes.T
     lo, hi = local.min(axis=0), local.max(axis=0)
-    length = float(hi[0] - lo[0])
-    return Frame(origin=lo @ axes, axes=axes, scale=length)
+    extent = float(hi[0] - lo[0])
+    return OrientedBox(frame=Frame(origin=lo @ axes, axes=axes, scale=extent),
+                       length=float(lengths.max()) / extent)
+
+
+def oriented_frame(ring: np.ndarray) -> Frame:
+    """The grid frame of a closed ring: :func:`oriented_box`'s.
+
+    Examples
+    --------
+    A 2 x 0.5 rectangle turned by 45 degrees, first corner at the origin:
+
+    >>> ring = np.array([[0.0, 0.0], [2.0, 2.0], [1.5, 2.5], [-0.5, 0.5]]) / np.sqrt(2)
+    >>> frame = oriented_frame(ring)
+    >>> round(frame.angle_deg, 6), round(frame.scale, 6), frame.to_local(ring[2]).round(6).tolist()
+    (45.0, 2.0, [1.0, 0.25])
+    """
+    return oriented_box(ring).frame
 
 
 def chord_frame(leading_edge: np.ndarray, trailing_edge: np.ndarray) -> Frame:

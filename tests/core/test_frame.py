@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import shapely
 
-from core.frame import Frame, chord_frame, normalising_frame, oriented_frame
+from core.frame import Frame, chord_frame, normalising_frame, oriented_box, oriented_frame
+from core.naca import naca
 
 # Round trips and compositions are a handful of multiply-adds on O(1..100) numbers; 1e-12
 # leaves three orders of magnitude above double rounding (~1e-14 at these sizes).
@@ -119,6 +121,35 @@ def test_oriented_frame_of_dense_tilted_ellipse() -> None:
     tilt = np.degrees(np.arctan(b / a * np.tan(np.radians(0.25))))
     assert abs(angle_mod_180(frame.angle_deg, angle)) <= tilt + 1e-9
     assert frame.scale == pytest.approx(2 * a, rel=1e-5)
+
+
+def regular_polygon(sides: int) -> np.ndarray:
+    t = np.linspace(0.0, 2 * np.pi, sides, endpoint=False) + 0.3
+    return np.column_stack([np.cos(t), np.sin(t)])
+
+
+@pytest.mark.parametrize(
+    ("ring", "length"),
+    [
+        (rectangle(2.0, 0.5, 17.0, np.array([3.0, -1.0])), 1.0),
+        (rectangle(1.0, 1.0, 30.0, np.zeros(2)), 1 / np.sqrt(2)),  # the frame is the diagonal
+        (regular_polygon(6), 1.0),  # the box (2 x sqrt 3) is as long as the diameter
+        (naca("4412", 120)[:-1], 1.0),
+        (naca("0080", 120)[:-1], None),  # squat: the diameter's frame
+    ],
+    ids=["rectangle", "square", "hexagon", "naca4412", "naca0080"],
+)
+def test_oriented_box_length_is_the_box_measured_in_its_frame(ring: np.ndarray,
+                                                              length: float | None) -> None:
+    """The box's long side in the grid frame, as if measured on the ring mapped into it."""
+    box = oriented_box(ring)
+    local = box.frame.to_local(ring)
+    corners = np.asarray(shapely.oriented_envelope(shapely.Polygon(local)).exterior.coords)
+    measured = np.hypot(*np.diff(corners, axis=0).T).max()
+    assert box.length == pytest.approx(measured, rel=1e-14)
+    if length is not None:
+        assert box.length == pytest.approx(length, rel=1e-12)
+    assert oriented_frame(ring).axes.tolist() == box.frame.axes.tolist()
 
 
 def test_chord_frame_maps_edges() -> None:
