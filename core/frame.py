@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 
 __all__ = [
-    "Frame", "OrientedBox", "chord_frame", "normalising_frame", "oriented_box", "oriented_frame",
+    "Frame", "OrientedBox", "chord_frame", "normalising_frame", "oriented_box",
 ]
 
 
@@ -144,6 +144,13 @@ def oriented_box(ring: np.ndarray) -> OrientedBox:
 
     Examples
     --------
+    A 2 x 0.5 rectangle turned by 45 degrees, first corner at the origin:
+
+    >>> ring = np.array([[0.0, 0.0], [2.0, 2.0], [1.5, 2.5], [-0.5, 0.5]]) / np.sqrt(2)
+    >>> frame = oriented_box(ring).frame
+    >>> round(frame.angle_deg, 6), round(frame.scale, 6), frame.to_local(ring[2]).round(6).tolist()
+    (45.0, 2.0, [1.0, 0.25])
+
     A square's diameter, its diagonal, gives the frame; its box is the square itself:
 
     >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
@@ -164,21 +171,6 @@ def oriented_box(ring: np.ndarray) -> OrientedBox:
     extent = float(hi[0] - lo[0])
     return OrientedBox(frame=Frame(origin=lo @ axes, axes=axes, scale=extent),
                        length=float(lengths.max()) / extent)
-
-
-def oriented_frame(ring: np.ndarray) -> Frame:
-    """The grid frame of a closed ring: :func:`oriented_box`'s.
-
-    Examples
-    --------
-    A 2 x 0.5 rectangle turned by 45 degrees, first corner at the origin:
-
-    >>> ring = np.array([[0.0, 0.0], [2.0, 2.0], [1.5, 2.5], [-0.5, 0.5]]) / np.sqrt(2)
-    >>> frame = oriented_frame(ring)
-    >>> round(frame.angle_deg, 6), round(frame.scale, 6), frame.to_local(ring[2]).round(6).tolist()
-    (45.0, 2.0, [1.0, 0.25])
-    """
-    return oriented_box(ring).frame
 
 
 def chord_frame(leading_edge: np.ndarray, trailing_edge: np.ndarray) -> Frame:

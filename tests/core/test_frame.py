@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from core.frame import Frame, chord_frame, normalising_frame, oriented_box, oriented_frame
+from core.frame import Frame, chord_frame, normalising_frame, oriented_box
 from core.naca import naca
 
 # Round trips and compositions are a handful of multiply-adds on O(1..100) numbers; 1e-12
@@ -98,7 +98,7 @@ def test_oriented_frame_of_rotated_rectangle(angle: float) -> None:
     [0, 1] x [0, width / length]."""
     length, width = 2.0, 0.5
     ring = rectangle(length, width, angle, np.array([3.0, -1.0]))
-    frame = oriented_frame(ring)
+    frame = oriented_box(ring).frame
     assert angle_mod_180(frame.angle_deg, angle) == pytest.approx(0.0, abs=1e-9)
     assert frame.scale == pytest.approx(length, rel=1e-12)
     local = frame.to_local(ring)
@@ -113,7 +113,7 @@ def test_oriented_frame_of_dense_tilted_ellipse() -> None:
     t = np.linspace(0, 2 * np.pi, 721)[:-1]
     a, b, angle = 0.5, 1 / 6, 25.0
     ring = np.column_stack([a * np.cos(t), b * np.sin(t)]) @ rotation(angle) + [0.2, 0.1]
-    frame = oriented_frame(ring)
+    frame = oriented_box(ring).frame
     # The minimum-area box is flush with a polygon edge. The edge from the end of the minor
     # axis (t = 90 deg) to the next vertex (t + dt, dt = 0.5 deg) is tilted by
     # atan((b / a) tan(dt / 2)) = 0.0833 deg against the ellipse's axis; the box length is
@@ -149,7 +149,6 @@ def test_oriented_box_length_is_the_box_measured_in_its_frame(ring: np.ndarray,
     assert box.length == pytest.approx(measured, rel=1e-14)
     if length is not None:
         assert box.length == pytest.approx(length, rel=1e-12)
-    assert oriented_frame(ring).axes.tolist() == box.frame.axes.tolist()
 
 
 def test_chord_frame_maps_edges() -> None:

@@ -8,7 +8,7 @@ import shapely
 
 import core
 from core.contour import prepare_contour
-from core.frame import Frame, oriented_frame
+from core.frame import Frame, oriented_box
 from core.grid import (
     MARGIN_CELLS,
     Grid,
@@ -34,7 +34,7 @@ def ellipse_ring(a: float, b: float, centre: tuple[float, float], n: int = 400) 
 def naca_grid(cells: int) -> tuple[np.ndarray, Grid]:
     """A NACA 4412 outline in its oriented frame, and a grid over it."""
     ring = naca("4412", 120)[:-1]
-    frame = oriented_frame(ring)
+    frame = oriented_box(ring).frame
     ring_g = frame.to_local(ring)
     return ring_g, cartesian_grid(ring_g, cells, frame)
 
@@ -206,7 +206,7 @@ def test_inside_mask_is_contains_xy_on_uiuc_grids(cells: int) -> None:
     """The pipeline's grids: each file's outline in its oriented frame."""
     for path in UIUC:
         ring = prepare_contour(core.read_dat(core.decode_text(path.read_bytes()))).ring
-        ring_g = oriented_frame(ring).to_local(ring)
+        ring_g = oriented_box(ring).frame.to_local(ring)
         grid = cartesian_grid(ring_g, cells, IDENTITY)
         np.testing.assert_array_equal(inside_mask(grid, ring_g), contains_xy(grid, ring_g),
                                       err_msg=path.name)
