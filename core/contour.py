@@ -293,7 +293,9 @@ def _drop_repeats(path: np.ndarray) -> np.ndarray:
 
 
 def _looks_unordered(path: np.ndarray) -> bool:
-    perimeter = float(shapely.length(shapely.convex_hull(shapely.multipoints(path))))
+    # The hull of the path's line is its points' hull; a line is built at once, a multipoint
+    # point by point.
+    perimeter = float(shapely.length(shapely.convex_hull(shapely.linestrings(path))))
     if perimeter == 0:
         raise ContourError(ErrorCode.ZERO_AREA, "all points lie on one line")
     length = float(edge_lengths(path).sum())

@@ -479,16 +479,21 @@ def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float
     # The block whose circle is nearest first, then the others that may hold a sample
     # nearer than the second nearest so far.
     # (Scalars, not an array of the gaps: an allocation costs as much as the blocks' test.)
+    # (Square roots, not hypot, which guards against overflow at twice the cost.)
     nearest_block, nearest_gap = 0, np.inf
     for block in range(len(radii)):
-        gap = np.hypot(px - centres[block, 0], py - centres[block, 1]) - radii[block]
+        gap = np.sqrt((px - centres[block, 0]) ** 2 + (py - centres[block, 1]) ** 2) - radii[
+            block]
         if gap < nearest_gap:
             nearest_block, nearest_gap = block, gap
     best, second, first_at, second_at = np.inf, np.inf, -1, -1
     for turn in range(len(radii)):
         block = nearest_block if turn == 0 else turn - (turn <= nearest_block)
-        gap = np.hypot(px - centres[block, 0], py - centres[block, 1]) - radii[block]
-        if turn and gap > 0.0 and gap ** 2 >= second:
+        # No sample of a block is nearer than its circle: skipped when that is no nearer than
+        # the second nearest sample so far (compared squared, a square root a block scanned).
+        reach = radii[block] + np.sqrt(second)
+        if turn and ((px - centres[block, 0]) ** 2 + (py - centres[block, 1]) ** 2
+                     >= reach * reach):
             continue
         for i in range(block * _BLOCK, min(block * _BLOCK + _BLOCK, count)):
             d2 = (px - samples[i, 0]) ** 2 + (py - samples[i, 1]) ** 2
