@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from .frame import Frame
 from .options import Outline
@@ -224,8 +223,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
         return Curve(ring, knots, coefficients, np.ones(n, dtype=bool), reading)
     corners = find_corners(ring)
     if not corners.any():
-        spline = CubicSpline(knots, np.concatenate([ring, ring[:1]]), bc_type="periodic")
-        coefficients = spline.c
+        coefficients = _cubic_spline(knots, np.concatenate([ring, ring[:1]]), True)
     else:
         starts = np.flatnonzero(corners)
         for first, last in zip(starts, cyclic_shift(starts, -1), strict=True):
@@ -234,8 +232,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
                 continue  # one straight edge between two corners
             s = knots[pieces[0]] + np.concatenate([[0.0], np.cumsum(lengths[pieces])])
             points = ring[np.append(pieces, (pieces[-1] + 1) % n)]
-            spline = CubicSpline(s - s[0], points, bc_type="not-a-knot")
-            coefficients[:, pieces] = spline.c
+            coefficients[:, pieces] = _cubic_spline(s - s[0], points, False)
     return Curve(ring, knots, coefficients, corners, reading)
 
 
@@ -566,3 +563,91 @@ def _points_on(by_power: np.ndarray, piece: np.ndarray, t: np.ndarray, derivativ
         if derivatives:
             d1[i, 0], d1[i, 1], d2[i, 0], d2[i, 1] = dx, dy, ddx, ddy
     return point, d1, d2
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cubic_spline(x: np.ndarray, y: np.ndarray, periodic: bool) -> np.ndarray:
+    """The coefficients, shape (4, n - 1, 2) by power first, of the cubic spline through the
+    points ``y`` (n, 2) at the increasing knots ``x``: periodic (``y[-1]`` repeats ``y[0]``;
+    three points or more) or not-a-knot (two points or more). The equations of
+    :class:`scipy.interpolate.CubicSpline`, without its per-call checks.
+
+    The slopes at the knots solve a tridiagonal system, row ``i`` making the second
+    derivative continuous at knot ``i``. Not-a-knot, a continuous third derivative at the
+    second knot, folded with that knot's row, is the first row (the same at the other end);
+    the elimination takes it without pivoting, as it leaves the second row dominant. Two
+    points are a straight line, three the parabola through them. Periodic, the system is
+    cyclic, a row for each distinct knot: the rows but the last are solved twice, for the
+    data and for the last slope's column moved to the right-hand side (the leading slopes
+    are the first answer plus the last slope times the second), and the last row then gives
+    the last slope.
+    """
+    # Loops rather than array expressions (seconds less of compiling), and neither a float
+    # np.zeros nor in-place operators on float items, new to the core's kernels (a tenth of a
+    # second more to compile).
+    n = len(x)
+    dx, slope = np.empty(n - 1), np.empty((n - 1, 2))
+    for i in range(n - 1):
+        dx[i] = x[i + 1] - x[i]
+        for axis in range(2):
+            slope[i, axis] = (y[i + 1, axis] - y[i, axis]) / dx[i]
+    rows = n - 1 if periodic else n
+    lower, diagonal, upper = np.empty(rows), np.empty(rows), np.empty(rows)
+    solved = np.empty((rows, 3 if periodic else 2))  # right-hand sides, then the solutions
+    for i in range(0 if periodic else 1, n - 1):  # dx[-1] closes a periodic ring
+        lower[i], diagonal[i], upper[i] = dx[i], 2.0 * (dx[i - 1] + dx[i]), dx[i - 1]
+        for axis in range(2):
+            solved[i, axis] = 3.0 * (dx[i] * slope[i - 1, axis] + dx[i - 1] * slope[i, axis])
+        if periodic:
+            solved[i, 2] = 0.0
+    size = rows - 1 if periodic else rows
+    if periodic:  # the last slope's column: in row 0 (cyclically) and the last-but-one row,
+        solved[0, 2] = -lower[0]  # which are one row when the ring has two vertices
+        solved[size - 1, 2] = solved[size - 1, 2] - upper[size - 1]
+    elif n < 4:
+        # Two points: both slopes the chord's. Three, the parabola's: each chord's slope is
+        # the mean of its ends' (s0 + s1 = 2 slope0, s1 + s2 = 2 slope1).
+        share = n - 2.0  # of the neighbour in an end row
+        diagonal[0], upper[0], lower[n - 1], diagonal[n - 1] = 1.0, share, share, 1.0
+        for axis in range(2):
+            solved[0, axis] = (1.0 + share) * slope[0, axis]
+            solved[n - 1, axis] = (1.0 + share) * slope[n - 2, axis]
+    else:
+        span = x[2] - x[0]
+        diagonal[0], upper[0] = dx[1], span
+        for axis in range(2):
+            solved[0, axis] = ((dx[0] + 2.0 * span) * dx[1] * slope[0, axis]
+                               + dx[0] * dx[0] * slope[1, axis]) / span
+        span = x[n - 1] - x[n - 3]
+        lower[n - 1], diagonal[n - 1] = span, dx[n - 3]
+        for axis in range(2):
+            solved[n - 1, axis] = (dx[n - 2] * dx[n - 2] * slope[n - 3, axis] + (
+                2.0 * span + dx[n - 2]) * dx[n - 3] * slope[n - 2, axis]) / span
+    # Thomas's algorithm over the first `size` rows: elimination, then back substitution.
+    for i in range(1, size):
+        factor = lower[i] / diagonal[i - 1]
+        diagonal[i] = diagonal[i] - factor * upper[i - 1]
+        for column in range(solved.shape[1]):
+            solved[i, column] = solved[i, column] - factor * solved[i - 1, column]
+    for i in range(size - 1, -1, -1):
+        for column in range(solved.shape[1]):
+            above = upper[i] * solved[i + 1, column] if i + 1 < size else 0.0
+            solved[i, column] = (solved[i, column] - above) / diagonal[i]
+    if periodic:
+        last = rows - 1
+        pivot = diagonal[last] + upper[last] * solved[0, 2] + lower[last] * solved[last - 1, 2]
+        for axis in range(2):
+            solved[last, axis] = (solved[last, axis] - upper[last] * solved[0, axis]
+                                  - lower[last] * solved[last - 1, axis]) / pivot
+            for i in range(last):
+                solved[i, axis] = solved[i, axis] + solved[last, axis] * solved[i, 2]
+    coefficients = np.empty((4, n - 1, 2))
+    for i in range(n - 1):
+        for axis in range(2):
+            start, end = solved[i, axis], solved[(i + 1) % rows, axis]  # a ring's end: its start
+            bend = (start + end - 2.0 * slope[i, axis]) / dx[i]
+            coefficients[0, i, axis] = bend / dx[i]
+            coefficients[1, i, axis] = (slope[i, axis] - start) / dx[i] - bend
+            coefficients[2, i, axis] = start
+            coefficients[3, i, axis] = y[i, axis]
+    return coefficients
