@@ -150,6 +150,41 @@ def _distance_near_ring(rows: np.ndarray, cols: np.ndarray, origin: np.ndarray,
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _argsort(values: np.ndarray) -> np.ndarray:
+    """The indices that sort ``values`` (stably, NaN last), by merging runs of doubling
+    width: numba's own sorts cost a second and a half of compiling."""
+    n = len(values)
+    order, merged = np.arange(n), np.empty(n, dtype=np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            middle, hi = min(lo + width, n), min(lo + 2 * width, n)
+            i, j = lo, middle
+            for k in range(lo, hi):
+                a_first = j >= hi or (i < middle and (values[order[i]] <= values[order[j]]
+                                                       or np.isnan(values[order[j]])))
+                merged[k] = order[i] if a_first else order[j]
+                i, j = (i + 1, j) if a_first else (i, j + 1)
+        order, merged = merged, order
+        width *= 2
+    return order
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _bisect_left(ordered: np.ndarray, value: float) -> int:
+    """Where ``value`` goes in ``ordered``, before its equals (``np.searchsorted``'s left
+    side, NaN last, without its second of compiling)."""
+    lo, hi = 0, len(ordered)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if ordered[mid] < value:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> np.ndarray:
     """Heights at which segments cross the vertical lines ``x = xs``.
 
@@ -169,17 +204,20 @@ def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> 
     [[0.0, 1.0], [inf, inf]]
     """
     # Each segment's lines, found among the sorted stations (not a lines x segments loop).
-    order = np.argsort(xs, kind="mergesort")
+    order = _argsort(xs)
     ranked = xs[order]
     first, stop = np.empty(len(starts), np.int64), np.empty(len(starts), np.int64)
     count = np.zeros(len(xs), dtype=np.int64)
     for segment in range(len(starts)):
         x0, x1 = starts[segment, 0], ends[segment, 0]
-        first[segment] = np.searchsorted(ranked, min(x0, x1), side="left")
-        stop[segment] = np.searchsorted(ranked, max(x0, x1), side="left")
+        first[segment] = _bisect_left(ranked, min(x0, x1))
+        stop[segment] = _bisect_left(ranked, max(x0, x1))
         for j in range(first[segment], stop[segment]):
             count[order[j]] += 1
-    crossings = np.full((len(xs), max(count.max() if len(xs) else 0, 1)), np.inf)
+    most = 1
+    for line in range(len(xs)):
+        most = max(most, count[line])
+    crossings = np.full((len(xs), most), np.inf)
     count[:] = 0
     for segment in range(len(starts)):
         x0, y0 = starts[segment, 0], starts[segment, 1]

@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from .outline import Side, _cubic_at, _nearest
-from .polyline import group_offsets, ring_segments, vertical_crossings
+from .polyline import ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -389,46 +389,18 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     x = x[keep]
     y = np.concatenate([[ends[0][1]], height[:len(stations)], [ends[1][1]]])[keep]
     v = np.concatenate([[ends[0][2]], value[:len(stations)], [ends[1][2]]])[keep]
-    solved = _Solved(first[len(stations):], height[len(stations):], value[len(stations):])
+    # The middle stations solved so far (NaN where the line has no point).
+    solved = (first[len(stations):], height[len(stations):], value[len(stations):])
     for round_ in range(_MAX_ROUNDS):
         if not checking or len(x) >= max_points:
             break
-        middle = _middles(x)
-        known, mid_y, mid_v = solved.at(middle)
-        gap = np.abs(mid_y - 0.5 * (y[:-1] + y[1:]))
-        bent = np.flatnonzero(known & (gap > tolerance)  # a NaN middle has no gap: straight
-                              & (np.diff(x) > _SHORTEST))
-        unchecked = np.flatnonzero(~known)
-        if not len(bent) and not len(unchecked):
+        x_new, y_new, v_new, wanted, pieces_middles, line_x, line_y = _plan_round(
+            x, y, v, *solved, tolerance, max_points - len(x), round_ == 0)
+        if not len(wanted):
             break
-        pieces = (_pieces(gap[bent], tolerance) if round_ == 0
-                  else np.full(len(bent), _SPLIT_AGAIN))
-        budget = max_points - len(x)
-        within = np.cumsum(pieces) <= budget  # a kink's vertex may join each split's
-        bent, pieces = bent[within], pieces[within]
-        # A first segment bent by a kink is split there and at its middle, not evenly.
-        kinks = _kinks(x, y, bent, None if round_ else mid_y[bent])
-        kinked = np.isfinite(kinks)
-        splits = _splits(x, bent[~kinked], pieces[~kinked])
-        # The bent segments' middles are solved already: they join the line as they are.
-        x_new = np.concatenate([x, middle[bent], splits, kinks[kinked]])
-        unsolved = np.full(len(splits) + int(kinked.sum()), np.nan)
-        y_new = np.concatenate([y, mid_y[bent], unsolved])
-        v_new = np.concatenate([v, mid_v[bent], unsolved])
-        order = np.argsort(x_new, kind="stable")
-        x_new, y_new, v_new = x_new[order], y_new[order], v_new[order]
-        fresh = np.isnan(y_new)
-        added = order >= len(x)
-        # The pieces of the split segments: those next to a vertex just added.
-        split = added[:-1] | added[1:]
-        wanted = np.concatenate([x_new[fresh], _middles(x_new)[split], middle[unchecked]])
-        guess = np.interp(wanted, *_polyline(x, y, middle, known, mid_y))
-        height, value = solve(wanted, guess)
-        count = int(fresh.sum())
-        y_new[fresh], v_new[fresh] = height[:count], value[:count]
-        solved = solved.add(wanted[count:], height[count:], value[count:])
-        keep = np.isfinite(y_new)
-        x, y, v = x_new[keep], y_new[keep], v_new[keep]
+        height, value = solve(wanted, np.interp(wanted, line_x, line_y))
+        x, y, v, solved = _merge_round(x_new, y_new, v_new, wanted, pieces_middles, height,
+                                       value, *solved)
     return x, y, v
 
 
@@ -436,77 +408,180 @@ def _middles(x: np.ndarray) -> np.ndarray:
     return 0.5 * (x[:-1] + x[1:])
 
 
-def _pieces(gap: np.ndarray, tolerance: float) -> np.ndarray:
-    """Even numbers of pieces that bring segments of these gaps within the tolerance on a
-    smooth line (the gap falls as the square of the length), with a margin."""
-    wanted = _SPLIT_MARGIN * np.sqrt(gap / tolerance)
-    return 2 * np.ceil(wanted / 2).astype(int)
+# The rounds' bookkeeping is compiled: some thirty numpy calls a round on a few hundred
+# stations, whose per-call overhead cost as much as the stations' solves. It keeps every
+# array in station order as it goes, with no sort (numba's sorts cost seconds to compile).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _plan_round(x: np.ndarray, y: np.ndarray, v: np.ndarray, solved_x: np.ndarray,
+                solved_y: np.ndarray, solved_v: np.ndarray, tolerance: float, budget: int,
+                first_round: bool) -> tuple:
+    """One round of :func:`until_straight` on the line's vertices and the middles solved so
+    far (by station): the vertices with the bent segments' middles and splits added (height
+    and value NaN where still to be solved), the stations to solve (those new vertices, then
+    the middles of the segments next to them, then the middles never solved), how many of
+    them are the segments' middles, and the line so far (vertices and solved middles) for
+    their guesses. No station to solve: the line is straight."""
+    m = len(x) - 1
+    middle = np.empty(m)
+    for i in range(m):
+        middle[i] = 0.5 * (x[i] + x[i + 1])
+    known, mid_y, mid_v = _solved_at(solved_x, solved_y, solved_v, middle)
+    # Bent segments are split at once into as many pieces as their gaps ask for (the first
+    # round), else into _SPLIT_AGAIN, while the budget lasts (a kink's vertex may join each
+    # split's); a first segment bent by a kink is split there and at its middle instead.
+    pieces = np.zeros(m, dtype=np.int64)
+    kinks = np.full(m, np.nan)
+    total = 0
+    for i in range(m):
+        # A NaN middle has no gap: straight.
+        gap = abs(mid_y[i] - 0.5 * (y[i] + y[i + 1]))
+        if not (known[i] and gap > tolerance and x[i + 1] - x[i] > _SHORTEST):
+            continue
+        count = (2 * int(np.ceil(_SPLIT_MARGIN * np.sqrt(gap / tolerance) / 2)) if first_round
+                 else _SPLIT_AGAIN)
+        total += count
+        if total > budget:
+            break
+        pieces[i] = count
+        kinks[i] = _kink(x, y, i, mid_y[i], first_round)
+    # Each split segment gains its middle and the splits but that one, a kinked one its
+    # middle and the kink.
+    size = len(x)
+    for i in range(m):
+        size += 2 if np.isfinite(kinks[i]) else max(pieces[i] - 1, 0)
+    new_x, new_y, new_v = np.empty(size), np.empty(size), np.empty(size)
+    added = np.zeros(size, dtype=np.bool_)
+    at = 0
+    for i in range(m + 1):
+        new_x[at], new_y[at], new_v[at] = x[i], y[i], v[i]
+        at += 1
+        if i == m or not pieces[i]:
+            continue
+        # The middle is solved already: it joins the line as it is, among the splits (or
+        # beside the kink), in station order.
+        placed = False
+        for inner in range(1, 2 if np.isfinite(kinks[i]) else pieces[i]):
+            if 2 * inner == pieces[i] and not np.isfinite(kinks[i]):
+                continue
+            station = (kinks[i] if np.isfinite(kinks[i])
+                       else x[i] + (x[i + 1] - x[i]) * inner / pieces[i])
+            if not placed and middle[i] < station:
+                new_x[at], new_y[at], new_v[at], added[at] = middle[i], mid_y[i], mid_v[i], True
+                at += 1
+                placed = True
+            new_x[at], new_y[at], new_v[at], added[at] = station, np.nan, np.nan, True
+            at += 1
+        if not placed:
+            new_x[at], new_y[at], new_v[at], added[at] = middle[i], mid_y[i], mid_v[i], True
+            at += 1
+    # To solve: the new vertices, the pieces of the split segments (those next to a vertex
+    # just added), the middles never solved.
+    wanted = np.empty(2 * size + m)
+    count = 0
+    for i in range(size):
+        if np.isnan(new_y[i]):
+            wanted[count] = new_x[i]
+            count += 1
+    for i in range(size - 1):
+        if added[i] or added[i + 1]:
+            wanted[count] = 0.5 * (new_x[i] + new_x[i + 1])
+            count += 1
+    pieces_middles = count
+    for i in range(m):
+        if not known[i]:
+            wanted[count] = middle[i]
+            count += 1
+    line_x, line_y = np.empty(2 * m + 1), np.empty(2 * m + 1)
+    line_x[0], line_y[0] = x[0], y[0]
+    points = 1
+    for i in range(m):
+        if known[i] and np.isfinite(mid_y[i]):
+            line_x[points], line_y[points] = middle[i], mid_y[i]
+            points += 1
+        line_x[points], line_y[points] = x[i + 1], y[i + 1]
+        points += 1
+    return (new_x, new_y, new_v, wanted[:count], pieces_middles, line_x[:points],
+            line_y[:points])
 
 
-def _splits(x: np.ndarray, segments: np.ndarray, pieces: np.ndarray) -> np.ndarray:
-    """Stations splitting each of the segments into equal pieces, its middle left out."""
-    group, offset = group_offsets(pieces - 1)
-    segment, count, inner = segments[group], pieces[group], offset + 1
-    keep = 2 * inner != count
-    segment, count, inner = segment[keep], count[keep], inner[keep]
-    return x[segment] + (x[segment + 1] - x[segment]) * inner / count
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _merge_round(x: np.ndarray, y: np.ndarray, v: np.ndarray, wanted: np.ndarray,
+                 pieces_middles: int, height: np.ndarray, value: np.ndarray,
+                 solved_x: np.ndarray, solved_y: np.ndarray, solved_v: np.ndarray) -> tuple:
+    """A round's solves put in place: the new vertices' heights and values (the first of
+    the stations solved, in order), the vertices with no point dropped, and the middles
+    solved (two runs in station order: the new pieces', the others') merged into those
+    solved before."""
+    count = 0
+    for i in range(len(y)):
+        if np.isnan(y[i]):
+            y[i], v[i] = height[count], value[count]
+            count += 1
+    keep = np.isfinite(y)
+    solved = (solved_x, solved_y, solved_v)
+    for lo, hi in ((count, pieces_middles), (pieces_middles, len(wanted))):
+        solved = _merged(*solved, wanted[lo:hi], height[lo:hi], value[lo:hi])
+    return x[keep], y[keep], v[keep], solved
 
 
-def _kinks(x: np.ndarray, y: np.ndarray, segments: np.ndarray,
-           middle: np.ndarray | None = None) -> np.ndarray:
-    """Where the lines through each segment's neighbours meet, if that is inside it (apart
-    from its ends and middle): a kink there; NaN where not. Given the heights solved at the
-    segments' middles, only where those lines foretell them better than the segment
-    does."""
-    inner = (segments > 0) & (segments + 2 < len(x))
-    if not inner.any():  # the line's end segments have no neighbour on one side
-        return np.full(len(segments), np.nan)
-    k = np.where(inner, segments, segments[inner][0])  # in range; ``inner`` drops the rest
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _merged(a_x: np.ndarray, a_y: np.ndarray, a_v: np.ndarray, b_x: np.ndarray,
+            b_y: np.ndarray, b_v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Two runs of stations in order (with their heights and values) merged in order,
+    ``a``'s first where they tie."""
+    n = len(a_x) + len(b_x)
+    out_x, out_y, out_v = np.empty(n), np.empty(n), np.empty(n)
+    i = j = 0
+    for k in range(n):
+        if j >= len(b_x) or (i < len(a_x) and a_x[i] <= b_x[j]):
+            out_x[k], out_y[k], out_v[k] = a_x[i], a_y[i], a_v[i]
+            i += 1
+        else:
+            out_x[k], out_y[k], out_v[k] = b_x[j], b_y[j], b_v[j]
+            j += 1
+    return out_x, out_y, out_v
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solved_at(solved_x: np.ndarray, solved_y: np.ndarray, solved_v: np.ndarray,
+               xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Whether each station (in order) was solved, and its height and value (NaN if not),
+    from the stations solved (in order): middles are computed alike, so a station solved
+    before is found exactly equal."""
+    known = np.zeros(len(xs), dtype=np.bool_)
+    height, value = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
+    j = 0
+    for i in range(len(xs)):
+        while j < len(solved_x) and solved_x[j] < xs[i]:
+            j += 1
+        if j < len(solved_x) and solved_x[j] == xs[i]:
+            known[i] = True
+            height[i], value[i] = solved_y[j], solved_v[j]
+    return known, height, value
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _kink(x: np.ndarray, y: np.ndarray, k: int, middle: float, first_round: bool) -> float:
+    """Where the lines through segment ``k``'s neighbours meet, if that is inside it (apart
+    from its ends and middle): a kink there; NaN where not. In the first round, given the
+    height solved at the segment's middle, only where those lines foretell it better than
+    the segment does."""
+    if k == 0 or k + 2 >= len(x):  # the line's end segments have no neighbour on one side
+        return np.nan
     left = (y[k] - y[k - 1]) / (x[k] - x[k - 1])
     right = (y[k + 2] - y[k + 1]) / (x[k + 2] - x[k + 1])
-    apart_slopes = left != right  # parallel lines meet nowhere
-    meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / np.where(apart_slopes,
-                                                                          left - right, 1.0)
+    if left == right:  # parallel lines meet nowhere
+        return np.nan
+    meet = (y[k + 1] - y[k] + left * x[k] - right * x[k + 1]) / (left - right)
     halfway = 0.5 * (x[k] + x[k + 1])
-    apart = np.min(np.abs(np.stack([x[k], x[k + 1], halfway]) - meet), axis=0)
-    found = (inner & apart_slopes & (x[k] < meet) & (meet < x[k + 1])
-             & (apart > _KINK_APART * (x[k + 1] - x[k])))
-    if middle is not None:
-        foretold = np.where(halfway < meet, y[k] + left * (halfway - x[k]),
-                            y[k + 1] + right * (halfway - x[k + 1]))
-        found &= np.abs(middle - foretold) <= _KINK_FIT * np.abs(middle - 0.5 * (y[k] + y[k + 1]))
-    return np.where(found, meet, np.nan)
-
-
-def _polyline(x: np.ndarray, y: np.ndarray, middle: np.ndarray, known: np.ndarray,
-              mid_y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The line so far: its vertices and the middles solved, in station order."""
-    use = known & np.isfinite(mid_y)
-    xs = np.concatenate([x, middle[use]])
-    order = np.argsort(xs, kind="stable")
-    return xs[order], np.concatenate([y, mid_y[use]])[order]
-
-
-@dataclass(frozen=True, eq=False)
-class _Solved:
-    """Middle stations solved so far (NaN where the line has no point), by station."""
-
-    x: np.ndarray
-    y: np.ndarray
-    value: np.ndarray
-
-    def at(self, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Whether each station was solved, and its height and value (NaN if not)."""
-        if not len(self.x):
-            return np.zeros(len(xs), dtype=bool), np.full(len(xs), np.nan), np.full(
-                len(xs), np.nan)
-        order = np.argsort(self.x)
-        found = np.minimum(np.searchsorted(self.x[order], xs), len(self.x) - 1)
-        known = self.x[order][found] == xs  # middles are computed alike: exactly equal
-        pick = order[found]
-        return (known, np.where(known, self.y[pick], np.nan),
-                np.where(known, self.value[pick], np.nan))
-
-    def add(self, x: np.ndarray, y: np.ndarray, value: np.ndarray) -> _Solved:
-        return _Solved(np.concatenate([self.x, x]), np.concatenate([self.y, y]),
-                       np.concatenate([self.value, value]))
+    apart = min(abs(x[k] - meet), abs(x[k + 1] - meet), abs(halfway - meet))
+    if not (x[k] < meet < x[k + 1] and apart > _KINK_APART * (x[k + 1] - x[k])):
+        return np.nan
+    if first_round:
+        if halfway < meet:
+            foretold = y[k] + left * (halfway - x[k])
+        else:
+            foretold = y[k + 1] + right * (halfway - x[k + 1])
+        if not abs(middle - foretold) <= _KINK_FIT * abs(middle - 0.5 * (y[k] + y[k + 1])):
+            return np.nan
+    return meet

@@ -9,6 +9,7 @@ import shapely
 
 from core.naca import naca
 from core.polyline import (
+    _argsort,
     cyclic_shift,
     distance_near_ring,
     group_offsets,
@@ -171,3 +172,13 @@ def test_group_offsets_number_each_group_from_zero() -> None:
     group, offset = group_offsets(np.array([3, 0, 1, 2]))
     assert group.tolist() == [0, 0, 0, 2, 3, 3]
     assert offset.tolist() == [0, 1, 2, 0, 0, 1]
+
+
+def test_argsort_is_numpys_stable_sort_nan_last() -> None:
+    """The compiled sort behind vertical_crossings: ties in order, NaN last, any length."""
+    rng = np.random.default_rng(1234)
+    for n in [*range(12), 100, 257]:
+        ties = rng.integers(0, 5, n).astype(float)
+        ties[rng.integers(0, max(n, 1), min(n, 2))] = np.nan
+        for values in (ties, rng.normal(size=n)):
+            np.testing.assert_array_equal(_argsort(values), np.argsort(values, kind="stable"))

@@ -10,7 +10,7 @@ from core.edges import TrailingEdge, split_sides
 from core.naca import naca_surfaces
 from core.options import Outline
 from core.outline import Side, read_outline
-from core.refine import TOLERANCE, chord_normal_points, medial_points
+from core.refine import TOLERANCE, chord_normal_points, medial_points, until_straight
 from core.spacing import cosine_spacing
 
 # The iteration stops when |d_a - d_b| <= TOLERANCE (1e-12); the difference falls at a rate
@@ -174,3 +174,74 @@ def test_orientation_independent_of_vertex_density() -> None:
     medial = medial_points(xs, 0.2 * np.sin(np.pi * xs), ring, *polygon_sides(upper, lower))
     assert np.all(np.isfinite(medial.y))
     assert_equidistant(xs, medial.y, medial.radius, upper, lower)
+
+
+ENDS = (np.zeros(3), np.array([1.0, 0.0, 0.0]))
+
+
+def line_solver(line, calls: list[int] | None = None):
+    """``solve`` for until_straight from a function of x (NaN where it has no point); counts
+    the stations asked for, and checks each guess is the height of the line so far."""
+
+    def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        assert guess is None or (guess.shape == xs.shape and np.all(np.isfinite(guess)))
+        if calls is not None:
+            calls.append(len(xs))
+        return line(xs), 2.0 * line(xs)
+
+    return solve
+
+
+def gaps(x: np.ndarray, y: np.ndarray, line) -> np.ndarray:
+    """The polyline's gap from the line at each segment's middle."""
+    middle = 0.5 * (x[:-1] + x[1:])
+    return np.abs(line(middle) - 0.5 * (y[:-1] + y[1:]))
+
+
+@pytest.mark.parametrize("tolerance", [1e-4, 2e-6])
+def test_until_straight_keeps_every_segment_within_tolerance(tolerance: float) -> None:
+    """A smooth line of varying curvature: every segment's middle within the tolerance, the
+    values carried along, stations increasing, and no more points than a margin over the
+    fewest that could do (the gap of a segment h long is |y''| h^2 / 8)."""
+    def line(x: np.ndarray) -> np.ndarray:
+        return (0.1 * np.sin(3.0 * x) + 0.05 * x**2) * (1 - x)
+
+    x, y, v = until_straight(line_solver(line), cosine_spacing(17)[1:-1], ENDS, 10_000,
+                             tolerance)
+    assert np.all(np.diff(x) > 0) and x[0] == 0.0 and x[-1] == 1.0
+    np.testing.assert_array_equal(y[1:-1], line(x[1:-1]))
+    np.testing.assert_array_equal(v[1:-1], 2.0 * line(x[1:-1]))
+    assert gaps(x, y, line).max() <= tolerance
+    fine = np.linspace(0.0, 1.0, 100_001)
+    curvature = np.abs(np.gradient(np.gradient(line(fine), fine), fine))
+    fewest = np.trapezoid(np.sqrt(curvature / (8 * tolerance)), fine)
+    assert len(x) <= 2.0 * fewest + 20
+
+
+def test_until_straight_puts_a_vertex_on_a_kink() -> None:
+    """A line with a kink at x = 0.3 (the medial axis meeting a branch): a vertex lands on
+    the kink itself, not a swarm of splits around it."""
+    def line(x: np.ndarray) -> np.ndarray:
+        return np.where(x < 0.3, 0.2 * x, 0.06 * (1 - x) / 0.7)
+
+    calls: list[int] = []
+    x, y, _ = until_straight(line_solver(line, calls), cosine_spacing(9)[1:-1], ENDS, 1000,
+                             1e-6)
+    assert np.abs(x - 0.3).min() <= 1e-12
+    assert gaps(x, y, line).max() <= 1e-6
+    assert len(x) <= 20 and len(calls) <= 4
+
+
+def test_until_straight_drops_stations_without_a_point_and_respects_the_budget() -> None:
+    """Stations where the line has no point (NaN) are left out; once the budget is spent no
+    segment is split further, and every first station is kept."""
+    def line(x: np.ndarray) -> np.ndarray:
+        return np.where((x > 0.45) & (x < 0.55), np.nan, x * (1 - x))
+
+    x, y, _ = until_straight(line_solver(line), cosine_spacing(17)[1:-1], ENDS, 10_000, 1e-6)
+    assert not np.any((x > 0.45) & (x < 0.55)) and np.all(np.isfinite(y))
+    solve = line_solver(lambda x: x * (1 - x))
+    x, _, _ = until_straight(solve, cosine_spacing(17)[1:-1], ENDS, 60, 1e-8)
+    assert 17 <= len(x) <= 60
+    x, _, _ = until_straight(solve, cosine_spacing(17)[1:-1], ENDS, 17, 1e-8)
+    np.testing.assert_array_equal(x, cosine_spacing(17))
