@@ -80,7 +80,7 @@ _READINGS_TOLERANCE = 5e-4
 times the accuracy goal: files of 60 points differ by 1e-4 routinely, a sagitta's worth)."""
 _APART_SHARE = 0.25
 """Readings of the outline closer than this share of :data:`_READINGS_TOLERANCE` have lines
-closer than that tolerance (:func:`_readings_apart`)."""
+closer than that tolerance (:func:`_loose_pieces`)."""
 _STRAY_MARGIN = 1.1
 """A thinned outline's polygon strays from its smooth reading by this much more than at its
 edges' middles, where :func:`core.outline.thin_outline` measures it."""
@@ -96,7 +96,7 @@ _THIN_TOLERANCE = 1e-8
 """...within this distance (normalised frame: section length 1) of every point..."""
 _THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _STRAY_MARGIN
 """...when their polygon strays less than this from the smooth reading: readings that
-:func:`_readings_apart` lets pass unsolved on a chord of a quarter of the section's length."""
+:func:`_loose_pieces` lets pass unsolved on a chord of a quarter of the section's length."""
 _FIRST_STATIONS = 65
 """Cosine stations solved first when the count is automatic; more are added where needed."""
 
@@ -638,17 +638,20 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
     :data:`_READINGS_TOLERANCE`, by the medial error ``|d_a - d_b| / 2`` (the distance
     between the lines where the sides run along the chord, and no more than the height
     error where they do not: ahead of a nose's centre of curvature, where the height of an
-    equidistant point is ill-conditioned). Readings of the outline closer than
-    :func:`_readings_apart` allows cannot put their lines that far apart, and are not
-    measured."""
-    if _readings_apart(curve, chord, thickness) <= _APART_SHARE * _READINGS_TOLERANCE:
+    equidistant point is ill-conditioned). Only the points within ``thickness`` of pieces
+    whose readings :func:`_loose_pieces` finds apart are measured: elsewhere the readings
+    are too close for the lines to be that far apart."""
+    low, high = _loose_pieces(curve, chord)
+    checked = points[(points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)]
+    reach = ((checked[:, :1] + thickness >= low) & (checked[:, :1] - thickness <= high))
+    checked = checked[reach.any(axis=1)]
+    if not len(checked):
         return []
     polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
     sides = split_sides(polygon.moved(chord), nose, te)
-    checked = points[(points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)]
     near_a, near_b = nearest_points(sides, checked)
     gap = 0.5 * np.abs(near_a.distance - near_b.distance)
-    if not len(gap) or not np.nanmax(gap, initial=0.0) > _READINGS_TOLERANCE:
+    if not np.nanmax(gap, initial=0.0) > _READINGS_TOLERANCE:
         return []
     worst = int(np.nanargmax(gap))
     return [AnswerWarning(WarningCode.READINGS_DISAGREE, (
@@ -658,28 +661,29 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
         "chord"))]
 
 
-def _readings_apart(curve: Curve, chord: Frame, thickness: float) -> float:
-    """A bound on the distance (chords) between the smooth and the polygon reading at the
-    same parameter, over the pieces that may come within ``thickness`` of 5-95 % chord.
+def _loose_pieces(curve: Curve, chord: Frame) -> tuple[np.ndarray, np.ndarray]:
+    """The chord-frame x spans of the pieces on which the smooth and the polygon reading
+    may be farther apart than :data:`_APART_SHARE` of :data:`_READINGS_TOLERANCE` (at the
+    same parameter).
 
     On a piece of length ``L`` both readings leave the same vertex and reach the next, so
     their difference is ``t (t - L) (c0 t + c0 L + c1)`` (``c0``, ``c1``: the smooth piece's
     cubic and square coefficients), at most ``L^2 / 4`` times the larger of the last factor's
-    ends. Distances to two curves differ by at most the curves' distance, so each reading's
-    ``d_a - d_b`` is within twice that of the other's along a station's line; where it
-    grows along the line at least half as fast as the distance does (sides within 75
-    degrees of the chord), the lines' points are within four times that distance.
+    ends; the span is the piece's chord's, widened by that bound. Distances to two curves
+    differ by at most the curves' distance near the feet, so each reading's ``d_a - d_b``
+    is within twice that of the other's along a station's line; where it grows along the
+    line at least half as fast as the distance does (sides within 75 degrees of the
+    chord), the lines' points are within four times that distance.
     """
     length = np.diff(curve.knots)[:, None]
     cubic, square = curve.coefficients[0], curve.coefficients[1]
     ends = np.maximum(np.hypot(*(square + cubic * length).T),
                       np.hypot(*(square + 2.0 * cubic * length).T))
     bound = length[:, 0] ** 2 / 4.0 * ends / chord.scale
+    loose = bound > _APART_SHARE * _READINGS_TOLERANCE
     x = chord.to_local(curve.vertices)[:, 0]
     x_next = cyclic_shift(x, -1)
-    near = ((np.maximum(x, x_next) + bound >= 0.05 - thickness)
-            & (np.minimum(x, x_next) - bound <= 0.95 + thickness))
-    return float(bound[near].max(initial=0.0))
+    return ((np.minimum(x, x_next) - bound)[loose], (np.maximum(x, x_next) + bound)[loose])
 
 
 def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
