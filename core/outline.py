@@ -82,12 +82,23 @@ def find_corners(ring: np.ndarray) -> np.ndarray:
     >>> np.flatnonzero(find_corners(wedge)).tolist()
     [0, 2, 3]
     """
-    turn = np.abs(turn_angles(ring))
-    sharp = turn >= SHARP_TURN
-    neighbours = np.stack([cyclic_shift(turn, 1), cyclic_shift(turn, -1)])
-    louder = np.where(sharp & np.stack([cyclic_shift(sharp, 1), cyclic_shift(sharp, -1)]), 0.0,
-                      neighbours)
-    return (turn >= CORNER_TURN) & (turn >= CORNER_RATIO * louder.max(axis=0))
+    return _corners(turn_angles(ring))
+
+
+# Compiled: one pass over the turns, which numpy spends a dozen calls' overhead on, twice an
+# extraction (the section's ends, then its smooth reading).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _corners(turn: np.ndarray) -> np.ndarray:
+    """:func:`find_corners` from the ring's signed turn at each vertex."""
+    n = len(turn)
+    corners = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        here, before, after = abs(turn[i]), abs(turn[i - 1]), abs(turn[(i + 1) % n])
+        if here >= SHARP_TURN:  # a sharp neighbour of a sharp corner does not drown it
+            before = 0.0 if before >= SHARP_TURN else before
+            after = 0.0 if after >= SHARP_TURN else after
+        corners[i] = here >= CORNER_TURN and here >= CORNER_RATIO * max(before, after)
+    return corners
 
 
 def find_spikes(ring: np.ndarray) -> np.ndarray:
