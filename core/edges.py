@@ -27,7 +27,6 @@ import numba
 import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
-from scipy.ndimage import median_filter
 from scipy.optimize import brentq
 
 from .frame import chord_frame
@@ -238,13 +237,12 @@ def end_direction(ridge: np.ndarray) -> np.ndarray:
     return direction / np.hypot(*direction)
 
 
-def _read_end(ring: np.ndarray, corners: np.ndarray, point: np.ndarray, direction: np.ndarray,
-              radius: float, margin: float) -> SectionEnd:
-    """Classify the outline's cap ahead of a chain end."""
+def _read_end(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, point: np.ndarray,
+              direction: np.ndarray, radius: float, margin: float) -> SectionEnd:
+    """Classify the outline's cap ahead of a chain end (``turn``: the ring's turn angles)."""
     offset = ring - point
     across = offset[:, 0] * direction[1] - offset[:, 1] * direction[0]
     cap = (offset @ direction >= 0) & (np.abs(across) <= _CAP_REACH * radius + margin)
-    turn = turn_angles(ring)
     tip = int(np.argmax(offset @ direction))
     cap[tip] = True
     run = _run(cap, tip)  # the contiguous stretch of the cap round its tip
@@ -296,9 +294,11 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
     >>> nose.kind, tail.kind, nose.point.tolist()
     (<EndKind.ROUND: 'round'>, <EndKind.SHARP: 'sharp'>, [-0.9, 0.0])
     """
-    first = _read_end(ring, corners, chain[0], end_direction(chain[::-1]), chain_radius[0],
-                      margin)
-    last = _read_end(ring, corners, chain[-1], end_direction(chain), chain_radius[-1], margin)
+    turn = turn_angles(ring)
+    first = _read_end(ring, corners, turn, chain[0], end_direction(chain[::-1]),
+                      chain_radius[0], margin)
+    last = _read_end(ring, corners, turn, chain[-1], end_direction(chain), chain_radius[-1],
+                     margin)
     if _BLUNTNESS[first.kind] != _BLUNTNESS[last.kind]:
         first_is_tail = _BLUNTNESS[first.kind] > _BLUNTNESS[last.kind]
     elif first.kind is EndKind.SHARP and abs(first.angle - last.angle) > _SHARPER:
@@ -674,18 +674,41 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
     far along ``tangent``: a vertex of a polygon (the next vertex either side is always
     allowed: a sparse nose may place it farther), a point where the curve's tangent is
     normal to ``tangent`` on a smooth curve."""
-    offset = _offsets(curve, anchor)
     if curve.reading == "polygon":
+        offset = _offsets(curve, anchor)
         ahead, behind = offset[offset > 0], offset[offset < 0]
         after = max(allowed, float(ahead.min())) if len(ahead) else allowed
         before = min(-allowed, float(behind.max())) if len(behind) else -allowed
         near = offset[(offset >= before) & (offset <= after)]
         s = anchor + near
         return float(s[np.argmin(curve.at(s) @ tangent)])
-    s = _samples_near(curve, anchor, allowed, 65)
-    best = float(s[np.argmin(curve.at(s) @ tangent)])
-    return _extreme_newton(curve.knots, curve.coefficients, best, float(tangent[0]),
-                           float(tangent[1]), anchor - allowed, anchor + allowed)
+    tx, ty = float(tangent[0]), float(tangent[1])
+    best = _least_along(curve.knots, curve.coefficients, anchor, allowed, 65, tx, ty)
+    return _extreme_newton(curve.knots, curve.coefficients, best, tx, ty, anchor - allowed,
+                           anchor + allowed)
+
+
+# Compiled: sampling, evaluating and comparing some 75 points is a dozen numpy calls.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _least_along(knots: np.ndarray, coefficients: np.ndarray, anchor: float, reach: float,
+                 count: int, tx: float, ty: float) -> float:
+    """Of :func:`_samples_near`'s parameters, the one whose curve point lies least far along
+    ``(tx, ty)`` (the first such, were they in order)."""
+    period, step = knots[-1], 2.0 * reach / (count - 1)
+    best, least = anchor, np.inf
+    for i in range(count + len(knots) - 1):
+        if i < count:  # evenly spaced, as np.linspace; then the vertices within reach
+            offset = reach if i == count - 1 else i * step - reach
+        else:
+            offset = np.mod(knots[i - count] - anchor + period / 2, period) - period / 2
+            if not abs(offset) <= reach:
+                continue
+        s = anchor + offset
+        k, t = _piece(knots, s)
+        x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
+        if x * tx + y * ty < least or (x * tx + y * ty == least and s < best):
+            best, least = s, x * tx + y * ty
+    return best
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -787,7 +810,7 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     # smoothing spline's curvature (on every UIUC and generated section tried) without its
     # smoothing iterations, half a millisecond on a UIUC file; on a nose that is no circle
     # the seed decides where the fit settles, and the spline's smoother curvature is kept.
-    curvature = (median_filter(bend, size=_CURVATURE_MEDIAN, mode="wrap") if drawn_only
+    curvature = (_wrapped_median(bend, _CURVATURE_MEDIAN) if drawn_only
                  else _curvature(ring, noise))
     found = []
     for point in points:
@@ -833,7 +856,17 @@ def _local_cubics(ring: np.ndarray) -> tuple[float, np.ndarray]:
     (positive where a counter-clockwise ring is convex)."""
     mean_square, bend = _run_cubics(np.ascontiguousarray(ring, dtype=float))
     # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
-    return float(np.median(np.sqrt(mean_square * 7 / 3))), bend
+    return _median(np.sqrt(mean_square * 7 / 3)), bend
+
+
+def _median(values: np.ndarray) -> float:
+    """``np.median`` of a 1-d array without NaNs, from one partition: np.median's
+    generality and NaN checks cost three times as much."""
+    half = len(values) // 2
+    if len(values) % 2:
+        return float(np.partition(values, half)[half])
+    low, high = np.partition(values, [half - 1, half])[half - 1 : half + 1]
+    return float((low + high) / 2)
 
 
 # Compiled: a 4 x 4 least-squares fit a vertex, which numpy's batched solve and einsums
@@ -926,7 +959,26 @@ def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
     # A smoothed spline still bends by twice or half as much from one vertex to the next
     # along a scattered arc: the median of each five takes that out, and a corner's spike
     # one or two vertices wide with it.
-    return median_filter(curvature, size=_CURVATURE_MEDIAN, mode="wrap")
+    return _wrapped_median(curvature, _CURVATURE_MEDIAN)
+
+
+# Compiled: scipy's median_filter spends 12 us (40 among an extraction's other work) in its
+# checks and set-up on a ring of 200 values.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _wrapped_median(values: np.ndarray, size: int) -> np.ndarray:
+    """The median of each ``size`` (odd) consecutive values round a ring, centred on each
+    (``scipy.ndimage.median_filter`` with ``mode="wrap"``)."""
+    n, half = len(values), size // 2
+    median, window = np.empty(n), np.empty(size)
+    for i in range(n):
+        for j in range(size):  # insertion sort: a handful of values
+            value, k = values[(i - half + j) % n], j
+            while k > 0 and window[k - 1] > value:
+                window[k] = window[k - 1]
+                k -= 1
+            window[k] = value
+        median[i] = window[half]
+    return median
 
 
 def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
@@ -948,10 +1000,23 @@ def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
 def _run(mask: np.ndarray, index: int) -> np.ndarray:
     """Ring indices, walked forward, of the run of ``mask`` round ``index``: empty if the
     mask leaves it out, the ring twice over less ``index`` once if it holds the whole ring."""
+    first, count = _run_bounds(mask, index)
+    return (first + np.arange(count)) % len(mask)
+
+
+# Compiled: two walks along the ring, a dozen numpy calls' overhead as array operations.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _run_bounds(mask: np.ndarray, index: int) -> tuple[int, int]:
+    """The first ring index and the length of :func:`_run`."""
     n = len(mask)
-    walks = mask[(index + np.outer([1, -1], np.arange(n))) % n]
-    ahead, behind = (int(np.argmin(walk)) if not walk.all() else n for walk in walks)
-    return (index + np.arange(-behind + 1, ahead)) % n
+    if not mask[index]:
+        return index, 0
+    ahead, behind = 1, 1
+    while ahead < n and mask[(index + ahead) % n]:
+        ahead += 1
+    while behind < n and mask[(index - behind) % n]:
+        behind += 1
+    return (index - behind + 1) % n, ahead + behind - 1
 
 
 def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
@@ -962,20 +1027,24 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
     trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
     arc = arc[trim : len(arc) - trim]
     for _ in range(_ARC_ITERATIONS):
+        points = ring[arc]
         with np.errstate(divide="ignore", invalid="ignore"):
-            centre, radius = circle_fit(ring[arc])
+            centre, radius = circle_fit(points)
         if not np.isfinite(radius):  # the arc is straight (a base between corners)
             return None
-        residual = float(np.sqrt(np.mean((np.hypot(*(ring[arc] - centre).T) - radius) ** 2)))
+        residual = float(np.sqrt(np.mean((np.hypot(*(points - centre).T) - radius) ** 2)))
         if residual > _MAX_ROUND_RESIDUAL * radius:
             return None
         tolerance = max(4.0 * noise, 2.0 * residual, _INTERPOLATED_SCATTER)
         run = _run_around(np.abs(np.hypot(*(ring - centre).T) - radius) <= tolerance, nearest)
         if run is None:
             return None
-        if np.array_equal(run, arc):
+        if len(run) == len(arc) and run[0] == arc[0]:  # both run forward round the ring
             break
         arc = run
+    # The span, an unwrapping of the arc's angles, is measured only where it could decide.
+    if drawn_only and not _drawn(np.inf, len(arc), residual, radius, noise):
+        return None
     angles = np.unwrap(np.arctan2(*(ring[arc] - centre).T[::-1]))
     span = float(abs(angles[-1] - angles[0]))
     if span < _MIN_SPAN or (drawn_only and not _drawn(span, len(arc), residual, radius, noise)):
