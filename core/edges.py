@@ -402,7 +402,7 @@ def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
     """Least-squares circle through points (Taubin's algebraic fit): centre and radius.
 
     Taubin's normalisation makes the fit nearly unbiased on short arcs, where Kasa's simpler
-    one shrinks the circle.
+    one shrinks the circle. Points on a line fit none: an infinite radius.
 
     Examples
     --------
@@ -410,18 +410,82 @@ def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
     >>> centre, radius = circle_fit(np.column_stack([2 + 3 * np.cos(t), 1 + 3 * np.sin(t)]))
     >>> centre.round(9).tolist(), round(radius, 9)
     ([2.0, 1.0], 3.0)
+    >>> circle_fit(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))[1]
+    inf
     """
-    centroid = points.mean(axis=0)
-    x, y = (points - centroid).T
-    z = x * x + y * y
-    z_mean = z.mean()
-    scaled = (z - z_mean) / (2 * np.sqrt(z_mean))
-    _, _, vt = np.linalg.svd(np.column_stack([scaled, x, y]), full_matrices=False)
-    a, b, c = vt[2]
-    a /= 2 * np.sqrt(z_mean)
-    centre = centroid - np.array([b, c]) / (2 * a)
-    radius = np.sqrt(b * b + c * c + 4 * a * a * z_mean) / (2 * abs(a))
-    return centre, float(radius)
+    centre_x, centre_y, radius = _taubin(np.ascontiguousarray(points, dtype=float))
+    return np.array([centre_x, centre_y]), radius
+
+
+_JACOBI_SWEEPS = 30
+"""Most sweeps of Jacobi rotations in :func:`_taubin` (three columns are orthogonal to
+round-off after four to six)."""
+
+
+# Compiled: numpy's SVD of a dozen rows spends 20 us in per-call overhead, and numba's
+# binding of LAPACK's takes a second to compile. One-sided Jacobi rotations are as accurate
+# (each is orthogonal, and the columns' norms end as the singular values to round-off).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _taubin(points: np.ndarray) -> tuple[float, float, float]:
+    """:func:`circle_fit` compiled: the centre's coordinates and the radius, from the right
+    singular vector of Taubin's scaled design matrix with the smallest singular value."""
+    n = len(points)
+    mean_x, mean_y = 0.0, 0.0
+    for i in range(n):
+        mean_x += points[i, 0]
+        mean_y += points[i, 1]
+    mean_x, mean_y = mean_x / n, mean_y / n
+    design = np.empty((n, 3))
+    z_mean = 0.0
+    for i in range(n):
+        x, y = points[i, 0] - mean_x, points[i, 1] - mean_y
+        design[i, 0], design[i, 1], design[i, 2] = x * x + y * y, x, y
+        z_mean += design[i, 0]
+    z_mean /= n
+    root = 2.0 * np.sqrt(z_mean)
+    for i in range(n):
+        design[i, 0] = (design[i, 0] - z_mean) / root
+    # Rotate pairs of columns until all three are orthogonal; v gathers the rotations.
+    v = np.empty((3, 3))
+    for p in range(3):
+        for q in range(3):
+            v[p, q] = 1.0 if p == q else 0.0
+    for _ in range(_JACOBI_SWEEPS):
+        rotated = False
+        for p, q in ((0, 1), (0, 2), (1, 2)):
+            alpha, beta, gamma = 0.0, 0.0, 0.0
+            for i in range(n):
+                alpha += design[i, p] * design[i, p]
+                beta += design[i, q] * design[i, q]
+                gamma += design[i, p] * design[i, q]
+            if not abs(gamma) > 1e-15 * np.sqrt(alpha * beta):
+                continue  # orthogonal to round-off, or a zero column
+            rotated = True
+            zeta = (beta - alpha) / (2.0 * gamma)
+            tangent = np.copysign(1.0 / (abs(zeta) + np.hypot(1.0, zeta)), zeta)
+            cosine = 1.0 / np.sqrt(1.0 + tangent * tangent)
+            sine = cosine * tangent
+            for i in range(n):
+                first, second = design[i, p], design[i, q]
+                design[i, p] = cosine * first - sine * second
+                design[i, q] = sine * first + cosine * second
+            for i in range(3):
+                first, second = v[i, p], v[i, q]
+                v[i, p] = cosine * first - sine * second
+                v[i, q] = sine * first + cosine * second
+        if not rotated:
+            break
+    smallest, least = 0, np.inf
+    for k in range(3):
+        norm = 0.0
+        for i in range(n):
+            norm += design[i, k] * design[i, k]
+        if norm < least:
+            smallest, least = k, norm
+    a, b, c = v[0, smallest] / root, v[1, smallest], v[2, smallest]
+    # a = 0 (points on a line): an infinite radius, the centre at infinity or undefined.
+    radius = np.sqrt(b * b + c * c + 4.0 * a * a * z_mean) / (2.0 * abs(a))
+    return mean_x - b / (2.0 * a), mean_y - c / (2.0 * a), radius
 
 
 def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
@@ -1028,8 +1092,7 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
     arc = arc[trim : len(arc) - trim]
     for _ in range(_ARC_ITERATIONS):
         points = ring[arc]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            centre, radius = circle_fit(points)
+        centre, radius = circle_fit(points)
         if not np.isfinite(radius):  # the arc is straight (a base between corners)
             return None
         residual = float(np.sqrt(np.mean((np.hypot(*(points - centre).T) - radius) ** 2)))
