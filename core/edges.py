@@ -604,7 +604,7 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         ok = np.isfinite(medial.y)
         if ok.sum() < 4:
             break
-        slope = np.polyder(np.polyfit(xs[ok], medial.y[ok], 3 if ok.sum() >= 6 else 2))[-1]
+        slope = _slope_at_zero(xs[ok], medial.y[ok], 3 if ok.sum() >= 6 else 2)
         tangent = _unit(frame.axes.T @ np.array([1.0, slope]))
         allowed = max(0.5, abs(np.arctan(slope))) * radius * frame.scale
         s = _extreme_point(curve, tangent, anchor, allowed)
@@ -615,6 +615,46 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         s = _axis_crossing(curve, circle, s)
         tangent = circle.axis
     return (s, s), tangent, curve.at(np.array(s))
+
+
+# Compiled: np.polyfit's checks, scaling and SVD cost 25 us on a dozen points.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _slope_at_zero(x: np.ndarray, y: np.ndarray, degree: int) -> float:
+    """The slope at ``x = 0`` of the polynomial of ``degree`` fitted to ``(x, y)`` by least
+    squares (``np.polyfit``'s), as the sum of its components along the polynomials
+    orthogonal over the points (Forsythe's three-term recurrence, in ``x`` mapped onto
+    [-1, 1]): no system to solve, and nearer the exact fit than polyfit's (on the UIUC noses'
+    stations, within 2e-13 of it where polyfit strays 6e-13)."""
+    lo, hi = np.inf, -np.inf
+    for value in x:
+        lo, hi = min(lo, value), max(hi, value)
+    middle, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    zero = -middle / half
+    # p_k and p_(k-1) at the points; their values and slopes at zero.
+    current, previous = np.empty(len(x)), np.empty(len(x))
+    for j in range(len(x)):
+        current[j], previous[j] = 1.0, 0.0
+    value, slope, last_value, last_slope = 1.0, 0.0, 0.0, 0.0
+    fitted, last_norm = 0.0, 1.0
+    for k in range(degree + 1):
+        norm, moment, weight = 0.0, 0.0, 0.0
+        for j in range(len(x)):
+            norm += current[j] * current[j]
+            moment += y[j] * current[j]
+            weight += (x[j] - middle) / half * current[j] * current[j]
+        fitted += moment / norm * slope  # the fit's slope: each component's, times its weight
+        if k == degree:
+            break
+        # p_(k+1) = (u - alpha) p_k - beta p_(k-1), orthogonal to both over the points.
+        alpha, beta = weight / norm, norm / last_norm if k else 0.0
+        for j in range(len(x)):
+            current[j], previous[j] = ((x[j] - middle) / half - alpha) * current[j] - (
+                beta * previous[j]), current[j]
+        value, slope, last_value, last_slope = (
+            (zero - alpha) * value - beta * last_value,
+            value + (zero - alpha) * slope - beta * last_slope, value, slope)
+        last_norm = norm
+    return fitted / half
 
 
 def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
