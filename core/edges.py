@@ -786,20 +786,21 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
         near = offset[(offset >= before) & (offset <= after)]
         s = anchor + near
         return float(s[np.argmin(curve.at(s) @ tangent)])
-    tx, ty = float(tangent[0]), float(tangent[1])
-    best = _least_along(curve.knots, curve.coefficients, anchor, allowed, 65, tx, ty)
-    return _extreme_newton(curve.knots, curve.coefficients, best, tx, ty, anchor - allowed,
-                           anchor + allowed)
+    return _extreme_newton(curve.knots, curve.coefficients, anchor, allowed, 65,
+                           float(tangent[0]), float(tangent[1]))
 
 
-# Compiled: sampling, evaluating and comparing some 75 points is a dozen numpy calls.
+# Compiled, the samples' search and Newton's method in one kernel: sampling, evaluating and
+# comparing some 75 points is a dozen numpy calls, and each kernel a fifth of a second's
+# compiling.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _least_along(knots: np.ndarray, coefficients: np.ndarray, anchor: float, reach: float,
-                 count: int, tx: float, ty: float) -> float:
-    """Of :func:`_samples_near`'s parameters, the one whose curve point lies least far along
-    ``(tx, ty)`` (the first such, were they in order)."""
+def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, anchor: float, reach: float,
+                    count: int, tx: float, ty: float) -> float:
+    """Newton's method on ``c' . t = 0``, kept within ``reach`` of ``anchor``, while it
+    descends to a minimum of ``c . t``, from the first of :func:`_samples_near`'s parameters
+    (were they in order) whose curve point lies least far along ``t = (tx, ty)``."""
     period, step = knots[-1], 2.0 * reach / (count - 1)
-    best, least = anchor, np.inf
+    s, least = anchor, np.inf
     for i in range(count + len(knots) - 1):
         if i < count:  # evenly spaced, as np.linspace; then the vertices within reach
             offset = reach if i == count - 1 else i * step - reach
@@ -807,26 +808,17 @@ def _least_along(knots: np.ndarray, coefficients: np.ndarray, anchor: float, rea
             offset = np.mod(knots[i - count] - anchor + period / 2, period) - period / 2
             if not abs(offset) <= reach:
                 continue
-        s = anchor + offset
-        k, t = _piece(knots, s)
+        k, t = _piece(knots, anchor + offset)
         x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
-        if x * tx + y * ty < least or (x * tx + y * ty == least and s < best):
-            best, least = s, x * tx + y * ty
-    return best
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, s: float, tx: float,
-                    ty: float, lo: float, hi: float) -> float:
-    """Newton's method on ``c' . t = 0`` from ``s``, kept within ``[lo, hi]``, while it
-    descends to a minimum of ``c . t``."""
+        if x * tx + y * ty < least or (x * tx + y * ty == least and anchor + offset < s):
+            s, least = anchor + offset, x * tx + y * ty
     for _ in range(6):
         k, t = _piece(knots, s)
         _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
         slope, bend = dx * tx + dy * ty, ddx * tx + ddy * ty
         if bend <= 0:
             break
-        s = min(max(s - slope / bend, lo), hi)
+        s = min(max(s - slope / bend, anchor - reach), anchor + reach)
     return s
 
 
