@@ -599,8 +599,8 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), 12)
         moved = curve.moved(frame)
         sides = split_sides(moved, (s, s), trailing)
-        medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs),
-                               frame.to_local(ring), *sides)
+        medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs), moved.vertices,
+                               *sides)
         ok = np.isfinite(medial.y)
         if ok.sum() < 4:
             break
