@@ -422,9 +422,10 @@ _JACOBI_SWEEPS = 30
 round-off after four to six)."""
 
 
-# Compiled: numpy's SVD of a dozen rows spends 20 us in per-call overhead, and numba's
-# binding of LAPACK's takes a second to compile. One-sided Jacobi rotations are as accurate
-# (each is orthogonal, and the columns' norms end as the singular values to round-off).
+# Compiled: numpy's SVD and the array operations round it cost 24 us a fit of a dozen points,
+# and numba's binding of LAPACK's SVD takes a second to compile. One-sided Jacobi rotations
+# are as accurate (each is orthogonal, and the columns' norms end as the singular values to
+# round-off).
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _taubin(points: np.ndarray) -> tuple[float, float, float]:
     """:func:`circle_fit` compiled: the centre's coordinates and the radius, from the right
@@ -642,11 +643,11 @@ def _slope_at_zero(x: np.ndarray, y: np.ndarray, degree: int) -> float:
             norm += current[j] * current[j]
             moment += y[j] * current[j]
             weight += (x[j] - middle) / half * current[j] * current[j]
-        fitted += moment / norm * slope  # the fit's slope: each component's, times its weight
+        fitted += moment / norm * slope  # the component's coefficient times its slope at zero
         if k == degree:
             break
         # p_(k+1) = (u - alpha) p_k - beta p_(k-1), orthogonal to both over the points.
-        alpha, beta = weight / norm, norm / last_norm if k else 0.0
+        alpha, beta = weight / norm, (norm / last_norm if k else 0.0)
         for j in range(len(x)):
             current[j], previous[j] = ((x[j] - middle) / half - alpha) * current[j] - (
                 beta * previous[j]), current[j]
