@@ -27,7 +27,6 @@ import numba
 import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
-from scipy.ndimage import median_filter
 from scipy.optimize import brentq
 
 from .frame import chord_frame
@@ -238,13 +237,12 @@ def end_direction(ridge: np.ndarray) -> np.ndarray:
     return direction / np.hypot(*direction)
 
 
-def _read_end(ring: np.ndarray, corners: np.ndarray, point: np.ndarray, direction: np.ndarray,
-              radius: float, margin: float) -> SectionEnd:
-    """Classify the outline's cap ahead of a chain end."""
+def _read_end(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, point: np.ndarray,
+              direction: np.ndarray, radius: float, margin: float) -> SectionEnd:
+    """Classify the outline's cap ahead of a chain end (``turn``: the ring's turn angles)."""
     offset = ring - point
     across = offset[:, 0] * direction[1] - offset[:, 1] * direction[0]
     cap = (offset @ direction >= 0) & (np.abs(across) <= _CAP_REACH * radius + margin)
-    turn = turn_angles(ring)
     tip = int(np.argmax(offset @ direction))
     cap[tip] = True
     run = _run(cap, tip)  # the contiguous stretch of the cap round its tip
@@ -296,9 +294,11 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
     >>> nose.kind, tail.kind, nose.point.tolist()
     (<EndKind.ROUND: 'round'>, <EndKind.SHARP: 'sharp'>, [-0.9, 0.0])
     """
-    first = _read_end(ring, corners, chain[0], end_direction(chain[::-1]), chain_radius[0],
-                      margin)
-    last = _read_end(ring, corners, chain[-1], end_direction(chain), chain_radius[-1], margin)
+    turn = turn_angles(ring)
+    first = _read_end(ring, corners, turn, chain[0], end_direction(chain[::-1]),
+                      chain_radius[0], margin)
+    last = _read_end(ring, corners, turn, chain[-1], end_direction(chain), chain_radius[-1],
+                     margin)
     if _BLUNTNESS[first.kind] != _BLUNTNESS[last.kind]:
         first_is_tail = _BLUNTNESS[first.kind] > _BLUNTNESS[last.kind]
     elif first.kind is EndKind.SHARP and abs(first.angle - last.angle) > _SHARPER:
@@ -402,7 +402,7 @@ def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
     """Least-squares circle through points (Taubin's algebraic fit): centre and radius.
 
     Taubin's normalisation makes the fit nearly unbiased on short arcs, where Kasa's simpler
-    one shrinks the circle.
+    one shrinks the circle. Points on a line fit none: an infinite radius.
 
     Examples
     --------
@@ -410,18 +410,83 @@ def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
     >>> centre, radius = circle_fit(np.column_stack([2 + 3 * np.cos(t), 1 + 3 * np.sin(t)]))
     >>> centre.round(9).tolist(), round(radius, 9)
     ([2.0, 1.0], 3.0)
+    >>> circle_fit(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))[1]
+    inf
     """
-    centroid = points.mean(axis=0)
-    x, y = (points - centroid).T
-    z = x * x + y * y
-    z_mean = z.mean()
-    scaled = (z - z_mean) / (2 * np.sqrt(z_mean))
-    _, _, vt = np.linalg.svd(np.column_stack([scaled, x, y]), full_matrices=False)
-    a, b, c = vt[2]
-    a /= 2 * np.sqrt(z_mean)
-    centre = centroid - np.array([b, c]) / (2 * a)
-    radius = np.sqrt(b * b + c * c + 4 * a * a * z_mean) / (2 * abs(a))
-    return centre, float(radius)
+    centre_x, centre_y, radius = _taubin(np.ascontiguousarray(points, dtype=float))
+    return np.array([centre_x, centre_y]), radius
+
+
+_JACOBI_SWEEPS = 30
+"""Most sweeps of Jacobi rotations in :func:`_taubin` (three columns are orthogonal to
+round-off after four to six)."""
+
+
+# Compiled: numpy's SVD and the array operations round it cost 24 us a fit of a dozen points,
+# and numba's binding of LAPACK's SVD takes a second to compile. One-sided Jacobi rotations
+# are as accurate (each is orthogonal, and the columns' norms end as the singular values to
+# round-off).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _taubin(points: np.ndarray) -> tuple[float, float, float]:
+    """:func:`circle_fit` compiled: the centre's coordinates and the radius, from the right
+    singular vector of Taubin's scaled design matrix with the smallest singular value."""
+    n = len(points)
+    mean_x, mean_y = 0.0, 0.0
+    for i in range(n):
+        mean_x += points[i, 0]
+        mean_y += points[i, 1]
+    mean_x, mean_y = mean_x / n, mean_y / n
+    design = np.empty((n, 3))
+    z_mean = 0.0
+    for i in range(n):
+        x, y = points[i, 0] - mean_x, points[i, 1] - mean_y
+        design[i, 0], design[i, 1], design[i, 2] = x * x + y * y, x, y
+        z_mean += design[i, 0]
+    z_mean /= n
+    root = 2.0 * np.sqrt(z_mean)
+    for i in range(n):
+        design[i, 0] = (design[i, 0] - z_mean) / root
+    # Rotate pairs of columns until all three are orthogonal; v gathers the rotations.
+    v = np.empty((3, 3))
+    for p in range(3):
+        for q in range(3):
+            v[p, q] = 1.0 if p == q else 0.0
+    for _ in range(_JACOBI_SWEEPS):
+        rotated = False
+        for p, q in ((0, 1), (0, 2), (1, 2)):
+            alpha, beta, gamma = 0.0, 0.0, 0.0
+            for i in range(n):
+                alpha += design[i, p] * design[i, p]
+                beta += design[i, q] * design[i, q]
+                gamma += design[i, p] * design[i, q]
+            if not abs(gamma) > 1e-15 * np.sqrt(alpha * beta):
+                continue  # orthogonal to round-off, or a zero column
+            rotated = True
+            zeta = (beta - alpha) / (2.0 * gamma)
+            tangent = np.copysign(1.0 / (abs(zeta) + np.hypot(1.0, zeta)), zeta)
+            cosine = 1.0 / np.sqrt(1.0 + tangent * tangent)
+            sine = cosine * tangent
+            for i in range(n):
+                first, second = design[i, p], design[i, q]
+                design[i, p] = cosine * first - sine * second
+                design[i, q] = sine * first + cosine * second
+            for i in range(3):
+                first, second = v[i, p], v[i, q]
+                v[i, p] = cosine * first - sine * second
+                v[i, q] = sine * first + cosine * second
+        if not rotated:
+            break
+    smallest, least = 0, np.inf
+    for k in range(3):
+        norm = 0.0
+        for i in range(n):
+            norm += design[i, k] * design[i, k]
+        if norm < least:
+            smallest, least = k, norm
+    a, b, c = v[0, smallest] / root, v[1, smallest], v[2, smallest]
+    # a = 0 (points on a line): an infinite radius, the centre at infinity or undefined.
+    radius = np.sqrt(b * b + c * c + 4.0 * a * a * z_mean) / (2.0 * abs(a))
+    return mean_x - b / (2.0 * a), mean_y - c / (2.0 * a), radius
 
 
 def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
@@ -535,12 +600,12 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), 12)
         moved = curve.moved(frame)
         sides = split_sides(moved, (s, s), trailing)
-        medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs),
-                               frame.to_local(ring), *sides)
+        medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs), moved.vertices,
+                               *sides)
         ok = np.isfinite(medial.y)
         if ok.sum() < 4:
             break
-        slope = np.polyder(np.polyfit(xs[ok], medial.y[ok], 3 if ok.sum() >= 6 else 2))[-1]
+        slope = _slope_at_zero(xs[ok], medial.y[ok], 3 if ok.sum() >= 6 else 2)
         tangent = _unit(frame.axes.T @ np.array([1.0, slope]))
         allowed = max(0.5, abs(np.arctan(slope))) * radius * frame.scale
         s = _extreme_point(curve, tangent, anchor, allowed)
@@ -551,6 +616,46 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         s = _axis_crossing(curve, circle, s)
         tangent = circle.axis
     return (s, s), tangent, curve.at(np.array(s))
+
+
+# Compiled: np.polyfit's checks, scaling and SVD cost 25 us on a dozen points.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _slope_at_zero(x: np.ndarray, y: np.ndarray, degree: int) -> float:
+    """The slope at ``x = 0`` of the polynomial of ``degree`` fitted to ``(x, y)`` by least
+    squares (``np.polyfit``'s), as the sum of its components along the polynomials
+    orthogonal over the points (Forsythe's three-term recurrence, in ``x`` mapped onto
+    [-1, 1]): no system to solve, and nearer the exact fit than polyfit's (on the UIUC noses'
+    stations, within 2e-13 of it where polyfit strays 6e-13)."""
+    lo, hi = np.inf, -np.inf
+    for value in x:
+        lo, hi = min(lo, value), max(hi, value)
+    middle, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    zero = -middle / half
+    # p_k and p_(k-1) at the points; their values and slopes at zero.
+    current, previous = np.empty(len(x)), np.empty(len(x))
+    for j in range(len(x)):
+        current[j], previous[j] = 1.0, 0.0
+    value, slope, last_value, last_slope = 1.0, 0.0, 0.0, 0.0
+    fitted, last_norm = 0.0, 1.0
+    for k in range(degree + 1):
+        norm, moment, weight = 0.0, 0.0, 0.0
+        for j in range(len(x)):
+            norm += current[j] * current[j]
+            moment += y[j] * current[j]
+            weight += (x[j] - middle) / half * current[j] * current[j]
+        fitted += moment / norm * slope  # the component's coefficient times its slope at zero
+        if k == degree:
+            break
+        # p_(k+1) = (u - alpha) p_k - beta p_(k-1), orthogonal to both over the points.
+        alpha, beta = weight / norm, (norm / last_norm if k else 0.0)
+        for j in range(len(x)):
+            current[j], previous[j] = ((x[j] - middle) / half - alpha) * current[j] - (
+                beta * previous[j]), current[j]
+        value, slope, last_value, last_slope = (
+            (zero - alpha) * value - beta * last_value,
+            value + (zero - alpha) * slope - beta * last_slope, value, slope)
+        last_norm = norm
+    return fitted / half
 
 
 def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
@@ -674,32 +779,47 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
     far along ``tangent``: a vertex of a polygon (the next vertex either side is always
     allowed: a sparse nose may place it farther), a point where the curve's tangent is
     normal to ``tangent`` on a smooth curve."""
-    offset = _offsets(curve, anchor)
     if curve.reading == "polygon":
+        offset = _offsets(curve, anchor)
         ahead, behind = offset[offset > 0], offset[offset < 0]
         after = max(allowed, float(ahead.min())) if len(ahead) else allowed
         before = min(-allowed, float(behind.max())) if len(behind) else -allowed
         near = offset[(offset >= before) & (offset <= after)]
         s = anchor + near
         return float(s[np.argmin(curve.at(s) @ tangent)])
-    s = _samples_near(curve, anchor, allowed, 65)
-    best = float(s[np.argmin(curve.at(s) @ tangent)])
-    return _extreme_newton(curve.knots, curve.coefficients, best, float(tangent[0]),
-                           float(tangent[1]), anchor - allowed, anchor + allowed)
+    return _extreme_newton(curve.knots, curve.coefficients, anchor, allowed, 65,
+                           float(tangent[0]), float(tangent[1]))
 
 
+# Compiled, the samples' search and Newton's method in one kernel: sampling, evaluating and
+# comparing some 75 points is a dozen numpy calls, and each kernel a fifth of a second's
+# compiling.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, s: float, tx: float,
-                    ty: float, lo: float, hi: float) -> float:
-    """Newton's method on ``c' . t = 0`` from ``s``, kept within ``[lo, hi]``, while it
-    descends to a minimum of ``c . t``."""
+def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, anchor: float, reach: float,
+                    count: int, tx: float, ty: float) -> float:
+    """Newton's method on ``c' . t = 0``, kept within ``reach`` of ``anchor``, while it
+    descends to a minimum of ``c . t``, from the first of :func:`_samples_near`'s parameters
+    (were they in order) whose curve point lies least far along ``t = (tx, ty)``."""
+    period, step = knots[-1], 2.0 * reach / (count - 1)
+    s, least = anchor, np.inf
+    for i in range(count + len(knots) - 1):
+        if i < count:  # evenly spaced, as np.linspace; then the vertices within reach
+            offset = reach if i == count - 1 else i * step - reach
+        else:
+            offset = np.mod(knots[i - count] - anchor + period / 2, period) - period / 2
+            if not abs(offset) <= reach:
+                continue
+        k, t = _piece(knots, anchor + offset)
+        x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
+        if x * tx + y * ty < least or (x * tx + y * ty == least and anchor + offset < s):
+            s, least = anchor + offset, x * tx + y * ty
     for _ in range(6):
         k, t = _piece(knots, s)
         _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
         slope, bend = dx * tx + dy * ty, ddx * tx + ddy * ty
         if bend <= 0:
             break
-        s = min(max(s - slope / bend, lo), hi)
+        s = min(max(s - slope / bend, anchor - reach), anchor + reach)
     return s
 
 
@@ -787,7 +907,7 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     # smoothing spline's curvature (on every UIUC and generated section tried) without its
     # smoothing iterations, half a millisecond on a UIUC file; on a nose that is no circle
     # the seed decides where the fit settles, and the spline's smoother curvature is kept.
-    curvature = (median_filter(bend, size=_CURVATURE_MEDIAN, mode="wrap") if drawn_only
+    curvature = (_wrapped_median(bend, _CURVATURE_MEDIAN) if drawn_only
                  else _curvature(ring, noise))
     found = []
     for point in points:
@@ -833,7 +953,17 @@ def _local_cubics(ring: np.ndarray) -> tuple[float, np.ndarray]:
     (positive where a counter-clockwise ring is convex)."""
     mean_square, bend = _run_cubics(np.ascontiguousarray(ring, dtype=float))
     # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
-    return float(np.median(np.sqrt(mean_square * 7 / 3))), bend
+    return _median(np.sqrt(mean_square * 7 / 3)), bend
+
+
+def _median(values: np.ndarray) -> float:
+    """``np.median`` of a 1-d array without NaNs, from one partition: np.median's
+    generality and NaN checks cost three times as much."""
+    half = len(values) // 2
+    if len(values) % 2:
+        return float(np.partition(values, half)[half])
+    low, high = np.partition(values, [half - 1, half])[half - 1 : half + 1]
+    return float((low + high) / 2)
 
 
 # Compiled: a 4 x 4 least-squares fit a vertex, which numpy's batched solve and einsums
@@ -926,7 +1056,26 @@ def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
     # A smoothed spline still bends by twice or half as much from one vertex to the next
     # along a scattered arc: the median of each five takes that out, and a corner's spike
     # one or two vertices wide with it.
-    return median_filter(curvature, size=_CURVATURE_MEDIAN, mode="wrap")
+    return _wrapped_median(curvature, _CURVATURE_MEDIAN)
+
+
+# Compiled: scipy's median_filter spends 12 us (40 among an extraction's other work) in its
+# checks and set-up on a ring of 200 values.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _wrapped_median(values: np.ndarray, size: int) -> np.ndarray:
+    """The median of each ``size`` (odd) consecutive values round a ring, centred on each
+    (``scipy.ndimage.median_filter`` with ``mode="wrap"``)."""
+    n, half = len(values), size // 2
+    median, window = np.empty(n), np.empty(size)
+    for i in range(n):
+        for j in range(size):  # insertion sort: a handful of values
+            value, k = values[(i - half + j) % n], j
+            while k > 0 and window[k - 1] > value:
+                window[k] = window[k - 1]
+                k -= 1
+            window[k] = value
+        median[i] = window[half]
+    return median
 
 
 def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
@@ -948,10 +1097,23 @@ def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
 def _run(mask: np.ndarray, index: int) -> np.ndarray:
     """Ring indices, walked forward, of the run of ``mask`` round ``index``: empty if the
     mask leaves it out, the ring twice over less ``index`` once if it holds the whole ring."""
+    first, count = _run_bounds(mask, index)
+    return (first + np.arange(count)) % len(mask)
+
+
+# Compiled: two walks along the ring, a dozen numpy calls' overhead as array operations.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _run_bounds(mask: np.ndarray, index: int) -> tuple[int, int]:
+    """The first ring index and the length of :func:`_run`."""
     n = len(mask)
-    walks = mask[(index + np.outer([1, -1], np.arange(n))) % n]
-    ahead, behind = (int(np.argmin(walk)) if not walk.all() else n for walk in walks)
-    return (index + np.arange(-behind + 1, ahead)) % n
+    if not mask[index]:
+        return index, 0
+    ahead, behind = 1, 1
+    while ahead < n and mask[(index + ahead) % n]:
+        ahead += 1
+    while behind < n and mask[(index - behind) % n]:
+        behind += 1
+    return (index - behind + 1) % n, ahead + behind - 1
 
 
 def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
@@ -962,20 +1124,23 @@ def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,
     trim = max(1, len(arc) // 10) if len(arc) >= MIN_ARC_POINTS + 2 else 0
     arc = arc[trim : len(arc) - trim]
     for _ in range(_ARC_ITERATIONS):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            centre, radius = circle_fit(ring[arc])
+        points = ring[arc]
+        centre, radius = circle_fit(points)
         if not np.isfinite(radius):  # the arc is straight (a base between corners)
             return None
-        residual = float(np.sqrt(np.mean((np.hypot(*(ring[arc] - centre).T) - radius) ** 2)))
+        residual = float(np.sqrt(np.mean((np.hypot(*(points - centre).T) - radius) ** 2)))
         if residual > _MAX_ROUND_RESIDUAL * radius:
             return None
         tolerance = max(4.0 * noise, 2.0 * residual, _INTERPOLATED_SCATTER)
         run = _run_around(np.abs(np.hypot(*(ring - centre).T) - radius) <= tolerance, nearest)
         if run is None:
             return None
-        if np.array_equal(run, arc):
+        if len(run) == len(arc) and run[0] == arc[0]:  # both run forward round the ring
             break
         arc = run
+    # The span, an unwrapping of the arc's angles, is measured only where it could decide.
+    if drawn_only and not _drawn(np.inf, len(arc), residual, radius, noise):
+        return None
     angles = np.unwrap(np.arctan2(*(ring[arc] - centre).T[::-1]))
     span = float(abs(angles[-1] - angles[0]))
     if span < _MIN_SPAN or (drawn_only and not _drawn(span, len(arc), residual, radius, noise)):
