@@ -507,7 +507,7 @@ def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
         )
 
     gradient = central_gradient(distance, grid.spacing)
-    mask, offset = ridge_cells(distance, gradient, inside, subcell=not plain)
+    mask, offset = ridge_cells(gradient, inside, subcell=not plain)
     watch.lap("ridge")
 
     chain, chain_distance = chain_points(grid, distance, mask, offset)

@@ -26,7 +26,9 @@ def fast_marching(phi: np.ndarray, spacing: float) -> np.ndarray:
 
     Only the inside is wanted, and the cells across the contour from it hold the zero level
     set, so the march is kept to them: the inside's values are the same as the whole grid's,
-    in less than half the time. Farther outside the field is ``-spacing``.
+    in less than half the time. Farther outside the field is ``-spacing``. Where a cell's
+    centre lies on the contour (``phi`` zero) its outer neighbours hold the level set too,
+    and the whole grid is marched.
 
     Parameters
     ----------
@@ -49,6 +51,8 @@ def fast_marching(phi: np.ndarray, spacing: float) -> np.ndarray:
     >>> fast_marching(np.array([[-1.0, -1.0, -1.0, 1.0, 1.0]]), 1.0).round(6).tolist()
     [[-1.0, -1.0, -0.5, 0.5, 1.5]]
     """
+    if not np.all(phi):
+        return np.asarray(skfmm.distance(phi, dx=spacing, order=2))
     inside = phi > 0
     marched = inside | interface_cells(inside)
     distance = skfmm.distance(np.ma.MaskedArray(phi, mask=~marched), dx=spacing, order=2)

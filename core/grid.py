@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 
 from .frame import Frame
-from .polyline import distance_near_ring, ring_segments, vertical_crossings
+from .polyline import _bisect_left, distance_near_ring, ring_segments, vertical_crossings
 
 __all__ = [
     "Grid", "GridPlan", "cartesian_grid", "grid_plan", "inside_mask", "interface_cells",
@@ -198,7 +198,7 @@ def _scan_rows(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, ys: np.ndar
     # boundary all along.
     for edge in range(len(starts)):
         y, x = starts[edge, 0], starts[edge, 1]
-        row = np.searchsorted(ys, y, side="left")
+        row = _bisect_left(ys, y)
         if row < len(ys) and ys[row] == y:
             lo, hi = (min(x, ends[edge, 1]), max(x, ends[edge, 1])) if ends[edge, 0] == y \
                 else (x, x)
@@ -210,7 +210,7 @@ def _scan_rows(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, ys: np.ndar
 def _mark(state: np.ndarray, row: int, xs: np.ndarray, lo: float, hi: float,
           value: np.uint8) -> None:
     """Set the cells of ``row`` whose abscissa ``xs`` (ascending) lies in ``[lo, hi]``."""
-    for col in range(np.searchsorted(xs, lo, side="left"), len(xs)):
+    for col in range(_bisect_left(xs, lo), len(xs)):
         if xs[col] > hi:
             break
         state[row, col] = value

@@ -172,8 +172,8 @@ def _argsort(values: np.ndarray) -> np.ndarray:
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _bisect_left(ordered: np.ndarray, value: float) -> int:
-    """Where ``value`` goes in ``ordered``, before its equals (``np.searchsorted``'s left
-    side, NaN last, without its second of compiling)."""
+    """Where a finite ``value`` goes in ``ordered`` (NaN last), before its equals:
+    ``np.searchsorted``'s left side, without its second of compiling."""
     lo, hi = 0, len(ordered)
     while lo < hi:
         mid = (lo + hi) // 2

@@ -397,6 +397,8 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
         x_new, y_new, v_new, wanted, pieces_middles, line_x, line_y = _plan_round(
             x, y, v, *solved, tolerance, max_points - len(x), round_ == 0)
         if not len(wanted):
+            if round_ == 0:
+                continue  # no first split fits the budget; _SPLIT_AGAIN's pieces may
             break
         height, value = solve(wanted, np.interp(wanted, line_x, line_y))
         x, y, v, solved = _merge_round(x_new, y_new, v_new, wanted, pieces_middles, height,

@@ -26,7 +26,10 @@ def central_gradient(distance: np.ndarray, spacing: float) -> np.ndarray:
     >>> gradient.shape, gradient[1, :, 0].tolist(), bool(gradient[0].any())
     ((2, 5, 3), [1.0, 1.0, 0.25, -0.75, -1.0], False)
     """
-    return _central_gradient(np.ascontiguousarray(distance, dtype=float), float(spacing))
+    distance = np.ascontiguousarray(distance, dtype=float)
+    if min(distance.shape) < 2:  # as numpy.gradient: a difference needs two cells
+        raise ValueError(f"a field of shape {distance.shape} has no central difference")
+    return _central_gradient(distance, float(spacing))
 
 
 # Compiled, as numpy.gradient's formulas: its axis-by-axis slicing and a stack cost more
@@ -52,9 +55,8 @@ def _central_gradient(distance: np.ndarray, spacing: float) -> np.ndarray:
     return gradient
 
 
-def ridge_cells(
-    distance: np.ndarray, gradient: np.ndarray, inside: np.ndarray, *, subcell: bool = True
-) -> tuple[np.ndarray, np.ndarray]:
+def ridge_cells(gradient: np.ndarray, inside: np.ndarray, *, subcell: bool = True
+                ) -> tuple[np.ndarray, np.ndarray]:
     """Cells on the ridge and the ridge's height within each marked column pair.
 
     A ridge crosses a column between rows ``j`` and ``j + 1`` where ``d/dy`` goes from
@@ -62,8 +64,8 @@ def ridge_cells(
 
     Parameters
     ----------
-    distance, gradient : ndarray
-        Field and its central-difference derivative.
+    gradient : ndarray, shape (2, ny, nx)
+        The distance field's central-difference derivative (:func:`central_gradient`).
     inside : ndarray of bool
         Interior cells; both cells of a pair must be inside.
     subcell : bool
@@ -84,7 +86,7 @@ def ridge_cells(
 
     >>> distance = np.tile([[0.0], [1.0], [2.0], [1.5], [0.5]], (1, 3))
     >>> gradient = central_gradient(distance, 1.0)
-    >>> mask, offset = ridge_cells(distance, gradient, np.ones((5, 3), dtype=bool))
+    >>> mask, offset = ridge_cells(gradient, np.ones((5, 3), dtype=bool))
     >>> mask[:, 1].tolist(), offset[:, 1].tolist()
     ([False, False, True, False, False], [0.0, 0.0, 0.25, 0.0, 0.0])
     """

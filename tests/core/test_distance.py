@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import skfmm
 from scipy.special import erfc, erfcinv
 
 from core.distance import HEAT_SIGMA, HEAT_STOP, fast_marching, heat
@@ -159,3 +160,17 @@ def test_heat_empty_mask_is_zero() -> None:
     field = heat(np.zeros((6, 7), dtype=bool), 0.1)
     assert field.shape == (6, 7)
     assert np.all(field == 0)
+
+
+def test_fast_marching_with_cell_centres_on_the_contour() -> None:
+    """A rectangle whose edges run through cell centres (the level set zero there): the
+    inside's distances are those of the march over the whole grid."""
+    box = np.array([[0.1, 0.1], [0.9, 0.1], [0.9, 0.4], [0.1, 0.4]])
+    grid = cartesian_grid(box, 40, IDENTITY)
+    x, y = grid.x[[6, 30]], grid.y[[4, 12]]
+    ring = np.array([[x[0], y[0]], [x[1], y[0]], [x[1], y[1]], [x[0], y[1]]])
+    inside = inside_mask(grid, ring)
+    phi = signed_level_set(grid, ring, inside)
+    assert not np.all(phi)  # the centres on the edges
+    whole = skfmm.distance(phi, dx=grid.spacing, order=2)
+    np.testing.assert_array_equal(fast_marching(phi, grid.spacing)[inside], whole[inside])

@@ -245,3 +245,14 @@ def test_until_straight_drops_stations_without_a_point_and_respects_the_budget()
     assert 17 <= len(x) <= 60
     x, _, _ = until_straight(solve, cosine_spacing(17)[1:-1], ENDS, 17, 1e-8)
     np.testing.assert_array_equal(x, cosine_spacing(17))
+
+
+def test_until_straight_spends_a_budget_too_small_for_the_first_splits() -> None:
+    """When no first split fits the budget, the next round's smaller splits still spend it
+    (a line with a kink at 0.37, three stations, twelve points at most)."""
+    def line(x: np.ndarray) -> np.ndarray:
+        return 0.3 * np.abs(x - 0.37) + 0.01 * x**2
+
+    x, _, _ = until_straight(line_solver(line), np.array([1 / 3, 2 / 3]),
+                             (np.zeros(3), np.array([1.0, 0.0, 1.0])), 12, 2e-6)
+    assert 4 < len(x) <= 12

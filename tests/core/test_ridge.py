@@ -62,7 +62,7 @@ def test_ridge_of_strip_subcell(fraction: float) -> None:
     the crest is recovered to rounding, far inside the ~1e-3 h the method promises."""
     grid, inside, distance, centre = strip_distance(fraction)
     gradient = central_gradient(distance, H)
-    mask, offset = ridge_cells(distance, gradient, inside)
+    mask, offset = ridge_cells(gradient, inside)
     middle = np.flatnonzero((grid.x > 0.1) & (grid.x < 0.9))
     assert np.all(mask[:, middle].sum(axis=0) == 1)  # one cell per column
     rows = np.argmax(mask[:, middle], axis=0)
@@ -76,7 +76,7 @@ def test_ridge_of_strip_subcell(fraction: float) -> None:
     assert np.all(np.abs(offset[mask]) <= 0.5)
     assert np.all(offset[~mask] == 0)
 
-    plain_mask, plain_offset = ridge_cells(distance, gradient, inside, subcell=False)
+    plain_mask, plain_offset = ridge_cells(gradient, inside, subcell=False)
     np.testing.assert_array_equal(plain_mask, mask)
     assert np.all(plain_offset == 0)
 
@@ -89,14 +89,14 @@ def test_ridge_of_analytic_tent_and_slope_filter() -> None:
     centre = grid.y[10] + 0.23 * H
     tent = 0.05 - np.abs(yy - centre)
     inside = tent > 0
-    mask, offset = ridge_cells(tent, central_gradient(tent, H), inside)
+    mask, offset = ridge_cells(central_gradient(tent, H), inside)
     assert np.all(mask.sum(axis=0) == 1) and np.all(mask[10])
     np.testing.assert_allclose(grid.y[10] + H * offset[10], centre, rtol=0, atol=1e-9 * H)
 
     tilted = tent + xx
-    assert not ridge_cells(tilted, central_gradient(tilted, H), inside)[0].any()
+    assert not ridge_cells(central_gradient(tilted, H), inside)[0].any()
     valley = np.abs(yy - centre)
-    assert not ridge_cells(valley, central_gradient(valley, H), np.ones_like(inside))[0].any()
+    assert not ridge_cells(central_gradient(valley, H), np.ones_like(inside))[0].any()
 
 
 def test_ridge_needs_both_cells_inside() -> None:
@@ -105,6 +105,11 @@ def test_ridge_needs_both_cells_inside() -> None:
     tent = 0.05 - np.abs(yy - centre)
     inside = tent > 0
     inside[11, 40:60] = False  # the upper cell of the crest pair is outside there
-    mask, _ = ridge_cells(tent, central_gradient(tent, H), inside)
+    mask, _ = ridge_cells(central_gradient(tent, H), inside)
     assert not mask[:, 40:60].any()
     assert mask[10, :40].all() and mask[10, 60:].all()
+
+
+def test_central_gradient_needs_two_cells_each_way() -> None:
+    with pytest.raises(ValueError, match="no central difference"):
+        central_gradient(np.ones((1, 5)), 0.1)
