@@ -625,7 +625,8 @@ def _slope_at_zero(x: np.ndarray, y: np.ndarray, degree: int) -> float:
     squares (``np.polyfit``'s), as the sum of its components along the polynomials
     orthogonal over the points (Forsythe's three-term recurrence, in ``x`` mapped onto
     [-1, 1]): no system to solve, and nearer the exact fit than polyfit's (on the UIUC noses'
-    stations, within 2e-13 of it where polyfit strays 6e-13)."""
+    stations, within 2e-13 of it where polyfit strays 6e-13). Needs more distinct ``x`` than
+    ``degree`` (the nose fits at least four): with no more, the fit is not unique."""
     lo, hi = np.inf, -np.inf
     for value in x:
         lo, hi = min(lo, value), max(hi, value)
