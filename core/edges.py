@@ -785,42 +785,35 @@ def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: fl
         ahead, behind = offset[offset > 0], offset[offset < 0]
         after = max(allowed, float(ahead.min())) if len(ahead) else allowed
         before = min(-allowed, float(behind.max())) if len(behind) else -allowed
-        near = offset[(offset >= before) & (offset <= after)]
-        s = anchor + near
-        return float(s[np.argmin(curve.at(s) @ tangent)])
-    return _extreme_newton(curve.knots, curve.coefficients, anchor, allowed, 65,
-                           float(tangent[0]), float(tangent[1]))
+        samples = anchor + offset[(offset >= before) & (offset <= after)]
+    else:
+        samples = _samples_near(curve, anchor, allowed, 65)
+    return _extreme_newton(curve.knots, curve.coefficients, samples, float(tangent[0]),
+                           float(tangent[1]), anchor - allowed, anchor + allowed)
 
 
-# Compiled, the samples' search and Newton's method in one kernel: sampling, evaluating and
-# comparing some 75 points is a dozen numpy calls, and each kernel a fifth of a second's
-# compiling.
+# Compiled, the samples' search and Newton's method in one kernel: evaluating and comparing
+# some 75 points is a handful of numpy calls, and each kernel a fifth of a second's compiling.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, anchor: float, reach: float,
-                    count: int, tx: float, ty: float) -> float:
-    """Newton's method on ``c' . t = 0``, kept within ``reach`` of ``anchor``, while it
-    descends to a minimum of ``c . t``, from the first of :func:`_samples_near`'s parameters
-    (were they in order) whose curve point lies least far along ``t = (tx, ty)``."""
-    period, step = knots[-1], 2.0 * reach / (count - 1)
-    s, least = anchor, np.inf
-    for i in range(count + len(knots) - 1):
-        if i < count:  # evenly spaced, as np.linspace; then the vertices within reach
-            offset = reach if i == count - 1 else i * step - reach
-        else:
-            offset = np.mod(knots[i - count] - anchor + period / 2, period) - period / 2
-            if not abs(offset) <= reach:
-                continue
-        k, t = _piece(knots, anchor + offset)
+def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, samples: np.ndarray,
+                    tx: float, ty: float, lo: float, hi: float) -> float:
+    """Newton's method on ``c' . t = 0``, kept within ``[lo, hi]``, while it descends to a
+    minimum of ``c . t``, from the first of the parameters ``samples`` whose curve point lies
+    least far along ``t = (tx, ty)`` (that sample itself on a polygon, whose pieces do not
+    bend)."""
+    s, least = samples[0], np.inf
+    for sample in samples:
+        k, t = _piece(knots, sample)
         x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
-        if x * tx + y * ty < least or (x * tx + y * ty == least and anchor + offset < s):
-            s, least = anchor + offset, x * tx + y * ty
+        if x * tx + y * ty < least:
+            s, least = sample, x * tx + y * ty
     for _ in range(6):
         k, t = _piece(knots, s)
         _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
         slope, bend = dx * tx + dy * ty, ddx * tx + ddy * ty
         if bend <= 0:
             break
-        s = min(max(s - slope / bend, anchor - reach), anchor + reach)
+        s = min(max(s - slope / bend, lo), hi)
     return s
 
 
