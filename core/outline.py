@@ -29,15 +29,22 @@ CORNER_RATIO = 3.0
 """...and this many times more than its neighbours do."""
 SHARP_TURN = np.radians(60.0)
 """Turns this sharp are corners if they stand out against their gentler neighbours."""
-_SAMPLES_PER_PIECE = 4
-"""Samples of each piece kept for the nearest-point searches."""
-_MAX_SAMPLE_SPACING = 0.01
+_SAMPLES_PER_PIECE = 1
+"""Samples of each piece kept for the nearest-point searches (each interval's bound makes
+the search exact however few: fewer, the searches scan less and polish a little more)..."""
+_MAX_SAMPLE_SPACING = 0.05
 """...and at most this far apart (normalised frame, section length 1), for long edges."""
-_BLOCK = 32
+_BLOCK = 8
 """Samples per block of the nearest-point search, which skips a block wholly too far."""
-_NEWTON_STEPS = 2
-"""Newton steps from a sample interval's chord to the nearest point (cubic convergence of
-the distance: 1e-12 from intervals a quarter piece long)."""
+_MAX_NEWTON_STEPS = 16
+"""Newton steps at most from a sample interval's chord to the nearest point on it, until
+they settle..."""
+_SETTLED = 1e-8
+"""...to this share of the interval: the distance is then off by about the step squared
+over the distance, under 1e-16 (the steps shrink quadratically, or linearly where the
+distance is flat along the curve)."""
+_SPREAD_STARTS = 4
+"""Starts spread over an interval on which the distance is not convex, besides its ends."""
 
 _THIN_START = 128
 """Vertices kept, evenly by index, before :func:`thin_outline` splits pieces where needed..."""
@@ -362,9 +369,10 @@ class Side:
 
 
 def nearest_points(sides: tuple[Side, ...], points: np.ndarray) -> list[NearestPoints]:
-    """Nearest points of each side to ``points``, shape (m, 2): the two nearest dense samples
-    of the side, then :data:`_NEWTON_STEPS` of Newton's method on the sample intervals
-    either side of each.
+    """Nearest points of each side to ``points``, shape (m, 2): Newton's method on the
+    side's sample intervals that may hold a point nearer than the others' (by each
+    interval's distance from its chord, less how far the curve strays from that), from
+    several starts where the distance is not convex on one.
 
     Examples
     --------
@@ -418,16 +426,17 @@ def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
     """Dense samples of a side's pieces for the nearest-point searches: at least
     :data:`_SAMPLES_PER_PIECE` a piece, at most :data:`_MAX_SAMPLE_SPACING` apart in the
     parameter, and the side's end. For each, its piece, its offset, the end of its interval
-    (the next sample of its piece, or the piece's end) and the interval's chord over its
-    squared length (where the searches start); then the circles round blocks of
-    :data:`_BLOCK` consecutive samples (which the searches skip when too far)."""
+    (the next sample of its piece, or the piece's end), the interval's chord length and how
+    far at most the curve strays from that chord (zero for the side's end); then the
+    circles round the curve of each :data:`_BLOCK` consecutive intervals (which the
+    searches skip when too far)."""
     # Loops rather than array expressions here and below: seconds less of compiling.
     counts = np.empty(len(t_lo), dtype=np.int64)
     for k in range(len(t_lo)):
         counts[k] = max(_SAMPLES_PER_PIECE, np.ceil((t_hi[k] - t_lo[k]) / _MAX_SAMPLE_SPACING))
     total = counts.sum() + 1
     piece, t, t_end = np.empty(total, np.int64), np.empty(total), np.empty(total)
-    points, across = np.empty((total, 2)), np.empty((total, 2))
+    points, chord, stray = np.empty((total, 2)), np.zeros(total), np.zeros(total)
     i = 0
     for k in range(len(counts)):
         step = (t_hi[k] - t_lo[k]) / counts[k]
@@ -437,27 +446,33 @@ def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
             i += 1
     piece[i], t[i], t_end[i] = len(counts) - 1, t_hi[-1], t_hi[-1]
     for i in range(total):
-        x, y, _, _, _, _ = _cubic_at(by_power, piece[i], t[i])
-        x_end, y_end, _, _, _, _ = _cubic_at(by_power, piece[i], t_end[i])
+        x, y, _, _, ddx, ddy = _cubic_at(by_power, piece[i], t[i])
         points[i, 0], points[i, 1] = x, y
-        length2 = (x_end - x) ** 2 + (y_end - y) ** 2
-        scale = 1.0 / length2 if length2 > 0 else 0.0
-        across[i, 0], across[i, 1] = (x_end - x) * scale, (y_end - y) * scale
-    blocks = (total + _BLOCK - 1) // _BLOCK
+        if i + 1 == total:
+            break
+        x_end, y_end, _, _, ddx_end, ddy_end = _cubic_at(by_power, piece[i], t_end[i])
+        chord[i] = np.sqrt((x_end - x) ** 2 + (y_end - y) ** 2)
+        # Each coordinate of a cubic strays from the chord by at most h^2 / 8 times its
+        # largest second derivative, which is linear in t: the larger end's.
+        bend_x, bend_y = max(abs(ddx), abs(ddx_end)), max(abs(ddy), abs(ddy_end))
+        stray[i] = (t_end[i] - t[i]) ** 2 / 8.0 * np.sqrt(bend_x * bend_x + bend_y * bend_y)
+    blocks = max((total - 1 + _BLOCK - 1) // _BLOCK, 1)
     centres, radii = np.empty((blocks, 2)), np.empty(blocks)
     for b in range(blocks):
-        block = points[b * _BLOCK:(b + 1) * _BLOCK]
+        # The block's intervals, so its samples and the next block's first.
+        first, last = b * _BLOCK, min((b + 1) * _BLOCK, total - 1)
         for axis in range(2):
             low, high = np.inf, -np.inf
-            for i in range(len(block)):
-                low, high = min(low, block[i, axis]), max(high, block[i, axis])
+            for i in range(first, last + 1):
+                low, high = min(low, points[i, axis]), max(high, points[i, axis])
             centres[b, axis] = 0.5 * (low + high)
-        reach = 0.0
-        for i in range(len(block)):
-            reach = max(reach, (block[i, 0] - centres[b, 0]) ** 2
-                        + (block[i, 1] - centres[b, 1]) ** 2)
-        radii[b] = np.sqrt(reach)
-    return piece, t, t_end, points, across, centres, radii
+        reach, most = 0.0, 0.0
+        for i in range(first, last + 1):
+            reach = max(reach, (points[i, 0] - centres[b, 0]) ** 2
+                        + (points[i, 1] - centres[b, 1]) ** 2)
+            most = max(most, stray[i])
+        radii[b] = np.sqrt(reach) + most
+    return piece, t, t_end, points, chord, stray, centres, radii
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -477,62 +492,167 @@ def _nearest_many(arrays: tuple[np.ndarray, ...], points: np.ndarray
 def _nearest(arrays: tuple[np.ndarray, ...], px: float, py: float
              ) -> tuple[float, float, float, int, float]:
     """Nearest point of a side (:attr:`Side.arrays`) to ``(px, py)``: distance, foot, piece
-    and offset. The two nearest samples are found by brute force over the blocks of samples
-    that may hold them (two: near a centre of curvature the distance is flat along the
-    curve, and the nearest sample may lie an interval off the foot); Newton's method then
-    runs from the projection onto the intervals before and after each, and the nearest of
-    the four feet wins."""
-    by_power, sample_piece, sample_t, sample_hi, samples, across, centres, radii = arrays
+    and offset.
+
+    Each sample interval's curve lies within its stray of its chord, so no point of it is
+    nearer than the chord's distance less the stray: the three intervals of least bound
+    are polished (:func:`_polish`) in that order while it is below the nearest point so
+    far, and every interval if another's bound is below the nearest point found. (Near a
+    centre of curvature the distance is flat along the curve, and the nearest point need
+    not lie next to the nearest sample.) The bound of each interval follows from its ends'
+    distances and chord length (the triangle's height); blocks of intervals whose circle is
+    farther than the nearest sample are skipped."""
+    by_power, sample_piece, sample_t, sample_hi, samples, chord, stray, centres, radii = arrays
     count = len(samples)
-    # The block whose circle is nearest first, then the others that may hold a sample
-    # nearer than the second nearest so far.
     # (Scalars, not an array of the gaps: an allocation costs as much as the blocks' test.)
-    # (Square roots, not hypot, which guards against overflow at twice the cost.)
     nearest_block, nearest_gap = 0, np.inf
     for block in range(len(radii)):
         gap = np.sqrt((px - centres[block, 0]) ** 2 + (py - centres[block, 1]) ** 2) - radii[
             block]
         if gap < nearest_gap:
             nearest_block, nearest_gap = block, gap
-    best, second, first_at, second_at = np.inf, np.inf, -1, -1
+    # First the nearest sample, whose distance bounds the nearest point's.
+    upper2, nearest_at = np.inf, count - 1
     for turn in range(len(radii)):
         block = nearest_block if turn == 0 else turn - (turn <= nearest_block)
-        # No sample of a block is nearer than its circle: skipped when that is no nearer than
-        # the second nearest sample so far (compared squared, a square root a block scanned).
-        reach = radii[block] + np.sqrt(second)
+        reach = radii[block] + np.sqrt(upper2)
         if turn and ((px - centres[block, 0]) ** 2 + (py - centres[block, 1]) ** 2
                      >= reach * reach):
             continue
-        for i in range(block * _BLOCK, min(block * _BLOCK + _BLOCK, count)):
+        for i in range(block * _BLOCK, min((block + 1) * _BLOCK, count - 1) + 1):
             d2 = (px - samples[i, 0]) ** 2 + (py - samples[i, 1]) ** 2
-            if d2 < second:
-                if d2 < best:
-                    best, second, first_at, second_at = d2, best, i, first_at
+            if d2 < upper2:
+                upper2, nearest_at = d2, i
+    upper = np.sqrt(upper2)
+    # Then the three intervals of least bound below it, and the least bound of any other
+    # (polished only if it beats the three's nearest point: a rescan).
+    bound_1 = bound_2 = bound_3 = dropped = np.inf
+    at_1 = at_2 = at_3 = -1
+    for block in range(len(radii)):
+        # (A hair wider: the nearest sample's own block is never skipped for round-off.)
+        reach = (radii[block] + upper) * (1.0 + 1e-9)
+        if (px - centres[block, 0]) ** 2 + (py - centres[block, 1]) ** 2 > reach * reach:
+            continue
+        first, last = block * _BLOCK, min((block + 1) * _BLOCK, count - 1)
+        d2 = (px - samples[first, 0]) ** 2 + (py - samples[first, 1]) ** 2
+        for i in range(first, last):
+            d2_next = (px - samples[i + 1, 0]) ** 2 + (py - samples[i + 1, 1]) ** 2
+            # The chord's nearest point is within half its length of an end, so its squared
+            # distance is at least the nearer end's less a quarter of the length squared:
+            # a first bound, which skips the intervals no nearer than the nearest sample
+            # and counts those no nearer than the third's bound among the dropped.
+            least2 = min(d2, d2_next) - 0.25 * chord[i] * chord[i]
+            if least2 >= (upper + stray[i]) ** 2:
+                d2 = d2_next
+                continue
+            reach = bound_3 + stray[i]
+            if reach >= 0.0 and least2 >= reach * reach:
+                dropped = min(dropped, np.sqrt(least2) - stray[i])
+            else:
+                bound = _chord_distance(d2, d2_next, chord[i]) - stray[i]
+                if bound < bound_3:
+                    dropped = min(dropped, bound_3)
+                    if bound < bound_2:
+                        bound_3, at_3 = bound_2, at_2
+                        if bound < bound_1:
+                            bound_2, at_2, bound_1, at_1 = bound_1, at_1, bound, i
+                        else:
+                            bound_2, at_2 = bound, i
+                    else:
+                        bound_3, at_3 = bound, i
                 else:
-                    second, second_at = d2, i
-    result = (np.inf, np.nan, np.nan, -1, np.nan)
-    starts = (max(first_at - 1, 0), max(second_at - 1, 0), first_at, second_at)
-    for turn in range(4):
-        start, repeated = starts[turn], False
-        for earlier in range(turn):
-            repeated |= starts[earlier] == start
-        if repeated:
-            continue  # the nearest samples are usually neighbours: an interval twice
-        k, lo, hi = sample_piece[start], sample_t[start], sample_hi[start]
-        share = (px - samples[start, 0]) * across[start, 0] + (
-            py - samples[start, 1]) * across[start, 1]
-        t = lo + min(max(share, 0.0), 1.0) * (hi - lo)
-        for _ in range(_NEWTON_STEPS):
-            x, y, dx, dy, ddx, ddy = _cubic_at(by_power, k, t)
-            slope = (x - px) * dx + (y - py) * dy
-            bend = dx * dx + dy * dy + (x - px) * ddx + (y - py) * ddy
-            t = t - slope / bend if bend > 0.0 else (lo if np.copysign(1.0, slope) > 0 else hi)
-            t = min(max(t, lo), hi)
-        x, y, _, _, _, _ = _cubic_at(by_power, k, t)
-        d = np.sqrt((x - px) ** 2 + (y - py) ** 2)
-        if d < result[0]:
-            result = (d, x, y, k, t)
+                    dropped = min(dropped, bound)
+            d2 = d2_next
+    if at_1 < 0:  # a side of one point, or every bound lost to round-off
+        at_1 = min(nearest_at, count - 2) if count > 1 else 0
+    result = _polish(by_power, sample_piece, sample_t, sample_hi, samples, at_1, px, py)
+    for bound, at in ((bound_2, at_2), (bound_3, at_3)):
+        if at >= 0 and bound < result[0]:
+            found = _polish(by_power, sample_piece, sample_t, sample_hi, samples, at, px, py)
+            if found[0] < result[0]:
+                result = found
+    if dropped < result[0]:  # more intervals may hold a nearer point than the three did
+        for i in range(count - 1):
+            if i in (at_1, at_2, at_3):
+                continue
+            d2 = (px - samples[i, 0]) ** 2 + (py - samples[i, 1]) ** 2
+            d2_next = (px - samples[i + 1, 0]) ** 2 + (py - samples[i + 1, 1]) ** 2
+            if _chord_distance(d2, d2_next, chord[i]) - stray[i] < result[0]:
+                found = _polish(by_power, sample_piece, sample_t, sample_hi, samples, i, px,
+                                py)
+                if found[0] < result[0]:
+                    result = found
     return result
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _chord_distance(d2_start: float, d2_end: float, length: float) -> float:
+    """Distance from a point to a segment, from its squared distances to the ends and the
+    segment's length."""
+    if length == 0.0:
+        return np.sqrt(min(d2_start, d2_end))
+    along = (d2_start - d2_end + length * length) / (2.0 * length)
+    if along <= 0.0:
+        return np.sqrt(d2_start)
+    if along >= length:
+        return np.sqrt(d2_end)
+    return np.sqrt(max(d2_start - along * along, 0.0))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _polish(by_power: np.ndarray, sample_piece: np.ndarray, sample_t: np.ndarray,
+            sample_hi: np.ndarray, samples: np.ndarray, start: int, px: float, py: float
+            ) -> tuple[float, float, float, int, float]:
+    """The nearest point to ``(px, py)`` on sample interval ``start`` (from sample ``start``
+    to the next): :func:`_newton` from the projection onto its chord, and, should an end be
+    nearer than where that settles (a sharply bent interval may hold two minima), from
+    that end too. Distance, foot, piece and offset."""
+    k, lo, hi = sample_piece[start], sample_t[start], sample_hi[start]
+    sx, sy = samples[start, 0], samples[start, 1]
+    if not hi > lo:  # the side's end
+        return np.sqrt((sx - px) ** 2 + (sy - py) ** 2), sx, sy, k, lo
+    ex, ey = samples[start + 1, 0], samples[start + 1, 1]
+    ax, ay = ex - sx, ey - sy
+    length2 = ax * ax + ay * ay
+    share = ((px - sx) * ax + (py - sy) * ay) / length2 if length2 > 0.0 else 0.0
+    d, x, y, t, convex = _newton(by_power, k, lo, hi,
+                                 lo + min(max(share, 0.0), 1.0) * (hi - lo), px, py)
+    d_lo, d_hi = np.sqrt((sx - px) ** 2 + (sy - py) ** 2), np.sqrt((ex - px) ** 2 + (ey - py) ** 2)
+    if convex and d <= min(d_lo, d_hi):
+        return d, x, y, k, t
+    # The distance is not convex on the interval (the point lies past a centre of
+    # curvature of it), which may hold another minimum: Newton's method from the ends
+    # and from starts spread between them too.
+    for j in range(_SPREAD_STARTS + 2):  # the ends, and the middles of equal parts
+        share = min(max((j - 0.5) / _SPREAD_STARTS, 0.0), 1.0)
+        found = _newton(by_power, k, lo, hi, lo + share * (hi - lo), px, py)
+        if found[0] < d:
+            d, x, y, t = found[0], found[1], found[2], found[3]
+    return d, x, y, k, t
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _newton(by_power: np.ndarray, k: int, lo: float, hi: float, t: float, px: float,
+            py: float) -> tuple[float, float, float, float]:
+    """Newton's method on piece ``k`` for the point nearest ``(px, py)``, kept in
+    ``[lo, hi]``, from ``t`` until the steps settle (they shrink quadratically; where the
+    distance is flat along the curve, near a centre of curvature, linearly): distance, foot
+    and offset, and whether the distance was convex at every step (where it is not, the
+    step goes to the end the slope falls to)."""
+    convex = True
+    for _ in range(_MAX_NEWTON_STEPS):
+        x, y, dx, dy, ddx, ddy = _cubic_at(by_power, k, t)
+        slope = (x - px) * dx + (y - py) * dy
+        bend = dx * dx + dy * dy + (x - px) * ddx + (y - py) * ddy
+        step = t - slope / bend if bend > 0.0 else (lo if np.copysign(1.0, slope) > 0 else hi)
+        step = min(max(step, lo), hi)
+        convex &= bend > 0.0
+        if abs(step - t) <= _SETTLED * (hi - lo):
+            break  # t is as near as the settled step: the distance is off by its square
+        t = step
+    else:
+        x, y, _, _, _, _ = _cubic_at(by_power, k, t)
+    return np.sqrt((x - px) ** 2 + (y - py) ** 2), x, y, t, convex
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

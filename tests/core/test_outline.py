@@ -1,16 +1,19 @@
-"""Tests for core.outline: the smooth reading's splines are scipy's CubicSpline's."""
+"""Tests for core.outline: the smooth reading's splines are scipy's CubicSpline's, and the
+nearest points of its sides are those of the densely sampled curve."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
+from scipy.spatial import cKDTree
 
 import core
 from core.options import Outline
-from core.outline import _cubic_spline, find_corners, read_outline
+from core.outline import Side, _cubic_spline, find_corners, nearest_points, read_outline
 from core.polyline import edge_lengths
 from support import shapes
+from support.truth import DATA, SAMPLE
 
 ROUND_OFF = 1e-12
 """Two solvers of the same equations, O(1) points: their terms differ by round-off."""
@@ -101,3 +104,62 @@ def test_smooth_reading_is_scipys_splines(points: np.ndarray, corners: int) -> N
     curve = read_outline(ring, Outline.SMOOTH)
     assert curve.corners.sum() == corners
     assert_same_spline(curve.coefficients, scipy_reading(ring), curve.knots)
+
+
+DENSE_PER_PIECE = 4000
+"""Samples of each piece for the brute-force nearest points: they miss the true nearest
+point by at most the sagitta of a 1/4000 piece, under 1e-10 here."""
+MISSED = 1e-10
+"""Found no farther than the dense samples' nearest by more than this: nothing nearer missed."""
+
+
+def dense_distances(side: Side, points: np.ndarray) -> np.ndarray:
+    """Distance from each point to the nearest of the side's pieces sampled densely."""
+    by_power = side.arrays[0]
+    t = np.linspace(side.t_lo, side.t_hi, DENSE_PER_PIECE)[..., None]
+    pieces = np.arange(len(side.t_lo))
+    curve = sum(by_power[power][pieces] * t ** (3 - power) for power in range(4))
+    return cKDTree(curve.reshape(-1, 2)).query(points)[0]
+
+
+def nose_sides_and_points(path) -> tuple[tuple[Side, Side], np.ndarray]:
+    """A file's smooth reading split at its smallest-x vertex into its two sides, and a grid
+    of points over its nose, 7 by 8 % chord: they include points near and past the nose's
+    centres of curvature, where the distance is flat along the curve and its nearest point
+    need not lie next to the nearest sample (found in goe682.dat and goe257.dat)."""
+    ring = core.prepare_contour(core.read_dat(core.decode_text(path.read_bytes()))).ring
+    curve = read_outline(ring, Outline.SMOOTH)
+    nose = int(np.argmin(ring[:, 0]))
+    split = curve.knots[nose]
+    x, y = np.meshgrid(np.linspace(-0.01, 0.06, 36), np.linspace(-0.04, 0.04, 41))
+    points = ring[nose] + np.column_stack([x.ravel(), y.ravel()])
+    return (Side(curve, split, curve.length), Side(curve, 0.0, split)), points
+
+
+@pytest.mark.parametrize("path", sorted(DATA.glob("*.dat")), ids=lambda path: path.name)
+def test_nearest_points_over_the_nose_are_the_dense_curves(path) -> None:
+    sides, points = nose_sides_and_points(path)
+    for side, found in zip(sides, nearest_points(sides, points), strict=True):
+        assert np.all(found.distance <= dense_distances(side, points) + MISSED)
+
+
+@pytest.mark.skipif(not SAMPLE.is_dir(), reason=f"{SAMPLE} is absent")
+def test_nearest_points_over_uiuc_noses_are_the_dense_curves() -> None:
+    missed = []
+    for path in sorted(SAMPLE.glob("*.dat"))[::5]:
+        sides, points = nose_sides_and_points(path)
+        for side, found in zip(sides, nearest_points(sides, points), strict=True):
+            missed += [path.name] * int(np.sum(found.distance > dense_distances(side, points)
+                                               + MISSED))
+    assert not missed
+
+
+def test_nearest_points_anywhere_round_a_section_are_the_dense_curves() -> None:
+    """Random points over a sparse cambered section's box, its sides from the nose."""
+    ring = core.prepare_contour(core.naca("6412", 30)).ring
+    curve = read_outline(ring, Outline.SMOOTH)
+    split = curve.knots[int(np.argmin(ring[:, 0]))]
+    sides = Side(curve, split, curve.length), Side(curve, 0.0, split)
+    points = np.random.default_rng(7).uniform([-0.1, -0.2], [1.1, 0.2], (4000, 2))
+    for side, found in zip(sides, nearest_points(sides, points), strict=True):
+        assert np.all(found.distance <= dense_distances(side, points) + MISSED)
