@@ -23,7 +23,7 @@ LINE_TOLERANCE = 2e-6
 """Largest gap (chords) left between a returned polyline's segment and the line it stands for,
 checked at each segment's middle station."""
 _MAX_ROUNDS = 12
-_SPLIT_MARGIN = 1.3
+_SPLIT_MARGIN = 1.15
 """A bent segment is split into this many times the pieces its gap asks for: the line's
 curvature varies along it."""
 _SPLIT_AGAIN = 4
@@ -439,15 +439,17 @@ def _plan_round(x: np.ndarray, y: np.ndarray, v: np.ndarray, solved_x: np.ndarra
         gap = abs(mid_y[i] - 0.5 * (y[i] + y[i + 1]))
         if not (known[i] and gap > tolerance and x[i + 1] - x[i] > _SHORTEST):
             continue
-        count = (2 * int(np.ceil(_SPLIT_MARGIN * np.sqrt(gap / tolerance) / 2)) if first_round
+        count = (max(2, int(np.ceil(_SPLIT_MARGIN * np.sqrt(gap / tolerance)))) if first_round
                  else _SPLIT_AGAIN)
         total += count
         if total > budget:
             break
         pieces[i] = count
         kinks[i] = _kink(x, y, i, mid_y[i], first_round)
-    # Each split segment gains its middle and the splits but that one, a kinked one its
-    # middle and the kink.
+    # A segment split in an even count gains its splits, its middle among them; in an odd
+    # count, whose splits miss the middle, the splits alone (rounding every count up to even
+    # would add more stations than the middle saves); a kinked one gains its middle and
+    # the kink.
     size = len(x)
     for i in range(m):
         size += 2 if np.isfinite(kinks[i]) else max(pieces[i] - 1, 0)
@@ -460,8 +462,8 @@ def _plan_round(x: np.ndarray, y: np.ndarray, v: np.ndarray, solved_x: np.ndarra
         if i == m or not pieces[i]:
             continue
         # The middle is solved already: it joins the line as it is, among the splits (or
-        # beside the kink), in station order.
-        placed = False
+        # beside the kink), in station order; not among an odd count's.
+        placed = pieces[i] % 2 == 1 and not np.isfinite(kinks[i])
         for inner in range(1, 2 if np.isfinite(kinks[i]) else pieces[i]):
             if 2 * inner == pieces[i] and not np.isfinite(kinks[i]):
                 continue
