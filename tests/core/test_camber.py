@@ -347,6 +347,18 @@ def test_chord_normal_convention_is_the_mean_of_the_surfaces() -> None:
     assert result.max_thickness >= medial.max_thickness
 
 
+def test_max_camber_of_a_kinked_line_is_its_vertex() -> None:
+    """The polygon's chord-normal line bends at every vertex's station: its crest is one of
+    its points, where a parabola through three of them would overshoot the line."""
+    result = core.extract_camber(core.naca("4412", 30), convention="chord-normal",
+                                 outline="polygon")
+    chord = result.trailing_edge - result.leading_edge
+    away = result.camber - result.leading_edge
+    height = (chord[0] * away[:, 1] - chord[1] * away[:, 0]) / np.dot(chord, chord)
+    assert result.max_camber == height.max()
+    assert result.max_camber_at == result.chord_fraction[np.argmax(height)]
+
+
 def test_plain_recipe_has_no_chord_normal_variant() -> None:
     with pytest.raises(core.OptionError, match="plain"):
         core.extract_camber(core.naca("4412", 60), plain=True, convention="chord-normal")
