@@ -614,9 +614,13 @@ def _polish(by_power: np.ndarray, sample_piece: np.ndarray, sample_t: np.ndarray
     ex, ey = samples[start + 1, 0], samples[start + 1, 1]
     ax, ay = ex - sx, ey - sy
     length2 = ax * ax + ay * ay
-    share = ((px - sx) * ax + (py - sy) * ay) / length2 if length2 > 0.0 else 0.0
-    d, x, y, t, convex = _newton(by_power, k, lo, hi,
-                                 lo + min(max(share, 0.0), 1.0) * (hi - lo), px, py)
+    share = min(max(((px - sx) * ax + (py - sy) * ay) / length2 if length2 > 0.0 else 0.0,
+                    0.0), 1.0)
+    if (by_power[0, k, 0] == 0.0 and by_power[0, k, 1] == 0.0 and by_power[1, k, 0] == 0.0
+            and by_power[1, k, 1] == 0.0):  # a straight piece (a polygon's): the projection
+        x, y = sx + share * ax, sy + share * ay
+        return np.sqrt((x - px) ** 2 + (y - py) ** 2), x, y, k, lo + share * (hi - lo)
+    d, x, y, t, convex = _newton(by_power, k, lo, hi, lo + share * (hi - lo), px, py)
     d_lo, d_hi = np.sqrt((sx - px) ** 2 + (sy - py) ** 2), np.sqrt((ex - px) ** 2 + (ey - py) ** 2)
     if convex and d <= min(d_lo, d_hi):
         return d, x, y, k, t
