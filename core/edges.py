@@ -29,10 +29,19 @@ import shapely
 from scipy.interpolate import splev, splprep
 from scipy.optimize import brentq
 
-from .frame import chord_frame
-from .outline import SHARP_TURN, Curve, Side, _cubic_at, _piece, turn_angles
+from .outline import (
+    SHARP_TURN,
+    Curve,
+    Side,
+    _cubic_at,
+    _moved_pieces,
+    _moved_point,
+    _piece,
+    _side_arrays,
+    turn_angles,
+)
 from .polyline import cyclic_shift
-from .refine import medial_points, ridge_guess
+from .refine import _medial, _ridge_guess
 
 __all__ = [
     "DESIGNED_SPAN",
@@ -525,14 +534,26 @@ def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
     >>> round(float(lower.distance[0]), 9), round(float(upper.distance[0]), 9)
     (0.05, 0.15)
     """
-    period = curve.length
+    forward_lo, forward_hi, backward_lo, backward_hi = _stretches(
+        *nose, *_side_ends(curve, trailing), curve.length)
+    return Side(curve, forward_lo, forward_hi), Side(curve, backward_lo, backward_hi)
+
+
+def _side_ends(curve: Curve, trailing: TrailingEdge) -> tuple[float, float]:
+    """Parameters where the sides end at the trailing edge (see :func:`split_sides`): the
+    side walked forward, the one walked backward."""
     if trailing.split is None:
-        first, last = curve.knots[trailing.corners[0]], curve.knots[trailing.corners[1]]
-    else:
-        first = last = trailing.split
-    forward = Side(curve, nose[1], nose[1] + (first - nose[1]) % period)
-    backward = Side(curve, last, last + (nose[0] - last) % period)
-    return forward, backward
+        return float(curve.knots[trailing.corners[0]]), float(curve.knots[trailing.corners[1]])
+    return trailing.split, trailing.split
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _stretches(nose_back: float, nose_forward: float, first: float, last: float,
+               period: float) -> tuple[float, float, float, float]:
+    """The stretches ``(lo, hi)`` of :func:`split_sides`' sides, forward then backward, from
+    where they leave the nose and end at the trailing edge."""
+    return (nose_forward, nose_forward + (first - nose_forward) % period, last,
+            last + (nose_back - last) % period)
 
 
 def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: np.ndarray
@@ -592,30 +613,79 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         return (float(curve.knots[first]), float(curve.knots[last])), -nose.direction, middle
     anchor = _farthest_point(curve, trailing.point, farthest_vertex(
         ring, trailing.point, trailing.corners))
-    s, tangent = anchor, _unit(trailing.point - curve.at(np.array(anchor)))
-    for _ in range(2):
-        frame = chord_frame(curve.at(np.array(s)), trailing.point)
-        radius = _radius_estimate(curve, s) / frame.scale
-        start = min(max(2.0 * radius, 0.015), 0.5)
-        xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), 12)
-        moved = curve.moved(frame)
-        sides = split_sides(moved, (s, s), trailing)
-        medial = medial_points(xs, ridge_guess(frame.to_local(ridge), xs), moved.vertices,
-                               *sides)
-        ok = np.isfinite(medial.y)
-        if ok.sum() < 4:
-            break
-        slope = _slope_at_zero(xs[ok], medial.y[ok], 3 if ok.sum() >= 6 else 2)
-        tangent = _unit(frame.axes.T @ np.array([1.0, slope]))
-        allowed = max(0.5, abs(np.arctan(slope))) * radius * frame.scale
-        s = _extreme_point(curve, tangent, anchor, allowed)
+    s, tangent_x, tangent_y = _round_nose(
+        curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
+        float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
+        np.ascontiguousarray(ridge, dtype=float))
+    point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.
-    circle = _designed_circle(ring, _nearest_vertex(ring, curve.at(np.array(s))))
-    if circle is not None:
-        s = _axis_crossing(curve, circle, s)
-        tangent = circle.axis
-    return (s, s), tangent, curve.at(np.array(s))
+    circle = _designed_circle(ring, _nearest_vertex(ring, point))
+    if circle is None:
+        return (s, s), np.array([tangent_x, tangent_y]), point
+    s = _axis_crossing(curve, circle, s)
+    return (s, s), circle.axis, curve.at(np.array(s))
+
+
+_NOSE_ROUNDS = 2
+"""Rounds of a round nose's search: the chord frame from the last leading edge, the camber
+line's tangent in it, the leading edge it puts on the outline (the second round moves it
+by round-off)."""
+_NOSE_STATIONS = 12
+"""Stations the camber line's forward tangent is fitted to."""
+
+
+# Compiled, both rounds in one kernel: each is a dozen small steps (a frame, the moved curve,
+# its sides, the medial points, the fit, the extreme point), which as Python calls cost four
+# times their work.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _round_nose(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarray,
+                polygon: bool, anchor: float, trailing_x: float, trailing_y: float,
+                first: float, last: float, ridge: np.ndarray) -> tuple[float, float, float]:
+    """:func:`leading_edge` on a round nose but its edge circle, compiled, on the curve's
+    knots, coefficients and vertices: the leading edge's parameter and the camber line's
+    unit tangent there. ``anchor``: the point farthest from the trailing edge; ``first``,
+    ``last``: where the sides end (:func:`_side_ends`); ``ridge``: nose end first."""
+    period = knots[-1]
+    k, t = _piece(knots, anchor)
+    x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
+    length = np.hypot(trailing_x - x, trailing_y - y)
+    s, tangent_x, tangent_y = anchor, (trailing_x - x) / length, (trailing_y - y) / length
+    for _ in range(_NOSE_ROUNDS):
+        # The chord frame from the leading edge so far (core.frame.chord_frame).
+        k, t = _piece(knots, s)
+        origin_x, origin_y, _, _, _, _ = _cubic_at(coefficients, k, t)
+        scale = np.hypot(trailing_x - origin_x, trailing_y - origin_y)
+        x_axis, y_axis = (trailing_x - origin_x) / scale, (trailing_y - origin_y) / scale
+        radius = _radius_estimate(knots, coefficients, vertices, s, polygon) / scale
+        start = min(max(2.0 * radius, 0.015), 0.5)
+        xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), _NOSE_STATIONS)
+        moved = _moved_pieces(coefficients, origin_x, origin_y, x_axis, y_axis, scale)
+        forward_lo, forward_hi, backward_lo, backward_hi = _stretches(s, s, first, last,
+                                                                      period)
+        forward = _side_arrays(knots, moved, forward_lo, forward_hi)[2]
+        backward = _side_arrays(knots, moved, backward_lo, backward_hi)[2]
+        ridge_c = np.empty_like(ridge)
+        for i in range(len(ridge)):
+            ridge_c[i, 0], ridge_c[i, 1] = _moved_point(
+                ridge[i, 0] - origin_x, ridge[i, 1] - origin_y, x_axis, y_axis, scale)
+        ring = moved[3]  # the pieces' constant terms are the vertices
+        ends = np.empty_like(ring)
+        for i in range(len(ring)):
+            ends[i, 0], ends[i, 1] = ring[(i + 1) % len(ring), 0], ring[(i + 1) % len(ring), 1]
+        heights, _ = _medial(ring, ends, xs, _ridge_guess(ridge_c, xs), forward, backward)
+        found = np.isfinite(heights)
+        count = found.sum()
+        if count < 4:
+            break
+        slope = _slope_at_zero(xs[found], heights[found], 3 if count >= 6 else 2)
+        # (1, slope) in the chord frame, in the curve's coordinates.
+        along_x, along_y = x_axis - y_axis * slope, y_axis + x_axis * slope
+        length = np.hypot(along_x, along_y)
+        tangent_x, tangent_y = along_x / length, along_y / length
+        allowed = max(0.5, abs(np.arctan(slope))) * radius * scale
+        s = _extreme_point(knots, coefficients, polygon, tangent_x, tangent_y, anchor, allowed)
+    return s, tangent_x, tangent_y
 
 
 # Compiled: np.polyfit's checks, scaling and SVD cost 25 us on a dozen points.
@@ -714,11 +784,12 @@ def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
         away = curve.at(t) - centre
         return away[..., 0] * axis[1] - away[..., 1] * axis[0]
 
-    s = _samples_near(curve, anchor, reach, 129)
+    s = np.sort(_samples_near(curve.knots, anchor, reach, 129))
     side, ahead = np.sign(across(s)), (curve.at(s) - centre) @ axis < 0
     flips = np.flatnonzero((side[:-1] != side[1:]) & ahead[:-1] & ahead[1:])
     if not len(flips):  # a guard: the arc the circle was fitted to holds the crossing
-        return _extreme_point(curve, axis, anchor, reach)
+        return _extreme_point(curve.knots, curve.coefficients, curve.reading == "polygon",
+                              float(axis[0]), float(axis[1]), anchor, reach)
     k = flips[0]  # the samples bracket a sign change
     return float(brentq(lambda t: float(across(np.array(t))), s[k], s[k + 1], xtol=1e-15))
 
@@ -751,45 +822,69 @@ def _farthest_newton(knots: np.ndarray, coefficients: np.ndarray, s: float, px: 
     return s
 
 
-def _offsets(curve: Curve, s: float) -> np.ndarray:
-    """Each vertex's parameter less ``s``, wrapped into half a period either side."""
-    period = curve.length
-    return np.mod(curve.knots[:-1] - s + period / 2, period) - period / 2
+# Compiled, as the helpers below, for the round nose's kernel.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _offsets(knots: np.ndarray, s: float) -> np.ndarray:
+    """Each vertex's parameter (a curve's knots but the last) less ``s``, wrapped into half
+    a period either side."""
+    period = knots[-1]
+    offsets = np.empty(len(knots) - 1)
+    for i in range(len(offsets)):
+        offsets[i] = np.mod(knots[i] - s + period / 2, period) - period / 2
+    return offsets
 
 
-def _samples_near(curve: Curve, anchor: float, reach: float, count: int) -> np.ndarray:
-    """Parameters within ``reach`` of ``anchor``, in order: ``count`` evenly spaced, and the
-    vertices' own (where a polygon, or a curve's corner, turns)."""
-    offsets = _offsets(curve, anchor)
-    return anchor + np.union1d(np.linspace(-reach, reach, count),
-                               offsets[np.abs(offsets) <= reach])
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _samples_near(knots: np.ndarray, anchor: float, reach: float, count: int) -> np.ndarray:
+    """Parameters within ``reach`` of ``anchor`` on a curve (by its knots): ``count`` evenly
+    spaced, then the vertices' own (where a polygon, or a curve's corner, turns), unsorted
+    (a vertex may repeat an even one)."""
+    offsets = _offsets(knots, anchor)
+    near = offsets[np.abs(offsets) <= reach]
+    samples = np.empty(count + len(near))
+    samples[:count] = anchor + np.linspace(-reach, reach, count)
+    samples[count:] = anchor + near
+    return samples
 
 
-def _radius_estimate(curve: Curve, s: float) -> float:
-    """First estimate of the radius of curvature at ``s``: the curve's own on a smooth curve,
-    the circle through the nearest vertex and its neighbours on a polygon."""
-    if curve.reading != "polygon":
-        return 1.0 / max(abs(float(curve.curvature(np.array(s)))), 1e-12)
-    n = len(curve.vertices)
-    nearest = int(np.argmin(np.abs(_offsets(curve, s))))
-    return circle_fit(curve.vertices[[(nearest - 1) % n, nearest, (nearest + 1) % n]])[1]
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _radius_estimate(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarray,
+                     s: float, polygon: bool) -> float:
+    """First estimate of the radius of curvature at ``s`` of a curve (its knots, coefficients
+    and vertices): the curve's own on a smooth curve, the circle through the nearest vertex
+    and its neighbours on a polygon."""
+    if not polygon:
+        k, t = _piece(knots, s)
+        _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
+        curvature = (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3.0
+        return 1.0 / max(abs(curvature), 1e-12)
+    n = len(vertices)
+    nearest = np.argmin(np.abs(_offsets(knots, s)))
+    return _taubin(vertices[np.array([(nearest - 1) % n, nearest, (nearest + 1) % n])])[2]
 
 
-def _extreme_point(curve: Curve, tangent: np.ndarray, anchor: float, allowed: float) -> float:
-    """The parameter within ``allowed`` (arc length) of ``anchor`` of the curve point least
-    far along ``tangent``: a vertex of a polygon (the next vertex either side is always
-    allowed: a sparse nose may place it farther), a point where the curve's tangent is
-    normal to ``tangent`` on a smooth curve."""
-    if curve.reading == "polygon":
-        offset = _offsets(curve, anchor)
-        ahead, behind = offset[offset > 0], offset[offset < 0]
-        after = max(allowed, float(ahead.min())) if len(ahead) else allowed
-        before = min(-allowed, float(behind.max())) if len(behind) else -allowed
-        samples = anchor + offset[(offset >= before) & (offset <= after)]
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _extreme_point(knots: np.ndarray, coefficients: np.ndarray, polygon: bool, tx: float,
+                   ty: float, anchor: float, allowed: float) -> float:
+    """The parameter within ``allowed`` (arc length) of ``anchor`` of the point of a curve
+    (its knots and coefficients) least far along ``(tx, ty)``: a vertex of a polygon (the
+    next vertex either side is always allowed: a sparse nose may place it farther), a point
+    where the curve's tangent is normal to ``(tx, ty)`` on a smooth curve."""
+    if polygon:
+        offsets = _offsets(knots, anchor)
+        after, before = np.inf, -np.inf  # the nearest vertex ahead and behind
+        for offset in offsets:
+            if offset > 0:
+                after = min(after, offset)
+            elif offset < 0:
+                before = max(before, offset)
+        after = allowed if after == np.inf else max(allowed, after)
+        before = -allowed if before == -np.inf else min(-allowed, before)
+        samples = anchor + offsets[(offsets >= before) & (offsets <= after)]
     else:
-        samples = _samples_near(curve, anchor, allowed, 65)
-    return _extreme_newton(curve.knots, curve.coefficients, samples, float(tangent[0]),
-                           float(tangent[1]), anchor - allowed, anchor + allowed)
+        samples = _samples_near(knots, anchor, allowed, 65)
+    return _extreme_newton(knots, coefficients, samples, tx, ty, anchor - allowed,
+                           anchor + allowed)
 
 
 # Compiled, the samples' search and Newton's method in one kernel: evaluating and comparing
@@ -834,9 +929,10 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
     >>> round(radius, 2), points
     (0.09, 5)
     """
-    first = _radius_estimate(curve, leading)
+    first = _radius_estimate(curve.knots, curve.coefficients, curve.vertices, leading,
+                             curve.reading == "polygon")
     reach = min(_RADIUS_WINDOW * first, 0.25 * curve.length)
-    offset = _offsets(curve, leading)
+    offset = _offsets(curve.knots, leading)
     inside = int(np.sum(np.abs(offset) <= min(first, 0.25 * curve.length)))
     if curve.reading == "polygon":
         n = len(curve.vertices)

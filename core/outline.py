@@ -203,6 +203,35 @@ class Curve:
                      self.reading)
 
 
+# Compiled: :meth:`Curve.moved`'s coefficients, for a round nose's search (core.edges), which
+# moves the curve in its own kernel (Curve.moved keeps numpy's matmul, which may round each
+# coefficient an ulp the other way: the camber line's solve on a blade's edge circle can
+# grow that to 1e-11).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _moved_pieces(coefficients: np.ndarray, origin_x: float, origin_y: float, x_axis: float,
+                  y_axis: float, scale: float) -> np.ndarray:
+    """A curve's coefficients (by power first) in the frame whose origin, unit x axis and
+    scale are given (its y axis the x axis turned a quarter counter-clockwise, as
+    :class:`core.frame.Frame`'s): each power's rotated and scaled, the constant terms moved
+    as points."""
+    moved = np.empty_like(coefficients)
+    for power in range(4):
+        shift_x, shift_y = (origin_x, origin_y) if power == 3 else (0.0, 0.0)
+        for k in range(coefficients.shape[1]):
+            moved[power, k, 0], moved[power, k, 1] = _moved_point(
+                coefficients[power, k, 0] - shift_x, coefficients[power, k, 1] - shift_y,
+                x_axis, y_axis, scale)
+    return moved
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _moved_point(x: float, y: float, x_axis: float, y_axis: float, scale: float
+                 ) -> tuple[float, float]:
+    """An offset from a frame's origin in the frame's coordinates (as
+    :meth:`core.frame.Frame.to_local`)."""
+    return (x * x_axis + y * y_axis) / scale, (y * x_axis - x * y_axis) / scale
+
+
 def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     """The outline through a ring's vertices, as the chosen reading.
 
@@ -364,8 +393,7 @@ class Side:
         lo, hi = float(lo), float(hi)
         if not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
             raise ValueError(f"a side's stretch must be finite and ordered: [{lo}, {hi}]")
-        by_power, self.t_lo, self.t_hi = _side_pieces(curve.knots, curve.coefficients, lo, hi)
-        self.arrays = (by_power, *_samples(by_power, self.t_lo, self.t_hi))
+        self.t_lo, self.t_hi, self.arrays = _side_arrays(curve.knots, curve.coefficients, lo, hi)
 
 
 def nearest_points(sides: tuple[Side, ...], points: np.ndarray) -> list[NearestPoints]:
@@ -385,6 +413,15 @@ def nearest_points(sides: tuple[Side, ...], points: np.ndarray) -> list[NearestP
     """
     points = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
     return [NearestPoints(*_nearest_many(side.arrays, points)) for side in sides]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _side_arrays(knots: np.ndarray, coefficients: np.ndarray, lo: float, hi: float
+                 ) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...]]:
+    """A :class:`Side`'s ``t_lo``, ``t_hi`` and ``arrays``, from its curve's knots and
+    coefficients and its stretch."""
+    by_power, t_lo, t_hi = _side_pieces(knots, coefficients, lo, hi)
+    return t_lo, t_hi, (by_power, *_samples(by_power, t_lo, t_hi))
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

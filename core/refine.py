@@ -328,12 +328,24 @@ def ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
     >>> ridge_guess(ridge_c, np.array([0.1, 0.35, 0.9])).round(6).tolist()
     [0.015, 0.04, 0.01]
     """
-    x, y = ridge_c[:, 0], ridge_c[:, 1]
-    advancing = (x > 0) & (x < 1)
-    advancing &= x > np.concatenate([[-np.inf], np.maximum.accumulate(x)[:-1]])
-    x = np.concatenate([[0.0], x[advancing], [1.0]])
-    y = np.concatenate([[0.0], y[advancing], [0.0]])
-    return np.interp(xs, x, y)
+    return _ridge_guess(np.ascontiguousarray(ridge_c, dtype=float),
+                        np.ascontiguousarray(xs, dtype=float))
+
+
+# Compiled: a round nose's search (core.edges) takes its guesses in its own kernel.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
+    """:func:`ridge_guess` compiled."""
+    # The ridge points inside the chord that lie ahead of every point before them, between
+    # the chord's ends.
+    x, y = np.empty(len(ridge_c) + 2), np.empty(len(ridge_c) + 2)
+    x[0], y[0], count, ahead = 0.0, 0.0, 1, -np.inf
+    for i in range(len(ridge_c)):
+        if 0.0 < ridge_c[i, 0] < 1.0 and ridge_c[i, 0] > ahead:
+            x[count], y[count], count = ridge_c[i, 0], ridge_c[i, 1], count + 1
+        ahead = max(ahead, ridge_c[i, 0])
+    x[count], y[count] = 1.0, 0.0
+    return np.interp(xs, x[: count + 1], y[: count + 1])
 
 
 def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
