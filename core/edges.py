@@ -674,11 +674,13 @@ def _round_nose(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarra
         for i in range(len(ring)):
             ends[i, 0], ends[i, 1] = ring[(i + 1) % len(ring), 0], ring[(i + 1) % len(ring), 1]
         heights, _ = _medial(ring, ends, xs, _ridge_guess(ridge_c, xs), forward, backward)
-        found = np.isfinite(heights)
-        count = found.sum()
+        found_x, found_y, count = np.empty(len(xs)), np.empty(len(xs)), 0
+        for i in range(len(xs)):
+            if np.isfinite(heights[i]):
+                found_x[count], found_y[count], count = xs[i], heights[i], count + 1
         if count < 4:
             break
-        slope = _slope_at_zero(xs[found], heights[found], 3 if count >= 6 else 2)
+        slope = _slope_at_zero(found_x[:count], found_y[:count], 3 if count >= 6 else 2)
         # (1, slope) in the chord frame, in the curve's coordinates.
         along_x, along_y = x_axis - y_axis * slope, y_axis + x_axis * slope
         length = np.hypot(along_x, along_y)
@@ -840,10 +842,16 @@ def _samples_near(knots: np.ndarray, anchor: float, reach: float, count: int) ->
     spaced, then the vertices' own (where a polygon, or a curve's corner, turns), unsorted
     (a vertex may repeat an even one)."""
     offsets = _offsets(knots, anchor)
-    near = offsets[np.abs(offsets) <= reach]
-    samples = np.empty(count + len(near))
-    samples[:count] = anchor + np.linspace(-reach, reach, count)
-    samples[count:] = anchor + near
+    near = 0
+    for offset in offsets:
+        near += abs(offset) <= reach
+    samples, even = np.empty(count + near), np.linspace(-reach, reach, count)
+    for i in range(count):
+        samples[i] = anchor + even[i]
+    for offset in offsets:
+        if abs(offset) <= reach:
+            samples[count] = anchor + offset
+            count += 1
     return samples
 
 
@@ -858,9 +866,15 @@ def _radius_estimate(knots: np.ndarray, coefficients: np.ndarray, vertices: np.n
         _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
         curvature = (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3.0
         return 1.0 / max(abs(curvature), 1e-12)
-    n = len(vertices)
-    nearest = np.argmin(np.abs(_offsets(knots, s)))
-    return _taubin(vertices[np.array([(nearest - 1) % n, nearest, (nearest + 1) % n])])[2]
+    offsets, nearest = _offsets(knots, s), 0
+    for i in range(len(offsets)):
+        if abs(offsets[i]) < abs(offsets[nearest]):
+            nearest = i
+    points = np.empty((3, 2))
+    for j in range(3):
+        points[j, 0] = vertices[(nearest - 1 + j) % len(vertices), 0]
+        points[j, 1] = vertices[(nearest - 1 + j) % len(vertices), 1]
+    return _taubin(points)[2]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -880,7 +894,11 @@ def _extreme_point(knots: np.ndarray, coefficients: np.ndarray, polygon: bool, t
                 before = max(before, offset)
         after = allowed if after == np.inf else max(allowed, after)
         before = -allowed if before == -np.inf else min(-allowed, before)
-        samples = anchor + offsets[(offsets >= before) & (offsets <= after)]
+        samples, count = np.empty(len(offsets)), 0
+        for offset in offsets:
+            if before <= offset <= after:
+                samples[count], count = anchor + offset, count + 1
+        samples = samples[:count]
     else:
         samples = _samples_near(knots, anchor, allowed, 65)
     return _extreme_newton(knots, coefficients, samples, tx, ty, anchor - allowed,

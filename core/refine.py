@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from .outline import Side, _cubic_at, _nearest
-from .polyline import ring_segments, vertical_crossings
+from .polyline import _bisect_left, ring_segments, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -345,7 +345,17 @@ def _ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
             x[count], y[count], count = ridge_c[i, 0], ridge_c[i, 1], count + 1
         ahead = max(ahead, ridge_c[i, 0])
     x[count], y[count] = 1.0, 0.0
-    return np.interp(xs, x[: count + 1], y[: count + 1])
+    guess = np.empty(len(xs))
+    for i in range(len(xs)):
+        # np.interp's, as a loop (its compiled overload takes a second to compile): the ends'
+        # heights beyond them, a knot's own on it.
+        j = _bisect_left(x[: count + 1], xs[i])  # x[j - 1] < xs[i] <= x[j]
+        if j == 0 or j > count or xs[i] == x[j]:
+            guess[i] = y[min(j, count)]
+        else:
+            slope = (y[j] - y[j - 1]) / (x[j] - x[j - 1])
+            guess[i] = slope * (xs[i] - x[j - 1]) + y[j - 1]
+    return guess
 
 
 def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
