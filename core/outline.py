@@ -197,16 +197,14 @@ class Curve:
 
     def moved(self, frame: Frame) -> Curve:
         """The same curve in ``frame``'s local coordinates (the parameter unchanged)."""
-        coefficients = self.coefficients @ frame.axes.T / frame.scale
-        coefficients[3] = frame.to_local(self.coefficients[3])
+        (origin_x, origin_y), (x_axis, y_axis) = frame.origin, frame.axes[0]
+        coefficients = _moved_pieces(self.coefficients, float(origin_x), float(origin_y),
+                                     float(x_axis), float(y_axis), float(frame.scale))
         return Curve(frame.to_local(self.vertices), self.knots, coefficients, self.corners,
                      self.reading)
 
 
-# Compiled: :meth:`Curve.moved`'s coefficients, for a round nose's search (core.edges), which
-# moves the curve in its own kernel (Curve.moved keeps numpy's matmul, which may round each
-# coefficient an ulp the other way: the camber line's solve on a blade's edge circle can
-# grow that to 1e-11).
+# Compiled, for a round nose's search too (core.edges), which moves the curve in its kernel.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _moved_pieces(coefficients: np.ndarray, origin_x: float, origin_y: float, x_axis: float,
                   y_axis: float, scale: float) -> np.ndarray:
