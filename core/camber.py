@@ -78,6 +78,9 @@ _BLUNT_CORNER = np.radians(45.0)
 _READINGS_TOLERANCE = 5e-4
 """Chords: the smooth and polygon readings' lines may differ by this much unflagged (five
 times the accuracy goal: files of 60 points differ by 1e-4 routinely, a sagitta's worth)."""
+_READINGS_REACH = 0.75
+"""A point's medial feet on either reading lie within this many of its thicknesses (half of
+it, the inscribed radius, widened by half for the readings' own distance)."""
 _APART_SHARE = 0.25
 """Readings of the outline closer than this share of :data:`_READINGS_TOLERANCE` have lines
 closer than that tolerance (:func:`_loose_pieces`)."""
@@ -601,8 +604,7 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     points = np.column_stack([x, height])
     if (outline_points is None and convention is Convention.MEDIAL
             and curve.reading is Outline.SMOOTH):
-        notes.extend(_readings_disagree(curve, nose, te, chord, points,
-                                        float(np.nanmax(thickness))))
+        notes.extend(_readings_disagree(curve, nose, te, chord, points, thickness))
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
                  te_thickness=te_thickness, warnings=tuple(notes))
@@ -632,19 +634,22 @@ def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: Se
 
 
 def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge, chord: Frame,
-                       points: np.ndarray, thickness: float) -> list[AnswerWarning]:
+                       points: np.ndarray, thickness: np.ndarray) -> list[AnswerWarning]:
     """Measure the smooth reading's line against the polygon reading (5-95 % chord, the
     same edges): a warning when its points are off the polygon's medial axis by more than
     :data:`_READINGS_TOLERANCE`, by the medial error ``|d_a - d_b| / 2`` (the distance
     between the lines where the sides run along the chord, and no more than the height
     error where they do not: ahead of a nose's centre of curvature, where the height of an
-    equidistant point is ill-conditioned). Only the points within ``thickness`` of pieces
-    whose readings :func:`_loose_pieces` finds apart are measured: elsewhere the readings
-    are too close for the lines to be that far apart."""
+    equidistant point is ill-conditioned). Only the points whose inscribed circle (its
+    diameter ``thickness``, at each point), widened by half, reaches a piece whose readings
+    :func:`_loose_pieces` finds apart are measured: the feet of a point's medial circle on
+    either reading lie within it, and elsewhere the readings are too close for the lines to
+    be that far apart."""
     low, high = _loose_pieces(curve, chord)
-    checked = points[(points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)]
-    reach = ((checked[:, :1] + thickness >= low) & (checked[:, :1] - thickness <= high))
-    checked = checked[reach.any(axis=1)]
+    inner = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
+    checked, reach = points[inner], _READINGS_REACH * thickness[inner, None]
+    near = (checked[:, :1] + reach >= low) & (checked[:, :1] - reach <= high)
+    checked = checked[near.any(axis=1)]
     if not len(checked):
         return []
     polygon = read_outline(curve.vertices, Outline.POLYGON)  # the same vertices and knots
