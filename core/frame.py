@@ -95,7 +95,8 @@ _SQUAT = 0.5
 
 def _box_sides(ring: np.ndarray) -> np.ndarray:
     """The four sides of the ring's oriented (minimum-area) bounding box, as vectors."""
-    box = np.asarray(shapely.oriented_envelope(shapely.Polygon(ring)).exterior.coords)[:4]
+    # The envelope of the ring's line (a polygon would be built and checked first for nothing).
+    box = shapely.get_coordinates(shapely.oriented_envelope(shapely.linestrings(ring)))[:4]
     return np.diff(box, axis=0, append=box[:1])
 
 
