@@ -279,11 +279,14 @@ def prepare_contour(points: np.ndarray) -> Contour:
         raise ContourError(
             ErrorCode.TOO_FEW_POINTS, f"{len(path)} distinct points, at least {MIN_POINTS} needed"
         )
-    if _looks_unordered(path):
+    # The hull of the path's line is its points' hull; a line is built at once, a multipoint
+    # point by point.
+    hull = shapely.convex_hull(shapely.linestrings(path))
+    if _looks_unordered(path, hull):
         ring, kind, open_gap = _concave_outline(path), InputKind.POINT_CLOUD, False
     else:
         open_gap = bool(np.hypot(*(local[-1] - local[0])) > _DUPLICATE)
-        ring, kind = _ordered_outline(path), InputKind.ORDERED
+        ring, kind = _ordered_outline(path, float(shapely.area(hull))), InputKind.ORDERED
     return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap)
 
 
@@ -292,22 +295,21 @@ def _drop_repeats(path: np.ndarray) -> np.ndarray:
     return path[edge_lengths(path) > _DUPLICATE]
 
 
-def _looks_unordered(path: np.ndarray) -> bool:
-    # The hull of the path's line is its points' hull; a line is built at once, a multipoint
-    # point by point.
-    perimeter = float(shapely.length(shapely.convex_hull(shapely.linestrings(path))))
+def _looks_unordered(path: np.ndarray, hull: shapely.Geometry) -> bool:
+    perimeter = float(shapely.length(hull))
     if perimeter == 0:
         raise ContourError(ErrorCode.ZERO_AREA, "all points lie on one line")
     length = float(edge_lengths(path).sum())
     return length > _CLOUD_PATH_RATIO * perimeter
 
 
-def _ordered_outline(path: np.ndarray) -> np.ndarray:
+def _ordered_outline(path: np.ndarray, hull_area: float) -> np.ndarray:
     _reject_extra_loops(path)
     polygon = shapely.Polygon(path)
-    if polygon.convex_hull.area < _MIN_AREA or (polygon.is_valid and polygon.area < _MIN_AREA):
+    valid = polygon.is_valid
+    if hull_area < _MIN_AREA or (valid and polygon.area < _MIN_AREA):
         raise ContourError(ErrorCode.ZERO_AREA, "the outline encloses no area")
-    if not polygon.is_valid:
+    if not valid:
         reason = shapely.is_valid_reason(polygon).split("[")[0].strip().lower()
         raise ContourError(
             ErrorCode.SELF_INTERSECTING, f"the outline crosses or touches itself ({reason})"
