@@ -15,7 +15,6 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-import shapely
 
 from .chain import chain_points
 from .contour import Contour, prepare_contour
@@ -53,7 +52,7 @@ from .outline import (
     thin_outline,
 )
 from .parameters import extremum
-from .polyline import cyclic_shift, edge_lengths
+from .polyline import cyclic_shift, edge_lengths, signed_area
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
 from .spacing import cosine_spacing
@@ -348,7 +347,7 @@ def _auto_resolution(ring: np.ndarray) -> int:
     >>> _auto_resolution(strip(0.01)), _auto_resolution(strip(0.1)), _auto_resolution(strip(1e-3))
     (800, 128, 1024)
     """
-    mean_thickness = shapely.Polygon(ring).area  # the box has length 1
+    mean_thickness = signed_area(ring)  # counter-clockwise; the box has length 1
     return int(np.clip(np.ceil(_CELLS_ACROSS / mean_thickness), AUTO_RESOLUTION.lo,
                        AUTO_RESOLUTION.hi))
 

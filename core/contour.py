@@ -17,7 +17,7 @@ from scipy.spatial import cKDTree
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .options import InputKind
-from .polyline import cyclic_shift, edge_lengths
+from .polyline import edge_lengths, signed_area
 
 __all__ = ["MIN_POINTS", "Contour", "decode_text", "prepare_contour", "read_dat"]
 
@@ -327,9 +327,7 @@ def _reject_extra_loops(path: np.ndarray) -> None:
 
 
 def _counter_clockwise(ring: np.ndarray) -> np.ndarray:
-    x, y = ring[:, 0], ring[:, 1]
-    signed_area = 0.5 * float(np.dot(x, cyclic_shift(y, -1)) - np.dot(cyclic_shift(x, -1), y))
-    return ring if signed_area > 0 else ring[::-1].copy()
+    return ring if signed_area(ring) > 0 else ring[::-1].copy()
 
 
 def _concave_outline(cloud: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ __all__ = [
     "edge_lengths",
     "group_offsets",
     "ring_segments",
+    "signed_area",
     "vertical_crossings",
 ]
 
@@ -36,6 +37,20 @@ def cyclic_shift(values: np.ndarray, shift: int) -> np.ndarray:
     """
     cut = -shift % len(values) if len(values) else 0
     return np.concatenate((values[cut:], values[:cut]))
+
+
+def signed_area(ring: np.ndarray) -> float:
+    """Area enclosed by a closed ring given without its closing vertex (the shoelace
+    formula): positive when it runs counter-clockwise.
+
+    Examples
+    --------
+    >>> square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
+    >>> signed_area(square), signed_area(square[::-1])
+    (4.0, -4.0)
+    """
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, cyclic_shift(y, -1)) - np.dot(cyclic_shift(x, -1), y))
 
 
 def edge_lengths(ring: np.ndarray) -> np.ndarray:
