@@ -423,7 +423,8 @@ def extract_camber(
     ring = contour.ring if kept is None else contour.ring[kept]
     watch.lap("contour")
     ridge = _distance_ridge(ring, contour.frame, method, resolution, plain, admit, watch)
-    nose, tail = section_ends(ring, find_corners(ring), ridge.points, ridge.radius,
+    corners = find_corners(ring)
+    nose, tail = section_ends(ring, corners, ridge.points, ridge.radius,
                               _CAP_MARGIN_CELLS * ridge.spacing)
     ridge = _nose_first(ridge, nose)
     if kept is None:
@@ -435,7 +436,7 @@ def extract_camber(
     if plain:
         line = _plain_line(ring, te, ridge, watch)
     else:
-        curve = read_outline(ring, outline)
+        curve = read_outline(ring, outline, corners if kept is None else None)
         # A thinned outline's polygon strays too little from its smooth reading for their
         # lines to differ: the readings are not compared.
         line = _refined_line(curve, nose, round_trailing_edge(curve, tail, te), ridge,

@@ -230,7 +230,8 @@ def _moved_point(x: float, y: float, x_axis: float, y_axis: float, scale: float
     return (x * x_axis + y * y_axis) / scale, (y * x_axis - x * y_axis) / scale
 
 
-def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
+def read_outline(ring: np.ndarray, reading: Outline, corners: np.ndarray | None = None
+                 ) -> Curve:
     """The outline through a ring's vertices, as the chosen reading.
 
     Parameters
@@ -241,6 +242,8 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
         ``smooth``: arc-length cubic splines through the vertices between the corners
         (:func:`find_corners`; one periodic spline when there is none). ``polygon``: the
         straight edges.
+    corners : ndarray of bool, shape (n,), optional
+        The ring's :func:`find_corners`, when the caller has them already.
 
     Returns
     -------
@@ -266,7 +269,7 @@ def read_outline(ring: np.ndarray, reading: Outline) -> Curve:
     coefficients[3] = ring
     if reading is Outline.POLYGON:
         return Curve(ring, knots, coefficients, np.ones(n, dtype=bool), reading)
-    corners = find_corners(ring)
+    corners = find_corners(ring) if corners is None else corners
     if not corners.any():
         coefficients = _cubic_spline(knots, np.concatenate([ring, ring[:1]]), True)
     else:
