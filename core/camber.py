@@ -82,7 +82,10 @@ _READINGS_REACH = 0.75
 it, the inscribed radius, widened by half for the readings' own distance)."""
 _APART_SHARE = 0.25
 """Readings of the outline closer than this share of :data:`_READINGS_TOLERANCE` have lines
-closer than that tolerance (:func:`_loose_pieces`)."""
+closer than that tolerance: distances to two curves differ by at most the curves' distance
+near the feet, so each reading's ``d_a - d_b`` is within twice that of the other's along a
+station's line, and where it grows along the line at least half as fast as the distance
+does (sides within 75 degrees of the chord), the lines' points are within four times it."""
 _STRAY_MARGIN = 1.1
 """A thinned outline's polygon strays from its smooth reading by this much more than at its
 edges' middles, where :func:`core.outline.thin_outline` measures it."""
@@ -640,12 +643,13 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
     :data:`_READINGS_TOLERANCE`, by the medial error ``|d_a - d_b| / 2`` (the distance
     between the lines where the sides run along the chord, and no more than the height
     error where they do not: ahead of a nose's centre of curvature, where the height of an
-    equidistant point is ill-conditioned). Only the points whose inscribed circle (its
-    diameter ``thickness``, at each point), widened by half, reaches a piece whose readings
-    :func:`_loose_pieces` finds apart are measured: the feet of a point's medial circle on
-    either reading lie within it, and elsewhere the readings are too close for the lines to
-    be that far apart."""
-    low, high = _loose_pieces(curve, chord)
+    equidistant point is ill-conditioned). A point's medial error on the polygon is at most
+    the readings' largest distance on the pieces that hold its feet (each distance moves by
+    no more, and the smooth reading's are equal), and the feet lie within its inscribed
+    circle (of diameter ``thickness``, at each point): only the points whose circle, widened
+    by half, reaches a piece whose readings :func:`_loose_pieces` finds farther apart than
+    the tolerance are measured; no other can be off by more."""
+    low, high = _loose_pieces(curve, chord, _READINGS_TOLERANCE)
     inner = (points[:, 0] >= 0.05) & (points[:, 0] <= 0.95)
     checked, reach = points[inner], _READINGS_REACH * thickness[inner, None]
     near = (checked[:, :1] + reach >= low) & (checked[:, :1] - reach <= high)
@@ -666,26 +670,21 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
         "chord"))]
 
 
-def _loose_pieces(curve: Curve, chord: Frame) -> tuple[np.ndarray, np.ndarray]:
+def _loose_pieces(curve: Curve, chord: Frame, apart: float) -> tuple[np.ndarray, np.ndarray]:
     """The chord-frame x spans of the pieces on which the smooth and the polygon reading
-    may be farther apart than :data:`_APART_SHARE` of :data:`_READINGS_TOLERANCE` (at the
-    same parameter).
+    may be farther apart than ``apart`` (chords, at the same parameter).
 
     On a piece of length ``L`` both readings leave the same vertex and reach the next, so
     their difference is ``t (t - L) (c0 t + c0 L + c1)`` (``c0``, ``c1``: the smooth piece's
     cubic and square coefficients), at most ``L^2 / 4`` times the larger of the last factor's
-    ends; the span is the piece's chord's, widened by that bound. Distances to two curves
-    differ by at most the curves' distance near the feet, so each reading's ``d_a - d_b``
-    is within twice that of the other's along a station's line; where it grows along the
-    line at least half as fast as the distance does (sides within 75 degrees of the
-    chord), the lines' points are within four times that distance.
+    ends; the span is the piece's chord's, widened by that bound.
     """
     length = np.diff(curve.knots)[:, None]
     cubic, square = curve.coefficients[0], curve.coefficients[1]
     ends = np.maximum(np.hypot(*(square + cubic * length).T),
                       np.hypot(*(square + 2.0 * cubic * length).T))
     bound = length[:, 0] ** 2 / 4.0 * ends / chord.scale
-    loose = bound > _APART_SHARE * _READINGS_TOLERANCE
+    loose = bound > apart
     x = chord.to_local(curve.vertices)[:, 0]
     x_next = cyclic_shift(x, -1)
     return ((np.minimum(x, x_next) - bound)[loose], (np.maximum(x, x_next) + bound)[loose])
