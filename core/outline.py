@@ -642,9 +642,10 @@ def _polish(by_power: np.ndarray, sample_piece: np.ndarray, sample_t: np.ndarray
             sample_hi: np.ndarray, samples: np.ndarray, start: int, px: float, py: float
             ) -> tuple[float, float, float, int, float]:
     """The nearest point to ``(px, py)`` on sample interval ``start`` (from sample ``start``
-    to the next): :func:`_newton` from the projection onto its chord, and, should an end be
-    nearer than where that settles (a sharply bent interval may hold two minima), from
-    that end too. Distance, foot, piece and offset."""
+    to the next): the projection onto its chord on a straight piece; else :func:`_newton`
+    from that projection, and, should the distance not be convex on the way or an end be
+    nearer than where it settles (a sharply bent interval may hold two minima), from the
+    ends and from starts spread between them too. Distance, foot, piece and offset."""
     k, lo, hi = sample_piece[start], sample_t[start], sample_hi[start]
     sx, sy = samples[start, 0], samples[start, 1]
     if not hi > lo:  # the side's end
@@ -663,8 +664,7 @@ def _polish(by_power: np.ndarray, sample_piece: np.ndarray, sample_t: np.ndarray
     if convex and d <= min(d_lo, d_hi):
         return d, x, y, k, t
     # The distance is not convex on the interval (the point lies past a centre of
-    # curvature of it), which may hold another minimum: Newton's method from the ends
-    # and from starts spread between them too.
+    # curvature of it), which may hold another minimum.
     for j in range(_SPREAD_STARTS + 2):  # the ends, and the middles of equal parts
         share = min(max((j - 0.5) / _SPREAD_STARTS, 0.0), 1.0)
         found = _newton(by_power, k, lo, hi, lo + share * (hi - lo), px, py)
@@ -675,7 +675,7 @@ def _polish(by_power: np.ndarray, sample_piece: np.ndarray, sample_t: np.ndarray
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _newton(by_power: np.ndarray, k: int, lo: float, hi: float, t: float, px: float,
-            py: float) -> tuple[float, float, float, float]:
+            py: float) -> tuple[float, float, float, float, bool]:
     """Newton's method on piece ``k`` for the point nearest ``(px, py)``, kept in
     ``[lo, hi]``, from ``t`` until the steps settle (they shrink quadratically; where the
     distance is flat along the curve, near a centre of curvature, linearly): distance, foot
