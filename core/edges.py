@@ -669,11 +669,8 @@ def _round_nose(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarra
         for i in range(len(ridge)):
             ridge_c[i, 0], ridge_c[i, 1] = _moved_point(
                 ridge[i, 0] - origin_x, ridge[i, 1] - origin_y, x_axis, y_axis, scale)
-        ring = moved[3]  # the pieces' constant terms are the vertices
-        ends = np.empty_like(ring)
-        for i in range(len(ring)):
-            ends[i, 0], ends[i, 1] = ring[(i + 1) % len(ring), 0], ring[(i + 1) % len(ring), 1]
-        heights, _ = _medial(ring, ends, xs, _ridge_guess(ridge_c, xs), forward, backward)
+        # The pieces' constant terms are the vertices.
+        heights, _ = _medial(moved[3], xs, _ridge_guess(ridge_c, xs), forward, backward)
         found_x, found_y, count = np.empty(len(xs)), np.empty(len(xs)), 0
         for i in range(len(xs)):
             if np.isfinite(heights[i]):

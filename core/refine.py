@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from .outline import Side, _cubic_at, _nearest
-from .polyline import _bisect_left, ring_segments, vertical_crossings
+from .polyline import _bisect_left, vertical_crossings
 
 __all__ = ["LINE_TOLERANCE", "MedialPoints", "chord_normal_points", "medial_points",
            "ridge_guess", "until_straight"]
@@ -66,12 +66,14 @@ class MedialPoints:
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _interval(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, guess: np.ndarray
+def _interval(ring: np.ndarray, xs: np.ndarray, guess: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray]:
-    """The interior interval of each chord-normal line across a ring's edges (their starts
-    and ends): the one holding the guess, else the widest; NaN where the line crosses no
-    interior."""
-    crossings = vertical_crossings(starts, ends, xs)
+    """The interior interval of each chord-normal line across a ring's edges: the one
+    holding the guess, else the widest; NaN where the line crosses no interior."""
+    ends = np.empty_like(ring)  # each edge runs to the next vertex (ring_segments, compiled)
+    for i in range(len(ring)):
+        ends[i, 0], ends[i, 1] = ring[(i + 1) % len(ring), 0], ring[(i + 1) % len(ring), 1]
+    crossings = vertical_crossings(ring, ends, xs)
     lo, hi = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
     for i in range(len(xs)):
         widest = -1.0
@@ -117,7 +119,7 @@ def chord_normal_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray
     ([0.025, 0.05, nan], [0.1, 0.2, nan])
     """
     xs, guess = _stations(xs, guess)
-    lo, hi = _interval(*ring_segments(ring), xs, guess)
+    lo, hi = _interval(np.ascontiguousarray(ring, dtype=float), xs, guess)
     return 0.5 * (lo + hi), hi - lo
 
 
@@ -168,20 +170,20 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     >>> bool(np.abs(medial.y).max() < 1e-12), medial.radius.round(4).tolist()
     (True, [0.0913, 0.1])
     """
-    y, radius = _medial(*ring_segments(ring), *_stations(xs, guess), side_a.arrays,
-                        side_b.arrays)
+    y, radius = _medial(np.ascontiguousarray(ring, dtype=float), *_stations(xs, guess),
+                        side_a.arrays, side_b.arrays)
     return MedialPoints(y=y, radius=radius)
 
 
 # Compiled, stations one by one: a line's interval, its nose test and its iteration are a
 # few dozen scalar steps, which numpy would spend its per-call overhead on each.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _medial(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, guess: np.ndarray,
+def _medial(ring: np.ndarray, xs: np.ndarray, guess: np.ndarray,
             side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
             ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`medial_points` compiled, on the ring's edges and the sides' arrays: heights and
-    radii, NaN where a line holds no equidistant point."""
-    lo, hi = _interval(starts, ends, xs, guess)
+    """:func:`medial_points` compiled, on the ring's vertices and the sides' arrays: heights
+    and radii, NaN where a line holds no equidistant point."""
+    lo, hi = _interval(ring, xs, guess)
     height, reach, nose = _on_leading_normal(xs, np.isfinite(lo), side_a, side_b)
     y, radius = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
     for i in range(len(xs)):
