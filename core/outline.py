@@ -142,7 +142,8 @@ class Curve:
     vertices : ndarray, shape (n, 2)
     knots : ndarray, shape (n + 1,)
     coefficients : ndarray, shape (4, n, 2)
-        By power, highest first (as :attr:`scipy.interpolate.PPoly.c`).
+        By power, highest first (as :attr:`scipy.interpolate.PPoly.c`); the constant terms
+        are the vertices.
     corners : ndarray of bool, shape (n,)
         Vertices where the curve's tangent may jump (every vertex of a polygon).
     reading : Outline
@@ -200,7 +201,9 @@ class Curve:
         (origin_x, origin_y), (x_axis, y_axis) = frame.origin, frame.axes[0]
         coefficients = _moved_pieces(self.coefficients, float(origin_x), float(origin_y),
                                      float(x_axis), float(y_axis), float(frame.scale))
-        return Curve(frame.to_local(self.vertices), self.knots, coefficients, self.corners,
+        # The pieces' constant terms are the vertices: moved once, as the round nose's kernel
+        # moves them.
+        return Curve(coefficients[3].copy(), self.knots, coefficients, self.corners,
                      self.reading)
 
 
@@ -461,7 +464,7 @@ def _side_pieces(knots: np.ndarray, coefficients: np.ndarray, lo: float, hi: flo
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _samples(by_power: np.ndarray, t_lo: np.ndarray, t_hi: np.ndarray
              ) -> tuple[np.ndarray, ...]:
-    """Dense samples of a side's pieces for the nearest-point searches: at least
+    """Samples of a side's pieces for the nearest-point searches: at least
     :data:`_SAMPLES_PER_PIECE` a piece, at most :data:`_MAX_SAMPLE_SPACING` apart in the
     parameter, and the side's end. For each, its piece, its offset, the end of its interval
     (the next sample of its piece, or the piece's end), the interval's chord length and how
