@@ -588,16 +588,19 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     if convention is Convention.MEDIAL:
         sides = split_sides(curve.moved(chord), nose, te)
 
-        def measure(xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            medial = medial_points(xs, guess, ring_c, *sides)
+        def measure(xs: np.ndarray, guess: np.ndarray, enough: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+            medial = medial_points(xs, guess, ring_c, *sides, enough)
             return medial.y, 2.0 * medial.radius
     else:
 
-        def measure(xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            return chord_normal_points(xs, guess, ring_c)
+        def measure(xs: np.ndarray, guess: np.ndarray, enough: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+            return chord_normal_points(xs, guess, ring_c)  # exact at once
 
-    def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        return measure(xs, ridge_guess(ridge_c, xs) if guess is None else guess)
+    def solve(xs: np.ndarray, guess: np.ndarray | None, enough: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+        return measure(xs, ridge_guess(ridge_c, xs) if guess is None else guess, enough)
 
     ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
     # Automatic: as many stations as keep the line straight, from a first cosine set.

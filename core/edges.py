@@ -670,7 +670,8 @@ def _round_nose(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarra
             ridge_c[i, 0], ridge_c[i, 1] = _moved_point(
                 ridge[i, 0] - origin_x, ridge[i, 1] - origin_y, x_axis, y_axis, scale)
         # The pieces' constant terms are the vertices.
-        heights, _ = _medial(moved[3], xs, _ridge_guess(ridge_c, xs), forward, backward)
+        heights, _ = _medial(moved[3], xs, _ridge_guess(ridge_c, xs), np.zeros(len(xs)),
+                             forward, backward)
         found_x, found_y, count = np.empty(len(xs)), np.empty(len(xs)), 0
         for i in range(len(xs)):
             if np.isfinite(heights[i]):

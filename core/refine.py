@@ -58,7 +58,8 @@ class MedialPoints:
     y : ndarray, shape (m,)
         Height of each point; NaN where the line holds no equidistant point.
     radius : ndarray, shape (m,)
-        Distance to either side: the inscribed circle's radius.
+        Distance to either side: the inscribed circle's radius; NaN also where ``y`` is
+        only estimated (see :func:`medial_points`' ``enough``).
     """
 
     y: np.ndarray
@@ -133,7 +134,7 @@ def _stations(xs: np.ndarray, guess: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: Side,
-                  side_b: Side) -> MedialPoints:
+                  side_b: Side, enough: np.ndarray | None = None) -> MedialPoints:
     """Points on the lines ``x = xs`` equidistant from two sides of an outline.
 
     Safeguarded Newton iteration inside the interior interval of each line: the difference
@@ -151,6 +152,12 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     side_a, side_b : Side
         The outline's two sides between leading and trailing edge, chord frame: ``side_a``
         starts at the leading edge and ``side_b`` ends there (:func:`core.edges.split_sides`).
+    enough : ndarray, shape (m,), optional
+        Where the first Newton step from the guess is shorter than this (and the feet lie
+        clearly above and below), the height is that step's estimate, its radius NaN: good
+        to the step's square, which is all a straightness check needs (a step of the line's
+        tolerance leaves some 1e-12). Zero (the default): every point is solved to
+        :data:`TOLERANCE`.
 
     Returns
     -------
@@ -170,7 +177,11 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
     >>> bool(np.abs(medial.y).max() < 1e-12), medial.radius.round(4).tolist()
     (True, [0.0913, 0.1])
     """
-    y, radius = _medial(np.ascontiguousarray(ring, dtype=float), *_stations(xs, guess),
+    xs, guess = _stations(xs, guess)
+    enough = np.zeros(len(xs)) if enough is None else np.asarray(enough, dtype=float)
+    if enough.shape != xs.shape:
+        raise ValueError(f"{xs.shape} stations but {enough.shape} step bounds")
+    y, radius = _medial(np.ascontiguousarray(ring, dtype=float), xs, guess, enough,
                         side_a.arrays, side_b.arrays)
     return MedialPoints(y=y, radius=radius)
 
@@ -178,11 +189,12 @@ def medial_points(xs: np.ndarray, guess: np.ndarray, ring: np.ndarray, side_a: S
 # Compiled, stations one by one: a line's interval, its nose test and its iteration are a
 # few dozen scalar steps, which numpy would spend its per-call overhead on each.
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _medial(ring: np.ndarray, xs: np.ndarray, guess: np.ndarray,
+def _medial(ring: np.ndarray, xs: np.ndarray, guess: np.ndarray, enough: np.ndarray,
             side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
             ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`medial_points` compiled, on the ring's vertices and the sides' arrays: heights
-    and radii, NaN where a line holds no equidistant point."""
+    and radii, NaN where a line holds no equidistant point (the radius alone where the
+    height is an estimate)."""
     lo, hi = _interval(ring, xs, guess)
     height, reach, nose = _on_leading_normal(xs, np.isfinite(lo), side_a, side_b)
     y, radius = np.full(len(xs), np.nan), np.full(len(xs), np.nan)
@@ -190,8 +202,9 @@ def _medial(ring: np.ndarray, xs: np.ndarray, guess: np.ndarray,
         if nose[i]:
             y[i], radius[i] = height[i], reach[i]
         elif np.isfinite(lo[i]):
-            y[i], radius[i] = _equidistant(xs[i], guess[i], lo[i], hi[i], side_a, side_b)
-            if np.isnan(radius[i]):
+            y[i], radius[i], estimate = _equidistant(xs[i], guess[i], lo[i], hi[i],
+                                                     enough[i], side_a, side_b)
+            if np.isnan(radius[i]) and not estimate:
                 y[i] = np.nan
     return y, radius
 
@@ -233,14 +246,16 @@ def _on_leading_normal(xs: np.ndarray, valid: np.ndarray, side_a: tuple[np.ndarr
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _equidistant(x: float, height: float, below: float, above: float,
+def _equidistant(x: float, height: float, below: float, above: float, enough: float,
                  side_a: tuple[np.ndarray, ...], side_b: tuple[np.ndarray, ...]
-                 ) -> tuple[float, float]:
+                 ) -> tuple[float, float, bool]:
     """The equidistant point on the line at ``x`` inside ``(below, above)``, from ``height``,
     by safeguarded iteration on the height, both distances measured afresh each step: each
     step is the secant through the last two heights (Newton's at first, the distances'
     derivative along the line following from the feet), else bisection, keeping a bracket
-    on the root. Its height, and radius (NaN where the line holds no equidistant point)."""
+    on the root. Its height, radius (NaN where the line holds no equidistant point) and
+    whether the height is the first step's estimate (a step shorter than ``enough``,
+    where the feet lie clearly above and below: radius NaN)."""
     if not below < height < above:
         height = 0.5 * (below + above)
     f, slope, radius = _difference(x, height, side_a, side_b)
@@ -250,6 +265,9 @@ def _equidistant(x: float, height: float, below: float, above: float,
     f_below, f_above = np.nan, np.nan  # f at the bracket's ends, measured when needed
     if abs(slope) >= _CLEAR_SLOPE:
         sign = -np.sign(slope)
+        step = height - f / slope
+        if abs(step - height) < enough and below < step < above:
+            return step, np.nan, True
     else:
         f_below = _difference(x, below, side_a, side_b)[0]
         sign = 1.0 if f_below > 0 else -1.0
@@ -289,7 +307,7 @@ def _equidistant(x: float, height: float, below: float, above: float,
                 break
             height = 0.5 * (below + above)
         f, slope, radius = _difference(x, height, side_a, side_b)
-    return height, (radius if abs(f) <= 1e3 * TOLERANCE else np.nan)
+    return height, (radius if abs(f) <= 1e3 * TOLERANCE else np.nan), False
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -360,7 +378,7 @@ def _ridge_guess(ridge_c: np.ndarray, xs: np.ndarray) -> np.ndarray:
     return guess
 
 
-def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
+def until_straight(solve: Callable[[np.ndarray, np.ndarray | None, np.ndarray],
                                    tuple[np.ndarray, np.ndarray]],
                    stations: np.ndarray, ends: tuple[np.ndarray, np.ndarray],
                    max_points: int, tolerance: float = LINE_TOLERANCE
@@ -380,9 +398,12 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     Parameters
     ----------
     solve : callable
-        ``(xs, guess) -> (height, value)``: the line's height and a quantity carried along
-        (NaN where there is no point), from a guess of the height (None at first; then the
-        polyline so far, which is close).
+        ``(xs, guess, enough) -> (height, value)``: the line's height and a quantity carried
+        along (NaN where there is no point), from a guess of the height (None at first; then
+        the polyline so far, which is close). A middle station, only checked, may come as an
+        estimate good to ``enough`` squared (value NaN) where it is known to lie within
+        ``enough`` (the tolerance; zero at the others) of its guess; it is solved again
+        should it join the line.
     stations : ndarray, shape (m,)
         First stations, increasing, strictly between the ends.
     ends : tuple of ndarray
@@ -398,7 +419,7 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
 
     Examples
     --------
-    >>> def parabola(xs, guess):
+    >>> def parabola(xs, guess, enough):
     ...     return xs * (1 - xs), np.ones_like(xs)
     >>> x, y, _ = until_straight(parabola, np.array([0.5]), (np.zeros(3), np.array([1.0, 0, 1])),
     ...                          1000, tolerance=1e-4)
@@ -408,7 +429,7 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
     x = np.concatenate([[ends[0][0]], stations, [ends[1][0]]])
     checking = len(x) < max_points
     first = np.concatenate([stations, _middles(x)]) if checking else stations
-    height, value = solve(first, None)
+    height, value = solve(first, None, _checked(len(first), len(stations), tolerance))
     keep = np.concatenate([[True], np.isfinite(height[:len(stations)]), [True]])
     x = x[keep]
     y = np.concatenate([[ends[0][1]], height[:len(stations)], [ends[1][1]]])[keep]
@@ -424,7 +445,9 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
             if round_ == 0:
                 continue  # no first split fits the budget; _SPLIT_AGAIN's pieces may
             break
-        height, value = solve(wanted, np.interp(wanted, line_x, line_y))
+        vertices = int(np.isnan(y_new).sum())  # the first stations wanted
+        height, value = solve(wanted, _guesses(line_x, line_y, wanted),
+                              _checked(len(wanted), vertices, tolerance))
         x, y, v, solved = _merge_round(x_new, y_new, v_new, wanted, pieces_middles, height,
                                        value, *solved)
     return x, y, v
@@ -432,6 +455,38 @@ def until_straight(solve: Callable[[np.ndarray, np.ndarray | None],
 
 def _middles(x: np.ndarray) -> np.ndarray:
     return 0.5 * (x[:-1] + x[1:])
+
+
+# Compiled: np.interp's linear guesses leave the middles a segment's gap off, twice the
+# tolerance on the median (so that one Newton step does not settle them).
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _guesses(line_x: np.ndarray, line_y: np.ndarray, xs: np.ndarray) -> np.ndarray:
+    """Heights at stations ``xs`` of the parabola through the three points of the line
+    (increasing ``line_x``, at least two) nearest each: the line's curvature guessed too."""
+    guess = np.empty(len(xs))
+    last = len(line_x) - 1
+    for i in range(len(xs)):
+        j = min(max(np.searchsorted(line_x, xs[i]) - 1, 0), last - 1)
+        if last < 2:
+            share = (xs[i] - line_x[j]) / (line_x[j + 1] - line_x[j])
+            guess[i] = line_y[j] + share * (line_y[j + 1] - line_y[j])
+            continue
+        # The segment holding the station, and the nearer of its two neighbours' points.
+        if j + 2 > last or (j > 0 and xs[i] - line_x[j] < line_x[j + 1] - xs[i]):
+            j -= 1
+        x0, x1, x2 = line_x[j], line_x[j + 1], line_x[j + 2]
+        u = xs[i]
+        guess[i] = (line_y[j] * (u - x1) * (u - x2) / ((x0 - x1) * (x0 - x2))
+                    + line_y[j + 1] * (u - x0) * (u - x2) / ((x1 - x0) * (x1 - x2))
+                    + line_y[j + 2] * (u - x0) * (u - x1) / ((x2 - x0) * (x2 - x1)))
+    return guess
+
+
+def _checked(count: int, points: int, tolerance: float) -> np.ndarray:
+    """``enough`` for ``count`` stations of which the first ``points`` join the line."""
+    enough = np.full(count, tolerance)
+    enough[:points] = 0.0
+    return enough
 
 
 # The rounds' bookkeeping is compiled: some thirty numpy calls a round on a few hundred
@@ -487,20 +542,22 @@ def _plan_round(x: np.ndarray, y: np.ndarray, v: np.ndarray, solved_x: np.ndarra
             continue
         # The middle is solved already: it joins the line as it is, among the splits (or
         # beside the kink), in station order; not among an odd count's.
+        # An estimated middle (value NaN) is solved again.
         placed = pieces[i] % 2 == 1 and not np.isfinite(kinks[i])
+        joined = mid_y[i] if np.isfinite(mid_v[i]) else np.nan
         for inner in range(1, 2 if np.isfinite(kinks[i]) else pieces[i]):
             if 2 * inner == pieces[i] and not np.isfinite(kinks[i]):
                 continue
             station = (kinks[i] if np.isfinite(kinks[i])
                        else x[i] + (x[i + 1] - x[i]) * inner / pieces[i])
             if not placed and middle[i] < station:
-                new_x[at], new_y[at], new_v[at], added[at] = middle[i], mid_y[i], mid_v[i], True
+                new_x[at], new_y[at], new_v[at], added[at] = middle[i], joined, mid_v[i], True
                 at += 1
                 placed = True
             new_x[at], new_y[at], new_v[at], added[at] = station, np.nan, np.nan, True
             at += 1
         if not placed:
-            new_x[at], new_y[at], new_v[at], added[at] = middle[i], mid_y[i], mid_v[i], True
+            new_x[at], new_y[at], new_v[at], added[at] = middle[i], joined, mid_v[i], True
             at += 1
     # To solve: the new vertices, the pieces of the split segments (those next to a vertex
     # just added), the middles never solved.

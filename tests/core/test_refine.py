@@ -134,6 +134,27 @@ def test_guess_outside_outline_converges(guess: float) -> None:
     np.testing.assert_allclose(medial.y, reference.y, rtol=0, atol=2 * TOLERANCE)
 
 
+def test_a_guess_within_enough_is_settled_by_one_newton_step() -> None:
+    """Stations whose first Newton step is shorter than ``enough`` come back as that step's
+    estimate (radius NaN), good to its square; a guess farther off, or ``enough`` zero, is
+    solved to the tolerance as before."""
+    upper, lower, ring = naca_4412()
+    xs = cosine_spacing(41)[1:-1]
+    exact = medial_points(xs, np.zeros_like(xs), ring, *polygon_sides(upper, lower))
+    near = exact.y + 1e-6 * np.cos(7 * xs)  # within the line's tolerance
+    enough = np.where(np.arange(len(xs)) % 2 == 0, 2e-6, 0.0)  # even stations only checked
+    found = medial_points(xs, near, ring, *polygon_sides(upper, lower), enough)
+    estimated = np.isnan(found.radius)
+    assert estimated[1::2].sum() == 0 and estimated[::2].mean() > 0.8
+    np.testing.assert_allclose(found.y, exact.y, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(found.radius[~estimated], exact.radius[~estimated], rtol=0,
+                               atol=1e-11)
+    far = medial_points(xs, exact.y + 1e-4, ring, *polygon_sides(upper, lower),
+                        np.full_like(xs, 2e-6))
+    assert not np.isnan(far.radius).any()
+    np.testing.assert_allclose(far.y, exact.y, rtol=0, atol=2 * TOLERANCE)
+
+
 def test_station_outside_outline_is_nan() -> None:
     upper, lower, ring = naca_4412()
     xs = np.array([-0.1, 0.3, 1.2, 5.0])
@@ -183,7 +204,8 @@ def line_solver(line, calls: list[int] | None = None):
     """``solve`` for until_straight from a function of x (NaN where it has no point); counts
     the stations asked for, and checks each guess is the height of the line so far."""
 
-    def solve(xs: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    def solve(xs: np.ndarray, guess: np.ndarray | None, enough: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
         assert guess is None or (guess.shape == xs.shape and np.all(np.isfinite(guess)))
         if calls is not None:
             calls.append(len(xs))
