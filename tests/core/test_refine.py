@@ -240,6 +240,32 @@ def test_until_straight_keeps_every_segment_within_tolerance(tolerance: float) -
     assert len(x) <= 2.0 * fewest + 20
 
 
+def test_until_straight_solves_again_an_estimated_middle_that_joins_the_line() -> None:
+    """A solver that answers the stations only checked with an estimate (value NaN, a hair
+    off the line): the estimates decide the gaps, and each that joins the line is asked for
+    again, so every vertex returned is exact and carries its value."""
+    def line(x: np.ndarray) -> np.ndarray:
+        return (0.1 * np.sin(3.0 * x) + 0.05 * x**2) * (1 - x)
+
+    asked: list[np.ndarray] = []
+    estimated: list[np.ndarray] = []
+
+    def solve(xs: np.ndarray, guess: np.ndarray | None, enough: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+        checked = enough > 0
+        asked.append(xs[~checked])
+        estimated.append(xs[checked])
+        return (line(xs) + np.where(checked, 1e-12, 0.0),
+                np.where(checked, np.nan, 2.0 * line(xs)))
+
+    x, y, v = until_straight(solve, cosine_spacing(17)[1:-1], ENDS, 10_000, 2e-6)
+    np.testing.assert_array_equal(y[1:-1], line(x[1:-1]))
+    np.testing.assert_array_equal(v[1:-1], 2.0 * line(x[1:-1]))
+    assert gaps(x, y, line).max() <= 2e-6
+    assert np.isin(x[1:-1], np.concatenate(asked)).all()  # none kept from an estimate
+    assert np.isin(x, np.concatenate(estimated)).any()  # some middle did join the line
+
+
 def test_until_straight_puts_a_vertex_on_a_kink() -> None:
     """A line with a kink at x = 0.3 (the medial axis meeting a branch): a vertex lands on
     the kink itself, not a swarm of splits around it."""
