@@ -264,27 +264,56 @@ def read_outline(ring: np.ndarray, reading: Outline, corners: np.ndarray | None 
     >>> float(np.hypot(*polygon.at(halfway).T).max()) < 0.99
     True
     """
-    n = len(ring)
     lengths = edge_lengths(ring)
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
-    coefficients = np.zeros((4, n, 2))
-    coefficients[2] = (cyclic_shift(ring, -1) - ring) / lengths[:, None]
-    coefficients[3] = ring
     if reading is Outline.POLYGON:
-        return Curve(ring, knots, coefficients, np.ones(n, dtype=bool), reading)
+        return Curve(ring, knots, _pieces(ring, knots, lengths, np.ones(len(ring), np.bool_),
+                                          False), np.ones(len(ring), dtype=bool), reading)
     corners = find_corners(ring) if corners is None else corners
-    if not corners.any():
-        coefficients = _cubic_spline(knots, np.concatenate([ring, ring[:1]]), True)
-    else:
-        starts = np.flatnonzero(corners)
-        for first, last in zip(starts, cyclic_shift(starts, -1), strict=True):
-            pieces = (first + np.arange((last - first - 1) % n + 1)) % n
-            if len(pieces) < 2:
-                continue  # one straight edge between two corners
-            s = knots[pieces[0]] + np.concatenate([[0.0], np.cumsum(lengths[pieces])])
-            points = ring[np.append(pieces, (pieces[-1] + 1) % n)]
-            coefficients[:, pieces] = _cubic_spline(s - s[0], points, False)
-    return Curve(ring, knots, coefficients, corners, reading)
+    return Curve(ring, knots, _pieces(ring, knots, lengths, corners, True), corners, reading)
+
+
+# Compiled: a dozen numpy calls a run of pieces between corners, in Python, cost three times
+# the splines' solves.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _pieces(ring: np.ndarray, knots: np.ndarray, lengths: np.ndarray, corners: np.ndarray,
+            smooth: bool) -> np.ndarray:
+    """:func:`read_outline`'s coefficients: the straight edges, or (``smooth``) a not-a-knot
+    spline through each run of vertices from a corner to the next (one periodic spline
+    when there is none), a run of one edge staying straight."""
+    n = len(ring)
+    coefficients = np.empty((4, n, 2))
+    for k in range(n):
+        for axis in range(2):
+            coefficients[0, k, axis] = coefficients[1, k, axis] = 0.0
+            coefficients[2, k, axis] = (ring[(k + 1) % n, axis] - ring[k, axis]) / lengths[k]
+            coefficients[3, k, axis] = ring[k, axis]
+    if not smooth:
+        return coefficients
+    starts = np.flatnonzero(corners)
+    if not len(starts):
+        closed = np.empty((n + 1, 2))
+        closed[:n], closed[n] = ring, ring[0]
+        return _cubic_spline(knots, closed, True)
+    for j in range(len(starts)):
+        first, last = starts[j], starts[(j + 1) % len(starts)]
+        count = (last - first - 1) % n + 1
+        if count < 2:
+            continue  # one straight edge between two corners
+        # The run's knots from its first, as the ring's knots less the first's (cumulated
+        # alike: the same round-off).
+        at, points = np.empty(count + 1), np.empty((count + 1, 2))
+        along = 0.0
+        for i in range(count + 1):
+            vertex = (first + i) % n
+            if i:
+                along += lengths[(first + i - 1) % n]
+            at[i] = (knots[first] + along) - knots[first]
+            points[i] = ring[vertex]
+        run = _cubic_spline(at, points, False)
+        for i in range(count):
+            coefficients[:, (first + i) % n] = run[:, i]
+    return coefficients
 
 
 def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarray | None:
