@@ -47,25 +47,46 @@ def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     if not len(rows):
         empty = np.empty(0, dtype=int)
         return empty, empty, empty
-    neighbours = _neighbours(mask.shape, rows, cols)
+    order, step = _longest_path(_neighbours(mask.shape, rows, cols), cols)
+    return rows[order], cols[order], step
+
+
+# Compiled: its dozen numpy calls on a few hundred cells cost more than the floods.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _longest_path(neighbours: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The cells (by number) of a longest path through the largest component, from one end,
+    and their steps along it (cells of a two-cell-wide ridge in the order of their
+    numbers)."""
     members = np.flatnonzero(_largest_component(neighbours))
     # Double sweep: the cell farthest from any cell ends a longest path. Start from the
     # leftmost and rightmost cells, usually the two ends already, and sweep again if not.
     # Steps are -1 off the component, so argmax and the path test pick only its cells.
-    left, right = members[np.argmin(cols[members])], members[np.argmax(cols[members])]
+    left = members[np.argmin(cols[members])]
+    right = members[np.argmax(cols[members])]
     from_left, from_right = _steps(neighbours, left), _steps(neighbours, right)
-    first = int(np.argmax(from_right))
+    first = np.argmax(from_right)
     if first == left:
         from_first = from_left
-        last = int(np.argmax(from_first))
+        last = np.argmax(from_first)
         from_last = from_right if last == right else _steps(neighbours, last)
     else:
         from_first = _steps(neighbours, first)
-        last = int(np.argmax(from_first))
+        last = np.argmax(from_first)
         from_last = _steps(neighbours, last)
-    on_path = np.flatnonzero(from_first + from_last == from_first[last])
-    order = on_path[np.argsort(from_first[on_path], kind="stable")]
-    return rows[order], cols[order], from_first[order]
+    # The path's cells by step, a counting sort (numba's sorts cost seconds to compile).
+    length = from_first[last]
+    count = np.zeros(length + 2, dtype=np.int64)
+    for cell in range(len(neighbours)):
+        if from_first[cell] + from_last[cell] == length:
+            count[from_first[cell] + 1] += 1
+    for step in range(1, length + 2):
+        count[step] += count[step - 1]
+    order = np.empty(count[length + 1], dtype=np.int64)
+    for cell in range(len(neighbours)):
+        if from_first[cell] + from_last[cell] == length:
+            order[count[from_first[cell]]] = cell
+            count[from_first[cell]] += 1
+    return order, from_first[order]
 
 
 # Compiled floods, not scipy.sparse.csgraph: a mask holds a few hundred cells, on which
