@@ -351,8 +351,8 @@ def _auto_resolution(ring: np.ndarray) -> int:
     (800, 128, 1024)
     """
     mean_thickness = signed_area(ring)  # counter-clockwise; the box has length 1
-    return int(np.clip(np.ceil(_CELLS_ACROSS / mean_thickness), AUTO_RESOLUTION.lo,
-                       AUTO_RESOLUTION.hi))
+    cells = float(np.ceil(_CELLS_ACROSS / mean_thickness))
+    return int(min(max(cells, AUTO_RESOLUTION.lo), AUTO_RESOLUTION.hi))  # np.clip: 10 us
 
 
 def extract_camber(
@@ -675,18 +675,10 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
 
 def _loose_pieces(curve: Curve, chord: Frame, apart: float) -> tuple[np.ndarray, np.ndarray]:
     """The chord-frame x spans of the pieces on which the smooth and the polygon reading
-    may be farther apart than ``apart`` (chords, at the same parameter).
-
-    On a piece of length ``L`` both readings leave the same vertex and reach the next, so
-    their difference is ``t (t - L) (c0 t + c0 L + c1)`` (``c0``, ``c1``: the smooth piece's
-    cubic and square coefficients), at most ``L^2 / 4`` times the larger of the last factor's
-    ends; the span is the piece's chord's, widened by that bound.
+    may be farther apart than ``apart`` (chords, at the same parameter,
+    :meth:`core.outline.Curve.polygon_gap`): each piece's chord's, widened by that bound.
     """
-    length = np.diff(curve.knots)[:, None]
-    cubic, square = curve.coefficients[0], curve.coefficients[1]
-    ends = np.maximum(np.hypot(*(square + cubic * length).T),
-                      np.hypot(*(square + 2.0 * cubic * length).T))
-    bound = length[:, 0] ** 2 / 4.0 * ends / chord.scale
+    bound = curve.polygon_gap() / chord.scale
     loose = bound > apart
     x = chord.to_local(curve.vertices)[:, 0]
     x_next = cyclic_shift(x, -1)

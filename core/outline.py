@@ -196,6 +196,30 @@ class Curve:
         cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
         return cross / np.hypot(d1[..., 0], d1[..., 1]) ** 3
 
+    def polygon_gap(self) -> np.ndarray:
+        """A bound, for each piece, on how far it strays from the straight edge between its
+        ends at the same parameter (the polygon reading's): on a piece of length ``L`` the
+        two differ by ``t (t - L) (c0 t + c0 L + c1)`` (``c0``, ``c1``: its cubic and
+        square coefficients), at most ``L^2 / 4`` times the larger of the last factor's
+        ends.
+
+        Examples
+        --------
+        A circle of sixteen vertices: at each piece's middle the two readings lie 0.998 of
+        the bound apart.
+
+        >>> t = np.linspace(0.0, 2 * np.pi, 16, endpoint=False)
+        >>> circle = read_outline(np.column_stack([np.cos(t), np.sin(t)]), Outline.SMOOTH)
+        >>> polygon = read_outline(circle.vertices, Outline.POLYGON)
+        >>> middle = 0.5 * (circle.knots[:-1] + circle.knots[1:])
+        >>> apart = np.hypot(*(circle.at(middle) - polygon.at(middle)).T)
+        >>> round(float(np.max(apart / circle.polygon_gap())), 3)
+        0.998
+        >>> float(polygon.polygon_gap().max())
+        0.0
+        """
+        return _polygon_gaps(self.knots, self.coefficients)
+
     def moved(self, frame: Frame) -> Curve:
         """The same curve in ``frame``'s local coordinates (the parameter unchanged)."""
         (origin_x, origin_y), (x_axis, y_axis) = frame.origin, frame.axes[0]
@@ -205,6 +229,21 @@ class Curve:
         # moves them.
         return Curve(coefficients[3].copy(), self.knots, coefficients, self.corners,
                      self.reading)
+
+
+# Compiled: a dozen numpy calls on a few hundred pieces, for the readings' check.
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _polygon_gaps(knots: np.ndarray, coefficients: np.ndarray) -> np.ndarray:
+    """:meth:`Curve.polygon_gap` on a curve's knots and coefficients."""
+    gaps = np.empty(len(knots) - 1)
+    for k in range(len(gaps)):
+        length = knots[k + 1] - knots[k]
+        ends = max(np.hypot(coefficients[1, k, 0] + coefficients[0, k, 0] * length,
+                            coefficients[1, k, 1] + coefficients[0, k, 1] * length),
+                   np.hypot(coefficients[1, k, 0] + 2.0 * coefficients[0, k, 0] * length,
+                            coefficients[1, k, 1] + 2.0 * coefficients[0, k, 1] * length))
+        gaps[k] = length**2 / 4.0 * ends
+    return gaps
 
 
 # Compiled, for a round nose's search too (core.edges), which moves the curve in its kernel.
