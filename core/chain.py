@@ -57,21 +57,28 @@ def _longest_path(neighbours: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray,
     """The cells (by number) of a longest path through the largest component, from one end,
     and their steps along it (cells of a two-cell-wide ridge in the order of their
     numbers)."""
-    members = np.flatnonzero(_largest_component(neighbours))
+    # Scalar loops only: numba compiles fancy indexing and np.flatnonzero seconds longer.
+    member = _largest_component(neighbours)
     # Double sweep: the cell farthest from any cell ends a longest path. Start from the
-    # leftmost and rightmost cells, usually the two ends already, and sweep again if not.
-    # Steps are -1 off the component, so argmax and the path test pick only its cells.
-    left = members[np.argmin(cols[members])]
-    right = members[np.argmax(cols[members])]
+    # leftmost and rightmost cells of the component (the first such by number), usually
+    # the two ends already, and sweep again if not. Steps are -1 off the component, so the
+    # farthest cell and the path test pick only its cells.
+    left = right = -1
+    for cell in range(len(neighbours)):
+        if member[cell]:
+            if left < 0 or cols[cell] < cols[left]:
+                left = cell
+            if right < 0 or cols[cell] > cols[right]:
+                right = cell
     from_left, from_right = _steps(neighbours, left), _steps(neighbours, right)
-    first = np.argmax(from_right)
+    first = _farthest(from_right)
     if first == left:
         from_first = from_left
-        last = np.argmax(from_first)
+        last = _farthest(from_first)
         from_last = from_right if last == right else _steps(neighbours, last)
     else:
         from_first = _steps(neighbours, first)
-        last = np.argmax(from_first)
+        last = _farthest(from_first)
         from_last = _steps(neighbours, last)
     # The path's cells by step, a counting sort (numba's sorts cost seconds to compile).
     length = from_first[last]
@@ -81,12 +88,23 @@ def _longest_path(neighbours: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray,
             count[from_first[cell] + 1] += 1
     for step in range(1, length + 2):
         count[step] += count[step - 1]
-    order = np.empty(count[length + 1], dtype=np.int64)
+    order, step = np.empty(count[length + 1], np.int64), np.empty(count[length + 1], np.int64)
     for cell in range(len(neighbours)):
         if from_first[cell] + from_last[cell] == length:
-            order[count[from_first[cell]]] = cell
+            at = count[from_first[cell]]
+            order[at], step[at] = cell, from_first[cell]
             count[from_first[cell]] += 1
-    return order, from_first[order]
+    return order, step
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _farthest(steps: np.ndarray) -> int:
+    """The first cell of the most steps (``np.argmax``)."""
+    best = 0
+    for cell in range(len(steps)):
+        if steps[cell] > steps[best]:
+            best = cell
+    return best
 
 
 # Compiled floods, not scipy.sparse.csgraph: a mask holds a few hundred cells, on which

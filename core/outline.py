@@ -320,22 +320,31 @@ def _pieces(ring: np.ndarray, knots: np.ndarray, lengths: np.ndarray, corners: n
     """:func:`read_outline`'s coefficients: the straight edges, or (``smooth``) a not-a-knot
     spline through each run of vertices from a corner to the next (one periodic spline
     when there is none), a run of one edge staying straight."""
+    # Scalar loops only: numba compiles slice assignments and np.flatnonzero seconds longer.
     n = len(ring)
     coefficients = np.empty((4, n, 2))
     for k in range(n):
         for axis in range(2):
-            coefficients[0, k, axis] = coefficients[1, k, axis] = 0.0
+            coefficients[0, k, axis] = 0.0
+            coefficients[1, k, axis] = 0.0
             coefficients[2, k, axis] = (ring[(k + 1) % n, axis] - ring[k, axis]) / lengths[k]
             coefficients[3, k, axis] = ring[k, axis]
     if not smooth:
         return coefficients
-    starts = np.flatnonzero(corners)
-    if not len(starts):
+    starts = np.empty(n, dtype=np.int64)
+    found = 0
+    for k in range(n):
+        if corners[k]:
+            starts[found], found = k, found + 1
+    periodic = found == 0  # (a variable: a literal bool compiles the spline twice more)
+    if periodic:
         closed = np.empty((n + 1, 2))
-        closed[:n], closed[n] = ring, ring[0]
-        return _cubic_spline(knots, closed, True)
-    for j in range(len(starts)):
-        first, last = starts[j], starts[(j + 1) % len(starts)]
+        for k in range(n + 1):
+            for axis in range(2):
+                closed[k, axis] = ring[k % n, axis]
+        return _cubic_spline(knots, closed, periodic)
+    for j in range(found):
+        first, last = starts[j], starts[(j + 1) % found]
         count = (last - first - 1) % n + 1
         if count < 2:
             continue  # one straight edge between two corners
@@ -344,14 +353,16 @@ def _pieces(ring: np.ndarray, knots: np.ndarray, lengths: np.ndarray, corners: n
         at, points = np.empty(count + 1), np.empty((count + 1, 2))
         along = 0.0
         for i in range(count + 1):
-            vertex = (first + i) % n
             if i:
                 along += lengths[(first + i - 1) % n]
             at[i] = (knots[first] + along) - knots[first]
-            points[i] = ring[vertex]
-        run = _cubic_spline(at, points, False)
+            for axis in range(2):
+                points[i, axis] = ring[(first + i) % n, axis]
+        run = _cubic_spline(at, points, periodic)
         for i in range(count):
-            coefficients[:, (first + i) % n] = run[:, i]
+            for power in range(4):
+                for axis in range(2):
+                    coefficients[power, (first + i) % n, axis] = run[power, i, axis]
     return coefficients
 
 

@@ -33,7 +33,7 @@ FROM ${PYTHON_IMAGE} AS runtime
 # numba caches the core's compiled kernels beside their source unless told otherwise; the
 # venv is read-only to the service's user, and so is the root filesystem under compose and
 # Kubernetes, which mount a writable /tmp. The fork server compiles them once at start-up
-# (about 22 s on a cold cache), before the first worker forks.
+# (about 24 s on a cold cache), before the first worker forks.
 ENV PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
     VIRTUAL_ENV=/opt/venv \
