@@ -352,7 +352,7 @@ def _auto_resolution(ring: np.ndarray) -> int:
     """
     mean_thickness = signed_area(ring)  # counter-clockwise; the box has length 1
     cells = float(np.ceil(_CELLS_ACROSS / mean_thickness))
-    return int(min(max(cells, AUTO_RESOLUTION.lo), AUTO_RESOLUTION.hi))  # np.clip: 10 us
+    return int(min(max(cells, AUTO_RESOLUTION.lo), AUTO_RESOLUTION.hi))  # np.clip: 10 us more
 
 
 def extract_camber(

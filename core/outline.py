@@ -306,8 +306,8 @@ def read_outline(ring: np.ndarray, reading: Outline, corners: np.ndarray | None 
     lengths = edge_lengths(ring)
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
     if reading is Outline.POLYGON:
-        return Curve(ring, knots, _pieces(ring, knots, lengths, np.ones(len(ring), np.bool_),
-                                          False), np.ones(len(ring), dtype=bool), reading)
+        every = np.ones(len(ring), dtype=bool)
+        return Curve(ring, knots, _pieces(ring, knots, lengths, every, False), every, reading)
     corners = find_corners(ring) if corners is None else corners
     return Curve(ring, knots, _pieces(ring, knots, lengths, corners, True), corners, reading)
 
@@ -348,8 +348,8 @@ def _pieces(ring: np.ndarray, knots: np.ndarray, lengths: np.ndarray, corners: n
         count = (last - first - 1) % n + 1
         if count < 2:
             continue  # one straight edge between two corners
-        # The run's knots from its first, as the ring's knots less the first's (cumulated
-        # alike: the same round-off).
+        # The run's knots from its first: its edges' lengths summed in turn, put after the
+        # first knot and taken back (the round-off of the knots runs have always had).
         at, points = np.empty(count + 1), np.empty((count + 1, 2))
         along = 0.0
         for i in range(count + 1):
