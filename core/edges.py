@@ -629,8 +629,10 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
 
 _NOSE_ROUNDS = 2
 """Rounds of a round nose's search: the chord frame from the last leading edge, the camber
-line's tangent in it, the leading edge it puts on the outline (the second round moves it
-by round-off)."""
+line's tangent in it, the leading edge it puts on the outline. The second round moves the
+leading edge by 3e-6 chord on the median UIUC file, a third would by 1e-8; on drooped and
+flapped noses the rounds need not settle (a third moves some by 2e-3 to 2e-2), and two are
+what the analytic NACA sections and wings are matched with."""
 _NOSE_STATIONS = 12
 """Stations the camber line's forward tangent is fitted to."""
 

@@ -457,7 +457,7 @@ def _middles(x: np.ndarray) -> np.ndarray:
     return 0.5 * (x[:-1] + x[1:])
 
 
-# Compiled: np.interp's linear guesses leave the middles a segment's gap off, twice the
+# Compiled: np.interp's linear guesses leave the middles a segment's gap off, 1.7 times the
 # tolerance on the median (so that one Newton step does not settle them).
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _guesses(line_x: np.ndarray, line_y: np.ndarray, xs: np.ndarray) -> np.ndarray:
@@ -466,7 +466,7 @@ def _guesses(line_x: np.ndarray, line_y: np.ndarray, xs: np.ndarray) -> np.ndarr
     guess = np.empty(len(xs))
     last = len(line_x) - 1
     for i in range(len(xs)):
-        j = min(max(np.searchsorted(line_x, xs[i]) - 1, 0), last - 1)
+        j = min(max(_bisect_left(line_x, xs[i]) - 1, 0), last - 1)
         if last < 2:
             share = (xs[i] - line_x[j]) / (line_x[j + 1] - line_x[j])
             guess[i] = line_y[j] + share * (line_y[j + 1] - line_y[j])
