@@ -1,4 +1,4 @@
-"""Accuracy and time of core.blade_parameters over analytic blades (a script, not a test).
+"""Accuracy and time of camberline.blade_parameters over analytic blades (a script, not a test).
 
 For outlines of several densities, with Gaussian scatter of several sizes (chords) and
 rounded to a number of decimals, prints the worst error over the round-edged, Pritchard and
@@ -25,7 +25,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import core  # noqa: E402
+import camberline  # noqa: E402
 from support.blades import (  # noqa: E402
     PritchardParameters,
     angle_error,
@@ -76,7 +76,8 @@ def blades(n: int) -> list[tuple[str, object, float | None]]:
     return cases
 
 
-def errors(blade, parameters: core.BladeParameters, result: core.CamberResult) -> list[float]:
+def errors(blade, parameters: camberline.BladeParameters, result: camberline.CamberResult
+           ) -> list[float]:
     if np.hypot(*(result.leading_edge - blade.leading_edge)) > 0.5:  # a symmetric DCA
         inlet, outlet = blade.outlet_angle_deg + 180, blade.inlet_angle_deg + 180
         stagger = blade.stagger_deg + 180
@@ -119,9 +120,9 @@ def main() -> None:
             points = scattered(blade.outline, scatter, rng)
             if decimals is not None:
                 points = np.round(points, decimals)
-            result = core.extract_camber(points)
+            result = camberline.extract_camber(points)
             start = time.perf_counter()
-            parameters = core.blade_parameters(result, pitch=pitch)
+            parameters = camberline.blade_parameters(result, pitch=pitch)
             seconds, calls = seconds + time.perf_counter() - start, calls + 1
             if not name.startswith("dca") and np.hypot(
                     *(result.leading_edge - blade.leading_edge)) > 0.5:

@@ -37,7 +37,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import core  # noqa: E402
+import camberline  # noqa: E402
 from support.truth import SAMPLE, checked_points, medial_errors, spline_truth  # noqa: E402
 
 
@@ -53,7 +53,7 @@ class Answer:
 
 
 def load(folder: Path) -> list[tuple[str, np.ndarray]]:
-    return [(p.name, core.read_dat(core.decode_text(p.read_bytes())))
+    return [(p.name, camberline.read_dat(camberline.decode_text(p.read_bytes())))
             for p in sorted(folder.glob("*.dat"))]
 
 
@@ -62,9 +62,9 @@ def ours(points: np.ndarray, repeat: int, **options) -> Answer:
     try:
         for _ in range(repeat):
             start = time.perf_counter()
-            result = core.extract_camber(points, **options)
+            result = camberline.extract_camber(points, **options)
             best = min(best, time.perf_counter() - start)
-    except core.CamberError as error:
+    except camberline.CamberError as error:
         return Answer(refused=error.code)
     return Answer(best, result.camber, result.leading_edge, result.trailing_edge)
 
@@ -203,7 +203,7 @@ def main() -> None:
     print("\ntime by number of points (NACA 4412, cosine):")
     base = None
     for count in (200, 2000, 20000):
-        answer = ours(core.naca("4412", count), args.repeat)
+        answer = ours(camberline.naca("4412", count), args.repeat)
         base = base or answer.seconds
         print(f"  {count:>6} points: {1e3 * answer.seconds:8.2f} ms "
               f"({answer.seconds / base:.1f}x the 200-point time; goal at 20,000: 10x)")
@@ -212,10 +212,10 @@ def main() -> None:
     gaps = []
     for _, points in airfoils:
         try:
-            fmm = core.extract_camber(points, method="fmm").max_camber
-            heat = core.extract_camber(points, method="heat").max_camber
+            fmm = camberline.extract_camber(points, method="fmm").max_camber
+            heat = camberline.extract_camber(points, method="heat").max_camber
             gaps.append(abs(fmm - heat))
-        except core.CamberError:
+        except camberline.CamberError:
             gaps.append(np.nan)
     gaps = np.array(gaps)
     print(f"  within 1e-4 chord: {np.mean(gaps <= 1e-4):.1%} of files (largest gap "

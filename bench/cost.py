@@ -1,10 +1,10 @@
 """Calibration of the service's cost model on this machine (a script, not a test).
 
-Times ``core.extract_camber`` from the moment the grid is laid out, the
+Times ``camberline.extract_camber`` from the moment the grid is laid out, the
 moment the service weighs a computation, over sections from thin to round, both methods, a
 rising resolution (each series stops past ``--max-seconds``), and outlines of up to 20,000
 points; fits the coefficients of
-:class:`service.compute.cost.CostModel` as the 0.9-expectile of the times (so that the
+:class:`camberline.service.compute.cost.CostModel` as the 0.9-expectile of the times (so that the
 model over- rather than under-estimates) and prints them, how far the measured times are
 from the fit and from the committed model, the factor to give ``CAMBER_COST_SCALE`` here,
 and the memory a worker holds per grid cell.
@@ -32,10 +32,10 @@ import numpy as np  # noqa: E402
 from scipy.optimize import nnls  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import core  # noqa: E402
-from core import GridPlan, Method  # noqa: E402
-from service.compute.cost import REFERENCE, CostModel, Work, features  # noqa: E402
-from service.compute.heap import keep_heap  # noqa: E402
+import camberline  # noqa: E402
+from camberline import GridPlan, Method  # noqa: E402
+from camberline.service.compute.cost import REFERENCE, CostModel, Work, features  # noqa: E402
+from camberline.service.compute.heap import keep_heap  # noqa: E402
 
 EXPECTILE = 0.9
 SHORTEST_S = 0.05
@@ -49,11 +49,11 @@ def _ellipse(aspect: float, n: int = 400) -> np.ndarray:
 
 
 SECTIONS = {
-    "NACA 0006": core.naca("0006", 160),
-    "NACA 0012": core.naca("0012", 160),
-    "NACA 4412": core.naca("4412", 160),
-    "NACA 9410": core.naca("9410", 160),
-    "NACA 0024": core.naca("0024", 160),
+    "NACA 0006": camberline.naca("0006", 160),
+    "NACA 0012": camberline.naca("0012", 160),
+    "NACA 4412": camberline.naca("4412", 160),
+    "NACA 9410": camberline.naca("9410", 160),
+    "NACA 0024": camberline.naca("0024", 160),
     "ellipse 2:1": _ellipse(0.5),
     "circle": _ellipse(1.0),
 }
@@ -74,9 +74,10 @@ def timed(section: str, points: np.ndarray, method: Method, resolution: int | No
     """Seconds from the grid's plan to the answer; None if the pipeline refuses."""
     plans: list[tuple[GridPlan, float]] = []
     try:
-        result = core.extract_camber(points, method=method, resolution=resolution,
-                                     admit=lambda plan: plans.append((plan, time.perf_counter())))
-    except core.ContourError:
+        result = camberline.extract_camber(
+            points, method=method, resolution=resolution,
+            admit=lambda plan: plans.append((plan, time.perf_counter())))
+    except camberline.ContourError:
         return None
     finished = time.perf_counter()
     plan, planned = plans[0]
@@ -97,7 +98,7 @@ def runs(max_seconds: float) -> Iterator[Run]:
                 if run.seconds * (following / resolution) ** power > max_seconds:
                     break
     for count in (2000, 5000, 10_000, 20_000):  # the refinement against many outline points
-        yield from filter(None, [timed(f"NACA 0012 x{count}", core.naca("0012", count),
+        yield from filter(None, [timed(f"NACA 0012 x{count}", camberline.naca("0012", count),
                                        Method.FMM, 256)])
 
 
@@ -138,7 +139,7 @@ def bytes_per_cell(method: str, resolution: int) -> tuple[int, float]:
         "    return int(re.search(name + r':\\s+(\\d+) kB', status).group(1))\n"
         "open('/proc/self/clear_refs', 'w').write('5')  # the peak so far: now\n"
         "before = kib('VmRSS')\n"
-        f"result = core.extract_camber(SECTIONS['ellipse 2:1'], method='{method}', "
+        f"result = camberline.extract_camber(SECTIONS['ellipse 2:1'], method='{method}', "
         f"resolution={resolution})\n"
         "print(result.fields.distance.size, (kib('VmHWM') - before) * 1024)\n")
     root = Path(__file__).resolve().parents[1]

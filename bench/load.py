@@ -3,7 +3,7 @@
 Starts ``camber-service`` on a free loopback port (or targets ``--url``, loopback only), POSTs
 a 160-point NACA 4412 to ``/v1/camber`` from 1, 4, 8 and 16 concurrent clients, and prints
 requests/s, p50 and p99 latency, and the throughput as a fraction of the compute limit:
-workers / median in-process ``core.extract_camber`` time (this process given the workers'
+workers / median in-process ``camberline.extract_camber`` time (this process given the workers'
 heap settings, so that the limit is as high as this process can make it).
 
 The speed of a shared VM drifts by tens of per cent within seconds, so a limit measured once
@@ -33,8 +33,8 @@ import orjson
 import uvloop
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import core
-from service.compute.heap import keep_heap
+import camberline
+from camberline.service.compute.heap import keep_heap
 from support.server import camber_service
 
 
@@ -65,11 +65,11 @@ class Level:
 
 
 def compute_times_s(points: np.ndarray, budget_s: float) -> list[float]:
-    """Wall times of calls of ``core.extract_camber`` in this process, for ``budget_s``."""
+    """Wall times of calls of ``camberline.extract_camber`` in this process, for ``budget_s``."""
     times: list[float] = []
     until = time.perf_counter() + budget_s
     while (started := time.perf_counter()) < until or not times:
-        core.extract_camber(points)
+        camberline.extract_camber(points)
         times.append(time.perf_counter() - started)
     return times
 
@@ -184,12 +184,12 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not 0 < args.sample <= 60:
         parser.error("--sample must be in (0, 60] seconds")
 
-    points = core.naca("4412", 160)
+    points = camberline.naca("4412", 160)
     body = orjson.dumps({"points": points.tolist()})
     # The in-process reference gets the workers' allocator settings: the limit is then the
     # fastest this process computes, never one inflated by page faults.
     keep_heap()
-    core.extract_camber(points)  # warm-up: imports, caches
+    camberline.extract_camber(points)  # warm-up: imports, caches
     server = (local_server(args.workers, max(args.concurrency)) if args.url is None
               else nullcontext(loopback(args.url)))
     with server as url:

@@ -3,7 +3,7 @@
 Builds the generated wing of ``support.wings`` fine enough for about 200,000 triangles, writes it
 as binary and as ASCII STL in memory, and prints, best of ``--repeat`` runs in one process and
 one thread, the time from the STL bytes to the camber surface, split into loading
-(``core.read_mesh``), the 2D extraction of the stations (the sum of their own stage timings)
+(``camberline.read_mesh``), the 2D extraction of the stations (the sum of their own stage timings)
 and the rest (cutting the mesh and assembling the surface), with the worst spanwise error
 against the wing's exact values.
 
@@ -35,9 +35,9 @@ import numpy as np  # noqa: E402
 import orjson  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import core  # noqa: E402
-from service.compute import ComputePool, worker  # noqa: E402
-from service.compute.surface import (  # noqa: E402
+import camberline  # noqa: E402
+from camberline.service.compute import ComputePool, worker  # noqa: E402
+from camberline.service.compute.surface import (  # noqa: E402
     NO_SURFACE_LIMITS,
     Surface,
     SurfaceOptions,
@@ -48,12 +48,12 @@ from support.wings import Wing  # noqa: E402
 Z_AXIS = (0.0, 0.0, 1.0)
 
 
-def run(data: bytes, stations: int) -> tuple[dict[str, float], core.CamberSurface]:
+def run(data: bytes, stations: int) -> tuple[dict[str, float], camberline.CamberSurface]:
     """Seconds per phase for one run from STL bytes."""
     start = time.perf_counter()
-    mesh = core.read_mesh(data, "stl")
+    mesh = camberline.read_mesh(data, "stl")
     loaded = time.perf_counter()
-    surface = core.camber_surface(mesh, stations=stations, span_axis=Z_AXIS)
+    surface = camberline.camber_surface(mesh, stations=stations, span_axis=Z_AXIS)
     done = time.perf_counter()
     extract = 1e-3 * sum(sum(section.timings_ms.values())
                          for section in surface.sections if section is not None)

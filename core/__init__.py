@@ -2,8 +2,8 @@
 
 The public API is what this module exports; the stage modules behind it are private.
 
->>> import core
->>> result = core.extract_camber(core.naca("4412"))
+>>> import camberline
+>>> result = camberline.extract_camber(camberline.naca("4412"))
 >>> round(result.max_camber, 3), round(result.max_camber_at, 1)
 (0.04, 0.4)
 """

@@ -7,7 +7,7 @@ cascade. The metal angles follow from those directions: the camber line (the med
 leaves an edge circle from its centre along the bisector of the two surfaces' directions
 where they leave it, since the circle touches both there and its two contact points are
 mirror images across the line. The outline gives that direction to a tenth of a degree on
-an edge drawn as a circle, where :func:`core.extract_camber` ends the line on the same
+an edge drawn as a circle, where :func:`camberline.extract_camber` ends the line on the same
 bisector. A round edge that is no circle (a NACA nose) has no clean place where its
 surfaces leave the circle fitted to it: there the camber line's own direction at the
 circle's centre is read.
@@ -74,7 +74,7 @@ class BladeParameters:
         the leading-edge circle and enters the trailing-edge circle, at their centres (at
         the edge itself for a sharp or square one). A local estimate: the bisector of the
         two surfaces' directions where they leave the edge; for a round edge not drawn as a
-        circle (:attr:`core.edges.RoundEdge.drawn`: a NACA nose), the camber line's slope
+        circle (:attr:`camberline.edges.RoundEdge.drawn`: a NACA nose), the camber line's slope
         at the circle's centre.
     camber_angle_deg : float
         ``inlet_angle_deg - outlet_angle_deg`` (within +-180).
@@ -153,7 +153,7 @@ class _Edge:
     radius: float
     surfaces: np.ndarray
     drawn: bool = False
-    """The outline is drawn on the circle (:attr:`core.edges.RoundEdge.drawn`)."""
+    """The outline is drawn on the circle (:attr:`camberline.edges.RoundEdge.drawn`)."""
 
 
 def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | None = None
@@ -164,7 +164,7 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     Parameters
     ----------
     result : CamberResult
-        From :func:`core.extract_camber`.
+        From :func:`camberline.extract_camber`.
     axial : array_like, shape (2,)
         The axial direction (it need not be of unit length): angles are measured from it
         and the cascade is stacked normal to it.
@@ -185,9 +185,9 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     --------
     A NACA 4412 in a cascade of pitch 0.8 chords, the axial direction along its chord:
 
-    >>> import core
-    >>> result = core.extract_camber(core.naca("4412", 301))
-    >>> blade = core.blade_parameters(result, axial=(1.0, 0.0), pitch=0.8)
+    >>> import camberline
+    >>> result = camberline.extract_camber(camberline.naca("4412", 301))
+    >>> blade = camberline.blade_parameters(result, axial=(1.0, 0.0), pitch=0.8)
     >>> round(blade.inlet_angle_deg, 1), round(blade.outlet_angle_deg, 1)
     (10.8, -7.6)
     >>> round(blade.le_circle.radius, 3), blade.te_circle is None  # a sharp trailing edge
@@ -298,7 +298,7 @@ def _frozen(array: np.ndarray) -> np.ndarray:
 def _edge(ring: np.ndarray, point: np.ndarray, frame: Frame, circle: RoundEdge | None
           ) -> _Edge:
     """The edge of a chord-frame ring at ``point``: round when the outline's curvature shows
-    an arc there that a circle fits (``circle``, from :func:`core.edges.round_edges`), else
+    an arc there that a circle fits (``circle``, from :func:`camberline.edges.round_edges`), else
     sharp or square."""
     if circle is None:
         return _pointed_edge(ring, int(np.argmin(np.hypot(*(ring - point).T))), point)

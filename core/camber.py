@@ -88,7 +88,7 @@ station's line, and where it grows along the line at least half as fast as the d
 does (sides within 75 degrees of the chord), the lines' points are within four times it."""
 _STRAY_MARGIN = 1.1
 """A thinned outline's polygon strays from its smooth reading by this much more than at its
-edges' middles, where :func:`core.outline.thin_outline` measures it."""
+edges' middles, where :func:`camberline.outline.thin_outline` measures it."""
 _TE_GAP_WARNING = 0.5
 """A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
@@ -96,7 +96,7 @@ _CAP_MARGIN_CELLS = 3
 this many cells farther."""
 _THIN_ABOVE = 500
 """Outlines of more points than this are read through as few of them as keep the smooth
-reading (:func:`core.outline.thin_outline`): scans and re-panelled sections..."""
+reading (:func:`camberline.outline.thin_outline`): scans and re-panelled sections..."""
 _THIN_TOLERANCE = 1e-8
 """...within this distance (normalised frame: section length 1) of every point..."""
 _THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _STRAY_MARGIN
@@ -215,8 +215,8 @@ class CamberResult:
 
         Examples
         --------
-        >>> import pickle, core
-        >>> result = core.extract_camber(core.naca("4412"))
+        >>> import pickle, camberline
+        >>> result = camberline.extract_camber(camberline.naca("4412"))
         >>> light = pickle.loads(pickle.dumps(result.without_fields()))
         >>> light.fields is None, light.max_camber == result.max_camber
         (True, True)
@@ -332,7 +332,7 @@ def _check_options(method: str, resolution: int | None, n_points: int | None, co
 
 def _auto_resolution(ring: np.ndarray) -> int:
     """Cells along the box so that the mean thickness spans :data:`_CELLS_ACROSS` cells,
-    within :data:`core.AUTO_RESOLUTION`.
+    within :data:`camberline.AUTO_RESOLUTION`.
 
     Parameters
     ----------
@@ -376,14 +376,14 @@ def extract_camber(
     method : Method or {"fmm", "heat"}
         Distance field by fast marching, or by the heat equation (paper Alg. 3).
     resolution : int, optional
-        Grid cells along the section's oriented box (:data:`core.RESOLUTION_RANGE`); by
+        Grid cells along the section's oriented box (:data:`camberline.RESOLUTION_RANGE`); by
         default chosen from the section's thickness (at least 128).
     plain : bool
         Reproduce the paper's plain recipe: a +-1 mask snapped to cells, the ridge cells'
         centres as the camber line, no refinement and no extension to the edges.
     n_points : int
         Camber points returned (cosine-spaced chord stations, both edges included,
-        :data:`core.N_POINTS_RANGE`); ignored by the plain recipe, which returns one point
+        :data:`camberline.N_POINTS_RANGE`); ignored by the plain recipe, which returns one point
         per ridge cell.
     convention : Convention or {"medial", "chord-normal"}
         ``"medial"``: the distance field's ridge, points equidistant from both sides and
@@ -392,7 +392,7 @@ def extract_camber(
         length as thickness, as XFOIL and AeroSandbox report them. Both share the leading and
         trailing edge found from the ridge.
     admit : callable, optional
-        Called with the :class:`~core.grid.GridPlan` once the grid is laid out, before any
+        Called with the :class:`~camberline.grid.GridPlan` once the grid is laid out, before any
         field is computed on it; whatever it raises (a refusal by cost, say) propagates.
 
     Returns
@@ -402,15 +402,15 @@ def extract_camber(
     Raises
     ------
     ContourError
-        The points are not one simple closed outline (see :func:`core.prepare_contour`), or
+        The points are not one simple closed outline (see :func:`camberline.prepare_contour`), or
         ``unresolved``: the grid holds no ridge (raise ``resolution``).
     OptionError
         An option is out of range.
 
     Examples
     --------
-    >>> import core
-    >>> result = core.extract_camber(core.naca("4412"))
+    >>> import camberline
+    >>> result = camberline.extract_camber(camberline.naca("4412"))
     >>> round(result.max_camber, 3), round(result.max_camber_at, 1)
     (0.04, 0.4)
     >>> round(result.max_thickness, 2), result.method
@@ -482,6 +482,8 @@ def extract_camber(
         outline=Outline.POLYGON if plain else outline,
         timings_ms=MappingProxyType(watch.laps),
     )
+
+
 def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
                     resolution: int | None, plain: bool,
                     admit: Callable[[GridPlan], None] | None, watch: _Stopwatch) -> _Ridge:
@@ -557,10 +559,10 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                   n_points: int | None, convention: Convention, watch: _Stopwatch,
                   outline_points: np.ndarray | None = None) -> _Line:
     """Camber points with the edges, as many as keep the polyline on the line to
-    :data:`core.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
+    :data:`camberline.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
     both sides (medial), or midway across the outline on each chord normal (chord-normal).
     ``outline_points``: all the outline's points, when ``curve`` was read through fewer of
-    them (:func:`core.outline.thin_outline`); the readings are then not compared."""
+    them (:func:`camberline.outline.thin_outline`); the readings are then not compared."""
     ring = curve.vertices
     nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
     chord = chord_frame(leading, te.point)
@@ -676,7 +678,7 @@ def _readings_disagree(curve: Curve, nose: tuple[float, float], te: TrailingEdge
 def _loose_pieces(curve: Curve, chord: Frame, apart: float) -> tuple[np.ndarray, np.ndarray]:
     """The chord-frame x spans of the pieces on which the smooth and the polygon reading
     may be farther apart than ``apart`` (chords, at the same parameter,
-    :meth:`core.outline.Curve.polygon_gap`): each piece's chord's, widened by that bound.
+    :meth:`camberline.outline.Curve.polygon_gap`): each piece's chord's, widened by that bound.
     """
     bound = curve.polygon_gap() / chord.scale
     loose = bound > apart

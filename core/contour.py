@@ -2,7 +2,7 @@
 
 ``read_dat`` turns the text of a coordinate file into points; ``prepare_contour`` turns points
 (an ordered outline in either direction, or an unordered cloud) into one simple,
-counter-clockwise ring in a normalised frame, or raises :class:`~core.errors.ContourError`.
+counter-clockwise ring in a normalised frame, or raises :class:`~camberline.errors.ContourError`.
 """
 
 from __future__ import annotations
@@ -256,8 +256,8 @@ def prepare_contour(points: np.ndarray) -> Contour:
 
     Examples
     --------
-    >>> import core
-    >>> contour = prepare_contour(core.naca("0012", 40)[::-1])  # clockwise in, ccw out
+    >>> import camberline
+    >>> contour = prepare_contour(camberline.naca("0012", 40)[::-1])  # clockwise in, ccw out
     >>> contour.kind, len(contour.ring), contour.open_gap
     (<InputKind.ORDERED: 'ordered'>, 39, False)
     """

@@ -23,25 +23,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 
-import numba
 import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
 from scipy.optimize import brentq
 
-from .outline import (
-    SHARP_TURN,
-    Curve,
-    Side,
-    _cubic_at,
-    _moved_pieces,
-    _moved_point,
-    _piece,
-    _side_arrays,
-    turn_angles,
-)
+from . import _kernels
+from .outline import SHARP_TURN, Curve, Side, turn_angles
 from .polyline import cyclic_shift
-from .refine import _medial, _ridge_guess
 
 __all__ = [
     "DESIGNED_SPAN",
@@ -280,7 +269,7 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
     ring : ndarray, shape (n, 2)
         Counter-clockwise outline, normalised frame (the input's axes, shifted and scaled).
     corners : ndarray of bool, shape (n,)
-        The ring's corners (:func:`core.outline.find_corners`).
+        The ring's corners (:func:`camberline.outline.find_corners`).
     chain : ndarray, shape (k, 2)
         The ridge chain, in either order.
     chain_radius : ndarray, shape (k,)
@@ -294,7 +283,7 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
 
     Examples
     --------
-    >>> from core.outline import find_corners
+    >>> from camberline.outline import find_corners
     >>> t = np.linspace(0.0, 2 * np.pi, 40, endpoint=False)
     >>> round_nosed = np.column_stack([np.cos(t), 0.1 * np.sin(t) * (1 - np.cos(t))])
     >>> chain = np.column_stack([np.linspace(0.9, -0.9, 9), np.zeros(9)])  # tail first
@@ -422,80 +411,8 @@ def circle_fit(points: np.ndarray) -> tuple[np.ndarray, float]:
     >>> circle_fit(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))[1]
     inf
     """
-    centre_x, centre_y, radius = _taubin(np.ascontiguousarray(points, dtype=float))
+    centre_x, centre_y, radius = _kernels.taubin(np.ascontiguousarray(points, dtype=float))
     return np.array([centre_x, centre_y]), radius
-
-
-_JACOBI_SWEEPS = 30
-"""Most sweeps of Jacobi rotations in :func:`_taubin` (three columns are orthogonal to
-round-off after four to six)."""
-
-
-# Compiled: numpy's SVD and the array operations round it cost 24 us a fit of a dozen points,
-# and numba's binding of LAPACK's SVD takes a second to compile. One-sided Jacobi rotations
-# are as accurate (each is orthogonal, and the columns' norms end as the singular values to
-# round-off).
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _taubin(points: np.ndarray) -> tuple[float, float, float]:
-    """:func:`circle_fit` compiled: the centre's coordinates and the radius, from the right
-    singular vector of Taubin's scaled design matrix with the smallest singular value."""
-    n = len(points)
-    mean_x, mean_y = 0.0, 0.0
-    for i in range(n):
-        mean_x += points[i, 0]
-        mean_y += points[i, 1]
-    mean_x, mean_y = mean_x / n, mean_y / n
-    design = np.empty((n, 3))
-    z_mean = 0.0
-    for i in range(n):
-        x, y = points[i, 0] - mean_x, points[i, 1] - mean_y
-        design[i, 0], design[i, 1], design[i, 2] = x * x + y * y, x, y
-        z_mean += design[i, 0]
-    z_mean /= n
-    root = 2.0 * np.sqrt(z_mean)
-    for i in range(n):
-        design[i, 0] = (design[i, 0] - z_mean) / root
-    # Rotate pairs of columns until all three are orthogonal; v gathers the rotations.
-    v = np.empty((3, 3))
-    for p in range(3):
-        for q in range(3):
-            v[p, q] = 1.0 if p == q else 0.0
-    for _ in range(_JACOBI_SWEEPS):
-        rotated = False
-        for p, q in ((0, 1), (0, 2), (1, 2)):
-            alpha, beta, gamma = 0.0, 0.0, 0.0
-            for i in range(n):
-                alpha += design[i, p] * design[i, p]
-                beta += design[i, q] * design[i, q]
-                gamma += design[i, p] * design[i, q]
-            if not abs(gamma) > 1e-15 * np.sqrt(alpha * beta):
-                continue  # orthogonal to round-off, or a zero column
-            rotated = True
-            zeta = (beta - alpha) / (2.0 * gamma)
-            tangent = np.copysign(1.0 / (abs(zeta) + np.hypot(1.0, zeta)), zeta)
-            cosine = 1.0 / np.sqrt(1.0 + tangent * tangent)
-            sine = cosine * tangent
-            for i in range(n):
-                first, second = design[i, p], design[i, q]
-                design[i, p] = cosine * first - sine * second
-                design[i, q] = sine * first + cosine * second
-            for i in range(3):
-                first, second = v[i, p], v[i, q]
-                v[i, p] = cosine * first - sine * second
-                v[i, q] = sine * first + cosine * second
-        if not rotated:
-            break
-    smallest, least = 0, np.inf
-    for k in range(3):
-        norm = 0.0
-        for i in range(n):
-            norm += design[i, k] * design[i, k]
-        if norm < least:
-            smallest, least = k, norm
-    a, b, c = v[0, smallest] / root, v[1, smallest], v[2, smallest]
-    # a = 0 (points on a line): an infinite radius, the centre at infinity or undefined.
-    radius = np.sqrt(b * b + c * c + 4.0 * a * a * z_mean) / (2.0 * abs(a))
-    return mean_x - b / (2.0 * a), mean_y - c / (2.0 * a), radius
 
 
 def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
@@ -523,8 +440,8 @@ def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
     --------
     An ellipse, nose at (0, 0) and trailing edge at (1, 0): the sides are its two halves.
 
-    >>> from core.options import Outline
-    >>> from core.outline import nearest_points, read_outline
+    >>> from camberline.options import Outline
+    >>> from camberline.outline import nearest_points, read_outline
     >>> t = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
     >>> curve = read_outline(np.column_stack([0.5 + 0.5 * np.cos(t), 0.1 * np.sin(t)]),
     ...                      Outline.SMOOTH)
@@ -534,7 +451,7 @@ def split_sides(curve: Curve, nose: tuple[float, float], trailing: TrailingEdge
     >>> round(float(lower.distance[0]), 9), round(float(upper.distance[0]), 9)
     (0.05, 0.15)
     """
-    forward_lo, forward_hi, backward_lo, backward_hi = _stretches(
+    forward_lo, forward_hi, backward_lo, backward_hi = _kernels.stretches(
         *nose, *_side_ends(curve, trailing), curve.length)
     return Side(curve, forward_lo, forward_hi), Side(curve, backward_lo, backward_hi)
 
@@ -545,15 +462,6 @@ def _side_ends(curve: Curve, trailing: TrailingEdge) -> tuple[float, float]:
     if trailing.split is None:
         return float(curve.knots[trailing.corners[0]]), float(curve.knots[trailing.corners[1]])
     return trailing.split, trailing.split
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _stretches(nose_back: float, nose_forward: float, first: float, last: float,
-               period: float) -> tuple[float, float, float, float]:
-    """The stretches ``(lo, hi)`` of :func:`split_sides`' sides, forward then backward, from
-    where they leave the nose and end at the trailing edge."""
-    return (nose_forward, nose_forward + (first - nose_forward) % period, last,
-            last + (nose_back - last) % period)
 
 
 def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: np.ndarray
@@ -587,8 +495,8 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     An ellipse bent on the camber line ``y = 0.2 x (1 - x)``: the leading edge lies a little
     below its tip, where the outline's normal is the line's direction (12 degrees up).
 
-    >>> from core.options import Outline
-    >>> from core.outline import read_outline
+    >>> from camberline.options import Outline
+    >>> from camberline.outline import read_outline
     >>> t = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
     >>> x = 0.5 + 0.5 * np.cos(t)
     >>> curve = read_outline(np.column_stack([x, 0.1 * np.sin(t) + 0.2 * x * (1 - x)]),
@@ -613,10 +521,10 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         return (float(curve.knots[first]), float(curve.knots[last])), -nose.direction, middle
     anchor = _farthest_point(curve, trailing.point, farthest_vertex(
         ring, trailing.point, trailing.corners))
-    s, tangent_x, tangent_y = _round_nose(
+    s, tangent_x, tangent_y = _kernels.round_nose(
         curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
         float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
-        np.ascontiguousarray(ridge, dtype=float))
+        np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT)
     point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.
@@ -625,110 +533,6 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         return (s, s), np.array([tangent_x, tangent_y]), point
     s = _axis_crossing(curve, circle, s)
     return (s, s), circle.axis, curve.at(np.array(s))
-
-
-_NOSE_ROUNDS = 2
-"""Rounds of a round nose's search: the chord frame from the last leading edge, the camber
-line's tangent in it, the leading edge it puts on the outline. The second round moves the
-leading edge by 3e-6 chord on the median UIUC file, a third would by 1e-8; on drooped and
-flapped noses the rounds need not settle (a third moves some by 2e-3 to 2e-2), and two are
-what the analytic NACA sections and wings are matched with."""
-_NOSE_STATIONS = 12
-"""Stations the camber line's forward tangent is fitted to."""
-
-
-# Compiled, both rounds in one kernel: each is a dozen small steps (a frame, the moved curve,
-# its sides, the medial points, the fit, the extreme point), which as Python calls cost four
-# times their work.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _round_nose(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarray,
-                polygon: bool, anchor: float, trailing_x: float, trailing_y: float,
-                first: float, last: float, ridge: np.ndarray) -> tuple[float, float, float]:
-    """:func:`leading_edge` on a round nose but its edge circle, compiled, on the curve's
-    knots, coefficients and vertices: the leading edge's parameter and the camber line's
-    unit tangent there. ``anchor``: the point farthest from the trailing edge; ``first``,
-    ``last``: where the sides end (:func:`_side_ends`); ``ridge``: nose end first."""
-    period = knots[-1]
-    k, t = _piece(knots, anchor)
-    x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
-    length = np.hypot(trailing_x - x, trailing_y - y)
-    s, tangent_x, tangent_y = anchor, (trailing_x - x) / length, (trailing_y - y) / length
-    for _ in range(_NOSE_ROUNDS):
-        # The chord frame from the leading edge so far (core.frame.chord_frame).
-        k, t = _piece(knots, s)
-        origin_x, origin_y, _, _, _, _ = _cubic_at(coefficients, k, t)
-        scale = np.hypot(trailing_x - origin_x, trailing_y - origin_y)
-        x_axis, y_axis = (trailing_x - origin_x) / scale, (trailing_y - origin_y) / scale
-        radius = _radius_estimate(knots, coefficients, vertices, s, polygon) / scale
-        start = min(max(2.0 * radius, 0.015), 0.5)
-        xs = np.linspace(start, min(start + _NOSE_FIT, 0.9), _NOSE_STATIONS)
-        moved = _moved_pieces(coefficients, origin_x, origin_y, x_axis, y_axis, scale)
-        forward_lo, forward_hi, backward_lo, backward_hi = _stretches(s, s, first, last,
-                                                                      period)
-        forward = _side_arrays(knots, moved, forward_lo, forward_hi)[2]
-        backward = _side_arrays(knots, moved, backward_lo, backward_hi)[2]
-        ridge_c = np.empty_like(ridge)
-        for i in range(len(ridge)):
-            ridge_c[i, 0], ridge_c[i, 1] = _moved_point(
-                ridge[i, 0] - origin_x, ridge[i, 1] - origin_y, x_axis, y_axis, scale)
-        # The pieces' constant terms are the vertices.
-        heights, _ = _medial(moved[3], xs, _ridge_guess(ridge_c, xs), np.zeros(len(xs)),
-                             forward, backward)
-        found_x, found_y, count = np.empty(len(xs)), np.empty(len(xs)), 0
-        for i in range(len(xs)):
-            if np.isfinite(heights[i]):
-                found_x[count], found_y[count], count = xs[i], heights[i], count + 1
-        if count < 4:
-            break
-        slope = _slope_at_zero(found_x[:count], found_y[:count], 3 if count >= 6 else 2)
-        # (1, slope) in the chord frame, in the curve's coordinates.
-        along_x, along_y = x_axis - y_axis * slope, y_axis + x_axis * slope
-        length = np.hypot(along_x, along_y)
-        tangent_x, tangent_y = along_x / length, along_y / length
-        allowed = max(0.5, abs(np.arctan(slope))) * radius * scale
-        s = _extreme_point(knots, coefficients, polygon, tangent_x, tangent_y, anchor, allowed)
-    return s, tangent_x, tangent_y
-
-
-# Compiled: np.polyfit's checks, scaling and SVD cost 25 us on a dozen points.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _slope_at_zero(x: np.ndarray, y: np.ndarray, degree: int) -> float:
-    """The slope at ``x = 0`` of the polynomial of ``degree`` fitted to ``(x, y)`` by least
-    squares (``np.polyfit``'s), as the sum of its components along the polynomials
-    orthogonal over the points (Forsythe's three-term recurrence, in ``x`` mapped onto
-    [-1, 1]): no system to solve, and nearer the exact fit than polyfit's (on the UIUC noses'
-    stations, within 2e-13 of it where polyfit strays 6e-13). Needs more distinct ``x`` than
-    ``degree`` (the nose fits at least four): with no more, the fit is not unique."""
-    lo, hi = np.inf, -np.inf
-    for value in x:
-        lo, hi = min(lo, value), max(hi, value)
-    middle, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    zero = -middle / half
-    # p_k and p_(k-1) at the points; their values and slopes at zero.
-    current, previous = np.empty(len(x)), np.empty(len(x))
-    for j in range(len(x)):
-        current[j], previous[j] = 1.0, 0.0
-    value, slope, last_value, last_slope = 1.0, 0.0, 0.0, 0.0
-    fitted, last_norm = 0.0, 1.0
-    for k in range(degree + 1):
-        norm, moment, weight = 0.0, 0.0, 0.0
-        for j in range(len(x)):
-            norm += current[j] * current[j]
-            moment += y[j] * current[j]
-            weight += (x[j] - middle) / half * current[j] * current[j]
-        fitted += moment / norm * slope  # the component's coefficient times its slope at zero
-        if k == degree:
-            break
-        # p_(k+1) = (u - alpha) p_k - beta p_(k-1), orthogonal to both over the points.
-        alpha, beta = weight / norm, (norm / last_norm if k else 0.0)
-        for j in range(len(x)):
-            current[j], previous[j] = ((x[j] - middle) / half - alpha) * current[j] - (
-                beta * previous[j]), current[j]
-        value, slope, last_value, last_slope = (
-            (zero - alpha) * value - beta * last_value,
-            value + (zero - alpha) * slope - beta * last_slope, value, slope)
-        last_norm = norm
-    return fitted / half
 
 
 def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
@@ -741,8 +545,8 @@ def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
     --------
     A stadium whose trailing edge, found at a slant, moves to its cap's tip:
 
-    >>> from core.options import Outline
-    >>> from core.outline import read_outline
+    >>> from camberline.options import Outline
+    >>> from camberline.outline import read_outline
     >>> t = np.linspace(-np.pi / 2, np.pi / 2, 17)[1:-1]
     >>> cap = np.column_stack([0.05 * np.cos(t), 0.05 * np.sin(t)])
     >>> x = np.linspace(0.0, 0.9, 30)
@@ -786,12 +590,13 @@ def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
         away = curve.at(t) - centre
         return away[..., 0] * axis[1] - away[..., 1] * axis[0]
 
-    s = np.sort(_samples_near(curve.knots, anchor, reach, 129))
+    s = np.sort(_kernels.samples_near(curve.knots, anchor, reach, 129))
     side, ahead = np.sign(across(s)), (curve.at(s) - centre) @ axis < 0
     flips = np.flatnonzero((side[:-1] != side[1:]) & ahead[:-1] & ahead[1:])
     if not len(flips):  # a guard: the arc the circle was fitted to holds the crossing
-        return _extreme_point(curve.knots, curve.coefficients, curve.reading == "polygon",
-                              float(axis[0]), float(axis[1]), anchor, reach)
+        return _kernels.extreme_point(curve.knots, curve.coefficients,
+                                      curve.reading == "polygon", float(axis[0]),
+                                      float(axis[1]), anchor, reach)
     k = flips[0]  # the samples bracket a sign change
     return float(brentq(lambda t: float(across(np.array(t))), s[k], s[k + 1], xtol=1e-15))
 
@@ -805,129 +610,8 @@ def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
     s = float(curve.knots[vertex])
     if curve.reading == "polygon":
         return s
-    return _farthest_newton(curve.knots, curve.coefficients, s, float(point[0]), float(point[1]))
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _farthest_newton(knots: np.ndarray, coefficients: np.ndarray, s: float, px: float,
-                     py: float) -> float:
-    """Newton's method on ``(c - p) . c' = 0`` from ``s``, while it climbs to a maximum of
-    the distance from ``p``."""
-    for _ in range(8):
-        k, t = _piece(knots, s)
-        x, y, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
-        slope = (x - px) * dx + (y - py) * dy
-        bend = (dx * dx + dy * dy) + ((x - px) * ddx + (y - py) * ddy)
-        if bend >= 0:
-            break
-        s -= slope / bend
-    return s
-
-
-# Compiled, as the helpers below, for the round nose's kernel.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _offsets(knots: np.ndarray, s: float) -> np.ndarray:
-    """Each vertex's parameter (a curve's knots but the last) less ``s``, wrapped into half
-    a period either side."""
-    period = knots[-1]
-    offsets = np.empty(len(knots) - 1)
-    for i in range(len(offsets)):
-        offsets[i] = np.mod(knots[i] - s + period / 2, period) - period / 2
-    return offsets
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _samples_near(knots: np.ndarray, anchor: float, reach: float, count: int) -> np.ndarray:
-    """Parameters within ``reach`` of ``anchor`` on a curve (by its knots): ``count`` evenly
-    spaced, then the vertices' own (where a polygon, or a curve's corner, turns), unsorted
-    (a vertex may repeat an even one)."""
-    offsets = _offsets(knots, anchor)
-    near = 0
-    for offset in offsets:
-        near += abs(offset) <= reach
-    samples, even = np.empty(count + near), np.linspace(-reach, reach, count)
-    for i in range(count):
-        samples[i] = anchor + even[i]
-    for offset in offsets:
-        if abs(offset) <= reach:
-            samples[count] = anchor + offset
-            count += 1
-    return samples
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _radius_estimate(knots: np.ndarray, coefficients: np.ndarray, vertices: np.ndarray,
-                     s: float, polygon: bool) -> float:
-    """First estimate of the radius of curvature at ``s`` of a curve (its knots, coefficients
-    and vertices): the curve's own on a smooth curve, the circle through the nearest vertex
-    and its neighbours on a polygon."""
-    if not polygon:
-        k, t = _piece(knots, s)
-        _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
-        curvature = (dx * ddy - dy * ddx) / np.hypot(dx, dy) ** 3.0
-        return 1.0 / max(abs(curvature), 1e-12)
-    offsets, nearest = _offsets(knots, s), 0
-    for i in range(len(offsets)):
-        if abs(offsets[i]) < abs(offsets[nearest]):
-            nearest = i
-    points = np.empty((3, 2))
-    for j in range(3):
-        points[j, 0] = vertices[(nearest - 1 + j) % len(vertices), 0]
-        points[j, 1] = vertices[(nearest - 1 + j) % len(vertices), 1]
-    return _taubin(points)[2]
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _extreme_point(knots: np.ndarray, coefficients: np.ndarray, polygon: bool, tx: float,
-                   ty: float, anchor: float, allowed: float) -> float:
-    """The parameter within ``allowed`` (arc length) of ``anchor`` of the point of a curve
-    (its knots and coefficients) least far along ``(tx, ty)``: a vertex of a polygon (the
-    next vertex either side is always allowed: a sparse nose may place it farther), a point
-    where the curve's tangent is normal to ``(tx, ty)`` on a smooth curve."""
-    if polygon:
-        offsets = _offsets(knots, anchor)
-        after, before = np.inf, -np.inf  # the nearest vertex ahead and behind
-        for offset in offsets:
-            if offset > 0:
-                after = min(after, offset)
-            elif offset < 0:
-                before = max(before, offset)
-        after = allowed if after == np.inf else max(allowed, after)
-        before = -allowed if before == -np.inf else min(-allowed, before)
-        samples, count = np.empty(len(offsets)), 0
-        for offset in offsets:
-            if before <= offset <= after:
-                samples[count], count = anchor + offset, count + 1
-        samples = samples[:count]
-    else:
-        samples = _samples_near(knots, anchor, allowed, 65)
-    return _extreme_newton(knots, coefficients, samples, tx, ty, anchor - allowed,
-                           anchor + allowed)
-
-
-# Compiled, the samples' search and Newton's method in one kernel: evaluating and comparing
-# some 75 points is a handful of numpy calls, and each kernel a fifth of a second's compiling.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _extreme_newton(knots: np.ndarray, coefficients: np.ndarray, samples: np.ndarray,
-                    tx: float, ty: float, lo: float, hi: float) -> float:
-    """Newton's method on ``c' . t = 0``, kept within ``[lo, hi]``, while it descends to a
-    minimum of ``c . t``, from the first of the parameters ``samples`` whose curve point lies
-    least far along ``t = (tx, ty)`` (that sample itself on a polygon, whose pieces do not
-    bend)."""
-    s, least = samples[0], np.inf
-    for sample in samples:
-        k, t = _piece(knots, sample)
-        x, y, _, _, _, _ = _cubic_at(coefficients, k, t)
-        if x * tx + y * ty < least:
-            s, least = sample, x * tx + y * ty
-    for _ in range(6):
-        k, t = _piece(knots, s)
-        _, _, dx, dy, ddx, ddy = _cubic_at(coefficients, k, t)
-        slope, bend = dx * tx + dy * ty, ddx * tx + ddy * ty
-        if bend <= 0:
-            break
-        s = min(max(s - slope / bend, lo), hi)
-    return s
+    return _kernels.farthest_newton(curve.knots, curve.coefficients, s, float(point[0]),
+                                    float(point[1]))
 
 
 def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
@@ -939,18 +623,18 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
 
     Examples
     --------
-    >>> from core.outline import read_outline
-    >>> from core.options import Outline
+    >>> from camberline.outline import read_outline
+    >>> from camberline.options import Outline
     >>> t = np.linspace(0.0, 2 * np.pi, 60, endpoint=False)
     >>> ellipse = np.column_stack([np.cos(t), 0.3 * np.sin(t)])  # nose radius b^2 / a
     >>> radius, points = le_radius(read_outline(ellipse, Outline.SMOOTH), 0.0)
     >>> round(radius, 2), points
     (0.09, 5)
     """
-    first = _radius_estimate(curve.knots, curve.coefficients, curve.vertices, leading,
+    first = _kernels.radius_estimate(curve.knots, curve.coefficients, curve.vertices, leading,
                              curve.reading == "polygon")
     reach = min(_RADIUS_WINDOW * first, 0.25 * curve.length)
-    offset = _offsets(curve.knots, leading)
+    offset = _kernels.offsets(curve.knots, leading)
     inside = int(np.sum(np.abs(offset) <= min(first, 0.25 * curve.length)))
     if curve.reading == "polygon":
         n = len(curve.vertices)
@@ -1015,7 +699,7 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     # smoothing spline's curvature (on every UIUC and generated section tried) without its
     # smoothing iterations, half a millisecond on a UIUC file; on a nose that is no circle
     # the seed decides where the fit settles, and the spline's smoother curvature is kept.
-    curvature = (_wrapped_median(bend, _CURVATURE_MEDIAN) if drawn_only
+    curvature = (_kernels.wrapped_median(bend, _CURVATURE_MEDIAN) if drawn_only
                  else _curvature(ring, noise))
     found = []
     for point in points:
@@ -1050,16 +734,12 @@ def surface_polynomial(path: np.ndarray, length: float
     return along, across, np.polynomial.Polynomial(coefficients)
 
 
-_RIDGE = 1e-12
-"""Added to the diagonal of each run's normal matrix, whose entries are of order one."""
-
-
 def _local_cubics(ring: np.ndarray) -> tuple[float, np.ndarray]:
     """Cubics fitted to each run of seven vertices: a robust estimate of the outline's
     scatter, their median residual (the few runs across a corner or a step in curvature do
     not move the median), and the signed curvature of each at its run's middle vertex
     (positive where a counter-clockwise ring is convex)."""
-    mean_square, bend = _run_cubics(np.ascontiguousarray(ring, dtype=float))
+    mean_square, bend = _kernels.run_cubics(np.ascontiguousarray(ring, dtype=float))
     # 7 points, 4 coefficients: the residual's mean square is 3/7 of the scatter's.
     return _median(np.sqrt(mean_square * 7 / 3)), bend
 
@@ -1072,80 +752,6 @@ def _median(values: np.ndarray) -> float:
         return float(np.partition(values, half)[half])
     low, high = np.partition(values, [half - 1, half])[half - 1 : half + 1]
     return float((low + high) / 2)
-
-
-# Compiled: a 4 x 4 least-squares fit a vertex, which numpy's batched solve and einsums
-# spend ten times as long on in per-call overhead and temporaries.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _run_cubics(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For each vertex, the cubic ``v(u)`` fitted by least squares to the seven vertices
-    round it, in the axes of their chord (``u`` scaled by its largest value): its mean
-    square residual, and its signed curvature at the middle vertex."""
-    n = len(ring)
-    mean_square, bend = np.empty(n), np.empty(n)
-    u, v = np.empty(7), np.empty(7)
-    normal, rhs = np.empty((4, 4)), np.empty(4)
-    for i in range(n):
-        first, last = (i - 3) % n, (i + 3) % n
-        ax, ay = ring[last, 0] - ring[first, 0], ring[last, 1] - ring[first, 1]
-        norm = np.hypot(ax, ay)
-        ax, ay = ax / norm, ay / norm
-        scale = 0.0
-        for j in range(7):
-            k = (i - 3 + j) % n
-            dx, dy = ring[k, 0] - ring[first, 0], ring[k, 1] - ring[first, 1]
-            u[j], v[j] = dx * ax + dy * ay, dy * ax - dx * ay
-            scale = max(scale, abs(u[j]))
-        # A run whose seven points project onto fewer than four places (a corner folding
-        # back on itself) makes its normal matrix singular: a tiny ridge keeps it solvable.
-        for a in range(4):
-            rhs[a] = 0.0
-            for b in range(4):
-                normal[a, b] = _RIDGE if a == b else 0.0
-        for j in range(7):
-            x = u[j] / scale
-            for a in range(4):
-                rhs[a] += x**a * v[j]
-                for b in range(4):
-                    normal[a, b] += x ** (a + b)
-        c = _solve4(normal, rhs)
-        total = 0.0
-        for j in range(7):
-            x = u[j] / scale
-            total += (v[j] - (((c[3] * x + c[2]) * x + c[1]) * x + c[0])) ** 2
-        mean_square[i] = total / 7
-        x = u[3] / scale
-        slope = (c[1] + 2 * c[2] * x + 3 * c[3] * x * x) / scale
-        second = (2 * c[2] + 6 * c[3] * x) / scale**2
-        bend[i] = second / (1 + slope * slope) ** 1.5
-    return mean_square, bend
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _solve4(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """``matrix @ x = rhs`` for a 4 x 4 system, by Gaussian elimination with partial
-    pivoting (both arguments are overwritten)."""
-    for col in range(4):
-        pivot = col
-        for row in range(col + 1, 4):
-            if abs(matrix[row, col]) > abs(matrix[pivot, col]):
-                pivot = row
-        if pivot != col:
-            for k in range(4):
-                matrix[col, k], matrix[pivot, k] = matrix[pivot, k], matrix[col, k]
-            rhs[col], rhs[pivot] = rhs[pivot], rhs[col]
-        for row in range(col + 1, 4):
-            factor = matrix[row, col] / matrix[col, col]
-            for k in range(col, 4):
-                matrix[row, k] -= factor * matrix[col, k]
-            rhs[row] -= factor * rhs[col]
-    x = np.empty(4)
-    for row in range(3, -1, -1):
-        total = rhs[row]
-        for k in range(row + 1, 4):
-            total -= matrix[row, k] * x[k]
-        x[row] = total / matrix[row, row]
-    return x
 
 
 def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
@@ -1164,26 +770,7 @@ def _curvature(ring: np.ndarray, noise: float) -> np.ndarray:
     # A smoothed spline still bends by twice or half as much from one vertex to the next
     # along a scattered arc: the median of each five takes that out, and a corner's spike
     # one or two vertices wide with it.
-    return _wrapped_median(curvature, _CURVATURE_MEDIAN)
-
-
-# Compiled: scipy's median_filter spends 12 us (40 among an extraction's other work) in its
-# checks and set-up on a ring of 200 values.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _wrapped_median(values: np.ndarray, size: int) -> np.ndarray:
-    """The median of each ``size`` (odd) consecutive values round a ring, centred on each
-    (``scipy.ndimage.median_filter`` with ``mode="wrap"``)."""
-    n, half = len(values), size // 2
-    median, window = np.empty(n), np.empty(size)
-    for i in range(n):
-        for j in range(size):  # insertion sort: a handful of values
-            value, k = values[(i - half + j) % n], j
-            while k > 0 and window[k - 1] > value:
-                window[k] = window[k - 1]
-                k -= 1
-            window[k] = value
-        median[i] = window[half]
-    return median
+    return _kernels.wrapped_median(curvature, _CURVATURE_MEDIAN)
 
 
 def _arc(curvature: np.ndarray, nearest: int) -> np.ndarray | None:
@@ -1205,23 +792,8 @@ def _run_around(mask: np.ndarray, nearest: int) -> np.ndarray | None:
 def _run(mask: np.ndarray, index: int) -> np.ndarray:
     """Ring indices, walked forward, of the run of ``mask`` round ``index``: empty if the
     mask leaves it out, the ring twice over less ``index`` once if it holds the whole ring."""
-    first, count = _run_bounds(mask, index)
+    first, count = _kernels.run_bounds(mask, index)
     return (first + np.arange(count)) % len(mask)
-
-
-# Compiled: two walks along the ring, a dozen numpy calls' overhead as array operations.
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _run_bounds(mask: np.ndarray, index: int) -> tuple[int, int]:
-    """The first ring index and the length of :func:`_run`."""
-    n = len(mask)
-    if not mask[index]:
-        return index, 0
-    ahead, behind = 1, 1
-    while ahead < n and mask[(index + ahead) % n]:
-        ahead += 1
-    while behind < n and mask[(index - behind) % n]:
-        behind += 1
-    return (index - behind + 1) % n, ahead + behind - 1
 
 
 def _round_edge(ring: np.ndarray, nearest: int, arc: np.ndarray, noise: float,

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 import shapely
 
+from . import _kernels
 from .frame import Frame
-from .polyline import _bisect_left, distance_near_ring, ring_segments, vertical_crossings
+from .polyline import distance_near_ring, ring_segments
 
 __all__ = [
     "Grid", "GridPlan", "cartesian_grid", "grid_plan", "inside_mask", "interface_cells",
@@ -100,7 +100,7 @@ def grid_plan(grid: Grid, ring: np.ndarray, resolution: int) -> GridPlan:
 
     Examples
     --------
-    >>> from core.frame import Frame
+    >>> from camberline.frame import Frame
     >>> square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.5], [0.0, 0.5]])
     >>> frame = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
     >>> plan = grid_plan(cartesian_grid(square, 16, frame), square, 16)
@@ -131,7 +131,7 @@ def cartesian_grid(ring: np.ndarray, cells_along: int, frame: Frame) -> Grid:
 
     Examples
     --------
-    >>> from core.frame import Frame
+    >>> from camberline.frame import Frame
     >>> strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
     >>> grid = cartesian_grid(strip, 4, Frame(np.zeros(2), np.eye(2), 1.0))
     >>> grid.shape, grid.spacing, grid.x[[0, -1]].tolist(), grid.y[[0, -1]].round(6).tolist()
@@ -153,7 +153,7 @@ def inside_mask(grid: Grid, ring: np.ndarray) -> np.ndarray:
 
     Examples
     --------
-    >>> from core.frame import Frame
+    >>> from camberline.frame import Frame
     >>> strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
     >>> grid = cartesian_grid(strip, 4, Frame(np.zeros(2), np.eye(2), 1.0))
     >>> inside = inside_mask(grid, strip)
@@ -166,54 +166,14 @@ def inside_mask(grid: Grid, ring: np.ndarray) -> np.ndarray:
     # horizontal edge never.
     mirrored = np.ascontiguousarray(ring[:, ::-1], dtype=float)
     tolerance = _CROSSING_ERROR * float(np.abs(mirrored[:, 1]).max())
-    state = _scan_rows(*ring_segments(mirrored), xs, ys, tolerance)
+    state = _kernels.scan_rows(*ring_segments(mirrored), xs, ys, tolerance, _OUTSIDE, _INSIDE,
+                               _UNSURE)
     inside = state == _INSIDE
     unsure = np.flatnonzero(state == _UNSURE)  # flat: a 2-d nonzero costs as much as the fill
     if len(unsure):
         rows, cols = np.divmod(unsure, len(xs))
         inside.flat[unsure] = shapely.contains_xy(shapely.Polygon(ring), xs[cols], ys[rows])
     return inside
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _scan_rows(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray, ys: np.ndarray,
-               tolerance: float) -> np.ndarray:
-    """:func:`inside_mask`'s cell states, compiled, from the edges of the mirrored ring (x
-    and y swapped): inside between pairs of a row's crossings, unsure within ``tolerance`` of
-    a crossing, of a vertex on the row or of an edge along it."""
-    crossings = vertical_crossings(starts, ends, ys)
-    state = np.full((len(ys), len(xs)), _OUTSIDE, dtype=np.uint8)
-    for row in range(len(ys)):
-        # Sorted, padded with inf; a closed ring crosses a row an even number of times.
-        for k in range(0, crossings.shape[1] - 1, 2):
-            if crossings[row, k + 1] == np.inf:
-                break
-            _mark(state, row, xs, crossings[row, k], crossings[row, k + 1], _INSIDE)
-        for k in range(crossings.shape[1]):
-            if crossings[row, k] == np.inf:
-                break
-            _mark(state, row, xs, crossings[row, k] - tolerance,
-                  crossings[row, k] + tolerance, _UNSURE)
-    # A vertex on a row may be a peak, which the row does not cross; an edge along the row is
-    # boundary all along.
-    for edge in range(len(starts)):
-        y, x = starts[edge, 0], starts[edge, 1]
-        row = _bisect_left(ys, y)
-        if row < len(ys) and ys[row] == y:
-            lo, hi = (min(x, ends[edge, 1]), max(x, ends[edge, 1])) if ends[edge, 0] == y \
-                else (x, x)
-            _mark(state, row, xs, lo - tolerance, hi + tolerance, _UNSURE)
-    return state
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _mark(state: np.ndarray, row: int, xs: np.ndarray, lo: float, hi: float,
-          value: np.uint8) -> None:
-    """Set the cells of ``row`` whose abscissa ``xs`` (ascending) lies in ``[lo, hi]``."""
-    for col in range(_bisect_left(xs, lo), len(xs)):
-        if xs[col] > hi:
-            break
-        state[row, col] = value
 
 
 def interface_cells(inside: np.ndarray) -> np.ndarray:
@@ -258,7 +218,7 @@ def signed_level_set(grid: Grid, ring: np.ndarray, inside: np.ndarray) -> np.nda
     --------
     The column through the middle of a strip 0.3 thick, cells of 0.25:
 
-    >>> from core.frame import Frame
+    >>> from camberline.frame import Frame
     >>> strip = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]])
     >>> grid = cartesian_grid(strip, 4, Frame(np.zeros(2), np.eye(2), 1.0))
     >>> phi = signed_level_set(grid, strip, inside_mask(grid, strip))

@@ -212,9 +212,9 @@ def render_images(result: CamberResult, kinds: Sequence[ImageKind | str]
     Parameters
     ----------
     result : CamberResult
-        Output of :func:`core.extract_camber`; its ``fields`` hold the grid arrays.
+        Output of :func:`camberline.extract_camber`; its ``fields`` hold the grid arrays.
     kinds : sequence of ImageKind or str
-        Images to render, each an :class:`~core.ImageKind`:
+        Images to render, each an :class:`~camberline.ImageKind`:
 
         ``"distance"``
             The distance field inside the section, viridis colour map from 0 (contour) to the
@@ -235,15 +235,15 @@ def render_images(result: CamberResult, kinds: Sequence[ImageKind | str]
     Raises
     ------
     OptionError
-        If a kind is not an :class:`~core.ImageKind`.
+        If a kind is not an :class:`~camberline.ImageKind`.
     ValueError
-        If the result's fields were dropped (:meth:`~core.CamberResult.without_fields`).
+        If the result's fields were dropped (:meth:`~camberline.CamberResult.without_fields`).
 
     Examples
     --------
-    >>> import core
-    >>> pngs = render_images(core.extract_camber(core.naca("0012")), ["ridge"])
-    >>> list(pngs), pngs[core.ImageKind.RIDGE][:4]
+    >>> import camberline
+    >>> pngs = render_images(camberline.extract_camber(camberline.naca("0012")), ["ridge"])
+    >>> list(pngs), pngs[camberline.ImageKind.RIDGE][:4]
     ([<ImageKind.RIDGE: 'ridge'>], b'\x89PNG')
     """
     unknown = [kind for kind in kinds if kind not in _RENDERERS]

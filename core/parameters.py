@@ -16,7 +16,7 @@ def extremum(x: np.ndarray, values: np.ndarray, *, signed: bool) -> tuple[float,
     peak of a parabola through the best sample and its neighbours.
 
     The camber line's points are placed so that the polyline through them stays on the
-    line (:func:`core.refine.until_straight`), so three of them pin the crest down.
+    line (:func:`camberline.refine.until_straight`), so three of them pin the crest down.
 
     Parameters
     ----------

@@ -1,15 +1,17 @@
 """Arrays along rings and polylines: shifts along a ring, runs of groups, and the distances
 and crossings between grid cells, lines and a ring's edges.
 
-The distances serve the level-set initialisation (:mod:`core.grid`), the crossings the
-refinement against the exact contour (:mod:`core.refine`); both are compiled loops, since
-the cells and stations are many and the edges each meets few.
+The distances serve the level-set initialisation (:mod:`camberline.grid`), the crossings the
+refinement against the exact contour (:mod:`camberline.refine`); both are compiled loops
+(:mod:`camberline._kernels`), since the cells and stations are many and the edges each meets
+few.
 """
 
 from __future__ import annotations
 
-import numba
 import numpy as np
+
+from . import _kernels
 
 __all__ = [
     "cyclic_shift",
@@ -127,79 +129,12 @@ def distance_near_ring(
     """
     if not len(rows):
         return np.empty(0)
-    return _distance_near_ring(rows, cols, np.asarray(origin, dtype=float), float(spacing),
-                               np.ascontiguousarray(ring, dtype=float))
+    return _kernels.distance_near_ring(
+        np.ascontiguousarray(rows, dtype=np.int64), np.ascontiguousarray(cols, dtype=np.int64),
+        np.ascontiguousarray(origin, dtype=float), float(spacing),
+        np.ascontiguousarray(ring, dtype=float))
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _distance_near_ring(rows: np.ndarray, cols: np.ndarray, origin: np.ndarray,
-                        spacing: float, ring: np.ndarray) -> np.ndarray:
-    """:func:`distance_near_ring`, compiled: the stamps are looked up in an image of the
-    cells' numbers over the box that holds the cells."""
-    top, left = rows.min(), cols.min()
-    number = np.full((rows.max() - top + 1, cols.max() - left + 1), -1)
-    for cell in range(len(rows)):
-        number[rows[cell] - top, cols[cell] - left] = cell
-    best = np.full(len(rows), np.inf)
-    n = len(ring)
-    for edge in range(n):
-        ax, ay = ring[edge, 0], ring[edge, 1]
-        ex, ey = ring[(edge + 1) % n, 0] - ax, ring[(edge + 1) % n, 1] - ay
-        length2 = ex * ex + ey * ey
-        safe = 1.0 if length2 == 0 else length2  # a zero-length edge is its start: t = 0
-        pieces = max(np.ceil(np.hypot(ex, ey) / spacing), 1.0)
-        for j in range(int(pieces)):
-            fraction = j / pieces
-            row = int(np.rint((ay + fraction * ey - origin[1]) / spacing)) - top
-            col = int(np.rint((ax + fraction * ex - origin[0]) / spacing)) - left
-            for r in range(max(row - 2, 0), min(row + 3, number.shape[0])):
-                for c in range(max(col - 2, 0), min(col + 3, number.shape[1])):
-                    cell = number[r, c]
-                    if cell < 0:
-                        continue
-                    px, py = origin[0] + spacing * cols[cell], origin[1] + spacing * rows[cell]
-                    t = min(max(((px - ax) * ex + (py - ay) * ey) / safe, 0.0), 1.0)
-                    best[cell] = min(best[cell], (px - (ax + t * ex)) ** 2
-                                     + (py - (ay + t * ey)) ** 2)
-    return np.sqrt(best)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _argsort(values: np.ndarray) -> np.ndarray:
-    """The indices that sort ``values`` (stably, NaN last), by merging runs of doubling
-    width: numba's own sorts cost a second and a half of compiling."""
-    n = len(values)
-    order, merged = np.arange(n), np.empty(n, dtype=np.int64)
-    width = 1
-    while width < n:
-        for lo in range(0, n, 2 * width):
-            middle, hi = min(lo + width, n), min(lo + 2 * width, n)
-            i, j = lo, middle
-            for k in range(lo, hi):
-                a_first = j >= hi or (i < middle and (values[order[i]] <= values[order[j]]
-                                                       or np.isnan(values[order[j]])))
-                merged[k] = order[i] if a_first else order[j]
-                i, j = (i + 1, j) if a_first else (i, j + 1)
-        order, merged = merged, order
-        width *= 2
-    return order
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _bisect_left(ordered: np.ndarray, value: float) -> int:
-    """Where a finite ``value`` goes in ``ordered`` (NaN last), before its equals:
-    ``np.searchsorted``'s left side, without its second of compiling."""
-    lo, hi = 0, len(ordered)
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if ordered[mid] < value:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
 def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> np.ndarray:
     """Heights at which segments cross the vertical lines ``x = xs``.
 
@@ -218,34 +153,6 @@ def vertical_crossings(starts: np.ndarray, ends: np.ndarray, xs: np.ndarray) -> 
     >>> vertical_crossings(*ring_segments(square), np.array([0.5, 2.0])).tolist()
     [[0.0, 1.0], [inf, inf]]
     """
-    # Each segment's lines, found among the sorted stations (not a lines x segments loop).
-    order = _argsort(xs)
-    ranked = xs[order]
-    first, stop = np.empty(len(starts), np.int64), np.empty(len(starts), np.int64)
-    count = np.zeros(len(xs), dtype=np.int64)
-    for segment in range(len(starts)):
-        x0, x1 = starts[segment, 0], ends[segment, 0]
-        first[segment] = _bisect_left(ranked, min(x0, x1))
-        stop[segment] = _bisect_left(ranked, max(x0, x1))
-        for j in range(first[segment], stop[segment]):
-            count[order[j]] += 1
-    most = 1
-    for line in range(len(xs)):
-        most = max(most, count[line])
-    crossings = np.full((len(xs), most), np.inf)
-    count[:] = 0
-    for segment in range(len(starts)):
-        x0, y0 = starts[segment, 0], starts[segment, 1]
-        x1, y1 = ends[segment, 0], ends[segment, 1]
-        for j in range(first[segment], stop[segment]):
-            line = order[j]
-            y = y0 + (xs[line] - x0) * (y1 - y0) / (x1 - x0)
-            # Inserted in order: a line crosses a ring a few times (a generic sort of each
-            # line's few would cost seconds more of compiling).
-            k = count[line]
-            while k > 0 and crossings[line, k - 1] > y:
-                crossings[line, k] = crossings[line, k - 1]
-                k -= 1
-            crossings[line, k] = y
-            count[line] += 1
-    return crossings
+    return _kernels.vertical_crossings(np.ascontiguousarray(starts, dtype=float),
+                                       np.ascontiguousarray(ends, dtype=float),
+                                       np.ascontiguousarray(xs, dtype=float))

@@ -61,8 +61,8 @@ def sample_stations(result: CamberResult, fractions: np.ndarray) -> Stations:
 
     Examples
     --------
-    >>> import core
-    >>> found = sample_stations(core.extract_camber(core.naca("4412")), [0.25, 0.5])
+    >>> import camberline
+    >>> found = sample_stations(camberline.extract_camber(camberline.naca("4412")), [0.25, 0.5])
     >>> found.height.round(3).tolist()
     [0.034, 0.039]
     """

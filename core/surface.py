@@ -9,7 +9,7 @@ connectivity (each crossed edge is a node, each crossed triangle joins two), so 
 tolerance decides what is connected, and a hole in the mesh shows up as an open chain.
 
 Each station's outline, drawn in a 2D frame shared by all stations, goes through
-:func:`core.extract_camber`; the results come back in 3D with the spanwise parameters. The
+:func:`camberline.extract_camber`; the results come back in 3D with the spanwise parameters. The
 three steps (cut, stations, assembly) are public too, so that the stations of one surface can
 be computed in parallel by other processes.
 """
@@ -69,7 +69,7 @@ along the axis, or radius) is at most this share of its extent."""
 class SurfaceError(CamberError):
     """A mesh or a station cannot give a camber line.
 
-    Codes (:class:`~core.ErrorCode`): fatal for the whole request: ``not_a_mesh`` (the data
+    Codes (:class:`~camberline.ErrorCode`): fatal for the whole request: ``not_a_mesh`` (the data
     holds no triangles),
     ``unsupported_format``, ``too_many_stations``. Reported per station, the others going on:
     ``no_section`` (the cut meets no closed outline), ``open_section`` (the cut runs into a hole
@@ -155,10 +155,10 @@ class CamberSurface:
 
         Examples
         --------
-        >>> import core
-        >>> sections = [np.column_stack([core.naca("2412", 80), np.full(80, z)])[:, [0, 2, 1]]
+        >>> import camberline
+        >>> sections = [np.column_stack([camberline.naca("2412", 80), np.full(80, z)])[:, [0, 2, 1]]
         ...             for z in (0.0, 1.0, 2.0)]
-        >>> mesh = core.camber_surface(sections).to_mesh()
+        >>> mesh = camberline.camber_surface(sections).to_mesh()
         >>> len(mesh.vertices), len(mesh.faces)
         (303, 400)
         """
@@ -201,7 +201,7 @@ class SurfaceCut:
         Each station's outline in its 2D frame (see :class:`CamberSurface`), or why the cut
         gives none there.
     reading : Outline
-        How :func:`core.extract_camber` should read the outlines unless told otherwise: a
+        How :func:`camberline.extract_camber` should read the outlines unless told otherwise: a
         mesh's cuts as polygons (see :func:`camber_surface`), given sections as smooth ones.
     """
 
@@ -282,7 +282,7 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
     data : bytes
         The file's content (STL binary or ASCII, OBJ, PLY, OFF, GLB).
     file_type : str
-        A :class:`~core.MeshFormat` (case and a leading dot ignored).
+        A :class:`~camberline.MeshFormat` (case and a leading dot ignored).
 
     Returns
     -------
@@ -303,7 +303,7 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
     >>> read_mesh(b"solid nothing", "stl")
     Traceback (most recent call last):
     ...
-    core.surface.SurfaceError: the stl data holds no triangles
+    camberline.surface.SurfaceError: the stl data holds no triangles
     """
     import trimesh
 
@@ -365,10 +365,10 @@ def camber_surface(
         A point of the axis, where span positions are measured from; default the origin.
     blade : mapping, optional
         Also compute each station's blade parameters: the keyword arguments of
-        :func:`core.blade_parameters` (``axial``, ``pitch``), in the station's 2D frame (for
+        :func:`camberline.blade_parameters` (``axial``, ``pitch``), in the station's 2D frame (for
         cylinder cuts ``(1, 0)`` is the axial direction, the default).
     **extract_options
-        Passed to :func:`core.extract_camber` for every station. A mesh's cuts are read as
+        Passed to :func:`camberline.extract_camber` for every station. A mesh's cuts are read as
         polygons unless ``outline`` says otherwise: a plane cuts a faceted surface in a
         polygon whose points lie on facet edges, not samples of the smooth section. Measured
         on the generated wing: leading edges within 0.11 % of the chord and twist within
@@ -382,7 +382,7 @@ def camber_surface(
     Raises
     ------
     SurfaceError
-        ``too_many_stations`` (more than :data:`core.STATIONS_RANGE` allows). Per-station
+        ``too_many_stations`` (more than :data:`camberline.STATIONS_RANGE` allows). Per-station
         problems are not raised: they are in ``CamberSurface.errors``.
     OptionError
         An option is out of range (also any of ``extract_options``).
@@ -393,10 +393,10 @@ def camber_surface(
     --------
     Three NACA 2412 sections, stacked along z with a chord tapering from 1 to 0.5:
 
-    >>> import core
-    >>> sections = [np.column_stack([core.naca("2412", 120) * c, np.full(120, z)])
+    >>> import camberline
+    >>> sections = [np.column_stack([camberline.naca("2412", 120) * c, np.full(120, z)])
     ...             for z, c in ((0.0, 1.0), (1.0, 0.75), (2.0, 0.5))]
-    >>> surface = core.camber_surface(sections)
+    >>> surface = camberline.camber_surface(sections)
     >>> surface.stations.tolist(), np.round(surface.chord, 4).tolist()
     ([0.0, 1.0, 2.0], [1.0, 0.75, 0.5])
     >>> surface.camber.shape, np.round(surface.max_camber, 3).tolist()
@@ -490,9 +490,9 @@ def camber_station(outline: np.ndarray | CamberError, /, *,
     blade : mapping, optional
         Also compute the blade parameters (see :func:`camber_surface`).
     **extract_options
-        Passed to :func:`core.extract_camber`; ``outline`` among them as the cut advises
+        Passed to :func:`camberline.extract_camber`; ``outline`` among them as the cut advises
         (:attr:`SurfaceCut.reading`), unless told otherwise. ``n_points`` defaults to
-        :data:`~core.DEFAULT_N_POINTS`, the chord fractions :func:`assemble_surface` keeps:
+        :data:`~camberline.DEFAULT_N_POINTS`, the chord fractions :func:`assemble_surface` keeps:
         an automatic count would be solved for, then resampled to them (on the benchmark's
         wing: 30 ms a station refining instead of 8, and within 0.5 % of the chord of the
         edges 2e-5 chord off the medial axis instead of 3e-6).
@@ -509,11 +509,11 @@ def camber_station(outline: np.ndarray | CamberError, /, *,
 
     Examples
     --------
-    >>> import core
-    >>> station = camber_station(core.naca("2412", 120), blade={"pitch": 1.0})
+    >>> import camberline
+    >>> station = camber_station(camberline.naca("2412", 120), blade={"pitch": 1.0})
     >>> round(station.section.max_camber, 3), round(station.blade.solidity, 2), station.error
     (0.02, 1.0, None)
-    >>> camber_station(core.naca("2412")[:2]).error.code == "too_few_points"
+    >>> camber_station(camberline.naca("2412")[:2]).error.code == "too_few_points"
     True
     """
     if isinstance(outline, CamberError):
@@ -549,8 +549,8 @@ def assemble_surface(cut: SurfaceCut, stations: Sequence[SurfaceStation], *,
     --------
     The three steps, as :func:`camber_surface` runs them:
 
-    >>> import core
-    >>> sections = [np.column_stack([core.naca("2412", 120) * c, np.full(120, z)])
+    >>> import camberline
+    >>> sections = [np.column_stack([camberline.naca("2412", 120) * c, np.full(120, z)])
     ...             for z, c in ((0.0, 1.0), (1.0, 0.5))]
     >>> found = cut_surface(sections)
     >>> surface = assemble_surface(found, [camber_station(o) for o in found.outlines])

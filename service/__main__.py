@@ -1,4 +1,4 @@
-"""``python -m service``: the HTTP server, as ``camber-service``."""
+"""``python -m camberline.service``: the HTTP server, as ``camber-service``."""
 
 from .api.server import main
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-import core
+import camberline
 
 __all__ = ["PNG_DATA_URL", "Extraction", "MeshFile", "SurfaceExtraction", "camber_answer",
            "surface_answer"]
@@ -32,25 +32,25 @@ class Extraction:
 
     Attributes
     ----------
-    result : core.CamberResult
+    result : camberline.CamberResult
     timings_ms : mapping of str to float
         Wall time per stage: the core's, and the service's own (``parse``, ``images``).
-    stations : core.Stations or None
+    stations : camberline.Stations or None
         The line read at the chord fractions asked for, if any were.
-    images : mapping of core.ImageKind to bytes, or None
+    images : mapping of camberline.ImageKind to bytes, or None
         The PNG images asked for, if any were.
     contour : bool
         Whether the answer carries the outline used.
-    blade : core.BladeParameters or None
+    blade : camberline.BladeParameters or None
         The blade parameters, if they were asked for.
     """
 
-    result: core.CamberResult
+    result: camberline.CamberResult
     timings_ms: Mapping[str, float]
-    stations: core.Stations | None = None
-    images: Mapping[core.ImageKind, bytes] | None = None
+    stations: camberline.Stations | None = None
+    images: Mapping[camberline.ImageKind, bytes] | None = None
     contour: bool = False
-    blade: core.BladeParameters | None = None
+    blade: camberline.BladeParameters | None = None
 
 
 def camber_answer(extraction: Extraction) -> dict[str, Any]:
@@ -58,11 +58,11 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
 
     Examples
     --------
-    >>> result = core.extract_camber(core.naca("4412"))
+    >>> result = camberline.extract_camber(camberline.naca("4412"))
     >>> answer = camber_answer(Extraction(result, result.timings_ms))
     >>> answer["max_camber"]["value"] == result.max_camber, answer["contour"]
     (True, None)
-    >>> blade = core.blade_parameters(result, pitch=0.8)
+    >>> blade = camberline.blade_parameters(result, pitch=0.8)
     >>> answer = camber_answer(Extraction(result, result.timings_ms, blade=blade))
     >>> answer["blade"]["te_circle"], round(answer["blade"]["solidity"], 2)
     (None, 1.25)
@@ -104,14 +104,14 @@ class MeshFile:
 
     Attributes
     ----------
-    format : core.MeshFormat
+    format : camberline.MeshFormat
     data : bytes
         The file's content.
     vertices, faces : int
         How many the mesh has.
     """
 
-    format: core.MeshFormat
+    format: camberline.MeshFormat
     data: bytes
     vertices: int
     faces: int
@@ -123,7 +123,7 @@ class SurfaceExtraction:
 
     Attributes
     ----------
-    surface : core.CamberSurface
+    surface : camberline.CamberSurface
     timings_ms : mapping of str to float
         Wall time per phase of the computation.
     blade : bool
@@ -132,7 +132,7 @@ class SurfaceExtraction:
         The camber surface's mesh, if it was asked for.
     """
 
-    surface: core.CamberSurface
+    surface: camberline.CamberSurface
     timings_ms: Mapping[str, float]
     blade: bool = False
     mesh: MeshFile | None = None
@@ -140,12 +140,12 @@ class SurfaceExtraction:
 
 def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
     """The answer of ``POST /v1/camber/surface`` for ``extraction``: the spanwise arrays of
-    :class:`core.CamberSurface` under its names, null at failed stations.
+    :class:`camberline.CamberSurface` under its names, null at failed stations.
 
     Examples
     --------
-    >>> sections = [np.column_stack([core.naca("2412", 80), np.full(80, z)]) for z in (0, 1)]
-    >>> answer = surface_answer(SurfaceExtraction(core.camber_surface(sections), {}))
+    >>> sections = [np.column_stack([camberline.naca("2412", 80), np.full(80, z)]) for z in (0, 1)]
+    >>> answer = surface_answer(SurfaceExtraction(camberline.camber_surface(sections), {}))
     >>> answer["stations"], [round(c, 4) for c in answer["chord"]], answer["errors"]
     ([0.0, 1.0], [1.0, 1.0], [None, None])
     >>> answer["warnings"]
@@ -183,11 +183,11 @@ def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
     }
 
 
-def _warnings(result: core.CamberResult) -> list[dict[str, str]]:
+def _warnings(result: camberline.CamberResult) -> list[dict[str, str]]:
     return [{"code": warning.code, "detail": warning.detail} for warning in result.warnings]
 
 
-def _stations(found: core.Stations) -> dict[str, list[Any]]:
+def _stations(found: camberline.Stations) -> dict[str, list[Any]]:
     # NaN (a station beyond the plain line's ends) is null: JSON has no NaN.
     return {
         "chord_fraction": found.chord_fraction.tolist(),
@@ -197,8 +197,8 @@ def _stations(found: core.Stations) -> dict[str, list[Any]]:
     }
 
 
-def _blade(blade: core.BladeParameters) -> dict[str, Any]:
-    # The field names of core.BladeParameters, one for one.
+def _blade(blade: camberline.BladeParameters) -> dict[str, Any]:
+    # The field names of camberline.BladeParameters, one for one.
     return {
         "inlet_angle_deg": blade.inlet_angle_deg,
         "outlet_angle_deg": blade.outlet_angle_deg,
@@ -224,7 +224,7 @@ def _blade(blade: core.BladeParameters) -> dict[str, Any]:
     }
 
 
-def _circle(circle: core.EdgeCircle | None) -> dict[str, Any] | None:
+def _circle(circle: camberline.EdgeCircle | None) -> dict[str, Any] | None:
     if circle is None:
         return None
     return {"centre": circle.centre.tolist(), "radius": circle.radius,

@@ -1,6 +1,6 @@
 """Every refusal and failure as an RFC 9457 problem document with a stable ``code``.
 
-The codes are the core's :class:`~core.ErrorCode` (a section the pipeline refuses) and
+The codes are the core's :class:`~camberline.ErrorCode` (a section the pipeline refuses) and
 :class:`ServiceCode` (the service's own limits and failures), each defined once: the
 contract's description of ``Problem.code``, the README's list and the answers take them from
 there. A document is a plain dict built without any HTTP library, so that ``camber batch``
@@ -12,7 +12,7 @@ from __future__ import annotations
 from enum import StrEnum
 from typing import Any, ClassVar
 
-from core import CamberError, ContourError, ErrorCode, OptionError
+from camberline import CamberError, ContourError, ErrorCode, OptionError
 
 from .compute import OverloadedError, PoolError, TaskTimeoutError, WorkerLostError
 

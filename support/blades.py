@@ -29,7 +29,7 @@ from numpy.polynomial import Polynomial
 from scipy.optimize import brentq
 from scipy.spatial import cKDTree
 
-import core
+import camberline
 
 __all__ = [
     "Blade",
@@ -535,7 +535,7 @@ def scattered(outline: np.ndarray, sigma: float, rng: np.random.Generator) -> np
     return np.vstack([ring, ring[:1]])
 
 
-def centre_figures(parameters: core.BladeParameters, result: core.CamberResult
+def centre_figures(parameters: camberline.BladeParameters, result: camberline.CamberResult
                    ) -> tuple[float, float]:
     """How far the camber line misses each edge circle's centre (radii), and how sharply it
     turns there (degrees): between its straight run from the edge point to the centre and

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-import core
+import camberline
 
 from .blades import Blade, PritchardParameters, pritchard_blade
 
@@ -29,7 +29,7 @@ ADMIT_ALL: dict[str, str] = {"CAMBER_COST_SCALE": "0"}
 
 def naca_points(code: str = "4412", n: int = 160) -> list[list[float]]:
     """A NACA section, Selig order, as JSON-able coordinates."""
-    return core.naca(code, n).tolist()
+    return camberline.naca(code, n).tolist()
 
 
 def blade_dat(parameters: PritchardParameters = PRITCHARD_SAMPLE, n: int = 300

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.naca import naca_half_thickness, naca_surfaces
-from core.spacing import cosine_spacing
+from camberline.naca import naca_half_thickness, naca_surfaces
+from camberline.spacing import cosine_spacing
 
 
 def wedge_with_base(base: float, n: int = 41) -> np.ndarray:

@@ -19,8 +19,8 @@ import shapely
 from scipy.interpolate import CubicSpline
 from scipy.spatial import cKDTree
 
-from core import CamberResult
-from core.naca import naca, naca_surfaces
+from camberline import CamberResult
+from camberline.naca import naca, naca_surfaces
 
 SAMPLE = Path(__file__).resolve().parents[2] / "shared" / "airfoils" / "uiuc-sample"
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
@@ -31,7 +31,7 @@ _PER_INTERVAL = 40
 
 
 def naca_sides(code: str, n: int, spacing: str) -> tuple[np.ndarray, np.ndarray]:
-    """Upper (TE -> LE) and lower (LE -> TE) surfaces of :func:`core.naca.naca`'s points."""
+    """Upper (TE -> LE) and lower (LE -> TE) surfaces of :func:`camberline.naca.naca`'s points."""
     points = naca(code, n, spacing=spacing)
     leading = (n + 2) // 2 - 1  # naca() lists the upper surface first, LE shared
     return points[: leading + 1], points[leading:]

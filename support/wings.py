@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from core.naca import cosine_spacing, naca_surfaces
+from camberline.naca import cosine_spacing, naca_surfaces
 
 __all__ = ["RotorBlade", "Wing", "loft"]
 

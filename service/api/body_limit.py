@@ -127,5 +127,5 @@ class BodyLimitMiddleware:
         # No "Connection: close": closing with the body still arriving makes the kernel reset
         # the connection, and a client still sending (most do) loses the answer. The server's
         # connection drops what is left of the body, up to the body's deadline, then closes
-        # gracefully (service.api.protocol); the app never holds it.
+        # gracefully (camberline.service.api.protocol); the app never holds it.
         await error_response(error)(scope, receive, send)

@@ -18,7 +18,7 @@ from fastapi import FastAPI
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 
-import core
+import camberline
 
 from .schemas import CamberOptions
 
@@ -42,20 +42,23 @@ PROBLEM_PANEL = """\
 
 # How the page names a choice; one without a label here shows its value.
 _LABELS: dict[type[StrEnum], dict[str, str]] = {
-    core.Method: {core.Method.FMM: "fast marching", core.Method.HEAT: "heat equation"},
-    core.Convention: {core.Convention.MEDIAL: "medial axis",
-                      core.Convention.CHORD_NORMAL: "chord-normal midpoints"},
-    core.Outline: {core.Outline.SMOOTH: "smooth section", core.Outline.POLYGON: "polygon"},
-    core.Cut: {core.Cut.PLANE: "planes across the span",
-               core.Cut.CYLINDER: "cylinders about the axis"},
+    camberline.Method: {camberline.Method.FMM: "fast marching",
+                        camberline.Method.HEAT: "heat equation"},
+    camberline.Convention: {camberline.Convention.MEDIAL: "medial axis",
+                            camberline.Convention.CHORD_NORMAL: "chord-normal midpoints"},
+    camberline.Outline: {camberline.Outline.SMOOTH: "smooth section",
+                         camberline.Outline.POLYGON: "polygon"},
+    camberline.Cut: {camberline.Cut.PLANE: "planes across the span",
+                     camberline.Cut.CYLINDER: "cylinders about the axis"},
 }
-_CAPTIONS: dict[core.ImageKind, str] = {
-    core.ImageKind.DISTANCE: "Distance field (viridis: 0 on the outline, yellow at the "
-                             "largest inscribed circle)",
-    core.ImageKind.GRADIENT: "Gradient magnitude of the distance field (the ridge shows dark)",
-    core.ImageKind.RIDGE: "Ridge cells with the outline, camber line and edges",
+_CAPTIONS: dict[camberline.ImageKind, str] = {
+    camberline.ImageKind.DISTANCE: "Distance field (viridis: 0 on the outline, yellow at the "
+                                   "largest inscribed circle)",
+    camberline.ImageKind.GRADIENT: "Gradient magnitude of the distance field (the ridge shows "
+                                   "dark)",
+    camberline.ImageKind.RIDGE: "Ridge cells with the outline, camber line and edges",
 }
-_ASKED = {core.ImageKind.DISTANCE}
+_ASKED = {camberline.ImageKind.DISTANCE}
 """The images the page asks for unless unticked."""
 _INDENT = " " * 12
 
@@ -70,17 +73,17 @@ def render_page(max_resolution: int) -> str:
     """
     defaults = CamberOptions()
     return Template(_PAGE.read_text()).substitute(
-        method=option_tags(core.Method, defaults.method),
-        convention=option_tags(core.Convention, defaults.convention),
-        outline=option_tags(core.Outline, defaults.outline),
+        method=option_tags(camberline.Method, defaults.method),
+        convention=option_tags(camberline.Convention, defaults.convention),
+        outline=option_tags(camberline.Outline, defaults.outline),
         problem_panel=PROBLEM_PANEL,
-        resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
+        resolution=f"{camberline.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
                    "empty: chosen from its thickness",
         images="\n".join(
             f'{_INDENT}<label class="check"><input type="checkbox" name="image" '
             f'value="{kind}" data-caption="{escape(_CAPTIONS.get(kind, kind))}"'
             f'{" checked" if kind in _ASKED else ""}> {escape(kind)}</label>'
-            for kind in core.ImageKind),
+            for kind in camberline.ImageKind),
     )
 
 
@@ -89,7 +92,7 @@ def option_tags(vocabulary: type[StrEnum], default: StrEnum | None) -> str:
 
     Examples
     --------
-    >>> option_tags(core.Cut, core.Cut.PLANE).splitlines()[0].strip()
+    >>> option_tags(camberline.Cut, camberline.Cut.PLANE).splitlines()[0].strip()
     '<option value="plane" selected>planes across the span</option>'
     """
     labels = _LABELS.get(vocabulary, {})

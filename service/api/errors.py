@@ -1,6 +1,6 @@
 """Every non-result answer as an RFC 9457 ``application/problem+json`` response.
 
-The documents themselves are :mod:`service.problems`'; this module sends them, adds
+The documents themselves are :mod:`camberline.service.problems`'; this module sends them, adds
 ``Retry-After`` where a retry may succeed, and routes every exception the app can raise to
 one.
 """

@@ -1,6 +1,7 @@
 """The OpenAPI document, with error responses under ``application/problem+json``.
 
-Regenerate the committed copy with ``python -m service.api.openapi > openapi/openapi.json``.
+Regenerate the committed copy with
+``python -m camberline.service.api.openapi > openapi/openapi.json``.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from pydantic import BeforeValidator, Json
 from pydantic_core import PydanticCustomError
 from starlette.datastructures import FormData
 
-import core
+import camberline
 
 from ..compute import ComputePool, in_lanes
 from ..compute.task import Limits, compute_json
@@ -163,7 +163,7 @@ def refuse_repeated(form: FormData, names: Iterable[str]) -> None:
     >>> refuse_repeated(FormData([("file", "a"), ("file", "b")]), ("file", "options"))
     Traceback (most recent call last):
     ...
-    service.problems.InvalidRequestError: the request does not match the schema (1 error(s))
+    camberline.service.problems.InvalidRequestError: the request does not match the schema ...
     """
     if repeated := [name for name in names if len(form.getlist(name)) > 1]:
         raise InvalidRequestError([
@@ -206,7 +206,7 @@ async def extract_camber_file(
     # As FastAPI read it: its last part of a name would win.
     refuse_repeated(await request.form(), _FORM_PARTS)
     # As files come: a byte-order mark names UTF-16 or UTF-32, else UTF-8, else cp1252.
-    text = core.decode_text(await file.read())
+    text = camberline.decode_text(await file.read())
     return await _compute(request, CamberRequest(dat=text, options=options))
 
 

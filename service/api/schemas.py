@@ -2,12 +2,12 @@
 
 Numbers are strict: strings are not coerced, and NaN or infinities (which Python's JSON parser
 accepts as ``NaN``/``Infinity`` literals or as overflowing exponents) are rejected. The choices
-are the core's vocabularies (``core.Method``, ...). Validation costs milliseconds and yields a
+are the core's vocabularies (``camberline.Method``, ...). Validation costs milliseconds and yields a
 bounded list of errors whatever the body: the points are checked as one array, lists are
 measured before their items are validated, and unknown fields are refused in one error. The
-answers are built by
-:mod:`service.answer` and :mod:`service.problems`, not by these models, which describe them
-strictly: a key served but not declared here fails the tests.
+answers are built by :mod:`camberline.service.answer` and :mod:`camberline.service.problems`,
+not by these models, which describe them strictly: a key served but not declared here fails
+the tests.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError, PydanticKnownError
 
-import core
+import camberline
 
 from ..compute.cost import SAFETY, Budget, box_plan, largest_resolution
 from ..compute.task import Blade, Options, Section
@@ -77,12 +77,12 @@ def choice(kind: type[StrEnum]) -> Any:
     return Annotated[Literal[tuple(member.value for member in kind)], AfterValidator(kind)]
 
 
-Method = choice(core.Method)
-Convention = choice(core.Convention)
-Outline = choice(core.Outline)
-WarningCode = choice(core.WarningCode)
-ImageKind = choice(core.ImageKind)
-InputKind = choice(core.InputKind)
+Method = choice(camberline.Method)
+Convention = choice(camberline.Convention)
+Outline = choice(camberline.Outline)
+WarningCode = choice(camberline.WarningCode)
+ImageKind = choice(camberline.ImageKind)
+InputKind = choice(camberline.InputKind)
 
 def _integral(value: Any) -> Any:
     """A float with no fractional part as its integer: JSON Schema counts 2.0 an integer (a
@@ -143,8 +143,8 @@ def field_errors(errors: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 def invalid_request(errors: Sequence[Mapping[str, Any]]) -> InvalidRequestError:
     """The refusal of a request with these pydantic ``errors``: the first
-    :data:`~service.problems.MAX_LISTED_ERRORS` listed, and the count of them all (an array
-    of points lists its first errors and counts the others in one more).
+    :data:`~camberline.service.problems.MAX_LISTED_ERRORS` listed, and the count of them all
+    (an array of points lists its first errors and counts the others in one more).
 
     Examples
     --------
@@ -176,8 +176,8 @@ def _points(value: Any, dims: int) -> np.ndarray:
     event loop and 600,000 errors (2 s more to list, 45 MB to send) for a 0.9 MB body of
     empty points. Here the errors are counted by loops that run in C (``map``,
     ``compress``), finiteness is numpy's, and only the first
-    :data:`~service.problems.MAX_LISTED_ERRORS` errors are looked for one point at a time:
-    tens of milliseconds for the largest array. The errors are pydantic's own (types and
+    :data:`~camberline.service.problems.MAX_LISTED_ERRORS` errors are looked for one point at a
+    time: tens of milliseconds for the largest array. The errors are pydantic's own (types and
     messages), the listed ones followed by one that counts the rest. Points of floats, the
     common case, are recognised first by a plain loop.
     """
@@ -381,9 +381,9 @@ def _admission() -> str:
     budget = Budget(defaults["task_timeout_s"].default, defaults["max_grid_cells"].default)
 
     def largest(thickness: float) -> str:
-        plan = box_plan(thickness, core.RESOLUTION_RANGE.hi, points=200)
+        plan = box_plan(thickness, camberline.RESOLUTION_RANGE.hi, points=200)
         return " and ".join(f"{largest_resolution(plan, method, budget)} ({method})"
-                            for method in core.Method)
+                            for method in camberline.Method)
 
     return (f"A computation the service estimates would take over 1/{SAFETY:g} of its time "
             f"limit, or a grid of over {budget.cells:,} cells, is refused at once with "
@@ -400,15 +400,15 @@ class SectionOptions(RequestPart):
     ``/v1/camber/surface`` share."""
 
     method: Method = Field(
-        core.Method.FMM,
+        camberline.Method.FMM,
         description="Distance field solver: fast marching (fmm) or heat equation (heat).",
     )
     resolution: Integer | None = Field(
         None,
         description="Grid cells along the section's oriented box, from "
-        f"{core.RESOLUTION_RANGE.lo} to the service's limit "
+        f"{camberline.RESOLUTION_RANGE.lo} to the service's limit "
         f"({Settings.model_fields['max_resolution'].default} by default); null chooses from "
-        f"the section's thickness (at least {core.AUTO_RESOLUTION.lo}). {_ADMISSION}",
+        f"the section's thickness (at least {camberline.AUTO_RESOLUTION.lo}). {_ADMISSION}",
         examples=[None, 512],
     )
     plain: StrictBool = Field(
@@ -417,7 +417,7 @@ class SectionOptions(RequestPart):
         "sub-cell refinement or extension to the edges.",
     )
     convention: Convention = Field(
-        core.Convention.MEDIAL,
+        camberline.Convention.MEDIAL,
         description="medial: points equidistant from both sides, thickness twice the inscribed "
         "radius (the American definition). chord-normal: the midpoint of the outline's cut "
         "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
@@ -426,7 +426,7 @@ class SectionOptions(RequestPart):
 
     def _task_fields(self) -> dict[str, Any]:
         """The fields as the compute task's options take them: validated, the blade option
-        as the task's :class:`~service.compute.task.Blade`."""
+        as the task's :class:`~camberline.service.compute.task.Blade`."""
         fields = dict(self)
         if fields.get("blade") is not None:
             fields["blade"] = fields["blade"].to_blade()
@@ -437,7 +437,7 @@ class CamberOptions(SectionOptions):
     """How to extract the camber line."""
 
     outline: Outline = Field(
-        core.Outline.SMOOTH,
+        camberline.Outline.SMOOTH,
         description="How the points are read: smooth, as samples of a smooth section (an "
         "arc-length spline through them, broken at real corners), whose medial axis the camber "
         "line follows along its whole length; polygon, as the straight segments between them.",
@@ -554,7 +554,7 @@ _ANGLE = "degrees, counter-clockwise from axial, in (-180, 180]"
 
 
 class BladeParameters(AnswerPart):
-    """What a blade designer reads off the section (the fields of core.BladeParameters).
+    """What a blade designer reads off the section (the fields of camberline.BladeParameters).
 
     Angles are in degrees, signed, counter-clockwise from the ``axial`` direction; lengths
     are in the input's units (not fractions of the chord), areas in its units squared and
@@ -625,7 +625,7 @@ class AnswerWarning(AnswerPart):
     """Something that looks wrong in an answer that was given."""
 
     code: WarningCode = Field(description="Stable code: " + "; ".join(
-        f"{code}: {code.description}" for code in core.WarningCode) + ".")
+        f"{code}: {code.description}" for code in camberline.WarningCode) + ".")
     detail: str = Field(description="What was seen in this section.")
 
 

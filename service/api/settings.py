@@ -7,7 +7,7 @@ from typing import Annotated
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
-from core import RESOLUTION_RANGE, STATIONS_RANGE
+from camberline import RESOLUTION_RANGE, STATIONS_RANGE
 
 from ..compute.cost import REFERENCE, Budget
 from ..compute.surface import SurfaceLimits

@@ -14,7 +14,7 @@ from string import Template
 from fastapi import FastAPI
 from fastapi.responses import HTMLResponse
 
-import core
+import camberline
 
 from .demo import POLICY, PROBLEM_PANEL, option_tags
 from .surface_schemas import SurfaceOptions
@@ -35,14 +35,14 @@ def render_surface_page(max_resolution: int) -> str:
     """
     defaults = SurfaceOptions()
     return Template(_PAGE.read_text()).substitute(
-        stations=core.DEFAULT_STATIONS,
-        cut=option_tags(core.Cut, defaults.cut),
-        method=option_tags(core.Method, defaults.method),
-        convention=option_tags(core.Convention, defaults.convention),
-        outline=option_tags(core.Outline, defaults.outline),
-        resolution=f"{core.RESOLUTION_RANGE.lo} to {max_resolution} cells along each "
+        stations=camberline.DEFAULT_STATIONS,
+        cut=option_tags(camberline.Cut, defaults.cut),
+        method=option_tags(camberline.Method, defaults.method),
+        convention=option_tags(camberline.Convention, defaults.convention),
+        outline=option_tags(camberline.Outline, defaults.outline),
+        resolution=f"{camberline.RESOLUTION_RANGE.lo} to {max_resolution} cells along each "
                    "section; empty: chosen from its thickness",
-        export=option_tags(core.MeshFormat, defaults.export),
+        export=option_tags(camberline.MeshFormat, defaults.export),
         problem_panel=PROBLEM_PANEL,
     )
 

@@ -1,6 +1,6 @@
 """Request and response models of ``POST /v1/camber/surface``: the contract's part for
 surfaces, as strict as :mod:`.schemas` (whose building blocks it uses), held to
-:func:`service.answer.surface_answer` by the tests."""
+:func:`camberline.service.answer.surface_answer` by the tests."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import Annotated
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Json, Tag
 
-import core
+import camberline
 
 from ..compute import surface as task
 from .schemas import (
@@ -36,8 +36,8 @@ __all__ = [
     "SurfaceUpload",
 ]
 
-Cut = choice(core.Cut)
-MeshFormat = choice(core.MeshFormat)
+Cut = choice(camberline.Cut)
+MeshFormat = choice(camberline.MeshFormat)
 Point3 = tuple[Coordinate, Coordinate, Coordinate]
 XYZ = tuple[float, float, float]
 
@@ -71,7 +71,7 @@ class SurfaceOptions(SectionOptions):
         description="For a mesh: how many stations, spread evenly over the span (one at the "
         "middle of each of as many equal parts of the mesh's extent), or the span positions "
         "themselves (distances along span_axis from axis_point, or radii for cylinder cuts); "
-        f"null: {core.DEFAULT_STATIONS}. At most the service's limit "
+        f"null: {camberline.DEFAULT_STATIONS}. At most the service's limit "
         f"({_DEFAULTS['max_stations'].default} by default). Not for given sections, each of "
         "which is a station.",
         examples=[20, [0.5, 1.0, 2.0]],
@@ -84,7 +84,7 @@ class SurfaceOptions(SectionOptions):
         examples=[[0.0, 0.0, 1.0]],
     )
     cut: Cut = Field(
-        core.Cut.PLANE,
+        camberline.Cut.PLANE,
         description="plane: sections in planes normal to span_axis. cylinder: sections on "
         "cylinders about the axis, unrolled to (axial position, r theta), the sections a "
         "rotor blade is designed on.",
@@ -123,7 +123,7 @@ class SurfaceRequest(RequestPart):
     )
 
     sections: list[point_array(3, Point3)] = Field(  # type: ignore[valid-type]
-        min_length=1, max_length=core.STATIONS_RANGE.hi,
+        min_length=1, max_length=camberline.STATIONS_RANGE.hi,
         description="The sections, in any order: each the outline points [[x, y, z], ...] of "
         "one station, lying in one plane normal to the span axis (or, for cylinder cuts, on "
         "one cylinder about it), ordered or not, as an airfoil's.",

@@ -21,7 +21,7 @@ from typing import Any, NamedTuple
 import orjson
 from tqdm import tqdm
 
-import core
+import camberline
 
 from ..compute import ComputePool, worker
 from ..compute.task import NO_LIMITS, Options, Section, compute_json
@@ -139,7 +139,7 @@ async def compute_locally(files: Sequence[Path], options: Options, workers: int,
 async def _outcome(pool: ComputePool, path: Path, options: Options) -> Outcome:
     try:
         # Read as the upload endpoint does: undecodable bytes only occur in text lines.
-        text = core.decode_text(path.read_bytes())
+        text = camberline.decode_text(path.read_bytes())
         answer = await pool.call(compute_json, Section(dat=text, options=options), NO_LIMITS)
     except FAILURES as error:
         return error_line(path.name, problem(error))

@@ -28,7 +28,7 @@ from typing import Any  # noqa: E402
 import orjson  # noqa: E402
 from PIL import Image  # noqa: E402
 
-import core  # noqa: E402
+import camberline  # noqa: E402
 
 from ..answer import camber_answer  # noqa: E402
 from ..compute.surface import SurfaceOptions  # noqa: E402
@@ -37,7 +37,7 @@ from . import batch, surface  # noqa: E402
 
 __all__ = ["PICTURE", "blade_table", "main", "picture", "table"]
 
-PICTURE = (core.ImageKind.DISTANCE, core.ImageKind.RIDGE)
+PICTURE = (camberline.ImageKind.DISTANCE, camberline.ImageKind.RIDGE)
 """The images stacked into ``--png``: the distance field, then the outline and camber line
 over the ridge."""
 
@@ -49,18 +49,18 @@ def _add_options(parser: argparse.ArgumentParser, outline_default: str | None = 
     # outline_default: how points are read without --outline where that is not the core's
     # default (a mesh's cuts); --outline then defaults to None, for the core to decide.
     group = parser.add_argument_group("extraction options (as in POST /v1/camber)")
-    group.add_argument("--method", choices=list(core.Method), default=_DEFAULTS.method,
+    group.add_argument("--method", choices=list(camberline.Method), default=_DEFAULTS.method,
                        help="distance field by fast marching or the heat equation "
                        f"(default {_DEFAULTS.method})")
     group.add_argument("--resolution", type=int,
-                       help=f"grid cells along the section, {core.RESOLUTION_RANGE.lo} to "
-                       f"{core.RESOLUTION_RANGE.hi} (default: from its thickness)")
+                       help=f"grid cells along the section, {camberline.RESOLUTION_RANGE.lo} to "
+                       f"{camberline.RESOLUTION_RANGE.hi} (default: from its thickness)")
     group.add_argument("--plain", action="store_true", help="the paper's plain recipe")
-    group.add_argument("--convention", choices=list(core.Convention),
+    group.add_argument("--convention", choices=list(camberline.Convention),
                        default=_DEFAULTS.convention,
                        help="camber points equidistant from both sides, or midway across "
                        f"each chord normal (default {_DEFAULTS.convention})")
-    group.add_argument("--outline", choices=list(core.Outline),
+    group.add_argument("--outline", choices=list(camberline.Outline),
                        default=_DEFAULTS.outline if outline_default is None else None,
                        help="read the points as samples of a smooth section or as a polygon "
                        f"(default {outline_default or _DEFAULTS.outline})")
@@ -92,22 +92,22 @@ def _blade(args: argparse.Namespace) -> Blade | None:
 
 def _shared_options(args: argparse.Namespace) -> dict[str, Any]:
     # The extraction options of _add_options that a section and a surface take alike.
-    return {"method": core.Method(args.method), "resolution": args.resolution,
-            "plain": args.plain, "convention": core.Convention(args.convention),
+    return {"method": camberline.Method(args.method), "resolution": args.resolution,
+            "plain": args.plain, "convention": camberline.Convention(args.convention),
             "blade": _blade(args)}
 
 
-def _options(args: argparse.Namespace, images: Sequence[core.ImageKind] = ()) -> Options:
-    return Options(**_shared_options(args), outline=core.Outline(args.outline),
+def _options(args: argparse.Namespace, images: Sequence[camberline.ImageKind] = ()) -> Options:
+    return Options(**_shared_options(args), outline=camberline.Outline(args.outline),
                    images=frozenset(images))
 
 
-def table(name: str, result: core.CamberResult) -> str:
+def table(name: str, result: camberline.CamberResult) -> str:
     """The section parameters of ``result`` as aligned text lines.
 
     Examples
     --------
-    >>> print(table("naca4412", core.extract_camber(core.naca("4412"))).splitlines()[4])
+    >>> print(table("naca4412", camberline.extract_camber(camberline.naca("4412"))).splitlines()[4])
       max thickness  0.1200 at 0.300
     """
     rows = [
@@ -126,19 +126,19 @@ def table(name: str, result: core.CamberResult) -> str:
     return _aligned(title, rows)
 
 
-def blade_table(blade: core.BladeParameters, axial: Sequence[float]) -> str:
+def blade_table(blade: camberline.BladeParameters, axial: Sequence[float]) -> str:
     """The blade parameters as aligned text lines, as :func:`table` prints them.
 
     Examples
     --------
-    >>> result = core.extract_camber(core.naca("4412", 301))
-    >>> print(blade_table(core.blade_parameters(result, pitch=0.8), (1, 0)).splitlines()[1])
+    >>> result = camberline.extract_camber(camberline.naca("4412", 301))
+    >>> print(blade_table(camberline.blade_parameters(result, pitch=0.8), (1, 0)).splitlines()[1])
       inlet angle    10.83 deg
     """
     def degrees(value: float) -> str:
         return f"{value:.2f} deg"
 
-    def circle(found: core.EdgeCircle | None) -> str:
+    def circle(found: camberline.EdgeCircle | None) -> str:
         if found is None:
             return "none (sharp or square)"
         x, y = found.centre
@@ -177,7 +177,7 @@ def _aligned(title: str, rows: Sequence[tuple[str, str]]) -> str:
     return "\n".join([title, *(f"  {label:<{width}}  {value}" for label, value in rows)])
 
 
-def picture(images: Mapping[core.ImageKind, bytes]) -> bytes:
+def picture(images: Mapping[camberline.ImageKind, bytes]) -> bytes:
     """The :data:`PICTURE` images, stacked on white, as one PNG."""
     pictures = [Image.open(io.BytesIO(images[kind])).convert("RGBA") for kind in PICTURE]
     gap = 8
@@ -207,13 +207,13 @@ def _one(argv: Sequence[str]) -> int:
     _add_options(parser)
     args = parser.parse_args(argv)
     try:
-        text = core.decode_text(args.file.read_bytes())
+        text = camberline.decode_text(args.file.read_bytes())
     except OSError as error:
         parser.error(f"cannot read {args.file}: {error.strerror}")
     section = Section(dat=text, options=_options(args, PICTURE if args.png else ()))
     try:
         extraction = extract(section, NO_LIMITS)
-    except core.CamberError as error:
+    except camberline.CamberError as error:
         print(f"camber: {args.file}: {error.code}: {error.message}", file=sys.stderr)
         return 1
     if args.png:
@@ -291,13 +291,13 @@ def _surface(argv: Sequence[str]) -> int:
         "the span, as POST /v1/camber/surface gives them; the stations are computed in "
         "parallel, with a progress bar on stderr.",
     )
+    suffixes = ", ".join(f".{kind}" for kind in camberline.MeshFormat)
     parser.add_argument("file", type=Path,
-                        help=f"a mesh file ({', '.join(f'.{kind}' for kind in core.MeshFormat)})"
-                        " or sections as JSON (.json)")
+                        help=f"a mesh file ({suffixes}) or sections as JSON (.json)")
     parser.add_argument("--stations", type=surface.parse_stations, metavar="N|S1,S2,...",
                         help="a count spread over the span, or span positions (a mesh only; "
-                        f"default {core.DEFAULT_STATIONS})")
-    parser.add_argument("--cut", choices=list(core.Cut), default=core.Cut.PLANE,
+                        f"default {camberline.DEFAULT_STATIONS})")
+    parser.add_argument("--cut", choices=list(camberline.Cut), default=camberline.Cut.PLANE,
                         help="planes normal to the span axis, or cylinders about it (a rotor "
                         "blade's sections)")
     parser.add_argument("--axis", type=surface.parse_vector, metavar="X,Y,Z",
@@ -313,14 +313,14 @@ def _surface(argv: Sequence[str]) -> int:
                         help="local processes (default: one per CPU)")
     _add_options(parser, outline_default="polygon for a mesh's cuts, smooth for sections")
     args = parser.parse_args(argv)
-    if args.out is not None and args.out.suffix.lower()[1:] not in tuple(core.MeshFormat):
-        parser.error(f"--out: a mesh file {', '.join(f'.{kind}' for kind in core.MeshFormat)}")
+    if args.out is not None and args.out.suffix.lower()[1:] not in tuple(camberline.MeshFormat):
+        parser.error(f"--out: a mesh file {suffixes}")
     if args.workers < 1:
         parser.error("--workers must be at least 1")
     options = SurfaceOptions(
         **_shared_options(args),
-        outline=None if args.outline is None else core.Outline(args.outline),
-        stations=args.stations, span_axis=args.axis, cut=core.Cut(args.cut),
+        outline=None if args.outline is None else camberline.Outline(args.outline),
+        stations=args.stations, span_axis=args.axis, cut=camberline.Cut(args.cut),
         axis_point=args.axis_point)
     return surface.run(args.file, options, workers=args.workers, out=args.out,
                        json_out=args.json)

@@ -16,7 +16,7 @@ from typing import Any
 import httpx
 import orjson
 
-import core
+import camberline
 
 from ..compute.task import Options
 from ..problems import PROBLEM_JSON, problem_document
@@ -45,7 +45,7 @@ def sent_options(options: Options) -> dict[str, Any]:
 
     Examples
     --------
-    >>> from core import ImageKind
+    >>> from camberline import ImageKind
     >>> sent_options(Options(resolution=200, images={ImageKind.RIDGE}))
     {'resolution': 200, 'images': {<ImageKind.RIDGE: 'ridge'>}}
     """
@@ -78,7 +78,7 @@ async def fan_out(files: Sequence[Path], options: Options, url: str, *,
 
 async def _send(client: httpx.AsyncClient, path: Path, options: dict[str, Any],
                 retries: int) -> Outcome:
-    body: dict[str, Any] = {"dat": core.decode_text(path.read_bytes())}
+    body: dict[str, Any] = {"dat": camberline.decode_text(path.read_bytes())}
     if options:
         body["options"] = options
     # orjson writes the enums as their values; sets (the images) as lists.

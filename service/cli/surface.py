@@ -18,7 +18,7 @@ from typing import Any
 import orjson
 from tqdm import tqdm
 
-import core
+import camberline
 
 from ..compute import ComputePool, worker
 from ..compute.surface import NO_SURFACE_LIMITS, Surface, SurfaceOptions, compute_surface
@@ -82,7 +82,7 @@ def run(path: Path, options: SurfaceOptions, *, workers: int, out: Path | None,
     """Compute the surface in ``path``, write ``out`` (the mesh) and ``json_out`` (the
     answer), print the table; returns the exit status."""
     if out is not None:
-        options = dataclasses.replace(options, export=core.MeshFormat(out.suffix.lower()[1:]))
+        options = dataclasses.replace(options, export=camberline.MeshFormat(out.suffix.lower()[1:]))
     try:
         surface = read_surface(path, options)
     except (OSError, ValueError) as error:
@@ -118,10 +118,10 @@ def table(name: str, answer: dict[str, Any]) -> str:
 
     Examples
     --------
-    >>> sections = [[[x * c, y * c, z] for x, y in core.naca("2412", 60).tolist()]
+    >>> sections = [[[x * c, y * c, z] for x, y in camberline.naca("2412", 60).tolist()]
     ...             for z, c in ((0.0, 1.0), (1.0, 0.5))]
-    >>> from service.answer import SurfaceExtraction, surface_answer
-    >>> answer = surface_answer(SurfaceExtraction(core.camber_surface(sections), {}))
+    >>> from camberline.service.answer import SurfaceExtraction, surface_answer
+    >>> answer = surface_answer(SurfaceExtraction(camberline.camber_surface(sections), {}))
     >>> lines = table("wing", answer).splitlines()
     >>> print(lines[0])
     wing: 2 stations (2 with a camber line), plane cuts along (0, 0, 1)

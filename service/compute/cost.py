@@ -22,9 +22,9 @@ from __future__ import annotations
 import math
 from dataclasses import astuple, dataclass, replace
 
-from core import GridPlan, Method
-from core.grid import MARGIN_CELLS
-from core.options import RESOLUTION_RANGE
+from camberline import GridPlan, Method
+from camberline.grid import MARGIN_CELLS
+from camberline.options import RESOLUTION_RANGE
 
 __all__ = [
     "REFERENCE",

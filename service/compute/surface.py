@@ -3,9 +3,10 @@ cuts the mesh (or the given sections), the stations are spread over every worker
 holds, and one worker assembles the answer. ``POST /v1/camber/surface`` and ``camber surface``
 run it.
 
-The tasks are the core's three steps of :func:`core.camber_surface` (:func:`core.cut_surface`,
-:func:`core.camber_station`, :func:`core.assemble_surface`); what crosses between the processes
-is small: the stations' outlines, their results without the grid arrays, the answer's JSON.
+The tasks are the core's three steps of :func:`camberline.camber_surface`
+(:func:`camberline.cut_surface`, :func:`camberline.camber_station`,
+:func:`camberline.assemble_surface`); what crosses between the processes is small: the
+stations' outlines, their results without the grid arrays, the answer's JSON.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import orjson
 
-import core
-from core import Convention, Cut, MeshFormat, Method, Outline
+import camberline
+from camberline import Convention, Cut, MeshFormat, Method, Outline
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from ..problems import TooManyPointsError, TooManyTrianglesError
@@ -86,7 +87,7 @@ class Surface:
             return len(self.sections)
         stations = self.options.stations
         if stations is None:
-            return core.DEFAULT_STATIONS
+            return camberline.DEFAULT_STATIONS
         return stations if isinstance(stations, int) else len(stations)
 
 
@@ -138,9 +139,9 @@ def _check(surface: Surface, limits: SurfaceLimits) -> None:
     limits.check_resolution(surface.options.resolution)
     count = surface.station_count
     if count > limits.max_stations:
-        raise core.SurfaceError(core.ErrorCode.TOO_MANY_STATIONS,
-                                f"{count} stations; this service computes at most "
-                                f"{limits.max_stations} at once")
+        raise camberline.SurfaceError(camberline.ErrorCode.TOO_MANY_STATIONS,
+                                      f"{count} stations; this service computes at most "
+                                      f"{limits.max_stations} at once")
     for index, points in enumerate(surface.sections or ()):
         if len(points) > limits.max_points:
             raise TooManyPointsError(f"section {index}: {len(points)} points; this service "
@@ -148,15 +149,16 @@ def _check(surface: Surface, limits: SurfaceLimits) -> None:
 
 
 async def _stations(pool: ComputePool, lanes: int,
-                    outlines: Sequence[np.ndarray | core.CamberError],
+                    outlines: Sequence[np.ndarray | camberline.CamberError],
                     options: SurfaceOptions, limits: Limits,
-                    on_station: Callable[[], None] | None) -> list[core.SurfaceStation]:
+                    on_station: Callable[[], None] | None) -> list[camberline.SurfaceStation]:
     """Each outline's station, ``lanes`` of them computing at once, in the outlines' order."""
-    done: list[core.SurfaceStation | None] = [None] * len(outlines)
+    done: list[camberline.SurfaceStation | None] = [None] * len(outlines)
 
-    async def run_station(index: int, outline: np.ndarray | core.CamberError) -> None:
+    async def run_station(index: int, outline: np.ndarray | camberline.CamberError) -> None:
         # A station the cut already failed needs no worker: the core answers it here.
-        done[index] = (core.camber_station(outline) if isinstance(outline, core.CamberError)
+        done[index] = (camberline.camber_station(outline)
+                       if isinstance(outline, camberline.CamberError)
                        else await pool.call(compute_station, outline, options, limits,
                                             background=True))
         if on_station is not None:
@@ -171,7 +173,7 @@ async def _stations(pool: ComputePool, lanes: int,
     return [station for station in done if station is not None]  # every one, by now
 
 
-def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[str, float]]:
+def cut(surface: Surface, limits: SurfaceLimits) -> tuple[camberline.SurfaceCut, dict[str, float]]:
     """Task: the surface's stations cut into outlines (the mesh read first), with the time
     each phase took.
 
@@ -186,7 +188,7 @@ def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[
     options, timings = surface.options, {}
     started = time.perf_counter()
     if surface.mesh is not None:
-        source = core.read_mesh(surface.mesh, surface.file_type or "")
+        source = camberline.read_mesh(surface.mesh, surface.file_type or "")
         if len(source.faces) > limits.max_triangles:
             raise TooManyTrianglesError(f"{len(source.faces)} triangles; this service accepts "
                                         f"at most {limits.max_triangles}")
@@ -194,14 +196,14 @@ def cut(surface: Surface, limits: SurfaceLimits) -> tuple[core.SurfaceCut, dict[
         started = time.perf_counter()
     else:
         source = surface.sections
-    found = core.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
-                             cut=options.cut, axis_point=options.axis_point)
+    found = camberline.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
+                                   cut=options.cut, axis_point=options.axis_point)
     timings["cut"] = ms_since(started)
     return found, timings
 
 
 def compute_station(outline: np.ndarray, options: SurfaceOptions, limits: Limits
-                    ) -> core.SurfaceStation:
+                    ) -> camberline.SurfaceStation:
     """Task: one station's camber line (and blade parameters), its result without the grid
     arrays, which only pictures need.
 
@@ -213,22 +215,22 @@ def compute_station(outline: np.ndarray, options: SurfaceOptions, limits: Limits
     """
     blade = None if options.blade is None else {"axial": options.blade.axial,
                                                 "pitch": options.blade.pitch}
-    station = core.camber_station(outline, blade=blade, method=options.method,
-                                  resolution=options.resolution, plain=options.plain,
-                                  convention=options.convention, outline=options.outline,
-                                  admit=admission(limits, options.method,
-                                                  time.perf_counter()))
+    station = camberline.camber_station(outline, blade=blade, method=options.method,
+                                        resolution=options.resolution, plain=options.plain,
+                                        convention=options.convention, outline=options.outline,
+                                        admit=admission(limits, options.method,
+                                                        time.perf_counter()))
     if station.section is None:
         return station
     return replace(station, section=station.section.without_fields())
 
 
-def assemble(found: core.SurfaceCut, stations: Sequence[core.SurfaceStation],
+def assemble(found: camberline.SurfaceCut, stations: Sequence[camberline.SurfaceStation],
              options: SurfaceOptions, timings: dict[str, float]) -> bytes:
     """Task: the surface from its stations, with its mesh if asked for, as the answer's JSON
     (encoded here, in a worker, as the section tasks do)."""
     started = time.perf_counter()
-    surface = core.assemble_surface(found, stations)
+    surface = camberline.assemble_surface(found, stations)
     timings["assemble"] = ms_since(started)
     mesh = None
     if options.export is not None:
@@ -239,7 +241,7 @@ def assemble(found: core.SurfaceCut, stations: Sequence[core.SurfaceStation],
         surface, timings, blade=options.blade is not None, mesh=mesh)))
 
 
-def _mesh_file(surface: core.CamberSurface, file_type: MeshFormat) -> MeshFile:
+def _mesh_file(surface: camberline.CamberSurface, file_type: MeshFormat) -> MeshFile:
     mesh = surface.to_mesh()
     data = mesh.export(file_type=file_type)
     return MeshFile(format=file_type, data=data.encode() if isinstance(data, str) else data,

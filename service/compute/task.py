@@ -1,9 +1,9 @@
 """The compute task: one section in, its answer out; what a worker runs, and ``camber FILE``
 in its own process.
 
-Pipeline refusals propagate as the core's :class:`~core.CamberError` and the service's limits
-as :class:`~service.problems.ServiceError`, both of which pickle across the process boundary;
-anything else is a bug.
+Pipeline refusals propagate as the core's :class:`~camberline.CamberError` and the service's
+limits as :class:`~camberline.service.problems.ServiceError`, both of which pickle across the
+process boundary; anything else is a bug.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 import orjson
 
-import core
-from core import Convention, ImageKind, Method, OptionError, Outline
+import camberline
+from camberline import Convention, ImageKind, Method, OptionError, Outline
 
 from ..answer import Extraction, camber_answer
 from ..problems import TooCostlyError, TooManyPointsError
@@ -30,7 +30,7 @@ __all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "admission", "c
 
 @dataclass(frozen=True)
 class Blade:
-    """What :func:`core.blade_parameters` is asked with: the ``blade`` option (the contract's
+    """What :func:`camberline.blade_parameters` is asked with: the ``blade`` option (the contract's
     ``BladeOptions``); checked by the core.
 
     Examples
@@ -100,7 +100,7 @@ class Limits:
         >>> Limits(max_points=1000, max_resolution=512).check_resolution(1024)
         Traceback (most recent call last):
         ...
-        core.errors.OptionError: resolution must be at most 512 on this service
+        camberline.errors.OptionError: resolution must be at most 512 on this service
         """
         if resolution is not None and resolution > self.max_resolution:
             raise OptionError(f"resolution must be at most {self.max_resolution} on this service")
@@ -111,8 +111,8 @@ NO_LIMITS = Limits(max_points=sys.maxsize, max_resolution=sys.maxsize)
 
 
 def admission(limits: Limits, method: Method, began: float
-              ) -> Callable[[core.GridPlan], None]:
-    """The ``admit`` hook of :func:`core.extract_camber` for a computation that began at
+              ) -> Callable[[camberline.GridPlan], None]:
+    """The ``admit`` hook of :func:`camberline.extract_camber` for a computation that began at
     ``began`` (:func:`time.perf_counter`): it raises :class:`TooCostlyError` for a grid that
     would not fit the limits' budget, before any field is computed on it.
 
@@ -125,10 +125,10 @@ def admission(limits: Limits, method: Method, began: float
     >>> admit(box_plan(thickness=0.12, resolution=4096, points=160))
     Traceback (most recent call last):
     ...
-    service.problems.TooCostlyError: the grid would have 2,047,397 cells, ...
+    camberline.service.problems.TooCostlyError: the grid would have 2,047,397 cells, ...
     """
 
-    def admit(plan: core.GridPlan) -> None:
+    def admit(plan: camberline.GridPlan) -> None:
         if limits.budget is not None and (reason := refusal(
                 plan, method, limits.budget, limits.cost,
                 spent_s=time.perf_counter() - began)) is not None:
@@ -152,7 +152,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
 
     Examples
     --------
-    >>> text = "NACA 0012\\n" + "\\n".join(f"{x} {y}" for x, y in core.naca("0012"))
+    >>> text = "NACA 0012\\n" + "\\n".join(f"{x} {y}" for x, y in camberline.naca("0012"))
     >>> found = extract(Section(dat=text, options=Options(stations=[0.3])), NO_LIMITS)
     >>> round(float(found.stations.thickness[0]), 2), sorted(found.timings_ms)[-2:]
     (0.12, ['refine', 'ridge'])
@@ -162,7 +162,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
     timings: dict[str, float] = {}
     began = time.perf_counter()
     if section.dat is not None:
-        points = core.read_dat(section.dat)
+        points = camberline.read_dat(section.dat)
         timings["parse"] = ms_since(began)
     else:
         points = np.asarray(section.points, dtype=float).reshape(-1, 2)
@@ -170,22 +170,22 @@ def extract(section: Section, limits: Limits) -> Extraction:
         raise TooManyPointsError(
             f"{len(points)} points; this service accepts at most {limits.max_points}")
 
-    result = core.extract_camber(points, method=options.method, resolution=options.resolution,
-                                 plain=options.plain, convention=options.convention,
-                                 outline=options.outline,
-                                 admit=admission(limits, options.method, began))
+    result = camberline.extract_camber(points, method=options.method, resolution=options.resolution,
+                                       plain=options.plain, convention=options.convention,
+                                       outline=options.outline,
+                                       admit=admission(limits, options.method, began))
     stations = (None if options.stations is None
-                else core.sample_stations(result, options.stations))
+                else camberline.sample_stations(result, options.stations))
     blade = None
     if options.blade is not None:
         started = time.perf_counter()
-        blade = core.blade_parameters(result, axial=options.blade.axial,
-                                      pitch=options.blade.pitch)
+        blade = camberline.blade_parameters(result, axial=options.blade.axial,
+                                            pitch=options.blade.pitch)
         timings["blade"] = ms_since(started)
     images = None
     if options.images:
         started = time.perf_counter()
-        images = core.render_images(result, sorted(options.images))
+        images = camberline.render_images(result, sorted(options.images))
         timings["images"] = ms_since(started)
     return Extraction(result, {**result.timings_ms, **timings}, stations=stations,
                       images=images, contour=options.contour, blade=blade)
@@ -196,7 +196,7 @@ def compute(section: Section, limits: Limits) -> dict[str, Any]:
 
     Examples
     --------
-    >>> answer = compute(Section(points=core.naca("4412").tolist()), NO_LIMITS)
+    >>> answer = compute(Section(points=camberline.naca("4412").tolist()), NO_LIMITS)
     >>> round(answer["max_camber"]["value"], 3), answer["stations"]
     (0.04, None)
     """

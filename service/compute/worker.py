@@ -1,6 +1,6 @@
 """A camber worker process: its setup, and the modules its fork server imports once.
 
-Both are handed to :class:`~service.compute.ComputePool` by whoever runs one (the HTTP
+Both are handed to :class:`~camberline.service.compute.ComputePool` by whoever runs one (the HTTP
 service, ``camber batch``), so that every worker is set up alike.
 """
 
@@ -20,10 +20,10 @@ it has work (an answer to send, the next task to hand over, a probe to answer) i
 waiting for a worker's time slice to end. With 2 workers on 2 cores this took the idle CPU
 under load from ~5 % to ~2 % and the throughput up ~5 % (bench/load.py, concurrency 8)."""
 
-PRELOAD = ("service.compute.task", "service.compute.surface", "trimesh", "service.compute.warm")
-"""What the tasks need (numpy, scipy, the core; trimesh, which the core imports only to read a
-mesh or write one) and the core's compiled kernels (:mod:`service.compute.warm`), imported
-once for every worker."""
+PRELOAD = ("camberline.service.compute.task", "camberline.service.compute.surface", "trimesh")
+"""What the tasks need (numpy, scipy, the core and its compiled kernels; trimesh, which the
+core imports only to read a mesh or write one, where the ``mesh`` extra is installed),
+imported once for every worker."""
 
 
 def initialize() -> None:

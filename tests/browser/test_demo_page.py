@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import core
+import camberline
 from support.sections import PRITCHARD_SAMPLE, blade_dat
 from support.truth import DATA
 
@@ -39,7 +39,7 @@ def test_uploaded_file_is_drawn_and_tabulated(page: sync_api.Page) -> None:
     sync_api.expect(page.locator("#dat")).not_to_have_value("")
     answer = submit(page, "/v1/camber")
     assert page.is_visible("#result") and page.is_hidden("#error")
-    expected = core.extract_camber(core.read_dat((DATA / "e694.dat").read_text()))
+    expected = camberline.extract_camber(camberline.read_dat((DATA / "e694.dat").read_text()))
     value, at = shown(page, "max_camber")
     assert value == pytest.approx(expected.max_camber, abs=5e-4)
     assert at == pytest.approx(expected.max_camber_at, abs=5e-4)
@@ -67,11 +67,11 @@ def test_uploaded_file_is_drawn_and_tabulated(page: sync_api.Page) -> None:
 
 
 def test_pasted_naca_4412(page: sync_api.Page) -> None:
-    text = "NACA 4412\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in core.naca("4412"))
+    text = "NACA 4412\n" + "\n".join(f"{x:.6f} {y:.6f}" for x, y in camberline.naca("4412"))
     page.fill("#dat", text)
     page.select_option("#convention", "chord-normal")
     answer = submit(page, "/v1/camber")
-    expected = core.extract_camber(core.read_dat(text), convention="chord-normal")
+    expected = camberline.extract_camber(camberline.read_dat(text), convention="chord-normal")
     assert answer["convention"] == "chord-normal"
     assert shown(page, "max_camber")[0] == pytest.approx(expected.max_camber, abs=5e-4)
     assert shown(page, "max_camber")[0] == pytest.approx(0.04, abs=5e-4)

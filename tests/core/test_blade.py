@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import shapely
 
-import core
+import camberline
 from support.blades import (
     PritchardParameters,
     angle_error,
@@ -98,7 +98,7 @@ def pritchard_parameters(name: str) -> PritchardParameters:
     return PritchardParameters(**values, throat=throat)
 
 
-def check_blade(blade, parameters: core.BladeParameters) -> None:
+def check_blade(blade, parameters: camberline.BladeParameters) -> None:
     """Metal angles, stagger, edge circles and wedges against the blade's own."""
     assert angle_error(parameters.inlet_angle_deg, blade.inlet_angle_deg) <= METAL_DEG
     assert angle_error(parameters.outlet_angle_deg, blade.outlet_angle_deg) <= METAL_DEG
@@ -125,7 +125,7 @@ def throat_brute_force(dense_outline: np.ndarray, te_centre: np.ndarray, te_radi
 @pytest.mark.parametrize(("turning", "stagger", "edges"), CIRCULAR)
 def test_circular_arc_blades(turning, stagger, edges):
     blade = circular(turning, stagger, edges)
-    parameters = core.blade_parameters(core.extract_camber(blade.outline))
+    parameters = camberline.blade_parameters(camberline.extract_camber(blade.outline))
     check_blade(blade, parameters)
     medial_length = np.hypot(*np.diff(blade.camber, axis=0).T).sum()
     assert abs(parameters.camber_length / medial_length - 1) <= 1e-3
@@ -135,14 +135,15 @@ def test_circular_arc_blades(turning, stagger, edges):
 @pytest.mark.parametrize("case", PARABOLIC)
 def test_parabolic_arc_blades(case):
     blade = parabolic(*case)
-    check_blade(blade, core.blade_parameters(core.extract_camber(blade.outline)))
+    check_blade(blade, camberline.blade_parameters(camberline.extract_camber(blade.outline)))
 
 
 @pytest.mark.parametrize("name", PRITCHARD)
 def test_pritchard_sections_give_back_their_parameters(name):
     model = pritchard_parameters(name)
     blade = pritchard_blade(model)
-    parameters = core.blade_parameters(core.extract_camber(blade.outline), pitch=model.pitch)
+    parameters = camberline.blade_parameters(camberline.extract_camber(blade.outline),
+                                             pitch=model.pitch)
     check_blade(blade, parameters)
     assert abs(parameters.throat / model.throat - 1) <= THROAT
     brute = throat_brute_force(pritchard_blade(model, n=DENSE).outline, blade.te_centre,
@@ -155,7 +156,7 @@ def test_pritchard_sections_give_back_their_parameters(name):
 def test_throat_matches_brute_force(turning):
     blade = circular(turning, 30, "turbine")
     pitch = 0.9
-    parameters = core.blade_parameters(core.extract_camber(blade.outline), pitch=pitch)
+    parameters = camberline.blade_parameters(camberline.extract_camber(blade.outline), pitch=pitch)
     brute = throat_brute_force(circular(turning, 30, "turbine", n=DENSE).outline,
                                blade.te_centre, blade.te_radius, pitch)
     assert abs(parameters.throat / brute - 1) <= THROAT
@@ -168,27 +169,28 @@ def test_throat_matches_brute_force(turning):
 @pytest.mark.parametrize(("camber", "thickness", "stagger"), DCA)
 def test_double_circular_arcs_have_sharp_edges(camber, thickness, stagger):
     blade = double_circular_arc(camber, thickness, stagger_deg=stagger)
-    result = core.extract_camber(blade.outline)
+    result = camberline.extract_camber(blade.outline)
     if np.hypot(*(result.leading_edge - blade.leading_edge)) > 0.5:
         # Fore-aft symmetric: nothing tells the leading edge from the trailing edge.
         blade = dataclasses.replace(
             blade, leading_edge=blade.trailing_edge, trailing_edge=blade.leading_edge,
             inlet_angle_deg=blade.outlet_angle_deg + 180.0,
             outlet_angle_deg=blade.inlet_angle_deg + 180.0, stagger_deg=stagger + 180.0)
-    check_blade(blade, core.blade_parameters(result))
+    check_blade(blade, camberline.blade_parameters(result))
 
 
 @pytest.mark.parametrize(("half_angle", "nose", "length", "stagger"), WEDGES)
 def test_square_trailing_edge(half_angle, nose, length, stagger):
     blade = round_nosed_wedge(half_angle, nose, length, stagger_deg=stagger)
-    check_blade(blade, core.blade_parameters(core.extract_camber(blade.outline)))
+    check_blade(blade, camberline.blade_parameters(camberline.extract_camber(blade.outline)))
 
 
 def test_square_base_given_by_its_corners_only():
     blade = round_nosed_wedge(*WEDGES[0][:3])
     base = blade.outline[:, 0] == WEDGES[0][2]
     corners = base & (np.abs(blade.outline[:, 1]) == np.abs(blade.outline[base, 1]).max())
-    parameters = core.blade_parameters(core.extract_camber(blade.outline[~base | corners]))
+    result = camberline.extract_camber(blade.outline[~base | corners])
+    parameters = camberline.blade_parameters(result)
     check_blade(blade, parameters)
 
 
@@ -196,7 +198,7 @@ def test_square_base_given_by_its_corners_only():
                                    pritchard_blade(pritchard_parameters("rotor, 110 deg"))],
                          ids=["circular", "parabolic", "pritchard"])
 def test_area_centroid_and_second_moments_are_the_polygons(blade):
-    parameters = core.blade_parameters(core.extract_camber(blade.outline))
+    parameters = camberline.blade_parameters(camberline.extract_camber(blade.outline))
     polygon = shapely.Polygon(blade.outline)
     chord = np.hypot(*(blade.trailing_edge - blade.leading_edge))
     assert abs(parameters.area / polygon.area - 1) <= AREA
@@ -231,13 +233,13 @@ def _turned(points: np.ndarray, degrees: float, mirrored: bool) -> np.ndarray:
 def test_rotating_and_mirroring_change_no_angle(name, degrees, mirrored):
     blade = {"circular": circular(130, 45, "turbine"),
              "pritchard": pritchard_blade(pritchard_parameters("paper sample, 92 deg")),
-             "naca": SimpleNamespace(outline=core.naca("4412", 301)),
+             "naca": SimpleNamespace(outline=camberline.naca("4412", 301)),
              "wedge": round_nosed_wedge(*WEDGES[1][:3], stagger_deg=WEDGES[1][3])}[name]
     pitch = 1.2
-    base = core.blade_parameters(core.extract_camber(blade.outline), pitch=pitch)
+    base = camberline.blade_parameters(camberline.extract_camber(blade.outline), pitch=pitch)
     scale, shift = 2.5, np.array([3.0, -7.0])
-    moved = core.blade_parameters(
-        core.extract_camber(scale * _turned(blade.outline, degrees, mirrored) + shift),
+    moved = camberline.blade_parameters(
+        camberline.extract_camber(scale * _turned(blade.outline, degrees, mirrored) + shift),
         axial=_turned([1.0, 0.0], degrees, mirrored), pitch=scale * pitch)
     sign = -1.0 if mirrored else 1.0  # a mirror turns counter-clockwise angles clockwise
     for field in ("inlet_angle_deg", "outlet_angle_deg", "camber_angle_deg", "stagger_deg"):
@@ -267,8 +269,8 @@ ROUND_EDGED = {
 def _centre_figures(outline: np.ndarray) -> tuple[float, float]:
     """:func:`support.blades.centre_figures` of an outline's camber line, both edge circles
     found (a missing one is a failure, not a figure left out)."""
-    result = core.extract_camber(outline)
-    parameters = core.blade_parameters(result)
+    result = camberline.extract_camber(outline)
+    parameters = camberline.blade_parameters(result)
     assert parameters.le_circle is not None and parameters.te_circle is not None
     return centre_figures(parameters, result)
 
@@ -292,8 +294,9 @@ def test_scattered_outline_keeps_its_edge_circles(name):
     blades of bench/blade_bench.py), and the camber line still runs through their centres
     without turning."""
     blade = ROUND_EDGED[name]
-    result = core.extract_camber(scattered(blade.outline, SCATTER, np.random.default_rng(1234)))
-    parameters = core.blade_parameters(result)
+    points = scattered(blade.outline, SCATTER, np.random.default_rng(1234))
+    result = camberline.extract_camber(points)
+    parameters = camberline.blade_parameters(result)
     for circle, radius in ((parameters.le_circle, blade.le_radius),
                            (parameters.te_circle, blade.te_radius)):
         assert circle is not None and abs(circle.radius / radius - 1) <= RADIUS
@@ -303,12 +306,13 @@ def test_scattered_outline_keeps_its_edge_circles(name):
 
 def test_strongly_aft_loaded_blade_keeps_its_leading_edge():
     blade = parabolic(30, -100, -30, 20, 0.12)
-    result = core.extract_camber(blade.outline)
+    result = camberline.extract_camber(blade.outline)
     assert np.hypot(*(result.leading_edge - blade.leading_edge)) <= 0.01
 
 
 def test_without_a_pitch_there_is_no_cascade():
-    parameters = core.blade_parameters(core.extract_camber(circular(60, 30, "turbine").outline))
+    result = camberline.extract_camber(circular(60, 30, "turbine").outline)
+    parameters = camberline.blade_parameters(result)
     assert parameters.throat is None and parameters.throat_points is None
     assert parameters.solidity is None
     assert parameters.camber_angle_deg == pytest.approx(
@@ -322,14 +326,14 @@ def test_without_a_pitch_there_is_no_cascade():
 @pytest.mark.parametrize("axial", [(0.0, 0.0), (np.nan, 1.0), (np.inf, 0.0), (1.0, 2.0, 3.0),
                                    "ab", None, (True, False)])
 def test_axial_must_be_a_direction(axial):
-    result = core.extract_camber(core.naca("4412", 101))
-    with pytest.raises(core.OptionError) as error:
-        core.blade_parameters(result, axial=axial)
-    assert error.value.code == core.ErrorCode.INVALID_OPTION
+    result = camberline.extract_camber(camberline.naca("4412", 101))
+    with pytest.raises(camberline.OptionError) as error:
+        camberline.blade_parameters(result, axial=axial)
+    assert error.value.code == camberline.ErrorCode.INVALID_OPTION
 
 
 @pytest.mark.parametrize("pitch", [0.0, -1.0, np.nan, np.inf, "x", True, 0.01])
 def test_pitch_must_be_positive_and_keep_the_neighbours_apart(pitch):
-    result = core.extract_camber(core.naca("4412", 101))
-    with pytest.raises(core.OptionError):
-        core.blade_parameters(result, pitch=pitch)
+    result = camberline.extract_camber(camberline.naca("4412", 101))
+    with pytest.raises(camberline.OptionError):
+        camberline.blade_parameters(result, pitch=pitch)

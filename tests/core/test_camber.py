@@ -8,8 +8,8 @@ import zlib
 import numpy as np
 import pytest
 
-import core
-from core.naca import mean_line
+import camberline
+from camberline.naca import mean_line
 from support.blades import circular_arc, round_edged_blade
 from support.truth import medial_error, naca_medial_camber, naca_sides, naca_truth
 
@@ -39,11 +39,11 @@ def sampled(code: str, sampling: str) -> np.ndarray:
     """The section's points in Selig order for one of :data:`SAMPLINGS`."""
     count, spacing = sampling.split()
     if spacing == "uniform":
-        return core.naca(code, 2 * int(count), spacing="uniform")
+        return camberline.naca(code, 2 * int(count), spacing="uniform")
     if spacing == "cosine":
-        return core.naca(code, 2 * int(count) - 1)
+        return camberline.naca(code, 2 * int(count) - 1)
     x = np.linspace(0.0, 1.0, int(count)) ** 2  # clustered quadratically at the nose
-    upper, lower = core.naca_surfaces(code, x)
+    upper, lower = camberline.naca_surfaces(code, x)
     return np.concatenate([upper[::-1], lower[1:]])
 
 
@@ -88,7 +88,7 @@ def test_naca_accuracy(code: str, sampling: str, transform_kind: str) -> None:
     if transform_kind == "shuffled":
         points = points[np.random.default_rng(seed).permutation(len(points))]
 
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
 
     upper, lower = (apply(side, matrix, scale, offset) for side in truth(code))
     assert medial_error(result, upper, lower) <= medial_tolerance(sampling)
@@ -114,12 +114,12 @@ def test_steep_nose_on_uniform_spacing(code: str, n: int) -> None:
     35 degrees, and its tangent, fitted behind a nose sampled every 1.25 % chord, turns the
     chord enough to read the max camber 2.5e-3 low (a known shortfall; NACA 23018 is within
     1e-3)."""
-    points = core.naca(code, n, spacing="uniform")
+    points = camberline.naca(code, n, spacing="uniform")
     value = analytic_max_camber(code)[0]
-    polygon = core.extract_camber(points, outline="polygon")
+    polygon = camberline.extract_camber(points, outline="polygon")
     assert np.hypot(*polygon.leading_edge) <= 1e-12
     assert polygon.max_camber == pytest.approx(value, abs=CAMBER_TOL)
-    smooth = core.extract_camber(points)
+    smooth = camberline.extract_camber(points)
     assert np.hypot(*smooth.leading_edge) <= 4e-3
     assert smooth.max_camber == pytest.approx(value, abs=CAMBER_TOL if code == "23018" else 3e-3)
 
@@ -129,8 +129,8 @@ def test_a_teardrop_is_gridded_along_its_chord(n: int) -> None:
     """NACA 0080 with an open trailing edge: its minimum-area box lies across the chord, and
     on a grid along that box the heat equation's ridge ran to the upper surface (max camber
     0.21-0.23 at these counts)."""
-    points = core.naca("0080", n, closed_te=False)
-    fmm, heat = (core.extract_camber(points, method=method) for method in ("fmm", "heat"))
+    points = camberline.naca("0080", n, closed_te=False)
+    fmm, heat = (camberline.extract_camber(points, method=method) for method in ("fmm", "heat"))
     assert heat.max_camber == pytest.approx(fmm.max_camber, abs=1e-6)
     assert abs(heat.max_camber) <= 2e-4  # symmetric
     assert np.hypot(*heat.leading_edge) <= 1e-3
@@ -141,9 +141,9 @@ def test_a_teardrop_is_gridded_along_its_chord(n: int) -> None:
 def test_heat_agrees_with_fmm(code: str) -> None:
     """The grid only guides the refinement: both methods give the same line (the same
     stations when they are asked for) and the same max camber to 1e-4 chord."""
-    points = core.naca(code, 160)
-    fmm = core.extract_camber(points, method="fmm", n_points=101)
-    heat = core.extract_camber(points, method="heat", n_points=101)
+    points = camberline.naca(code, 160)
+    fmm = camberline.extract_camber(points, method="fmm", n_points=101)
+    heat = camberline.extract_camber(points, method="heat", n_points=101)
     assert heat.method == "heat"
     assert np.array_equal(fmm.chord_fraction, heat.chord_fraction)
     assert np.max(np.abs(fmm.camber - heat.camber)) / fmm.chord <= 1e-6
@@ -152,9 +152,9 @@ def test_heat_agrees_with_fmm(code: str) -> None:
 
 def test_plain_recipe_is_the_papers_cell_accuracy() -> None:
     upper, lower = naca_sides("4412", 160, "cosine")
-    points = core.naca("4412", 160)
-    plain = core.extract_camber(points, plain=True, resolution=128)
-    refined = core.extract_camber(points, resolution=128, outline="polygon")
+    points = camberline.naca("4412", 160)
+    plain = camberline.extract_camber(points, plain=True, resolution=128)
+    refined = camberline.extract_camber(points, resolution=128, outline="polygon")
     h = 1 / 128  # the section's box is about one chord long
     plain_error = medial_error(plain, upper, lower, 0.1, 0.9, midpoints=False)
     assert plain.plain and not refined.plain
@@ -173,13 +173,13 @@ def test_plain_recipe_fits_the_nose_circle(code: str) -> None:
     round its nose: near the nominal 1.1019 t^2 (it was once fitted at the parameter equal
     to the vertex's index, 1.3 chords for NACA 4412)."""
     nominal = 1.1019 * (int(code[-2:]) / 100) ** 2
-    plain = core.extract_camber(core.naca(code), plain=True)
+    plain = camberline.extract_camber(camberline.naca(code), plain=True)
     assert plain.le_radius == pytest.approx(nominal, rel=0.25)
 
 
 def test_thickness_distribution_matches_inscribed_circles() -> None:
-    points = core.naca("0012", 201)  # odd: both surfaces at the same stations, symmetric
-    result = core.extract_camber(points)
+    points = camberline.naca("0012", 201)  # odd: both surfaces at the same stations, symmetric
+    result = camberline.extract_camber(points)
     x = result.chord_fraction[1:-1]
     # Symmetric section: camber on the chord, inscribed radius at x is the distance from
     # (x, 0) to the surface, a little under the half-thickness y_t(x).
@@ -194,28 +194,28 @@ def test_thickness_distribution_matches_inscribed_circles() -> None:
 
 
 def test_open_trailing_edge_ends_at_its_midpoint() -> None:
-    points = core.naca("2412", 120, closed_te=False)  # -0.1015: a finite TE gap
-    result = core.extract_camber(points)
+    points = camberline.naca("2412", 120, closed_te=False)  # -0.1015: a finite TE gap
+    result = camberline.extract_camber(points)
     assert result.trailing_edge == pytest.approx((points[0] + points[-1]) / 2, abs=1e-12)
     assert result.te_thickness == pytest.approx(np.hypot(*(points[0] - points[-1])), rel=1e-3)
     assert result.thickness[-1] == pytest.approx(result.te_thickness)
 
 
 def test_blunt_flat_back_trailing_edge() -> None:
-    points = core.naca("0012", 120, closed_te=False)
+    points = camberline.naca("0012", 120, closed_te=False)
     base = np.linspace(points[-1], points[0], 6)[1:-1]  # a drawn flat back, closed outline
-    result = core.extract_camber(np.concatenate([points, base]))
+    result = camberline.extract_camber(np.concatenate([points, base]))
     assert result.trailing_edge == pytest.approx((points[0] + points[-1]) / 2, abs=1e-9)
     assert result.te_thickness == pytest.approx(points[0, 1] - points[-1, 1], rel=1e-6)
 
 
 def test_start_anywhere_and_duplicates_give_the_same_line() -> None:
-    points = core.naca("4412", 120)
-    reference = core.extract_camber(points)
+    points = camberline.naca("4412", 120)
+    reference = camberline.extract_camber(points)
     rolled = np.roll(points[:-1], 37, axis=0)  # drop the closing copy, start mid-surface
     doubled = np.repeat(rolled, 2, axis=0)
     for variant in (rolled, doubled):
-        result = core.extract_camber(variant)
+        result = camberline.extract_camber(variant)
         assert np.max(np.abs(result.camber - reference.camber)) <= 1e-9
         assert result.points_used == len(points) - 1
 
@@ -223,9 +223,9 @@ def test_start_anywhere_and_duplicates_give_the_same_line() -> None:
 def test_uneven_spacing_and_many_points() -> None:
     rng = np.random.default_rng(3)
     x = np.sort(np.concatenate([[0.0, 1.0], rng.uniform(0, 1, 2498) ** 2]))
-    upper, lower = core.naca_surfaces("4412", x)
+    upper, lower = camberline.naca_surfaces("4412", x)
     points = np.concatenate([upper[::-1], lower[1:]])
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
     assert len(points) == 4999
     assert medial_error(result, upper[::-1], lower) <= 1e-4
     assert result.max_camber == pytest.approx(0.04, abs=CAMBER_TOL)
@@ -237,8 +237,8 @@ def test_dense_outline_is_read_through_fewer_points(count: int) -> None:
     1e-8: the line is as close to the analytic section's as a 200-point one's is, and the
     answer still reports every point."""
     upper, lower = truth("4412")
-    dense = core.extract_camber(core.naca("4412", count))
-    sparse = core.extract_camber(core.naca("4412", 201))
+    dense = camberline.extract_camber(camberline.naca("4412", count))
+    sparse = camberline.extract_camber(camberline.naca("4412", 201))
     assert dense.points_used == len(dense.contour) == count - 1
     error = medial_error(dense, upper, lower)
     assert error <= 1e-5
@@ -255,7 +255,7 @@ def test_dense_blade_keeps_its_edge_circles() -> None:
     for count in (600, 6000):
         blade = round_edged_blade(arc, le_radius=0.02, te_radius=0.01, le_wedge_deg=20,
                                   te_wedge_deg=8, max_thickness=0.1, n=count)
-        result = core.extract_camber(blade.outline)
+        result = camberline.extract_camber(blade.outline)
         assert np.hypot(*(result.leading_edge - blade.leading_edge)) <= 2e-6
         assert np.hypot(*(result.trailing_edge - blade.trailing_edge)) <= 2e-6
 
@@ -265,7 +265,7 @@ def test_dense_symmetric_round_ended_section_has_no_camber() -> None:
     section, symmetric about its chord, has its trailing edge on the axis and no camber."""
     t = np.linspace(0.0, 2 * np.pi, 3000, endpoint=False)
     points = np.column_stack([0.5 + 0.5 * np.cos(t), 0.08 * np.sin(t) * (1 + 0.3 * np.cos(t))])
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
     # (Read off its unevenly thinned points, the tail's edge sat 3e-4 chord off the axis.)
     assert abs(result.trailing_edge[1]) <= 1e-6 and abs(result.leading_edge[1]) <= 1e-6
     assert abs(result.max_camber) <= 1e-6
@@ -273,15 +273,15 @@ def test_dense_symmetric_round_ended_section_has_no_camber() -> None:
 
 @pytest.mark.parametrize("scale", [1e-300, 1e-3, 1e4, 1e300])
 def test_extreme_scales(scale: float) -> None:
-    points = core.naca("4412", 100)
-    result = core.extract_camber(points * scale)
+    points = camberline.naca("4412", 100)
+    result = camberline.extract_camber(points * scale)
     assert result.chord == pytest.approx(scale, rel=1e-3)
     assert result.max_camber == pytest.approx(0.04, abs=CAMBER_TOL)
     assert np.all(np.isfinite(result.camber))
 
 
 def test_result_is_frozen() -> None:
-    result = core.extract_camber(core.naca("2412", 60))
+    result = camberline.extract_camber(camberline.naca("2412", 60))
     with pytest.raises(AttributeError):
         result.chord = 2.0  # type: ignore[misc]
     with pytest.raises(ValueError, match="read-only"):
@@ -291,7 +291,7 @@ def test_result_is_frozen() -> None:
 
 
 def test_result_reports_fields_and_timings() -> None:
-    result = core.extract_camber(core.naca("4412", 100), n_points=51)
+    result = camberline.extract_camber(camberline.naca("4412", 100), n_points=51)
     fields = result.fields
     assert len(result.camber) == 51
     assert fields.distance.shape == fields.grid.shape == fields.ridge_mask.shape
@@ -319,8 +319,8 @@ def test_result_reports_fields_and_timings() -> None:
     ],
 )
 def test_bad_options(options: dict, message: str) -> None:
-    with pytest.raises(core.OptionError, match=message) as info:
-        core.extract_camber(core.naca("0012", 60), **options)
+    with pytest.raises(camberline.OptionError, match=message) as info:
+        camberline.extract_camber(camberline.naca("0012", 60), **options)
     assert info.value.code == "invalid_option"
 
 
@@ -328,9 +328,9 @@ def test_chord_normal_convention_is_the_mean_of_the_surfaces() -> None:
     upper, lower = naca_sides("4412", 160, "cosine")
     # The polygon reading, whose cuts are those of the points' polygon (the smooth reading
     # cuts the same polygon: only its leading edge differs).
-    medial = core.extract_camber(core.naca("4412", 160), outline="polygon")
-    result = core.extract_camber(core.naca("4412", 160), convention="chord-normal",
-                                 outline="polygon")
+    medial = camberline.extract_camber(camberline.naca("4412", 160), outline="polygon")
+    result = camberline.extract_camber(camberline.naca("4412", 160), convention="chord-normal",
+                                       outline="polygon")
     assert result.convention == "chord-normal" and medial.convention == "medial"
     # Same edges, so the same chord frame: the input's own (LE at 0, TE at 1).
     assert np.array_equal(result.leading_edge, medial.leading_edge)
@@ -350,8 +350,8 @@ def test_chord_normal_convention_is_the_mean_of_the_surfaces() -> None:
 def test_max_camber_of_a_kinked_line_is_its_vertex() -> None:
     """The polygon's chord-normal line bends at every vertex's station: its crest is one of
     its points, where a parabola through three of them would overshoot the line."""
-    result = core.extract_camber(core.naca("4412", 30), convention="chord-normal",
-                                 outline="polygon")
+    result = camberline.extract_camber(camberline.naca("4412", 30), convention="chord-normal",
+                                       outline="polygon")
     chord = result.trailing_edge - result.leading_edge
     away = result.camber - result.leading_edge
     height = (chord[0] * away[:, 1] - chord[1] * away[:, 0]) / np.dot(chord, chord)
@@ -360,20 +360,22 @@ def test_max_camber_of_a_kinked_line_is_its_vertex() -> None:
 
 
 def test_plain_recipe_has_no_chord_normal_variant() -> None:
-    with pytest.raises(core.OptionError, match="plain"):
-        core.extract_camber(core.naca("4412", 60), plain=True, convention="chord-normal")
+    with pytest.raises(camberline.OptionError, match="plain"):
+        camberline.extract_camber(camberline.naca("4412", 60), plain=True,
+                                  convention="chord-normal")
 
 
 def test_too_coarse_grid_is_unresolved() -> None:
-    thin = core.naca("0006", 100) * [1.0, 0.05]  # 0.3 % thick
-    with pytest.raises(core.ContourError) as info:
-        core.extract_camber(thin, resolution=16)
+    thin = camberline.naca("0006", 100) * [1.0, 0.05]  # 0.3 % thick
+    with pytest.raises(camberline.ContourError) as info:
+        camberline.extract_camber(thin, resolution=16)
     assert info.value.code == "unresolved"
 
 
 def test_admit_sees_the_grid_before_any_field_and_may_refuse() -> None:
-    plans: list[core.GridPlan] = []
-    result = core.extract_camber(core.naca("0012", 120), resolution=256, admit=plans.append)
+    plans: list[camberline.GridPlan] = []
+    result = camberline.extract_camber(camberline.naca("0012", 120), resolution=256,
+                                       admit=plans.append)
     (plan,) = plans
     assert plan.shape == result.fields.grid.shape and plan.resolution == 256
     assert plan.points == result.points_used and plan.cells == result.fields.distance.size
@@ -384,8 +386,8 @@ def test_admit_sees_the_grid_before_any_field_and_may_refuse() -> None:
     class RefusedError(Exception):
         pass
 
-    def refuse(_: core.GridPlan) -> None:
+    def refuse(_: camberline.GridPlan) -> None:
         raise RefusedError
 
     with pytest.raises(RefusedError):
-        core.extract_camber(core.naca("0012", 120), admit=refuse)
+        camberline.extract_camber(camberline.naca("0012", 120), admit=refuse)

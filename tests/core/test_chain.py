@@ -1,10 +1,10 @@
-"""Tests for core.chain: the longest path through the largest 8-connected part of a mask."""
+"""Tests for camberline.chain: the longest path through the largest 8-connected part of a mask."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from core.chain import longest_chain
+from camberline.chain import longest_chain
 
 # A main line advancing one column per step (so it never touches itself): a diagonal run,
 # a curve (rising then falling) and a straight run.

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import core
-from core.contour import MIN_POINTS
+import camberline
+from camberline.contour import MIN_POINTS
 from support.truth import DATA
 
 SELIG = """NACA 0012 test
@@ -19,7 +19,7 @@ SELIG = """NACA 0012 test
 
 
 def test_read_selig_with_header() -> None:
-    points = core.read_dat(SELIG)
+    points = camberline.read_dat(SELIG)
     assert points.shape == (5, 2)
     assert points[1].tolist() == [0.5, 0.06]
 
@@ -27,7 +27,7 @@ def test_read_selig_with_header() -> None:
 def test_read_lednicer_is_rewritten_in_selig_order() -> None:
     text = ("NACA 0012 LEDNICER\n3.  3.\n\n0.0 0.0\n0.5 0.06\n1.0 0.0\n\n"
             "0.0 0.0\n0.5 -0.06\n1.0 0.0\n")
-    points = core.read_dat(text)
+    points = camberline.read_dat(text)
     assert points.tolist() == [[1.0, 0.0], [0.5, 0.06], [0.0, 0.0], [0.0, 0.0], [0.5, -0.06],
                                [1.0, 0.0]]
 
@@ -45,7 +45,7 @@ def test_read_lednicer_is_rewritten_in_selig_order() -> None:
     ],
 )
 def test_read_messy_variants(text: str) -> None:
-    assert core.read_dat(text).tolist() == [[1.0, 0.0], [0.5, 0.06], [0.0, 0.0]]
+    assert camberline.read_dat(text).tolist() == [[1.0, 0.0], [0.5, 0.06], [0.0, 0.0]]
 
 
 @pytest.mark.parametrize(
@@ -58,19 +58,19 @@ def test_read_messy_variants(text: str) -> None:
     ],
 )
 def test_read_errors_name_the_line(text: str, line: str) -> None:
-    with pytest.raises(core.ContourError, match=line) as info:
-        core.read_dat(text)
+    with pytest.raises(camberline.ContourError, match=line) as info:
+        camberline.read_dat(text)
     assert info.value.code == "parse_error"
 
 
 def test_read_three_varying_columns_is_an_error() -> None:
-    with pytest.raises(core.ContourError, match="plane"):
-        core.read_dat("n\n1 0 0\n0.5 0.06 0.1\n0 0 0.2\n")
+    with pytest.raises(camberline.ContourError, match="plane"):
+        camberline.read_dat("n\n1 0 0\n0.5 0.06 0.1\n0 0 0.2\n")
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in DATA.glob("*.dat")))
 def test_read_fixture_files(name: str) -> None:
-    points = core.read_dat((DATA / name).read_text())
+    points = camberline.read_dat((DATA / name).read_text())
     assert len(points) >= 30
     assert np.all(np.isfinite(points))
     # Selig files start and end at the trailing edge, the leading edge in between.
@@ -79,7 +79,7 @@ def test_read_fixture_files(name: str) -> None:
 
 
 def test_ises_line_and_exponents_in_a_real_file() -> None:
-    points = core.read_dat((DATA / "tasopt-b.dat").read_text())
+    points = camberline.read_dat((DATA / "tasopt-b.dat").read_text())
     assert points[0].tolist() == [1.0, 0.0004]
     assert len(points) == 160
 
@@ -98,43 +98,43 @@ def _square_cloud() -> np.ndarray:
         (np.ones((5, 3)), "parse_error"),
         (np.array([[0.0, 0.0]] * 20), "zero_area"),
         (np.c_[np.linspace(0, 1, 20), np.linspace(0, 2, 20)], "zero_area"),
-        (np.where(np.arange(40)[:, None] == 3, np.nan, core.naca("0012", 40)), "non_finite"),
-        (np.where(np.arange(40)[:, None] == 3, np.inf, core.naca("0012", 40)), "non_finite"),
+        (np.where(np.arange(40)[:, None] == 3, np.nan, camberline.naca("0012", 40)), "non_finite"),
+        (np.where(np.arange(40)[:, None] == 3, np.inf, camberline.naca("0012", 40)), "non_finite"),
     ],
 )
 def test_invalid_outlines(points: np.ndarray, code: str) -> None:
-    with pytest.raises(core.ContourError) as info:
-        core.prepare_contour(points)
+    with pytest.raises(camberline.ContourError) as info:
+        camberline.prepare_contour(points)
     assert info.value.code == code
 
 
 def test_bow_tie_is_self_intersecting() -> None:
     t = np.linspace(0, 2 * np.pi, 40, endpoint=False) + 0.3  # start off the crossing
     figure_eight = np.c_[np.sin(t), np.sin(t) * np.cos(t)]
-    with pytest.raises(core.ContourError) as info:
-        core.prepare_contour(figure_eight)
+    with pytest.raises(camberline.ContourError) as info:
+        camberline.prepare_contour(figure_eight)
     assert info.value.code == "self_intersecting"
 
 
 def test_self_touching_outline() -> None:
     square = _square_cloud()
     touching = np.insert(square, 20, [0.5, 0.0], axis=0)  # revisits a vertex mid-way
-    with pytest.raises(core.ContourError) as info:
-        core.prepare_contour(touching)
+    with pytest.raises(camberline.ContourError) as info:
+        camberline.prepare_contour(touching)
     assert info.value.code == "self_intersecting"
 
 
 def test_two_loops() -> None:
-    first = core.naca("0012", 40)
+    first = camberline.naca("0012", 40)
     second = first + np.array([2.0, 0.0])
-    with pytest.raises(core.ContourError) as info:
-        core.prepare_contour(np.concatenate([first, second]))
+    with pytest.raises(camberline.ContourError) as info:
+        camberline.prepare_contour(np.concatenate([first, second]))
     assert info.value.code == "multiple_loops"
 
 
 def test_ordered_outline_is_counter_clockwise_and_open_gap_detected() -> None:
-    points = core.naca("2412", 60, closed_te=False)
-    contour = core.prepare_contour(points[::-1])
+    points = camberline.naca("2412", 60, closed_te=False)
+    contour = camberline.prepare_contour(points[::-1])
     x, y = contour.ring.T
     assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) > 0
     assert contour.kind == "ordered" and contour.open_gap
@@ -143,16 +143,16 @@ def test_ordered_outline_is_counter_clockwise_and_open_gap_detected() -> None:
 
 
 def test_closed_outline_drops_its_closing_copy() -> None:
-    points = core.naca("2412", 60)  # closed: first and last points coincide
-    contour = core.prepare_contour(points)
+    points = camberline.naca("2412", 60)  # closed: first and last points coincide
+    contour = camberline.prepare_contour(points)
     assert not contour.open_gap
     assert len(contour.ring) == 59 >= MIN_POINTS
 
 
 def test_shuffled_points_are_read_as_a_cloud_and_reordered() -> None:
-    points = core.naca("4412", 80)[:-1]
+    points = camberline.naca("4412", 80)[:-1]
     shuffled = points[np.random.default_rng(0).permutation(len(points))]
-    contour = core.prepare_contour(shuffled)
+    contour = camberline.prepare_contour(shuffled)
     assert contour.kind == "point_cloud"
     ring = contour.frame.to_input(contour.ring)
     # Same cyclic sequence as the outline, up to start and direction.
@@ -175,13 +175,13 @@ def test_unicode_minus_signs_and_dashes_are_minus(minus: str) -> None:
     """Text copied from a PDF writes the lower surface with a minus sign or a dash: it is
     read, not dropped as a footer (which left the upper surface alone)."""
     lines = [f"{x}\u00a0\u00a0{y}".replace("-", minus) for x, y in NACA_LINES]  # NBSP too
-    assert core.read_dat(_dat(lines)).tolist() == [list(p) for p in NACA_LINES]
+    assert camberline.read_dat(_dat(lines)).tolist() == [list(p) for p in NACA_LINES]
 
 
 def test_decimal_commas_on_one_side() -> None:
     lines = [f"{x} {y}" for x, y in NACA_LINES[:3]]
     lines += [f"{x} {y}".replace(".", ",") for x, y in NACA_LINES[3:]]
-    assert core.read_dat(_dat(lines)).tolist() == [list(p) for p in NACA_LINES]
+    assert camberline.read_dat(_dat(lines)).tolist() == [list(p) for p in NACA_LINES]
 
 
 @pytest.mark.parametrize("encoding", ["utf-8-sig", "utf-16", "utf-16-be", "utf-32",
@@ -191,28 +191,28 @@ def test_decode_text_reads_byte_order_marks(encoding: str) -> None:
     data = text.encode(encoding)
     if encoding.endswith("-be"):  # the codec writes no mark of its own
         data = ("\ufeff" + text).encode(encoding)
-    decoded = core.decode_text(data)
+    decoded = camberline.decode_text(data)
     assert decoded == text
-    assert core.read_dat(decoded).tolist() == [list(p) for p in NACA_LINES]
+    assert camberline.read_dat(decoded).tolist() == [list(p) for p in NACA_LINES]
 
 
 def test_decode_text_keeps_undecodable_bytes_visible() -> None:
     """A byte that no encoding tried defines becomes U+FFFD: its line is named, not lost."""
     data = _dat([f"{x} {y}" for x, y in NACA_LINES]).encode().replace(b"0.0529", b"0.0\x81529")
-    with pytest.raises(core.ContourError, match="line 3") as info:
-        core.read_dat(core.decode_text(data))
+    with pytest.raises(camberline.ContourError, match="line 3") as info:
+        camberline.read_dat(camberline.decode_text(data))
     assert info.value.code == "parse_error"
 
 
 def test_lednicer_counts_must_match_the_lines_that_follow() -> None:
     text = ("NACA 0012 LEDNICER\n3.  4.\n\n0.0 0.0\n0.5 0.06\n1.0 0.0\n\n"
             "0.0 0.0\n0.5 -0.06\n1.0 0.0\n")
-    with pytest.raises(core.ContourError, match=r"line 2: Lednicer counts 3 \+ 4") as info:
-        core.read_dat(text)
+    with pytest.raises(camberline.ContourError, match=r"line 2: Lednicer counts 3 \+ 4") as info:
+        camberline.read_dat(text)
     assert info.value.code == "parse_error"
     # Whole numbers that are coordinates (an outline in millimetres) are a point, not counts.
     millimetres = "mm\n100 2\n50 6\n0 0\n50 -6\n100 -2\n"
-    assert core.read_dat(millimetres)[0].tolist() == [100.0, 2.0]
+    assert camberline.read_dat(millimetres)[0].tolist() == [100.0, 2.0]
 
 
 @pytest.mark.parametrize(
@@ -222,8 +222,8 @@ def test_lednicer_counts_must_match_the_lines_that_follow() -> None:
 )
 def test_numbers_after_the_coordinates_are_never_dropped(footer: str, line: str) -> None:
     text = _dat([f"{x} {y}" for x, y in NACA_LINES]) + footer + "\n"
-    with pytest.raises(core.ContourError, match=line) as info:
-        core.read_dat(text)
+    with pytest.raises(camberline.ContourError, match=line) as info:
+        camberline.read_dat(text)
     assert info.value.code == "parse_error"
 
 
@@ -231,4 +231,4 @@ def test_text_footers_with_numbers_in_them_are_footers() -> None:
     footers = ["0.00000     0.00102 -> 0.00001     0.00102", "28/12/2005", "Re 100000",
                "Profildicke(d): 8,05 %", "p= 8 alfa0= -4.8 Cm0= -0.12"]
     text = _dat([f"{x} {y}" for x, y in NACA_LINES]) + "\n".join(footers) + "\n"
-    assert len(core.read_dat(text)) == len(NACA_LINES)
+    assert len(camberline.read_dat(text)) == len(NACA_LINES)

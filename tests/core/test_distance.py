@@ -1,4 +1,4 @@
-"""Tests for core.distance: fast marching from the sub-cell level set, and the heat method."""
+"""Tests for camberline.distance: fast marching from the sub-cell level set, and the heat method."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import pytest
 import skfmm
 from scipy.special import erfc, erfcinv
 
-from core.distance import HEAT_SIGMA, HEAT_STOP, fast_marching, heat
-from core.frame import Frame
-from core.grid import Grid, cartesian_grid, inside_mask, interface_cells, signed_level_set
+from camberline.distance import HEAT_SIGMA, HEAT_STOP, fast_marching, heat
+from camberline.frame import Frame
+from camberline.grid import Grid, cartesian_grid, inside_mask, interface_cells, signed_level_set
 
 IDENTITY = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
 

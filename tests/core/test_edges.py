@@ -1,4 +1,5 @@
-"""Tests for core.edges: trailing edge, farthest vertex, circle fit and the split into sides."""
+"""Tests for camberline.edges: trailing edge, farthest vertex, circle fit and the split into
+sides."""
 
 from __future__ import annotations
 
@@ -7,9 +8,9 @@ import warnings
 import numpy as np
 import pytest
 
-import core
-from core.contour import prepare_contour
-from core.edges import (
+import camberline
+from camberline.contour import prepare_contour
+from camberline.edges import (
     EndKind,
     SectionEnd,
     TrailingEdge,
@@ -20,8 +21,8 @@ from core.edges import (
     split_sides,
     trailing_edge,
 )
-from core.options import Outline
-from core.outline import Side, find_corners, nearest_points, read_outline
+from camberline.options import Outline
+from camberline.outline import Side, find_corners, nearest_points, read_outline
 from support import shapes
 from support.blades import circular_arc, round_edged_blade
 
@@ -253,10 +254,10 @@ def test_drawn_circles_at_every_vertex_of_straight_ends(points: np.ndarray) -> N
 
 
 def _edge_circles(points: np.ndarray) -> tuple:
-    """The frame :func:`core.prepare_contour` normalises a section to, and the circles
+    """The frame :func:`camberline.prepare_contour` normalises a section to, and the circles
     :func:`round_edges` fits at its leading and trailing edge there."""
     contour = prepare_contour(points)
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
     ends = contour.frame.to_local(np.stack([result.leading_edge, result.trailing_edge]))
     return contour.frame, round_edges(contour.ring, ends)
 
@@ -278,8 +279,8 @@ def test_a_blades_edge_circles_are_drawn(n: int) -> None:
 
 @pytest.mark.parametrize(("name", "points", "drawn"), [
     ("round-ended plate", shapes.round_plate(0.05), (True, True)),
-    ("NACA 4412, 301 points", core.naca("4412", 301), (False, None)),
-    ("NACA 0012, 400 points", core.naca("0012", 400), (False, None)),
+    ("NACA 4412, 301 points", camberline.naca("4412", 301), (False, None)),
+    ("NACA 0012, 400 points", camberline.naca("0012", 400), (False, None)),
     ("NACA 0012 on a 110-degree arc", shapes.cambered_blade(110, 0.08), (False, None)),
 ])
 def test_a_naca_nose_is_no_drawn_circle(name: str, points: np.ndarray, drawn: tuple) -> None:

@@ -1,4 +1,4 @@
-"""Tests for core.frame: similarity transforms, the oriented box frame and the chord frame."""
+"""Tests for camberline.frame: similarity transforms, the oriented box frame and the chord frame."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import shapely
 
-from core.frame import Frame, chord_frame, normalising_frame, oriented_box
-from core.naca import naca
+from camberline.frame import Frame, chord_frame, normalising_frame, oriented_box
+from camberline.naca import naca
 
 # Round trips and compositions are a handful of multiply-adds on O(1..100) numbers; 1e-12
 # leaves three orders of magnitude above double rounding (~1e-14 at these sizes).

@@ -1,4 +1,5 @@
-"""Tests for core.grid: the Cartesian grid, the inside mask, interface cells, the level set."""
+"""Tests for camberline.grid: the Cartesian grid, the inside mask, interface cells, the level
+set."""
 
 from __future__ import annotations
 
@@ -6,10 +7,10 @@ import numpy as np
 import pytest
 import shapely
 
-import core
-from core.contour import prepare_contour
-from core.frame import Frame, oriented_box
-from core.grid import (
+import camberline
+from camberline.contour import prepare_contour
+from camberline.frame import Frame, oriented_box
+from camberline.grid import (
     MARGIN_CELLS,
     Grid,
     cartesian_grid,
@@ -17,7 +18,7 @@ from core.grid import (
     interface_cells,
     signed_level_set,
 )
-from core.naca import naca
+from camberline.naca import naca
 from support.truth import SAMPLE
 
 IDENTITY = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
@@ -205,7 +206,7 @@ UIUC = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
 def test_inside_mask_is_contains_xy_on_uiuc_grids(cells: int) -> None:
     """The pipeline's grids: each file's outline in its oriented frame."""
     for path in UIUC:
-        ring = prepare_contour(core.read_dat(core.decode_text(path.read_bytes()))).ring
+        ring = prepare_contour(camberline.read_dat(camberline.decode_text(path.read_bytes()))).ring
         ring_g = oriented_box(ring).frame.to_local(ring)
         grid = cartesian_grid(ring_g, cells, IDENTITY)
         np.testing.assert_array_equal(inside_mask(grid, ring_g), contains_xy(grid, ring_g),

@@ -1,4 +1,4 @@
-"""Tests for core.images: a capsule whose distance field is known exactly, and a NACA 4412."""
+"""Tests for camberline.images: a capsule whose distance field is known exactly, and a NACA 4412."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-import core
-from core import RIDGE_LEGEND, ImageKind, render_images
-from core.errors import OptionError
-from core.images import viridis_lut
+import camberline
+from camberline import RIDGE_LEGEND, ImageKind, render_images
+from camberline.errors import OptionError
+from camberline.images import viridis_lut
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 RADIUS = 0.06  # capsule half-thickness, grid-frame units (chord 1)
@@ -38,7 +38,7 @@ def capsule_result(
     ridge_mask = (np.abs(y) <= h / 2) & (x >= a) & (x <= b)
 
     t = np.radians(angle_deg)
-    frame = core.Frame(
+    frame = camberline.Frame(
         origin=np.array([3.0, -1.0]),
         axes=np.array([[np.cos(t), np.sin(t)], [-np.sin(t), np.cos(t)]]),
         scale=2.0,
@@ -54,8 +54,8 @@ def capsule_result(
         np.column_stack([a - RADIUS * np.sin(arc), -RADIUS * np.cos(arc)]),
     ])
 
-    grid = core.Grid(origin=origin, spacing=h, shape=(ny, nx), frame=frame)
-    fields = core.Fields(
+    grid = camberline.Grid(origin=origin, spacing=h, shape=(ny, nx), frame=frame)
+    fields = camberline.Fields(
         grid=grid,
         distance=distance,
         gradient=np.stack([ddx, ddy]),
@@ -208,7 +208,7 @@ def test_viridis_lut_runs_from_purple_to_yellow_with_rising_lightness():
 
 @pytest.fixture(scope="module")
 def naca4412():
-    return core.extract_camber(core.naca("4412"))
+    return camberline.extract_camber(camberline.naca("4412"))
 
 
 def test_real_result_renders_small_pngs(naca4412):

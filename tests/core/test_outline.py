@@ -1,4 +1,4 @@
-"""Tests for core.outline: the smooth reading's splines are scipy's CubicSpline's, and the
+"""Tests for camberline.outline: the smooth reading's splines are scipy's CubicSpline's, and the
 nearest points of its sides are those of the densely sampled curve."""
 
 from __future__ import annotations
@@ -8,10 +8,11 @@ import pytest
 from scipy.interpolate import CubicSpline
 from scipy.spatial import cKDTree
 
-import core
-from core.options import Outline
-from core.outline import Side, _cubic_spline, find_corners, nearest_points, read_outline
-from core.polyline import edge_lengths
+import camberline
+from camberline._kernels import cubic_spline
+from camberline.options import Outline
+from camberline.outline import Side, find_corners, nearest_points, read_outline
+from camberline.polyline import edge_lengths
 from support import shapes
 from support.truth import DATA, SAMPLE
 
@@ -62,7 +63,7 @@ def test_spline_through_few_points_is_scipys(count: int, periodic: bool) -> None
     y = rng.normal(size=(count, 2))
     if periodic:
         y[-1] = y[0]
-    ours = _cubic_spline(x, y, periodic)
+    ours = cubic_spline(x, y, periodic)
     assert_same_spline(ours, scipy_spline(x, y, periodic), x)
     if not periodic and count <= 3:
         np.testing.assert_allclose(ours[0], 0.0, atol=ROUND_OFF)  # no cubic term
@@ -80,7 +81,7 @@ def test_spline_through_a_random_ring_is_scipys(periodic: bool) -> None:
     ring = rng.uniform(0.5, 1.0, (300, 1)) * np.column_stack([np.cos(angle), np.sin(angle)])
     knots = np.concatenate([[0.0], np.cumsum(edge_lengths(ring))])
     closed = np.concatenate([ring, ring[:1]])
-    assert_same_spline(_cubic_spline(knots, closed, periodic),
+    assert_same_spline(cubic_spline(knots, closed, periodic),
                        scipy_spline(knots, closed, periodic), knots)
 
 
@@ -92,15 +93,15 @@ def random_ellipse() -> np.ndarray:
 
 @pytest.mark.parametrize(("points", "corners"), [
     (random_ellipse(), 0),
-    (core.naca("2412", 41), 1),
-    (core.naca("4412", 41, closed_te=False), 2),
+    (camberline.naca("2412", 41), 1),
+    (camberline.naca("4412", 41, closed_te=False), 2),
     (shapes.flatback("0012", 0.9)[0], 2),
     (shapes.square_plate(0.05), 4),
 ], ids=["ellipse", "sharp trailing edge", "blunt trailing edge", "flat back", "square plate"])
 def test_smooth_reading_is_scipys_splines(points: np.ndarray, corners: int) -> None:
     """One periodic spline through a ring without corners, else not-a-knot runs between them
     (a blunt trailing edge's one edge straight)."""
-    ring = core.prepare_contour(points).ring
+    ring = camberline.prepare_contour(points).ring
     curve = read_outline(ring, Outline.SMOOTH)
     assert curve.corners.sum() == corners
     assert_same_spline(curve.coefficients, scipy_reading(ring), curve.knots)
@@ -115,7 +116,7 @@ MISSED = 1e-10
 
 def dense_distances(side: Side, points: np.ndarray) -> np.ndarray:
     """Distance from each point to the nearest of the side's pieces sampled densely."""
-    by_power = side.arrays[0]
+    by_power = side.arrays.coefficients
     t = np.linspace(side.t_lo, side.t_hi, DENSE_PER_PIECE)[..., None]
     pieces = np.arange(len(side.t_lo))
     curve = sum(by_power[power][pieces] * t ** (3 - power) for power in range(4))
@@ -127,7 +128,8 @@ def nose_sides_and_points(path) -> tuple[tuple[Side, Side], np.ndarray]:
     of points over its nose, 7 by 8 % chord: they include points near and past the nose's
     centres of curvature, where the distance is flat along the curve and its nearest point
     need not lie next to the nearest sample (found in goe682.dat and goe257.dat)."""
-    ring = core.prepare_contour(core.read_dat(core.decode_text(path.read_bytes()))).ring
+    points = camberline.read_dat(camberline.decode_text(path.read_bytes()))
+    ring = camberline.prepare_contour(points).ring
     curve = read_outline(ring, Outline.SMOOTH)
     nose = int(np.argmin(ring[:, 0]))
     split = curve.knots[nose]
@@ -156,7 +158,7 @@ def test_nearest_points_over_uiuc_noses_are_the_dense_curves() -> None:
 
 def test_nearest_points_anywhere_round_a_section_are_the_dense_curves() -> None:
     """Random points over a sparse cambered section's box, its sides from the nose."""
-    ring = core.prepare_contour(core.naca("6412", 30)).ring
+    ring = camberline.prepare_contour(camberline.naca("6412", 30)).ring
     curve = read_outline(ring, Outline.SMOOTH)
     split = curve.knots[int(np.argmin(ring[:, 0]))]
     sides = Side(curve, split, curve.length), Side(curve, 0.0, split)

@@ -1,4 +1,4 @@
-"""Tests for core.polyline: shifts along a ring, groups, near-ring distances, vertical
+"""Tests for camberline.polyline: shifts along a ring, groups, near-ring distances, vertical
 crossings."""
 
 from __future__ import annotations
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import shapely
 
-from core.naca import naca
-from core.polyline import (
-    _argsort,
+from camberline._kernels import argsort
+from camberline.naca import naca
+from camberline.polyline import (
     cyclic_shift,
     distance_near_ring,
     group_offsets,
@@ -181,4 +181,4 @@ def test_argsort_is_numpys_stable_sort_nan_last() -> None:
         ties = rng.integers(0, 5, n).astype(float)
         ties[rng.integers(0, max(n, 1), min(n, 2))] = np.nan
         for values in (ties, rng.normal(size=n)):
-            np.testing.assert_array_equal(_argsort(values), np.argsort(values, kind="stable"))
+            np.testing.assert_array_equal(argsort(values), np.argsort(values, kind="stable"))

@@ -19,7 +19,7 @@ import shapely
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-import core
+import camberline
 
 STATIONS = np.linspace(0.02, 0.98, 25)
 ROUND_OFF = 2e-6
@@ -53,9 +53,9 @@ def sections(draw: st.DrawFn) -> Section:
     """A NACA 4-digit section with m in [0, 0.07], p in [0.2, 0.6], t in [0.06, 0.20], 30 to
     300 points, cosine or uniform spacing, closed or open trailing edge."""
     m, p, t = draw(st.integers(0, 7)), draw(st.integers(2, 6)), draw(st.integers(6, 20))
-    points = core.naca(f"{m}{p}{t:02d}", draw(st.integers(30, 300)),
-                       spacing=draw(st.sampled_from(["cosine", "uniform"])),
-                       closed_te=draw(st.booleans()))
+    points = camberline.naca(f"{m}{p}{t:02d}", draw(st.integers(30, 300)),
+                             spacing=draw(st.sampled_from(["cosine", "uniform"])),
+                             closed_te=draw(st.booleans()))
     return Section(points, m / 100, p / 10, t / 100)
 
 
@@ -78,12 +78,12 @@ def moved(points: np.ndarray, motion: tuple[np.ndarray, float, np.ndarray, bool]
     return out[::-1] if reverse else out
 
 
-def nominal_leading_edge(result: core.CamberResult) -> bool:
+def nominal_leading_edge(result: camberline.CamberResult) -> bool:
     """Whether the core took the section's own leading-edge vertex, (0, 0), as its LE."""
     return bool(np.hypot(*result.leading_edge) < 1e-9)
 
 
-def assert_finite(result: core.CamberResult) -> None:
+def assert_finite(result: camberline.CamberResult) -> None:
     for array in (result.camber, result.chord_fraction, result.thickness,
                   result.leading_edge, result.trailing_edge):
         assert np.isfinite(array).all()
@@ -102,8 +102,8 @@ def crest_shift(tolerance: float, curvature: float) -> float:
     return 2.0 * math.sqrt(tolerance / curvature)
 
 
-def assert_same_line(section: Section, base: core.CamberResult, other: core.CamberResult,
-                     moved_by: float) -> None:
+def assert_same_line(section: Section, base: camberline.CamberResult,
+                     other: camberline.CamberResult, moved_by: float) -> None:
     """``other`` is ``base``'s camber line for an outline at most ``moved_by`` chords away.
 
     The inscribed radius is 1-Lipschitz in the outline, so thicknesses move at most twice
@@ -121,7 +121,8 @@ def assert_same_line(section: Section, base: core.CamberResult, other: core.Camb
             base.max_camber_at, abs=crest_shift(camber_tol, camber_crest))
     assert other.max_thickness_at == pytest.approx(
         base.max_thickness_at, abs=crest_shift(thickness_tol, THICKNESS_CREST * section.t))
-    ours, theirs = core.sample_stations(base, STATIONS), core.sample_stations(other, STATIONS)
+    ours = camberline.sample_stations(base, STATIONS)
+    theirs = camberline.sample_stations(other, STATIONS)
     assert theirs.height == pytest.approx(ours.height, abs=camber_tol)
     assert theirs.thickness == pytest.approx(ours.thickness, abs=thickness_tol)
 
@@ -129,8 +130,8 @@ def assert_same_line(section: Section, base: core.CamberResult, other: core.Camb
 @PROPERTY_SETTINGS
 @given(section=sections(), motion=rigid_motions())
 def test_rigid_motions_leave_the_line_in_place(section: Section, motion: tuple) -> None:
-    base = core.extract_camber(section.points, n_points=101)
-    other = core.extract_camber(moved(section.points, motion), n_points=101)
+    base = camberline.extract_camber(section.points, n_points=101)
+    other = camberline.extract_camber(moved(section.points, motion), n_points=101)
     assert_finite(base)
     assert_finite(other)
     assert_same_line(section, base, other, moved_by=0.0)
@@ -147,7 +148,7 @@ def test_dropped_points_move_the_line_no_more_than_the_outline(
 ) -> None:
     points = section.points
     # The polygon reading, whose outline is the polygon the bound below measures.
-    base = core.extract_camber(points, n_points=101, outline="polygon")
+    base = camberline.extract_camber(points, n_points=101, outline="polygon")
     # The property is about the line, given the same leading edge: see the tests at the end.
     assume(nominal_leading_edge(base))
     # The trailing edge points (first and last) and the whole nose stay.
@@ -156,7 +157,7 @@ def test_dropped_points_move_the_line_no_more_than_the_outline(
                         if len(points) > 25 else st.just(set[int]()))
     kept = np.delete(points, sorted(dropped), axis=0)
     assert len(kept) >= 25
-    other = core.extract_camber(moved(kept, motion), n_points=101, outline="polygon")
+    other = camberline.extract_camber(moved(kept, motion), n_points=101, outline="polygon")
     assert_finite(other)
     outline_moved = shapely.LinearRing(kept).hausdorff_distance(shapely.LinearRing(points))
     assert_same_line(section, base, other, moved_by=outline_moved / base.chord)
@@ -164,11 +165,11 @@ def test_dropped_points_move_the_line_no_more_than_the_outline(
 
 def test_steep_nose_camber_keeps_its_leading_edge() -> None:
     # NACA 7218 with 81 uniform stations per side: cosine spacing answers 0.0700.
-    points = core.naca("7218", 160, spacing="uniform")
-    result = core.extract_camber(points, outline="polygon")
+    points = camberline.naca("7218", 160, spacing="uniform")
+    result = camberline.extract_camber(points, outline="polygon")
     assert np.hypot(*result.leading_edge) < 1e-9  # was (-0.0031, 0.0322), on the upper side
     assert result.max_camber == pytest.approx(0.07, abs=1e-3)  # was 0.0465
-    smooth = core.extract_camber(points)  # a point between the vertices: see test_camber
+    smooth = camberline.extract_camber(points)  # a point between the vertices: see test_camber
     assert np.hypot(*smooth.leading_edge) < 4e-3
     assert smooth.max_camber == pytest.approx(0.07, abs=3e-3)
 
@@ -178,10 +179,10 @@ def test_sparse_nose_keeps_its_leading_edge() -> None:
     # near the nose removed (upper x = 0.057, lower x = 0.032): the outline moves by
     # 2e-3 chord, the answer once moved by 16e-3. Removing either point alone leaves max
     # camber 1e-3.
-    points = np.delete(core.naca("0319", 53, closed_te=False), [22, 29], axis=0)
-    polygon = core.extract_camber(points, outline="polygon")
+    points = np.delete(camberline.naca("0319", 53, closed_te=False), [22, 29], axis=0)
+    polygon = camberline.extract_camber(points, outline="polygon")
     assert np.hypot(*polygon.leading_edge) < 1e-9  # was (0.0036, 0.0166)
-    smooth = core.extract_camber(points)
+    smooth = camberline.extract_camber(points)
     assert np.hypot(*smooth.leading_edge) < 1e-3
     for result in (polygon, smooth):
         assert result.max_camber == pytest.approx(0.0, abs=2e-3)  # was -0.0161

@@ -1,4 +1,4 @@
-"""Tests for core.refine: points equidistant from the two sides on chord-normal lines."""
+"""Tests for camberline.refine: points equidistant from the two sides on chord-normal lines."""
 
 from __future__ import annotations
 
@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 import shapely
 
-from core.edges import TrailingEdge, split_sides
-from core.naca import naca_surfaces
-from core.options import Outline
-from core.outline import Side, read_outline
-from core.refine import TOLERANCE, chord_normal_points, medial_points, until_straight
-from core.spacing import cosine_spacing
+from camberline.edges import TrailingEdge, split_sides
+from camberline.naca import naca_surfaces
+from camberline.options import Outline
+from camberline.outline import Side, read_outline
+from camberline.refine import TOLERANCE, chord_normal_points, medial_points, until_straight
+from camberline.spacing import cosine_spacing
 
 # The iteration stops when |d_a - d_b| <= TOLERANCE (1e-12); the difference falls at a rate
 # |d/dy (d_a - d_b)| ~ 2 cos(angle of the sides) ~ 2 near y = 0, so the height is within

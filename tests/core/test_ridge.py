@@ -1,14 +1,14 @@
-"""Tests for core.ridge: the central-difference derivative and the ridge cells."""
+"""Tests for camberline.ridge: the central-difference derivative and the ridge cells."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from core.distance import fast_marching
-from core.frame import Frame
-from core.grid import Grid, inside_mask, signed_level_set
-from core.ridge import RIDGE_MAX_SLOPE, central_gradient, ridge_cells
+from camberline.distance import fast_marching
+from camberline.frame import Frame
+from camberline.grid import Grid, inside_mask, signed_level_set
+from camberline.ridge import RIDGE_MAX_SLOPE, central_gradient, ridge_cells
 
 IDENTITY = Frame(origin=np.zeros(2), axes=np.eye(2), scale=1.0)
 H = 1 / 100

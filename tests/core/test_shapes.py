@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import shapely
 
-import core
+import camberline
 from support import shapes
 
 READINGS = ["smooth", "polygon"]
@@ -16,7 +16,7 @@ END_TOL = 1e-3  # chord
 SYMMETRIC_CAMBER = 1e-6  # chord
 
 
-def codes(result: core.CamberResult) -> list[str]:
+def codes(result: camberline.CamberResult) -> list[str]:
     return [warning.code for warning in result.warnings]
 
 
@@ -36,7 +36,7 @@ def test_sharp_and_square_ends(name: str, points: np.ndarray, te_thickness: floa
     """Symmetric shapes with corners: the ends at their tips or the middles of their
     bases, nothing but the chord as camber line. A base is the trailing edge; between two
     alike ends the leading edge is the one first along x."""
-    result = core.extract_camber(points, outline=reading)
+    result = camberline.extract_camber(points, outline=reading)
     assert np.hypot(*result.leading_edge) <= END_TOL, name
     assert np.hypot(*(result.trailing_edge - [1.0, 0.0])) <= END_TOL, name
     assert result.te_thickness == pytest.approx(te_thickness, abs=1e-9)
@@ -44,7 +44,7 @@ def test_sharp_and_square_ends(name: str, points: np.ndarray, te_thickness: floa
     assert result.le_radius == 0.0  # a sharp nose, or a square end
     # The same shape the other way round: a base stays the trailing edge; of alike ends,
     # the first along x leads.
-    mirrored = core.extract_camber(points * [-1.0, 1.0], outline=reading)
+    mirrored = camberline.extract_camber(points * [-1.0, 1.0], outline=reading)
     one_base = name.startswith(("wedge", "triangle"))
     end = mirrored.trailing_edge if one_base else mirrored.leading_edge
     assert np.hypot(*(end - [-1.0, 0.0])) <= END_TOL
@@ -52,7 +52,7 @@ def test_sharp_and_square_ends(name: str, points: np.ndarray, te_thickness: floa
 
 @pytest.mark.parametrize("reading", READINGS)
 def test_round_ended_plate(reading: str) -> None:
-    result = core.extract_camber(shapes.round_plate(0.05), outline=reading)
+    result = camberline.extract_camber(shapes.round_plate(0.05), outline=reading)
     assert np.hypot(*result.leading_edge) <= END_TOL
     assert np.hypot(*(result.trailing_edge - [1.0, 0.0])) <= END_TOL
     assert np.abs(result.camber[:, 1]).max() <= SYMMETRIC_CAMBER
@@ -65,7 +65,7 @@ def test_flatback_bases(code: str, cut: float, reading: str) -> None:
     """Thick root sections cut short by a flat base (19 % and 26 % of their chord): the base
     is the trailing edge, never the nose."""
     points, base = shapes.flatback(code, cut)
-    result = core.extract_camber(points, outline=reading)
+    result = camberline.extract_camber(points, outline=reading)
     upper_end = points[np.argmax(points[:, 0] + points[:, 1])]
     lower_end = points[np.argmax(points[:, 0] - points[:, 1])]
     assert np.hypot(*(result.trailing_edge - 0.5 * (upper_end + lower_end))) <= 1e-9
@@ -82,7 +82,7 @@ def test_flatback_bases(code: str, cut: float, reading: str) -> None:
 def test_highly_cambered_blades(turning: float, thickness: float) -> None:
     """Circular-arc camber lines turning 60 and 110 degrees: the ends and the max camber of
     the arc (to 3e-3 chord at 110 degrees, where the camber line leaves the nose at 55)."""
-    result = core.extract_camber(shapes.cambered_blade(turning, thickness))
+    result = camberline.extract_camber(shapes.cambered_blade(turning, thickness))
     half = np.radians(turning) / 2
     assert np.hypot(*(result.trailing_edge - [1.0, 0.0])) <= END_TOL
     assert np.hypot(*result.leading_edge) <= 5e-3
@@ -95,12 +95,12 @@ def test_highly_cambered_blades(turning: float, thickness: float) -> None:
 def test_closed_ring_with_or_without_its_first_point_repeated(closing: str) -> None:
     """A ring as shapely writes it (distinct vertices, or the first repeated at the end),
     starting anywhere: its closing edge is an edge, not an open trailing edge."""
-    ring = shapely.Polygon(core.naca("4412", 120)[:-1]).exterior
+    ring = shapely.Polygon(camberline.naca("4412", 120)[:-1]).exterior
     points = np.asarray(ring.coords)
     points = np.roll(points[:-1], 40, axis=0)
     if closing == "repeated":
         points = np.concatenate([points, points[:1]])
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
     assert result.te_thickness == 0.0
     assert np.hypot(*result.leading_edge) <= END_TOL
     assert np.hypot(*(result.trailing_edge - [1.0, 0.0])) <= END_TOL
@@ -110,20 +110,20 @@ def test_closed_ring_with_or_without_its_first_point_repeated(closing: str) -> N
 @pytest.mark.parametrize(
     ("name", "points"),
     [
-        ("upper surface only", core.naca("2412", 120)[:61]),
-        ("lower surface only", core.naca("2412", 120)[59:]),
-        ("cut short at mid-chord", core.naca("2412", 120)[:90]),
+        ("upper surface only", camberline.naca("2412", 120)[:61]),
+        ("lower surface only", camberline.naca("2412", 120)[59:]),
+        ("cut short at mid-chord", camberline.naca("2412", 120)[:90]),
     ],
 )
 def test_incomplete_outlines_are_refused(name: str, points: np.ndarray) -> None:
-    with pytest.raises(core.ContourError, match="one surface only") as info:
-        core.extract_camber(points)
+    with pytest.raises(camberline.ContourError, match="one surface only") as info:
+        camberline.extract_camber(points)
     assert info.value.code == "incomplete_outline", name
 
 
 def test_an_open_trailing_edge_is_no_incomplete_outline() -> None:
-    points = core.naca("0012", 120, closed_te=False)
-    result = core.extract_camber(points)
+    points = camberline.naca("0012", 120, closed_te=False)
+    result = camberline.extract_camber(points)
     assert result.te_thickness == pytest.approx(np.hypot(*(points[0] - points[-1])), rel=1e-6)
 
 
@@ -134,30 +134,30 @@ def test_outlines_without_a_chord_are_refused(sides: int) -> None:
     outline = np.concatenate([np.linspace(a, b, 6, endpoint=False)
                               for a, b in zip(polygon, np.roll(polygon, -1, axis=0),
                                               strict=True)])
-    with pytest.raises(core.ContourError) as info:
-        core.extract_camber(outline)
+    with pytest.raises(camberline.ContourError) as info:
+        camberline.extract_camber(outline)
     assert info.value.code == "no_chord"
 
 
 def test_thick_sections_have_a_chord() -> None:
-    result = core.extract_camber(core.naca("0060", 200))
+    result = camberline.extract_camber(camberline.naca("0060", 200))
     assert result.max_thickness == pytest.approx(0.6, abs=5e-3)
     assert result.le_radius == pytest.approx(1.1019 * 0.6**2, rel=0.2)  # 0.397 nominal
     assert "sparse_nose" not in codes(result)
 
 
 def test_a_spike_is_flagged() -> None:
-    points = core.naca("2412", 120)
+    points = camberline.naca("2412", 120)
     points[30] += [0.0, 0.2]  # flung 0.2 chord off the upper surface
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
     assert codes(result) == ["spike"]
     assert "(" in result.warnings[0].detail  # names where
-    assert codes(core.extract_camber(core.naca("2412", 120))) == []
+    assert codes(camberline.extract_camber(camberline.naca("2412", 120))) == []
 
 
 @pytest.mark.parametrize(("points", "corner"), [
-    (core.naca("0012", 32, spacing="uniform"), True),
-    (core.naca("0012", 23), False),
+    (camberline.naca("0012", 32, spacing="uniform"), True),
+    (camberline.naca("0012", 23), False),
 ])
 def test_a_sparse_nose_is_flagged_and_its_radius_sane(points: np.ndarray,
                                                       corner: bool) -> None:
@@ -165,37 +165,38 @@ def test_a_sparse_nose_is_flagged_and_its_radius_sane(points: np.ndarray,
     corner, radius 0). 12 cosine stations a side: a round nose with one point within its
     radius. Both are flagged, and the radius is zero or within 25 % of the nominal 0.0159,
     never the 15-40 chords a three-point circle gave."""
-    result = core.extract_camber(points)
+    result = camberline.extract_camber(points)
     assert "sparse_nose" in codes(result)
     if corner:
         assert result.le_radius == 0.0
     else:
         assert result.le_radius == pytest.approx(0.0159, rel=0.25)
-    dense = core.extract_camber(core.naca("0012", 200))
+    dense = camberline.extract_camber(camberline.naca("0012", 200))
     assert codes(dense) == []
     assert dense.le_radius == pytest.approx(0.0159, rel=0.05)
 
 
 def test_a_very_large_trailing_edge_gap_is_flagged() -> None:
-    result = core.extract_camber(shapes.flatback("4430", 0.7)[0])
+    result = camberline.extract_camber(shapes.flatback("4430", 0.7)[0])
     assert "large_te_gap" in codes(result)
-    assert "large_te_gap" not in codes(core.extract_camber(core.naca("0012", 120,
-                                                                       closed_te=False)))
+    open_te = camberline.naca("0012", 120, closed_te=False)
+    assert "large_te_gap" not in codes(camberline.extract_camber(open_te))
 
 
 def test_readings_that_disagree_are_flagged() -> None:
     """Twelve points a side: the polygon through them and the smooth curve differ by more
     than 5e-4 chord; a hundred a side agree."""
-    sparse = core.extract_camber(core.naca("4412", 23))
+    sparse = camberline.extract_camber(camberline.naca("4412", 23))
     assert "readings_disagree" in codes(sparse)
-    assert "readings_disagree" not in codes(core.extract_camber(core.naca("4412", 199)))
+    assert "readings_disagree" not in codes(camberline.extract_camber(camberline.naca("4412", 199)))
 
 
 def test_a_pdf_copy_is_read_whole() -> None:
     """Unicode minus signs on the lower surface once left the upper surface alone, answered
     as a 9.8 % section: now every line is read."""
-    points = core.naca("0012", 61)
+    points = camberline.naca("0012", 61)
     text = "NACA 0012\n" + "\n".join(f"{x:.5f}\u00a0{y:.5f}".replace("-", "\u2212")
                                      for x, y in points)
-    result = core.extract_camber(core.read_dat(core.decode_text(text.encode("utf-16"))))
+    points = camberline.read_dat(camberline.decode_text(text.encode("utf-16")))
+    result = camberline.extract_camber(points)
     assert result.max_thickness == pytest.approx(0.12, abs=2e-3)

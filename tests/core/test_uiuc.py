@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import core
+import camberline
 from support.truth import SAMPLE, checked_points, medial_errors, spline_truth
 
 FILES = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
@@ -24,10 +24,10 @@ def outcomes() -> dict[str, tuple[np.ndarray, float, float] | str]:
     """
     found: dict[str, tuple[np.ndarray, float, float] | str] = {}
     for path in FILES:
-        points = core.read_dat(core.decode_text(path.read_bytes()))
+        points = camberline.read_dat(camberline.decode_text(path.read_bytes()))
         try:
-            result = core.extract_camber(points)
-        except core.ContourError as error:
+            result = camberline.extract_camber(points)
+        except camberline.ContourError as error:
             found[path.name] = error.code
             continue
         upper, lower = spline_truth(points)

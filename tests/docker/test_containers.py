@@ -213,7 +213,7 @@ def test_compose_builds_the_image_and_runs_it_locked_down():
 
 
 def test_camber_variables_name_real_settings(runtime, container):
-    settings = pytest.importorskip("service.api.settings").Settings
+    settings = pytest.importorskip("camberline.service.api.settings").Settings
     (service,) = load_yaml(DOCKER / "compose.yaml")["services"].values()
     env = " ".join(args for keyword, args in runtime if keyword == "ENV")
     names = {

@@ -14,7 +14,7 @@ from typing import get_args, get_type_hints
 import httpx
 import pytest
 
-import core
+import camberline
 from support.server import Server, camber_service
 from support.truth import DATA
 
@@ -45,7 +45,7 @@ def run_example(*args: str) -> subprocess.CompletedProcess[str]:
 def test_prints_the_parameters(server: Server) -> None:
     run = run_example(server.url, str(DATA / "e694.dat"))
     assert run.returncode == 0, run.stderr
-    result = core.extract_camber(core.read_dat((DATA / "e694.dat").read_text()))
+    result = camberline.extract_camber(camberline.read_dat((DATA / "e694.dat").read_text()))
     assert f"max camber {result.max_camber:.4f} at {result.max_camber_at:.2f} chord" in run.stdout
 
 
@@ -94,7 +94,7 @@ def test_typed_answer_is_the_contracts(client_module: ModuleType) -> None:
     assert set(client_module.Extremum.__annotations__) == set(
         schemas["Extremum"]["properties"])
     hints = get_type_hints(client_module.CamberAnswer, globalns=vars(client_module))
-    assert list(get_args(hints["convention"])) == list(core.Convention)
+    assert list(get_args(hints["convention"])) == list(camberline.Convention)
 
 
 def test_readme_quotes_the_example() -> None:

@@ -16,10 +16,10 @@ from typing import Any
 import httpx
 from fastapi import FastAPI
 
-from service.api.app import create_app
-from service.api.settings import Settings
-from service.compute import ComputePool
-from service.problems import PROBLEM_JSON
+from camberline.service.api.app import create_app
+from camberline.service.api.settings import Settings
+from camberline.service.compute import ComputePool
+from camberline.service.problems import PROBLEM_JSON
 from support.processes import pid_after
 
 

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from core import CamberError, ContourError, ErrorCode, OptionError
-from service.api.schemas import Problem
-from service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
-from service.problems import (
+from camberline import CamberError, ContourError, ErrorCode, OptionError
+from camberline.service.api.schemas import Problem
+from camberline.service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
+from camberline.service.problems import (
     CODES,
     BodyTimeoutError,
     BodyTooLargeError,

@@ -7,8 +7,8 @@ import asyncio
 import httpx
 import pytest
 
-from service.api.app import create_app
-from service.api.settings import Settings
+from camberline.service.api.app import create_app
+from camberline.service.api.settings import Settings
 from support.processes import alive
 from support.sections import naca_points
 

@@ -1,5 +1,5 @@
 """The ``blade`` option of the three camber endpoints: accepted, answered with the fields of
-``core.BladeParameters`` as the contract declares them, refused when out of range."""
+``camberline.BladeParameters`` as the contract declares them, refused when out of range."""
 
 from __future__ import annotations
 
@@ -10,15 +10,15 @@ import httpx
 import numpy as np
 import pytest
 
-import core
-from service.api.schemas import (
+import camberline
+from camberline.service.api.schemas import (
     BladeOptions,
     BladeParameters,
     CamberOptions,
     CamberRequest,
     CamberResponse,
 )
-from service.compute.task import NO_LIMITS, Blade, compute
+from camberline.service.compute.task import NO_LIMITS, Blade, compute
 from support.sections import PRITCHARD_SAMPLE, blade_dat, naca_points
 
 from ..helpers import problem
@@ -27,20 +27,20 @@ pytestmark = pytest.mark.anyio
 
 TEXT, TRUTH = blade_dat()
 PITCH = PRITCHARD_SAMPLE.pitch
-FIELDS = [field.name for field in dataclasses.fields(core.BladeParameters)]
+FIELDS = [field.name for field in dataclasses.fields(camberline.BladeParameters)]
 
 
-def expected(axial=(1.0, 0.0), pitch: float | None = PITCH) -> core.BladeParameters:
-    return core.blade_parameters(core.extract_camber(core.read_dat(TEXT)), axial=axial,
-                                 pitch=pitch)
+def expected(axial=(1.0, 0.0), pitch: float | None = PITCH) -> camberline.BladeParameters:
+    result = camberline.extract_camber(camberline.read_dat(TEXT))
+    return camberline.blade_parameters(result, axial=axial, pitch=pitch)
 
 
-def assert_same(answer: dict, parameters: core.BladeParameters) -> None:
+def assert_same(answer: dict, parameters: camberline.BladeParameters) -> None:
     """The answer's blade object is ``parameters``, field for field."""
     assert list(answer) == FIELDS
     for name in FIELDS:
         value = getattr(parameters, name)
-        if isinstance(value, core.EdgeCircle):
+        if isinstance(value, camberline.EdgeCircle):
             assert answer[name]["centre"] == pytest.approx(value.centre.tolist(), abs=1e-12)
             assert answer[name]["radius"] == pytest.approx(value.radius, abs=1e-12)
             assert answer[name]["residual"] == pytest.approx(value.residual, abs=1e-12)

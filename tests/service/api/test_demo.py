@@ -7,10 +7,10 @@ import re
 import httpx
 import pytest
 
-import core
-from service.api.app import create_app
-from service.api.demo import STATIC, render_page
-from service.api.settings import Settings
+import camberline
+from camberline.service.api.app import create_app
+from camberline.service.api.demo import STATIC, render_page
+from camberline.service.api.settings import Settings
 
 pytestmark = pytest.mark.anyio
 
@@ -43,13 +43,13 @@ def choices(page: str, select: str) -> list[tuple[str, bool]]:
 
 def test_choices_are_the_cores_vocabularies() -> None:
     page = render_page(4096)
-    assert choices(page, "method") == [(m, m == core.Method.FMM) for m in core.Method]
+    assert choices(page, "method") == [(m, m == camberline.Method.FMM) for m in camberline.Method]
     assert choices(page, "convention") == [
-        (c, c == core.Convention.MEDIAL) for c in core.Convention]
+        (c, c == camberline.Convention.MEDIAL) for c in camberline.Convention]
     images = re.findall(r'<input type="checkbox" name="image" value="([^"]+)" '
                         r'data-caption="[^"]+"( checked)?>', page)
     assert images == [(kind, " checked" if kind == "distance" else "")
-                      for kind in core.ImageKind]
+                      for kind in camberline.ImageKind]
     assert "$" not in page  # every placeholder filled
     assert 'title="16 to 4096 cells' in page
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import httpx
 import pytest
 
-from core import CamberError, ContourError, OptionError
-from service.api.app import create_app
-from service.api.errors import error_response
-from service.api.settings import Settings
-from service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
-from service.problems import (
+from camberline import CamberError, ContourError, OptionError
+from camberline.service.api.app import create_app
+from camberline.service.api.errors import error_response
+from camberline.service.api.settings import Settings
+from camberline.service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
+from camberline.service.problems import (
     PROBLEM_JSON,
     BodyTooLargeError,
     ClientClosedError,

@@ -16,9 +16,9 @@ import schemathesis
 from hypothesis import HealthCheck, settings
 from schemathesis import Case, CheckContext, Response
 
-from service.api.app import create_app
-from service.api.settings import Settings
-from service.problems import PROBLEM_JSON
+from camberline.service.api.app import create_app
+from camberline.service.api.settings import Settings
+from camberline.service.problems import PROBLEM_JSON
 
 # Small limits keep every generated case quick: a valid outline is computed on at most 256
 # cells, and anything slower still ends in a documented 504 after 2 s.

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from service.api.json_route import _Request
+from camberline.service.api.json_route import _Request
 
 pytestmark = pytest.mark.anyio
 

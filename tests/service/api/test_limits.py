@@ -16,7 +16,7 @@ from collections.abc import Iterator
 import httpx
 import pytest
 
-from service.api.protocol import ConnectionLimits
+from camberline.service.api.protocol import ConnectionLimits
 from support import attacks
 from support.sections import naca_points
 from support.server import Server, camber_service, refused_total, requests_total

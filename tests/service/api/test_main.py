@@ -16,7 +16,7 @@ import httpx
 import pytest
 import uvicorn
 
-from service.api.server import main
+from camberline.service.api.server import main
 from support.processes import alive, descendants
 from support.sections import ADMIT_ALL, SLOW_OPTIONS, naca_points
 from support.server import COMMAND, Server, camber_service

@@ -6,7 +6,7 @@ import httpx
 import pytest
 from fastapi import APIRouter
 
-from service.api.app import create_app
+from camberline.service.api.app import create_app
 from support.sections import naca_points
 
 from ..helpers import serve

@@ -8,8 +8,8 @@ from pathlib import Path
 import httpx
 import pytest
 
-from service.api.app import create_app
-from service.problems import PROBLEM_JSON
+from camberline.service.api.app import create_app
+from camberline.service.problems import PROBLEM_JSON
 
 COMMITTED = Path(__file__).resolve().parents[3] / "openapi" / "openapi.json"
 
@@ -21,7 +21,8 @@ def spec() -> dict:
 
 def test_committed_copy_matches_the_app(spec: dict) -> None:
     assert json.loads(COMMITTED.read_text()) == spec, (
-        "openapi/openapi.json is stale: run `python -m service.api.openapi > openapi/openapi.json`"
+        "openapi/openapi.json is stale: run "
+        "`python -m camberline.service.api.openapi > openapi/openapi.json`"
     )
 
 

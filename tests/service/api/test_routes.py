@@ -12,7 +12,7 @@ import time
 import httpx
 import pytest
 
-from service.api.schemas import CamberRequest
+from camberline.service.api.schemas import CamberRequest
 from support.processes import process_state
 from support.sections import SLOW_OPTIONS, naca_points
 from support.truth import DATA

@@ -10,8 +10,8 @@ from typing import Any
 import pytest
 from pydantic import TypeAdapter, ValidationError
 
-import core
-from service.api.schemas import (
+import camberline
+from camberline.service.api.schemas import (
     BatchRequest,
     BatchResponse,
     CamberOptions,
@@ -23,9 +23,9 @@ from service.api.schemas import (
     field_errors,
     invalid_request,
 )
-from service.api.settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX
-from service.compute.task import NO_LIMITS, Options, Section, compute
-from service.problems import MAX_LISTED_ERRORS, InvalidRequestError, problem
+from camberline.service.api.settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX
+from camberline.service.compute.task import NO_LIMITS, Options, Section, compute
+from camberline.service.problems import MAX_LISTED_ERRORS, InvalidRequestError, problem
 from support.sections import naca_points
 from support.truth import DATA
 
@@ -53,17 +53,17 @@ def test_options_are_the_compute_tasks() -> None:
     options = CamberOptions.model_validate({"method": "heat", "images": ["ridge"],
                                             "convention": "chord-normal"}).to_options()
     assert (options.method, options.convention, options.images) == (
-        core.Method.HEAT, core.Convention.CHORD_NORMAL, {core.ImageKind.RIDGE})
-    assert type(options.method) is core.Method  # the core's member, not a bare string
+        camberline.Method.HEAT, camberline.Convention.CHORD_NORMAL, {camberline.ImageKind.RIDGE})
+    assert type(options.method) is camberline.Method  # the core's member, not a bare string
 
 
 def test_choices_are_the_cores() -> None:
     properties = CamberOptions.model_json_schema()["properties"]
-    assert properties["method"]["enum"] == list(core.Method)
-    assert properties["convention"]["enum"] == list(core.Convention)
-    assert properties["images"]["items"]["enum"] == list(core.ImageKind)
+    assert properties["method"]["enum"] == list(camberline.Method)
+    assert properties["convention"]["enum"] == list(camberline.Convention)
+    assert properties["images"]["items"]["enum"] == list(camberline.ImageKind)
     assert CamberResponse.model_json_schema()["properties"]["input_kind"]["enum"] == list(
-        core.InputKind)
+        camberline.InputKind)
 
 
 @pytest.mark.parametrize("payload", [{}, {"points": POINTS, "dat": "x"}])
@@ -231,7 +231,7 @@ def test_answers_are_what_the_contract_declares(options: dict[str, Any]) -> None
 
 def test_a_batch_answer_is_what_the_contract_declares() -> None:
     answer = compute(Section(points=naca_points()), NO_LIMITS)
-    refused = problem(core.ContourError("parse_error", "no outline"))
+    refused = problem(camberline.ContourError("parse_error", "no outline"))
     # What the batch route writes: a result beside a null error, or the reverse.
     BatchResponse.model_validate({"items": [{"result": answer, "error": None},
                                             {"result": None, "error": refused}]})

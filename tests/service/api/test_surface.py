@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 import trimesh
 
-import core
-from service.api.surface_schemas import SurfaceOptions, SurfaceResponse
-from service.compute import surface as task
+import camberline
+from camberline.service.api.surface_schemas import SurfaceOptions, SurfaceResponse
+from camberline.service.compute import surface as task
 from support.wings import RotorBlade, Wing
 
 from ..helpers import problem, serve
@@ -52,7 +52,7 @@ def nulled(values: np.ndarray) -> list:
     return [None if np.isnan(row).any() else row for row in values.tolist()]
 
 
-def assert_the_cores(answer: dict[str, Any], surface: core.CamberSurface) -> None:
+def assert_the_cores(answer: dict[str, Any], surface: camberline.CamberSurface) -> None:
     """The answer holds the core's surface, computed in this process."""
     assert answer["cut"] == surface.cut
     assert answer["span_axis"] == pytest.approx(surface.span_axis.tolist(), abs=1e-15)
@@ -77,8 +77,8 @@ def assert_the_cores(answer: dict[str, Any], surface: core.CamberSurface) -> Non
 async def test_a_mesh_upload_is_the_cores_surface(client: httpx.AsyncClient) -> None:
     options = {"stations": 20, "span_axis": Z_AXIS, "blade": {"pitch": 1.0}}
     answer = answered(await client.post("/v1/camber/surface", **upload(WING_STL, options)))
-    surface = core.camber_surface(core.read_mesh(WING_STL, "stl"), stations=20,
-                                  span_axis=Z_AXIS, blade={"pitch": 1.0})
+    surface = camberline.camber_surface(camberline.read_mesh(WING_STL, "stl"), stations=20,
+                                        span_axis=Z_AXIS, blade={"pitch": 1.0})
     assert_the_cores(answer, surface)
     # The issue's tolerances against the generated wing, at stations between its sections.
     z = np.array(answer["stations"])
@@ -96,8 +96,8 @@ async def test_stacked_sections_as_json(client: httpx.AsyncClient) -> None:
     answer = answered(await client.post("/v1/camber/surface", json={
         "sections": [section.tolist() for section in sections[::-1]],  # any order
         "options": {"method": "heat", "resolution": 200, "outline": "polygon"}}))
-    assert_the_cores(answer, core.camber_surface(sections, method="heat", resolution=200,
-                                                 outline="polygon"))
+    assert_the_cores(answer, camberline.camber_surface(sections, method="heat", resolution=200,
+                                                       outline="polygon"))
     assert answer["stations"] == pytest.approx(WING.section_z[::5], abs=1e-12)
     assert answer["twist_deg"] == pytest.approx(WING.chord_angle_deg(WING.section_z[::5]),
                                                 abs=0.1)
@@ -114,13 +114,13 @@ async def test_each_station_has_its_warnings(client: httpx.AsyncClient) -> None:
     assert answer["errors"] == [None] * len(sections)
 
 
-@pytest.mark.parametrize("file_type", list(core.MeshFormat))
+@pytest.mark.parametrize("file_type", list(camberline.MeshFormat))
 async def test_the_camber_surface_exports(client: httpx.AsyncClient, file_type: str) -> None:
     answer = answered(await client.post("/v1/camber/surface", **upload(WING_STL, {
         "stations": 8, "span_axis": Z_AXIS, "export": file_type})))
     mesh = answer["mesh"]
-    expected = core.camber_surface(core.read_mesh(WING_STL, "stl"), stations=8,
-                                   span_axis=Z_AXIS).to_mesh()
+    expected = camberline.camber_surface(camberline.read_mesh(WING_STL, "stl"), stations=8,
+                                         span_axis=Z_AXIS).to_mesh()
     assert (mesh["format"], mesh["faces"], mesh["vertices"]) == (file_type, 7 * 100 * 2, 808)
     back = trimesh.load_mesh(io.BytesIO(base64.b64decode(mesh["data"])), file_type=file_type)
     assert len(back.faces) == len(expected.faces)
@@ -262,8 +262,9 @@ async def test_a_rotor_blade_on_cylinders_gives_its_metal_angles(
     answer = answered(await client.post("/v1/camber/surface", **upload(
         stl, {"stations": middle.tolist(), "cut": "cylinder", "span_axis": Z_AXIS, "blade": {}},
         name="blade.STL")))
-    assert_the_cores(answer, core.camber_surface(core.read_mesh(stl, "stl"), stations=middle,
-                                                 cut="cylinder", span_axis=Z_AXIS))
+    mesh = camberline.read_mesh(stl, "stl")
+    assert_the_cores(answer, camberline.camber_surface(mesh, stations=middle, cut="cylinder",
+                                                       span_axis=Z_AXIS))
     assert answer["errors"] == [None] * len(middle)
     outlet = [blade["outlet_angle_deg"] for blade in answer["blades"]]
     inlet = [blade["inlet_angle_deg"] for blade in answer["blades"]]
@@ -282,5 +283,5 @@ def test_options_are_the_compute_tasks() -> None:
         "stations": [1.0, 2.0], "cut": "cylinder", "span_axis": [0, 0, 1],
         "blade": {"pitch": 2.0}, "export": "glb"}).to_options()
     assert (options.cut, options.export, options.blade.pitch) == (
-        core.Cut.CYLINDER, core.MeshFormat.GLB, 2.0)
-    assert type(options.cut) is core.Cut and type(options.export) is core.MeshFormat
+        camberline.Cut.CYLINDER, camberline.MeshFormat.GLB, 2.0)
+    assert type(options.cut) is camberline.Cut and type(options.export) is camberline.MeshFormat

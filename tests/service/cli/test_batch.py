@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-import core
-from service.api.schemas import CamberResponse, Problem
-from service.cli.batch import (
+import camberline
+from camberline.service.api.schemas import CamberResponse, Problem
+from camberline.service.cli.batch import (
     Outcome,
     compute_locally,
     dat_files,
@@ -19,7 +19,7 @@ from service.cli.batch import (
     result_line,
     resume,
 )
-from service.compute.task import Options
+from camberline.service.compute.task import Options
 from support.truth import DATA
 
 
@@ -71,7 +71,7 @@ def test_a_local_run_answers_as_the_service_does(tmp_path: Path) -> None:
     bad = tmp_path / "bad.dat"
     bad.write_text("not an airfoil\n")
     lines = local_run([DATA / "e694.dat", bad, tmp_path],  # a folder: cannot be read
-                      Options(convention=core.Convention.CHORD_NORMAL))
+                      Options(convention=camberline.Convention.CHORD_NORMAL))
     ok, line = lines["e694.dat"]
     assert ok and line["result"]["convention"] == "chord-normal"
     CamberResponse.model_validate(line["result"])

@@ -13,11 +13,11 @@ import pytest
 import yaml
 from PIL import Image
 
-import core
-from core import RIDGE_LEGEND
-from service.api.schemas import CamberResponse
-from service.cli import main
-from service.compute.task import NO_LIMITS, Options, Section, compute
+import camberline
+from camberline import RIDGE_LEGEND
+from camberline.service.api.schemas import CamberResponse
+from camberline.service.cli import main
+from camberline.service.compute.task import NO_LIMITS, Options, Section, compute
 from support.truth import DATA
 
 from ..helpers import CAMBER, camber, result_lines
@@ -41,7 +41,7 @@ def folder(tmp_path: Path) -> Path:
 def test_table_shows_the_cores_parameters(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([str(E694)]) == 0
     out = capsys.readouterr().out
-    result = core.extract_camber(core.read_dat(E694.read_text()))
+    result = camberline.extract_camber(camberline.read_dat(E694.read_text()))
 
     def row(label: str) -> list[float]:
         (found,) = re.findall(rf"^  {label} +(.+)$", out, flags=re.MULTILINE)
@@ -66,7 +66,7 @@ def test_json_is_the_service_answer(capsys: pytest.CaptureFixture[str]) -> None:
     answer = json.loads(capsys.readouterr().out)
     CamberResponse.model_validate(answer)
     expected = compute(Section(dat=E694.read_text(),
-                               options=Options(method=core.Method.HEAT, resolution=200)),
+                               options=Options(method=camberline.Method.HEAT, resolution=200)),
                        NO_LIMITS)
     assert answer.keys() == expected.keys()
     assert {k: v for k, v in answer.items() if k != "timings_ms"} == {
@@ -77,7 +77,8 @@ def test_json_is_the_service_answer(capsys: pytest.CaptureFixture[str]) -> None:
 def test_chord_normal_convention(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([str(E694), "--json", "--convention", "chord-normal"]) == 0
     answer = json.loads(capsys.readouterr().out)
-    result = core.extract_camber(core.read_dat(E694.read_text()), convention="chord-normal")
+    result = camberline.extract_camber(camberline.read_dat(E694.read_text()),
+                                       convention="chord-normal")
     assert answer["convention"] == "chord-normal"
     assert answer["max_thickness"]["value"] == pytest.approx(result.max_thickness, abs=1e-12)
 
@@ -126,7 +127,7 @@ def test_batch_accounts_for_every_file_and_resumes(folder: Path, tmp_path: Path)
     assert sorted(found) == sorted(p.name for p in folder.glob("*.dat"))
     assert found["zz-bad.dat"]["error"]["code"] == "parse_error"
     assert found["zz-bad.dat"]["error"]["detail"]
-    result = core.extract_camber(core.read_dat(E694.read_text()))
+    result = camberline.extract_camber(camberline.read_dat(E694.read_text()))
     assert found["e694.dat"]["result"]["max_camber"]["value"] == result.max_camber
     CamberResponse.model_validate(found["e694.dat"]["result"])
 

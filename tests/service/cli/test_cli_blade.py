@@ -9,11 +9,11 @@ from pathlib import Path
 import orjson
 import pytest
 
-import core
-from service.api.schemas import CamberOptions, CamberResponse
-from service.cli import main
-from service.cli.fanout import sent_options
-from service.compute.task import NO_LIMITS, Blade, Options, Section, compute
+import camberline
+from camberline.service.api.schemas import CamberOptions, CamberResponse
+from camberline.service.cli import main
+from camberline.service.cli.fanout import sent_options
+from camberline.service.compute.task import NO_LIMITS, Blade, Options, Section, compute
 from support.sections import PRITCHARD_SAMPLE, blade_dat
 
 from ..helpers import result_lines
@@ -42,8 +42,8 @@ def test_blade_table(blade_file: Path, capsys: pytest.CaptureFixture[str]) -> No
     out = capsys.readouterr().out
     assert out.startswith("pritchard.dat: fmm, medial")  # the section's table first
     assert "\nblade: angles counter-clockwise from axial (-1, 0), lengths in input units\n" in out
-    expected = core.blade_parameters(core.extract_camber(core.read_dat(TEXT)), axial=(-1, 0),
-                                     pitch=PITCH)
+    result = camberline.extract_camber(camberline.read_dat(TEXT))
+    expected = camberline.blade_parameters(result, axial=(-1, 0), pitch=PITCH)
     rows = blade_rows(out)
     for label, value in [("inlet angle", expected.inlet_angle_deg),
                          ("outlet angle", expected.outlet_angle_deg),
@@ -70,7 +70,7 @@ def test_blade_table(blade_file: Path, capsys: pytest.CaptureFixture[str]) -> No
 def test_without_pitch_no_throat_and_a_sharp_edge_says_so(
         capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     naca = tmp_path / "naca4412.dat"
-    naca.write_text("NACA 4412\n" + "".join(f"{x} {y}\n" for x, y in core.naca("4412", 301)))
+    naca.write_text("NACA 4412\n" + "".join(f"{x} {y}\n" for x, y in camberline.naca("4412", 301)))
     assert main([str(naca), "--blade"]) == 0
     out = capsys.readouterr().out
     assert "from axial (1, 0)" in out

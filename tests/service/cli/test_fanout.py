@@ -9,9 +9,9 @@ from pathlib import Path
 import httpx
 import pytest
 
-import core
-from service.cli.fanout import retry_after, sent_options
-from service.compute.task import Options
+import camberline
+from camberline.service.cli.fanout import retry_after, sent_options
+from camberline.service.compute.task import Options
 from support.server import Server, camber_service, free_port, requests_total
 from support.truth import DATA
 
@@ -69,7 +69,7 @@ def test_unreachable_service_fails_and_records_nothing(folder: Path, tmp_path: P
 
 def test_only_the_options_that_differ_from_the_defaults_are_sent() -> None:
     assert sent_options(Options()) == {}
-    assert sent_options(Options(convention=core.Convention.CHORD_NORMAL, stations=[0.5])) == {
+    assert sent_options(Options(convention=camberline.Convention.CHORD_NORMAL, stations=[0.5])) == {
         "convention": "chord-normal", "stations": [0.5]}
 
 

@@ -21,7 +21,7 @@ class Absent(importlib.abc.MetaPathFinder):
         return None
 
 sys.meta_path.insert(0, Absent())
-from service.cli import main
+from camberline.service.cli import main
 status = main(sys.argv[1:])
 assert "httpx" not in sys.modules, "the HTTP client is for --url only"
 sys.exit(status)

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import trimesh
 
-import core
-from service.api.surface_schemas import SurfaceResponse
+import camberline
+from camberline.service.api.surface_schemas import SurfaceResponse
 from support.wings import RotorBlade, Wing
 
 from ..helpers import camber
@@ -33,8 +33,8 @@ def test_a_mesh_to_an_obj_and_the_answer(wing_stl: Path, tmp_path: Path) -> None
     run = camber("surface", wing_stl, "--stations", "12", "--axis", "0,0,1", "--out", out,
                  "--json", spanwise, "--workers", "2")
     assert run.returncode == 0, run.stderr
-    expected = core.camber_surface(core.read_mesh(wing_stl.read_bytes(), "stl"), stations=12,
-                                   span_axis=(0.0, 0.0, 1.0))
+    mesh = camberline.read_mesh(wing_stl.read_bytes(), "stl")
+    expected = camberline.camber_surface(mesh, stations=12, span_axis=(0.0, 0.0, 1.0))
     mesh = trimesh.load_mesh(out)
     assert len(mesh.faces) == len(expected.to_mesh().faces) == 11 * 100 * 2
     assert mesh.area == pytest.approx(expected.to_mesh().area, rel=1e-6)

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="gl
 
 def test_glibc_takes_the_settings() -> None:
     # In a process of its own: the settings last as long as the process.
-    script = "from service.compute.heap import keep_heap; print(keep_heap())"
+    script = "from camberline.service.compute.heap import keep_heap; print(keep_heap())"
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                          check=True)
     assert run.stdout.strip() == "True"

@@ -5,8 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
-MODULES = ("service.compute", "service.compute.pool", "service.compute.channel",
-           "service.compute.worker", "service.compute.task", "service.compute.surface")
+MODULES = tuple(f"camberline.service.compute{name}"
+                for name in ("", ".pool", ".channel", ".worker", ".task", ".surface"))
 
 
 def test_no_http_library_is_imported() -> None:

@@ -14,7 +14,7 @@ from typing import Any
 
 import pytest
 
-from service.compute import (
+from camberline.service.compute import (
     ComputePool,
     OverloadedError,
     Restart,

@@ -12,9 +12,9 @@ import numpy as np
 import orjson
 import pytest
 
-import core
-from service.answer import SurfaceExtraction, surface_answer
-from service.compute.surface import (
+import camberline
+from camberline.service.answer import SurfaceExtraction, surface_answer
+from camberline.service.compute.surface import (
     NO_SURFACE_LIMITS,
     Surface,
     SurfaceLimits,
@@ -30,9 +30,9 @@ WING = Wing()
 
 
 class RecordingPool:
-    """A stand-in for :class:`~service.compute.ComputePool`: each call's arguments and answer
-    pickled both ways as for a worker, its function's name recorded, and how many ran at
-    once."""
+    """A stand-in for :class:`~camberline.service.compute.ComputePool`: each call's arguments
+    and answer pickled both ways as for a worker, its function's name recorded, and how many
+    ran at once."""
 
     def __init__(self) -> None:
         self.calls: list[str] = []
@@ -61,7 +61,7 @@ async def test_the_stations_run_in_lanes() -> None:
         lambda: done.append(1)))
     assert pool.calls == ["cut", *["compute_station"] * (len(sections) - 1), "assemble"]
     assert pool.most == 3 and len(done) == len(sections)
-    expected = surface_answer(SurfaceExtraction(core.camber_surface(
+    expected = surface_answer(SurfaceExtraction(camberline.camber_surface(
         [np.array(section) for section in sections], span_axis=options.span_axis),
         answer["timings_ms"]))
     assert answer == orjson.loads(orjson.dumps(expected))
@@ -71,9 +71,9 @@ async def test_the_stations_run_in_lanes() -> None:
 
 async def test_the_first_failure_is_the_surfaces() -> None:
     pool = RecordingPool()
-    refused = SurfaceOptions(plain=True, convention=core.Convention.CHORD_NORMAL)
+    refused = SurfaceOptions(plain=True, convention=camberline.Convention.CHORD_NORMAL)
     sections = [section.tolist() for section in WING.sections()[::5]]
-    with pytest.raises(core.OptionError, match="plain"):
+    with pytest.raises(camberline.OptionError, match="plain"):
         await compute_surface(pool, Surface(sections=sections, options=refused),
                               NO_SURFACE_LIMITS, 2)
     assert pool.calls == ["cut", "compute_station", "compute_station"]  # the lanes stopped

@@ -10,11 +10,11 @@ import numpy as np
 import orjson
 import pytest
 
-import core
-from core import ContourError, OptionError
-from service.compute.cost import Budget
-from service.compute.task import Limits, Options, Section, compute, compute_json
-from service.problems import TooCostlyError, TooManyPointsError
+import camberline
+from camberline import ContourError, OptionError
+from camberline.service.compute.cost import Budget
+from camberline.service.compute.task import Limits, Options, Section, compute, compute_json
+from camberline.service.problems import TooCostlyError, TooManyPointsError
 from support.sections import naca_points
 
 LIMITS = Limits(max_points=20_000, max_resolution=4096)
@@ -45,8 +45,8 @@ def test_naca4412_parameters() -> None:
 
 def test_chord_normal_convention_is_the_cores() -> None:
     points = naca_points("4412")
-    answer = answer_of(points, convention=core.Convention.CHORD_NORMAL)
-    expected = core.extract_camber(np.array(points), convention="chord-normal")
+    answer = answer_of(points, convention=camberline.Convention.CHORD_NORMAL)
+    expected = camberline.extract_camber(np.array(points), convention="chord-normal")
     assert answer["convention"] == "chord-normal"
     assert answer["max_thickness"]["value"] == pytest.approx(expected.max_thickness, abs=1e-12)
     np.testing.assert_allclose(answer["camber"], expected.camber, rtol=0, atol=1e-12)
@@ -61,7 +61,7 @@ def test_contour_on_request() -> None:
     assert answer_of(points)["contour"] is None
     clockwise = points[::-1]
     answer = answer_of(clockwise, contour=True)
-    expected = core.extract_camber(np.array(clockwise))
+    expected = camberline.extract_camber(np.array(clockwise))
     np.testing.assert_allclose(answer["contour"], expected.contour, rtol=0, atol=1e-12)
     assert len(answer["contour"]) == answer["points_used"] == 159
     x, y = np.array(answer["contour"]).T
@@ -70,7 +70,7 @@ def test_contour_on_request() -> None:
 
 def test_plain_recipe_refuses_chord_normal() -> None:
     with pytest.raises(OptionError) as caught:
-        answer_of(naca_points("4412"), plain=True, convention=core.Convention.CHORD_NORMAL)
+        answer_of(naca_points("4412"), plain=True, convention=camberline.Convention.CHORD_NORMAL)
     assert caught.value.code == "invalid_option"
 
 
@@ -124,7 +124,7 @@ def test_plain_stations_outside_the_line_are_null() -> None:
 
 def test_images_are_png_data_urls() -> None:
     answer = answer_of(naca_points("4412"),
-                       images={core.ImageKind.RIDGE, core.ImageKind.DISTANCE})
+                       images={camberline.ImageKind.RIDGE, camberline.ImageKind.DISTANCE})
     assert set(answer["images"]) == {"ridge", "distance"}
     for url in answer["images"].values():
         prefix, data = url.split(",", 1)
@@ -168,7 +168,7 @@ def test_the_json_is_the_answer() -> None:
 
 def test_costly_work_is_refused_before_any_field_is_computed() -> None:
     limits = Limits(max_points=20_000, max_resolution=4096, budget=Budget(10.0, 4_000_000))
-    section = Section(points=naca_points("4412"), options=Options(method=core.Method.HEAT,
+    section = Section(points=naca_points("4412"), options=Options(method=camberline.Method.HEAT,
                                                                    resolution=4096))
     started = time.perf_counter()
     with pytest.raises(TooCostlyError) as caught:

@@ -7,8 +7,8 @@ import signal
 
 import pytest
 
-from service.compute import worker
-from service.compute.threads import THREAD_VARIABLES
+from camberline.service.compute import worker
+from camberline.service.compute.threads import THREAD_VARIABLES
 
 
 def test_initialize_pins_threads_and_lets_sigterm_kill(monkeypatch: pytest.MonkeyPatch) -> None:

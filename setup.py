@@ -1,0 +1,15 @@
+"""The compiled kernels: one Cython extension, ``camberline._kernels``, built with the package
+(``pyproject.toml`` describes the rest)."""
+
+from Cython.Build import cythonize
+from setuptools import Extension, setup
+
+DIRECTIVES = {"language_level": 3, "boundscheck": False, "wraparound": False,
+              "cdivision": True, "initializedcheck": False}
+# -O2 and no debug information: half the compiling time of Python's own -g -O3. No -march:
+# the code runs on any x86-64 machine, as a wheel or an image must.
+FLAGS = ["-O2", "-g0"]
+
+setup(ext_modules=cythonize(
+    [Extension("camberline._kernels", ["core/_kernels.pyx"], extra_compile_args=FLAGS)],
+    compiler_directives=DIRECTIVES))
