@@ -36,6 +36,8 @@ from .options import (
     IntRange,
     MeshFormat,
     Method,
+    OptionInfo,
+    Options,
     Outline,
 )
 from .stations import Stations, sample_stations
@@ -81,6 +83,8 @@ __all__ = [
     "MeshFormat",
     "Method",
     "OptionError",
+    "OptionInfo",
+    "Options",
     "Outline",
     "Stations",
     "SurfaceCut",

@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 
@@ -31,16 +32,16 @@ from .edges import (
     split_sides,
     trailing_edge,
 )
-from .errors import AnswerWarning, ContourError, ErrorCode, OptionError, WarningCode
+from .errors import AnswerWarning, ContourError, ErrorCode, WarningCode
 from .frame import Frame, chord_frame, oriented_box
 from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
     N_POINTS_RANGE,
-    RESOLUTION_RANGE,
     Convention,
     InputKind,
     Method,
+    Options,
     Outline,
 )
 from .outline import (
@@ -311,25 +312,6 @@ class _Line:
     warnings: tuple[AnswerWarning, ...] = ()
 
 
-def _check_options(method: str, resolution: int | None, n_points: int | None, convention: str,
-                   plain: bool) -> tuple[Method, Convention]:
-    try:
-        method = Method(method)
-    except ValueError:
-        raise OptionError(f"method must be one of {', '.join(Method)}") from None
-    try:
-        convention = Convention(convention)
-    except ValueError:
-        raise OptionError(f"convention must be one of {', '.join(Convention)}") from None
-    if plain and convention is not Convention.MEDIAL:
-        raise OptionError("the plain recipe reports the ridge itself: convention 'medial'")
-    for name, value, bounds in (("resolution", resolution, RESOLUTION_RANGE),
-                                ("n_points", n_points, N_POINTS_RANGE)):
-        if value is not None and value not in bounds:
-            raise OptionError(f"{name} must be an integer between {bounds.lo} and {bounds.hi}")
-    return method, convention
-
-
 def _auto_resolution(ring: np.ndarray) -> int:
     """Cells along the box so that the mean thickness spans :data:`_CELLS_ACROSS` cells,
     within :data:`camberline.AUTO_RESOLUTION`.
@@ -357,14 +339,10 @@ def _auto_resolution(ring: np.ndarray) -> int:
 
 def extract_camber(
     points: np.ndarray,
+    options: Options | None = None,
     *,
-    method: Method | str = Method.FMM,
-    resolution: int | None = None,
-    plain: bool = False,
-    n_points: int | None = None,
-    convention: Convention | str = Convention.MEDIAL,
-    outline: Outline | str = Outline.SMOOTH,
     admit: Callable[[GridPlan], None] | None = None,
+    **fields: Any,
 ) -> CamberResult:
     """Mean camber line of an airfoil by the distance-field method.
 
@@ -373,27 +351,21 @@ def extract_camber(
     points : array_like, shape (n, 2)
         Outline points: ordered (either direction, any start, closed or open trailing edge)
         or an unordered cloud.
-    method : Method or {"fmm", "heat"}
-        Distance field by fast marching, or by the heat equation (paper Alg. 3).
-    resolution : int, optional
-        Grid cells along the section's oriented box (:data:`camberline.RESOLUTION_RANGE`); by
-        default chosen from the section's thickness (at least 128).
-    plain : bool
-        Reproduce the paper's plain recipe: a +-1 mask snapped to cells, the ridge cells'
-        centres as the camber line, no refinement and no extension to the edges.
-    n_points : int
-        Camber points returned (cosine-spaced chord stations, both edges included,
-        :data:`camberline.N_POINTS_RANGE`); ignored by the plain recipe, which returns one point
-        per ridge cell.
-    convention : Convention or {"medial", "chord-normal"}
-        ``"medial"``: the distance field's ridge, points equidistant from both sides and
-        thickness as twice the inscribed radius (the "American" definition). ``"chord-normal"``:
-        the midpoint of the outline's cut normal to the chord at each station and the cut's
-        length as thickness, as XFOIL and AeroSandbox report them. Both share the leading and
-        trailing edge found from the ridge.
+    options : Options, optional
+        How to extract it (:class:`camberline.Options`): the distance field's ``method``
+        (fast marching, or the heat equation of the report's Alg. 3), its ``resolution``,
+        the ``plain`` recipe (a +-1 mask snapped to cells, the ridge cells' centres as the
+        camber line, no refinement and no extension to the edges), ``n_points`` (cosine
+        stations, both edges included; ignored by the plain recipe, which returns one point
+        per ridge cell), the ``convention`` (``"medial"``: equidistant points, thickness
+        twice the inscribed radius; ``"chord-normal"``: the midpoints of the outline's cuts
+        normal to the chord, as XFOIL and AeroSandbox report them; both share the edges found
+        from the ridge) and how the ``outline``'s points are read. Default: the defaults.
     admit : callable, optional
         Called with the :class:`~camberline.grid.GridPlan` once the grid is laid out, before any
         field is computed on it; whatever it raises (a refusal by cost, say) propagates.
+    **fields
+        Options given one by one, instead of or over ``options``: ``method="heat"``.
 
     Returns
     -------
@@ -416,8 +388,10 @@ def extract_camber(
     >>> round(result.max_thickness, 2), result.method
     (0.12, <Method.FMM: 'fmm'>)
     """
-    method, convention = _check_options(method, resolution, n_points, convention, plain)
-    outline = Outline(outline)
+    options = Options.given(options, **fields)
+    method, resolution, plain = options.method, options.resolution, options.plain
+    n_points, convention = options.n_points, options.convention
+    outline = options.outline or Outline.SMOOTH
     watch = _Stopwatch()
     contour = prepare_contour(points)
     kept = None

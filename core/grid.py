@@ -7,6 +7,8 @@ sub-cell position instead of a mask snapped to cell centres.
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,6 +25,9 @@ __all__ = [
 
 MARGIN_CELLS = 3
 """Cells of outside space around the section's box, so the interface is never on the edge."""
+_BEYOND = 1 + 2 * MARGIN_CELLS
+"""Cells of a grid's side beyond the section's extent in cells: the margins and one more (the
+extent's cells count its ends' centres)."""
 
 _OUTSIDE, _INSIDE, _UNSURE = np.uint8(0), np.uint8(1), np.uint8(2)
 """A cell's state in the scanline fill: :func:`inside_mask` asks GEOS about the unsure ones."""
@@ -93,6 +98,36 @@ class GridPlan:
     def cells(self) -> int:
         """Cells of the grid."""
         return self.shape[0] * self.shape[1]
+
+    @classmethod
+    def of_box(cls, thickness: float, resolution: int, points: int) -> GridPlan:
+        """The plan of a section whose oriented box is ``thickness`` box lengths thick, its
+        grid laid out as :func:`cartesian_grid` lays one over the box: what a computation
+        will cost can be weighed before its outline is read.
+
+        Examples
+        --------
+        >>> GridPlan.of_box(thickness=0.12, resolution=1000, points=160).shape
+        (127, 1007)
+        """
+        across = thickness * resolution
+        return cls(points=points, resolution=resolution,
+                   shape=(math.ceil(across) + _BEYOND, resolution + _BEYOND), across=across)
+
+    def at_resolution(self, resolution: int) -> GridPlan:
+        """The same section's plan at another resolution: its extent in cells scales with
+        the resolution, the margin does not.
+
+        Examples
+        --------
+        >>> GridPlan.of_box(0.12, 1000, 160).at_resolution(500).shape
+        (67, 507)
+        """
+        scale = resolution / self.resolution
+        ny, nx = self.shape
+        shape = (round((ny - _BEYOND) * scale) + _BEYOND, round((nx - _BEYOND) * scale) + _BEYOND)
+        return dataclasses.replace(self, resolution=resolution, shape=shape,
+                                   across=self.across * scale)
 
 
 def grid_plan(grid: Grid, ring: np.ndarray, resolution: int) -> GridPlan:

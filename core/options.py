@@ -1,14 +1,20 @@
-"""The option vocabularies and ranges of the pipeline: the one place they are defined.
+"""The options of the pipeline, their vocabularies and ranges: the one place they are defined.
 
-The service's schemas, the command line and the demo page all take their choices from here,
-so an option added to the core reaches every front without being spelled out again.
+:class:`Options` declares each extraction option once, with its default, range and meaning;
+the service's schemas, the command line and the demo page derive theirs from it, so an option
+added to the core reaches every front without being spelled out again.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+import functools
+from dataclasses import dataclass, field
 from enum import StrEnum
 from numbers import Integral
+from typing import Any
+
+from .errors import OptionError
 
 __all__ = [
     "AUTO_RESOLUTION",
@@ -23,6 +29,8 @@ __all__ = [
     "IntRange",
     "MeshFormat",
     "Method",
+    "OptionInfo",
+    "Options",
     "Outline",
 ]
 
@@ -119,3 +127,121 @@ STATIONS_RANGE = IntRange(1, 1000)
 """Span stations of a camber surface that are computed at once."""
 AUTO_RESOLUTION = IntRange(128, 1024)
 """Automatic cells along the box: at least 128, more for thin sections, at most 1024."""
+
+
+@dataclass(frozen=True)
+class OptionInfo:
+    """What a front needs to know of one of :class:`Options`' fields.
+
+    Attributes
+    ----------
+    name : str
+    default : object
+    help : str
+        What the option does, in a sentence or two.
+    choices : type of StrEnum, optional
+        The vocabulary of a choice.
+    bounds : IntRange, optional
+        The range of an integer (None stays allowed where the default is None).
+    """
+
+    name: str
+    default: Any
+    help: str
+    choices: type[StrEnum] | None = None
+    bounds: IntRange | None = None
+
+
+def _about(help: str, *, choices: type[StrEnum] | None = None,
+           bounds: IntRange | None = None) -> dict[str, Any]:
+    """A field's metadata: the rest of its :class:`OptionInfo`."""
+    return {"info": {"help": help, "choices": choices, "bounds": bounds}}
+
+
+@dataclass(frozen=True)
+class Options:
+    """How a section's camber line is extracted: checked when made (an enum's value is taken
+    for its member).
+
+    Raises
+    ------
+    OptionError
+        An option is out of its range, or not of its kind.
+
+    Examples
+    --------
+    >>> Options(method="heat").method
+    <Method.HEAT: 'heat'>
+    >>> Options(resolution=8)
+    Traceback (most recent call last):
+    ...
+    camberline.errors.OptionError: resolution must be an integer between 16 and 4096
+    >>> [info.name for info in Options.info()][:3]
+    ['method', 'resolution', 'plain']
+    """
+
+    method: Method = field(default=Method.FMM, metadata=_about(
+        "Distance field solver: fast marching (fmm) or the heat equation (heat), the report's "
+        "Alg. 3.", choices=Method))
+    resolution: int | None = field(default=None, metadata=_about(
+        "Grid cells along the section's oriented box; by default chosen from the section's "
+        f"thickness (at least {AUTO_RESOLUTION.lo}).", bounds=RESOLUTION_RANGE))
+    plain: bool = field(default=False, metadata=_about(
+        "The paper's plain recipe: ridge cell centres as the camber line, without sub-cell "
+        "refinement or extension to the edges."))
+    n_points: int | None = field(default=None, metadata=_about(
+        "Camber points returned, at cosine-spaced chord stations; by default as many as keep "
+        "the polyline on the medial axis between them.", bounds=N_POINTS_RANGE))
+    convention: Convention = field(default=Convention.MEDIAL, metadata=_about(
+        "medial: points equidistant from both sides, thickness twice the inscribed radius "
+        "(the American definition). chord-normal: the midpoint of the outline's cut normal to "
+        "the chord, the cut's length as thickness (as XFOIL reports them); not with plain.",
+        choices=Convention))
+    outline: Outline | None = field(default=None, metadata=_about(
+        "How the points are read: smooth, as samples of a smooth section (an arc-length "
+        "spline through them, broken at real corners), whose medial axis the camber line "
+        "follows along its whole length; polygon, as the straight segments between them.",
+        choices=Outline))
+    """None: as their source calls for, a section's points smooth, a mesh's cuts polygons."""
+
+    def __post_init__(self) -> None:
+        for info in self.info():
+            value = getattr(self, info.name)
+            if info.choices is not None:
+                if value is None and info.default is None:
+                    continue
+                try:
+                    object.__setattr__(self, info.name, info.choices(value))
+                except ValueError:
+                    raise OptionError(
+                        f"{info.name} must be one of {', '.join(info.choices)}") from None
+            elif info.bounds is not None:
+                if value is not None and value not in info.bounds:
+                    raise OptionError(f"{info.name} must be an integer between "
+                                      f"{info.bounds.lo} and {info.bounds.hi}")
+            elif not isinstance(value, bool):
+                raise OptionError(f"{info.name} must be true or false")
+        if self.plain and self.convention is not Convention.MEDIAL:
+            raise OptionError("the plain recipe reports the ridge itself: convention 'medial'")
+
+    @classmethod
+    def given(cls, options: Options | None = None, /, **fields: Any) -> Options:
+        """``options`` with ``fields`` over it (the defaults where it is None): how the
+        functions that take both read them.
+
+        Examples
+        --------
+        >>> given = Options.given(Options(method="heat"), n_points=11)
+        >>> given.method, given.n_points
+        (<Method.HEAT: 'heat'>, 11)
+        """
+        if options is None:
+            return cls(**fields)
+        return dataclasses.replace(options, **fields) if fields else options
+
+    @classmethod
+    @functools.cache
+    def info(cls) -> tuple[OptionInfo, ...]:
+        """Each option's :class:`OptionInfo`, in declaration order."""
+        return tuple(OptionInfo(each.name, each.default, **each.metadata["info"])
+                     for each in dataclasses.fields(cls))

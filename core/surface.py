@@ -29,7 +29,8 @@ from scipy.sparse.csgraph import depth_first_order
 from .blade import BladeParameters, blade_parameters
 from .camber import CamberResult, extract_camber
 from .errors import CamberError, ContourError, ErrorCode, OptionError
-from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat, Outline
+from .grid import GridPlan
+from .options import DEFAULT_N_POINTS, STATIONS_RANGE, Cut, MeshFormat, Options, Outline
 from .polyline import group_offsets
 from .spacing import cosine_spacing
 from .stations import sample_stations
@@ -162,8 +163,7 @@ class CamberSurface:
         >>> len(mesh.vertices), len(mesh.faces)
         (303, 400)
         """
-        import trimesh
-
+        trimesh = _trimesh()
         ok = self.ok
         n_points = self.camber.shape[1]
         row = np.cumsum(ok) - 1  # vertex row of each successful station
@@ -212,6 +212,20 @@ class SurfaceCut:
     stations: np.ndarray
     outlines: tuple[np.ndarray | CamberError, ...]
     reading: Outline
+
+    def read(self, options: Options) -> Options:
+        """``options`` with the outlines' :attr:`reading` where they leave it to the source.
+
+        Examples
+        --------
+        >>> import camberline
+        >>> sections = [np.column_stack([camberline.naca("2412", 60), np.full(60, z)])
+        ...             for z in (0.0, 1.0)]
+        >>> cut_surface(sections).read(Options()).outline
+        <Outline.SMOOTH: 'smooth'>
+        """
+        return options if options.outline is not None else Options.given(
+            options, outline=self.reading)
 
 
 @dataclass(frozen=True, eq=False)
@@ -305,8 +319,7 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
     ...
     camberline.surface.SurfaceError: the stl data holds no triangles
     """
-    import trimesh
-
+    trimesh = _trimesh()
     kind = file_type.lower().lstrip(".")
     if kind not in tuple(MeshFormat):
         raise SurfaceError(ErrorCode.UNSUPPORTED_FORMAT,
@@ -328,15 +341,27 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
     return mesh
 
 
+def _trimesh() -> Any:
+    """trimesh, which meshes need and sections do not: an optional dependency (the ``mesh``
+    extra)."""
+    try:
+        import trimesh
+    except ImportError as error:
+        raise ImportError("triangle meshes need trimesh: pip install 'camberline[mesh]'",
+                          name="trimesh") from error
+    return trimesh
+
+
 def camber_surface(
     source: trimesh.Trimesh | Sequence[np.ndarray],
+    options: Options | None = None,
     *,
     stations: int | Sequence[float] | None = None,
     span_axis: Sequence[float] | None = None,
     cut: Cut | str = Cut.PLANE,
     axis_point: Sequence[float] | None = None,
     blade: Mapping[str, Any] | None = None,
-    **extract_options: Any,
+    **fields: Any,
 ) -> CamberSurface:
     """Camber lines and section parameters along a wing or blade.
 
@@ -350,6 +375,14 @@ def camber_surface(
         A triangle mesh whose adjacent faces share vertices (as :func:`read_mesh` and
         ``trimesh.load`` give), or sections: each the outline points of one station, in any
         order of stations (they are sorted by span position).
+    options : Options, optional
+        How every station is extracted (see :func:`camberline.extract_camber`, whose
+        ``**fields`` this takes too). A mesh's cuts are read as polygons unless ``outline``
+        says otherwise: a plane cuts a faceted surface in a polygon whose points lie on facet
+        edges, not samples of the smooth section. Measured on the generated wing: leading
+        edges within 0.11 % of the chord and twist within 0.07 deg read as polygons, 0.26 %
+        and 0.15 deg read as splines (on the generated rotor blade's cylinder cuts: stagger
+        within 0.12 deg as polygons, 0.05 as splines).
     stations : int or sequence of float, optional
         For a mesh: how many stations, spread evenly over the span (the mesh's extent along
         the cut's field, one station at the middle of each of as many equal parts), or the
@@ -367,13 +400,8 @@ def camber_surface(
         Also compute each station's blade parameters: the keyword arguments of
         :func:`camberline.blade_parameters` (``axial``, ``pitch``), in the station's 2D frame (for
         cylinder cuts ``(1, 0)`` is the axial direction, the default).
-    **extract_options
-        Passed to :func:`camberline.extract_camber` for every station. A mesh's cuts are read as
-        polygons unless ``outline`` says otherwise: a plane cuts a faceted surface in a
-        polygon whose points lie on facet edges, not samples of the smooth section. Measured
-        on the generated wing: leading edges within 0.11 % of the chord and twist within
-        0.07 deg read as polygons, 0.26 % and 0.15 deg read as splines (on the generated
-        rotor blade's cylinder cuts: stagger within 0.12 deg as polygons, 0.05 as splines).
+    **fields
+        Options given one by one, instead of or over ``options``.
 
     Returns
     -------
@@ -385,7 +413,7 @@ def camber_surface(
         ``too_many_stations`` (more than :data:`camberline.STATIONS_RANGE` allows). Per-station
         problems are not raised: they are in ``CamberSurface.errors``.
     OptionError
-        An option is out of range (also any of ``extract_options``).
+        An option is out of range.
     ContourError
         ``parse_error``: a section is not a list of finite ``[x, y, z]`` points.
 
@@ -402,12 +430,12 @@ def camber_surface(
     >>> surface.camber.shape, np.round(surface.max_camber, 3).tolist()
     ((3, 101, 3), [0.02, 0.02, 0.02])
     """
+    options = Options.given(options, **fields)
     found = cut_surface(source, stations=stations, span_axis=span_axis, cut=cut,
                         axis_point=axis_point)
-    options = {"outline": found.reading, **extract_options}
-    computed = [camber_station(outline, blade=blade, **options) for outline in found.outlines]
-    return assemble_surface(found, computed,
-                            n_points=extract_options.get("n_points") or DEFAULT_N_POINTS)
+    options = found.read(options)
+    computed = [camber_station(outline, options, blade=blade) for outline in found.outlines]
+    return assemble_surface(found, computed, n_points=options.n_points or DEFAULT_N_POINTS)
 
 
 def cut_surface(
@@ -477,9 +505,10 @@ def cut_surface(
                       reading=reading)
 
 
-def camber_station(outline: np.ndarray | CamberError, /, *,
+def camber_station(outline: np.ndarray | CamberError, options: Options | None = None, /, *,
                    blade: Mapping[str, Any] | None = None,
-                   **extract_options: Any) -> SurfaceStation:
+                   admit: Callable[[GridPlan], None] | None = None,
+                   **fields: Any) -> SurfaceStation:
     """One station of a :class:`SurfaceCut` through the 2D pipeline: the second step of
     :func:`camber_surface`, station by station.
 
@@ -487,15 +516,19 @@ def camber_station(outline: np.ndarray | CamberError, /, *,
     ----------
     outline : ndarray, shape (n, 2), or CamberError
         One of :attr:`SurfaceCut.outlines`.
+    options : Options, optional
+        How it is extracted (:func:`camberline.extract_camber`; read as the cut advises,
+        :meth:`SurfaceCut.read`). ``n_points`` defaults to
+        :data:`~camberline.DEFAULT_N_POINTS`, the chord fractions :func:`assemble_surface`
+        keeps: an automatic count would be solved for, then resampled to them (on the
+        benchmark's wing: 30 ms a station refining instead of 8, and within 0.5 % of the
+        chord of the edges 2e-5 chord off the medial axis instead of 3e-6).
     blade : mapping, optional
         Also compute the blade parameters (see :func:`camber_surface`).
-    **extract_options
-        Passed to :func:`camberline.extract_camber`; ``outline`` among them as the cut advises
-        (:attr:`SurfaceCut.reading`), unless told otherwise. ``n_points`` defaults to
-        :data:`~camberline.DEFAULT_N_POINTS`, the chord fractions :func:`assemble_surface` keeps:
-        an automatic count would be solved for, then resampled to them (on the benchmark's
-        wing: 30 ms a station refining instead of 8, and within 0.5 % of the chord of the
-        edges 2e-5 chord off the medial axis instead of 3e-6).
+    admit : callable, optional
+        As :func:`camberline.extract_camber`'s.
+    **fields
+        Options given one by one, instead of or over ``options``.
 
     Returns
     -------
@@ -516,10 +549,13 @@ def camber_station(outline: np.ndarray | CamberError, /, *,
     >>> camber_station(camberline.naca("2412")[:2]).error.code == "too_few_points"
     True
     """
+    options = Options.given(options, **fields)
+    if options.n_points is None:
+        options = Options.given(options, n_points=DEFAULT_N_POINTS)
     if isinstance(outline, CamberError):
         return SurfaceStation(error=outline)
     try:
-        result = extract_camber(outline, **{"n_points": DEFAULT_N_POINTS, **extract_options})
+        result = extract_camber(outline, options, admit=admit)
     except OptionError:
         raise
     except CamberError as error:

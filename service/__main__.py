@@ -1,6 +1,20 @@
 """``python -m camberline.service``: the HTTP server, as ``camber-service``."""
 
-from .api.server import main
+from __future__ import annotations
+
+import sys
+
+
+def main() -> None:
+    """Run the HTTP server, or say which extra to install when the web stack is missing."""
+    try:
+        from .api.server import main as serve
+    except ImportError as error:  # a base install: the core and the command only
+        missing = error.name or "a web library"
+        sys.exit(f"camber-service: {missing} is not installed; the web service needs the "
+                 "service extra: pip install 'camberline[service]'")
+    serve()
+
 
 if __name__ == "__main__":
     main()

@@ -3,8 +3,9 @@
 The codes are the core's :class:`~camberline.ErrorCode` (a section the pipeline refuses) and
 :class:`ServiceCode` (the service's own limits and failures), each defined once: the
 contract's description of ``Problem.code``, the README's list and the answers take them from
-there. A document is a plain dict built without any HTTP library, so that ``camber batch``
-writes the very documents the service sends.
+there. The compute layer's errors (:mod:`camberline.service.compute.errors`) get their codes
+and statuses here. A document is a plain dict built without any HTTP library, so that
+``camber batch`` writes the very documents the service sends.
 """
 
 from __future__ import annotations
@@ -14,7 +15,16 @@ from typing import Any, ClassVar
 
 from camberline import CamberError, ContourError, ErrorCode, OptionError
 
-from .compute import OverloadedError, PoolError, TaskTimeoutError, WorkerLostError
+from .compute import (
+    LimitError,
+    OverloadedError,
+    PoolError,
+    TaskTimeoutError,
+    TooCostlyError,
+    TooManyPointsError,
+    TooManyTrianglesError,
+    WorkerLostError,
+)
 
 __all__ = [
     "CODES",
@@ -29,10 +39,7 @@ __all__ = [
     "InvalidRequestError",
     "ServiceCode",
     "ServiceError",
-    "TooCostlyError",
     "TooManyItemsError",
-    "TooManyPointsError",
-    "TooManyTrianglesError",
     "UnsupportedMediaTypeError",
     "problem",
     "problem_document",
@@ -143,16 +150,8 @@ class InvalidRequestError(ServiceError):
         self.errors, self.count = errors, count
 
 
-class TooManyPointsError(ServiceError):
-    code = ServiceCode.TOO_MANY_POINTS
-
-
 class TooManyItemsError(ServiceError):
     code = ServiceCode.TOO_MANY_ITEMS
-
-
-class TooCostlyError(ServiceError):
-    code = ServiceCode.TOO_COSTLY
 
 
 class UnsupportedMediaTypeError(ServiceError):
@@ -161,10 +160,6 @@ class UnsupportedMediaTypeError(ServiceError):
 
 class BodyTimeoutError(ServiceError):
     code = ServiceCode.BODY_TIMEOUT
-
-
-class TooManyTrianglesError(ServiceError):
-    code = ServiceCode.TOO_MANY_TRIANGLES
 
 
 class BodyTooLargeError(ServiceError):
@@ -177,16 +172,19 @@ class ClientClosedError(ServiceError):
     code = ServiceCode.CLIENT_CLOSED
 
 
-Failure = CamberError | ServiceError | PoolError
-"""What a problem document can tell: a refusal of the section, a failure of the service or
-of its pool."""
-FAILURES = (CamberError, ServiceError, PoolError)
+Failure = CamberError | ServiceError | PoolError | LimitError
+"""What a problem document can tell: a refusal of the section, a failure of the service, of
+its pool, or a limit a task ran into."""
+FAILURES = (CamberError, ServiceError, PoolError, LimitError)
 """:data:`Failure`'s classes, for ``except`` clauses."""
 
-_POOL_CODES: dict[type[PoolError], ServiceCode] = {
+_COMPUTE_CODES: dict[type[PoolError | LimitError], ServiceCode] = {
     OverloadedError: ServiceCode.OVERLOADED,
     TaskTimeoutError: ServiceCode.TIMEOUT,
     WorkerLostError: ServiceCode.WORKER_LOST,
+    TooManyPointsError: ServiceCode.TOO_MANY_POINTS,
+    TooManyTrianglesError: ServiceCode.TOO_MANY_TRIANGLES,
+    TooCostlyError: ServiceCode.TOO_COSTLY,
 }
 _CAMBER_TITLES: dict[type[CamberError], str] = {
     ContourError: "Invalid airfoil outline",
@@ -237,5 +235,5 @@ def retryable(error: Failure) -> bool:
     return not isinstance(error, CamberError) and _service_code(error).retryable
 
 
-def _service_code(error: ServiceError | PoolError) -> ServiceCode:
-    return error.code if isinstance(error, ServiceError) else _POOL_CODES[type(error)]
+def _service_code(error: ServiceError | PoolError | LimitError) -> ServiceCode:
+    return error.code if isinstance(error, ServiceError) else _COMPUTE_CODES[type(error)]

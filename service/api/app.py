@@ -8,6 +8,7 @@ from importlib.metadata import version
 
 from fastapi import FastAPI
 from fastapi.middleware.cors import CORSMiddleware
+from fastapi_offline import FastAPIOffline
 
 from ..compute import ComputePool, worker
 from ..problems import ServiceCode
@@ -23,7 +24,10 @@ from .surface_page import install_surface_page
 from .surface_routes import SURFACE_PATH
 from .surface_routes import router as surface_router
 
-__all__ = ["create_app"]
+__all__ = ["DOCS_ASSETS", "create_app"]
+
+DOCS_ASSETS = "/docs/static"
+"""Where the scripts and styles of ``/docs`` are served."""
 
 _RETRYABLE = ", ".join(f"`{code}`" for code in ServiceCode if code.retryable)
 DESCRIPTION = f"""\
@@ -59,8 +63,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             app.state.pool = pool
             yield
 
-    app = FastAPI(title="Camber line service", version=version("camberline"),
-                  description=DESCRIPTION, lifespan=lifespan)
+    # The docs page's scripts and styles are served from a package, not fetched from a CDN:
+    # /docs works where the service has no internet. (ReDoc's page would still fetch its
+    # logo from its makers: it is not served.)
+    app = FastAPIOffline(title="Camber line service", version=version("camberline"),
+                         description=DESCRIPTION, lifespan=lifespan, static_url=DOCS_ASSETS,
+                         redoc_url=None)
     app.state.settings = settings
     app.state.limits = settings.limits()
     app.state.metrics = metrics

@@ -30,13 +30,14 @@ from pydantic import (
     PlainValidator,
     StrictBool,
     ValidationError,
+    create_model,
     model_validator,
 )
 from pydantic_core import PydanticCustomError, PydanticKnownError
 
 import camberline
 
-from ..compute.cost import SAFETY, Budget, box_plan, largest_resolution
+from ..compute.cost import SAFETY, Budget, largest_resolution
 from ..compute.task import Blade, Options, Section
 from ..problems import CODES, MAX_LISTED_ERRORS, InvalidRequestError, ServiceCode
 from .settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX, Settings
@@ -381,7 +382,7 @@ def _admission() -> str:
     budget = Budget(defaults["task_timeout_s"].default, defaults["max_grid_cells"].default)
 
     def largest(thickness: float) -> str:
-        plan = box_plan(thickness, camberline.RESOLUTION_RANGE.hi, points=200)
+        plan = camberline.GridPlan.of_box(thickness, camberline.RESOLUTION_RANGE.hi, points=200)
         return " and ".join(f"{largest_resolution(plan, method, budget)} ({method})"
                             for method in camberline.Method)
 
@@ -395,53 +396,65 @@ def _admission() -> str:
 _ADMISSION = _admission()
 
 
-class SectionOptions(RequestPart):
-    """How each section's camber line is extracted: the options that ``/v1/camber`` and
-    ``/v1/camber/surface`` share."""
+_EXTRACTION = {info.name: info for info in camberline.Options.info()}
 
-    method: Method = Field(
-        camberline.Method.FMM,
-        description="Distance field solver: fast marching (fmm) or heat equation (heat).",
-    )
-    resolution: Integer | None = Field(
-        None,
-        description="Grid cells along the section's oriented box, from "
-        f"{camberline.RESOLUTION_RANGE.lo} to the service's limit "
-        f"({Settings.model_fields['max_resolution'].default} by default); null chooses from "
-        f"the section's thickness (at least {camberline.AUTO_RESOLUTION.lo}). {_ADMISSION}",
-        examples=[None, 512],
-    )
-    plain: StrictBool = Field(
-        False,
-        description="The paper's plain recipe: ridge cell centres as the camber line, without "
-        "sub-cell refinement or extension to the edges.",
-    )
-    convention: Convention = Field(
-        camberline.Convention.MEDIAL,
-        description="medial: points equidistant from both sides, thickness twice the inscribed "
-        "radius (the American definition). chord-normal: the midpoint of the outline's cut "
-        "normal to the chord, the cut's length as thickness (as XFOIL reports them); not with "
-        "plain.",
-    )
 
-    def _task_fields(self) -> dict[str, Any]:
-        """The fields as the compute task's options take them: validated, the blade option
-        as the task's :class:`~camberline.service.compute.task.Blade`."""
+def extraction_option(name: str, *, remark: str = "", **field: Any) -> tuple[Any, Any]:
+    """The annotation and field of the core's extraction option ``name``
+    (:class:`camberline.Options`): its vocabulary, default and meaning are the core's,
+    ``remark`` adds what the service adds and ``field`` overrides (a default, examples). Its
+    range is the core's to check (``invalid_option``)."""
+    info = _EXTRACTION[name]
+    kind = (choice(info.choices) if info.choices is not None
+            else Integer if info.bounds is not None else StrictBool)
+    default = field.pop("default", info.default)
+    return (kind | None if default is None else kind,
+            Field(default, description=info.help + remark, **field))
+
+
+class _Extraction(RequestPart):
+    """Options of which some are the core's extraction options."""
+
+    def _task_fields(self) -> tuple[camberline.Options, dict[str, Any]]:
+        """The core's options, checked by the core, and the others as the compute task's
+        options take them: the blade option as the task's
+        :class:`~camberline.service.compute.task.Blade`.
+
+        Raises
+        ------
+        OptionError
+            An extraction option is out of its range."""
         fields = dict(self)
+        extraction = camberline.Options(**{name: fields.pop(name) for name in _EXTRACTION
+                                            if name in fields})
         if fields.get("blade") is not None:
             fields["blade"] = fields["blade"].to_blade()
-        return fields
+        return extraction, fields
 
 
-class CamberOptions(SectionOptions):
+SectionOptions = create_model(
+    "SectionOptions",
+    __base__=_Extraction,
+    __module__=__name__,
+    __doc__="How each section's camber line is extracted: the core's options that "
+    "``/v1/camber`` and ``/v1/camber/surface`` share.",
+    method=extraction_option("method"),
+    resolution=extraction_option(
+        "resolution", remark=f" At most {camberline.RESOLUTION_RANGE.hi}, and the service's "
+        f"limit ({Settings.model_fields['max_resolution'].default} by default). {_ADMISSION}",
+        examples=[None, 512]),
+    plain=extraction_option("plain"),
+    n_points=extraction_option(
+        "n_points", remark=f" From {camberline.N_POINTS_RANGE.lo} to "
+        f"{camberline.N_POINTS_RANGE.hi}.", examples=[None, 101]),
+    convention=extraction_option("convention"),
+)
+
+
+class CamberOptions(SectionOptions):  # type: ignore[misc, valid-type]
     """How to extract the camber line."""
 
-    outline: Outline = Field(
-        camberline.Outline.SMOOTH,
-        description="How the points are read: smooth, as samples of a smooth section (an "
-        "arc-length spline through them, broken at real corners), whose medial axis the camber "
-        "line follows along its whole length; polygon, as the straight segments between them.",
-    )
+    outline: Outline = extraction_option("outline", default=camberline.Outline.SMOOTH)[1]
     images: Annotated[set[ImageKind], BeforeValidator(_at_most(_MAX_IMAGE_KINDS))] = Field(
         default_factory=set,
         max_length=_MAX_IMAGE_KINDS,
@@ -469,8 +482,14 @@ class CamberOptions(SectionOptions):
     )
 
     def to_options(self) -> Options:
-        """The compute task's options."""
-        return Options(**self._task_fields())
+        """The compute task's options.
+
+        Raises
+        ------
+        OptionError
+            An extraction option is out of its range."""
+        extraction, fields = self._task_fields()
+        return Options(extraction, **fields)
 
 
 class CamberRequest(RequestPart):

@@ -21,6 +21,7 @@ from .schemas import (
     RequestPart,
     SectionOptions,
     choice,
+    extraction_option,
     file_part,
     integer,
     point_array,
@@ -55,16 +56,13 @@ _FRAME = ("each station's 2D frame (plane cuts: the coordinates along reference_
 _PER_STATION = "one per station; null where the station failed"
 
 
-class SurfaceOptions(SectionOptions):
+class SurfaceOptions(SectionOptions):  # type: ignore[misc, valid-type]
     """How to cut the wing or blade into sections, and extract each one's camber line."""
 
-    outline: Outline | None = Field(
-        None,
-        description="How each station's outline is read, as /v1/camber's outline option: "
-        "smooth or polygon. Null: a mesh's cuts as polygons (a plane cuts a faceted surface in "
-        "a polygon whose points lie on facet edges, not samples of the smooth section), given "
-        "sections as smooth ones.",
-    )
+    outline: Outline | None = extraction_option(
+        "outline", remark=" Null: a mesh's cuts as polygons (a plane cuts a faceted surface "
+        "in a polygon whose points lie on facet edges, not samples of the smooth section), "
+        "given sections as smooth ones.")[1]
 
     stations: Stations | None = Field(
         None,
@@ -108,7 +106,8 @@ class SurfaceOptions(SectionOptions):
 
     def to_options(self) -> task.SurfaceOptions:
         """The compute task's options."""
-        return task.SurfaceOptions(**self._task_fields())
+        extraction, fields = self._task_fields()
+        return task.SurfaceOptions(extraction, **fields)
 
 
 class SurfaceRequest(RequestPart):

@@ -23,7 +23,6 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Mapping, Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
-from typing import Any  # noqa: E402
 
 import orjson  # noqa: E402
 from PIL import Image  # noqa: E402
@@ -41,29 +40,26 @@ PICTURE = (camberline.ImageKind.DISTANCE, camberline.ImageKind.RIDGE)
 """The images stacked into ``--png``: the distance field, then the outline and camber line
 over the ridge."""
 
-_DEFAULTS = Options()
 _BLADE = Blade()
 
 
-def _add_options(parser: argparse.ArgumentParser, outline_default: str | None = None) -> None:
-    # outline_default: how points are read without --outline where that is not the core's
-    # default (a mesh's cuts); --outline then defaults to None, for the core to decide.
+def _add_options(parser: argparse.ArgumentParser, outline_default: str) -> None:
+    # The core's extraction options, each as Options.info() declares it; outline_default:
+    # what no --outline reads the points as.
     group = parser.add_argument_group("extraction options (as in POST /v1/camber)")
-    group.add_argument("--method", choices=list(camberline.Method), default=_DEFAULTS.method,
-                       help="distance field by fast marching or the heat equation "
-                       f"(default {_DEFAULTS.method})")
-    group.add_argument("--resolution", type=int,
-                       help=f"grid cells along the section, {camberline.RESOLUTION_RANGE.lo} to "
-                       f"{camberline.RESOLUTION_RANGE.hi} (default: from its thickness)")
-    group.add_argument("--plain", action="store_true", help="the paper's plain recipe")
-    group.add_argument("--convention", choices=list(camberline.Convention),
-                       default=_DEFAULTS.convention,
-                       help="camber points equidistant from both sides, or midway across "
-                       f"each chord normal (default {_DEFAULTS.convention})")
-    group.add_argument("--outline", choices=list(camberline.Outline),
-                       default=_DEFAULTS.outline if outline_default is None else None,
-                       help="read the points as samples of a smooth section or as a polygon "
-                       f"(default {outline_default or _DEFAULTS.outline})")
+    for info in camberline.Options.info():
+        flag, shown = "--" + info.name.replace("_", "-"), info.default
+        if info.name == "outline":
+            shown = outline_default
+        default = "" if shown is None else f" (default {shown})"
+        if info.choices is not None:
+            group.add_argument(flag, choices=list(info.choices), default=info.default,
+                               help=f"{info.help}{default}")
+        elif info.bounds is not None:
+            group.add_argument(flag, type=int, metavar="N", help=f"{info.help} From "
+                               f"{info.bounds.lo} to {info.bounds.hi}.")
+        else:
+            group.add_argument(flag, action="store_true", help=info.help)
     blade = parser.add_argument_group("blade parameters (the blade option of POST /v1/camber)")
     blade.add_argument("--blade", action="store_true",
                        help="also the turbomachinery parameters: metal angles, edge circles, "
@@ -90,16 +86,14 @@ def _blade(args: argparse.Namespace) -> Blade | None:
     return Blade(axial=args.axial or _BLADE.axial, pitch=args.pitch) if asked else None
 
 
-def _shared_options(args: argparse.Namespace) -> dict[str, Any]:
-    # The extraction options of _add_options that a section and a surface take alike.
-    return {"method": camberline.Method(args.method), "resolution": args.resolution,
-            "plain": args.plain, "convention": camberline.Convention(args.convention),
-            "blade": _blade(args)}
+def _extraction(args: argparse.Namespace) -> camberline.Options:
+    """The core's options of :func:`_add_options`, checked by the core (OptionError)."""
+    return camberline.Options(**{info.name: getattr(args, info.name)
+                                 for info in camberline.Options.info()})
 
 
 def _options(args: argparse.Namespace, images: Sequence[camberline.ImageKind] = ()) -> Options:
-    return Options(**_shared_options(args), outline=camberline.Outline(args.outline),
-                   images=frozenset(images))
+    return Options(_extraction(args), images=frozenset(images), blade=_blade(args))
 
 
 def table(name: str, result: camberline.CamberResult) -> str:
@@ -204,7 +198,7 @@ def _one(argv: Sequence[str]) -> int:
                         help="print the full answer, as POST /v1/camber gives it")
     parser.add_argument("--png", type=Path, metavar="OUT.png",
                         help="write a picture of the distance field, outline and camber line")
-    _add_options(parser)
+    _add_options(parser, outline_default="smooth")
     args = parser.parse_args(argv)
     try:
         text = camberline.decode_text(args.file.read_bytes())
@@ -246,13 +240,19 @@ def _batch(argv: Sequence[str]) -> int:
                         help="requests in flight with --url (default 8)")
     parser.add_argument("--retries", type=int, default=5,
                         help="tries again per file after a 503 or no connection (default 5)")
-    _add_options(parser)
+    _add_options(parser, outline_default="smooth")
     args = parser.parse_args(argv)
     if not args.folder.is_dir():
         parser.error(f"{args.folder} is not a folder")
     if min(args.workers, args.concurrency) < 1 or args.retries < 0:
         parser.error("--workers and --concurrency must be at least 1, --retries at least 0")
 
+    if args.url:
+        # Imported here: a local run has no use for the HTTP client, nor has a base install.
+        try:
+            import httpx
+        except ImportError:
+            parser.error("--url needs httpx: pip install 'camberline[service]'")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     shard = batch.dat_files(args.folder, args.shard)
     done = batch.resume(args.out)
@@ -261,9 +261,6 @@ def _batch(argv: Sequence[str]) -> int:
     started, startup_s = time.perf_counter(), 0.0
     with batch.ResultFile(args.out, len(files)) as sink:
         if args.url:
-            # Imported here: a local run has no use for the HTTP client.
-            import httpx
-
             from .fanout import fan_out
 
             try:
@@ -318,10 +315,8 @@ def _surface(argv: Sequence[str]) -> int:
     if args.workers < 1:
         parser.error("--workers must be at least 1")
     options = SurfaceOptions(
-        **_shared_options(args),
-        outline=None if args.outline is None else camberline.Outline(args.outline),
-        stations=args.stations, span_axis=args.axis, cut=camberline.Cut(args.cut),
-        axis_point=args.axis_point)
+        _extraction(args), stations=args.stations, span_axis=args.axis,
+        cut=camberline.Cut(args.cut), axis_point=args.axis_point, blade=_blade(args))
     return surface.run(args.file, options, workers=args.workers, out=args.out,
                        json_out=args.json)
 
@@ -337,6 +332,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if argv[:1] == ["surface"]:
             return _surface(argv[1:])
         return _batch(argv[1:]) if argv[:1] == ["batch"] else _one(argv)
+    except camberline.OptionError as error:  # before any file is read
+        print(f"camber: {error.code}: {error.message}", file=sys.stderr)
+        return 1
     except BrokenPipeError:
         # Whoever read the output left early (``camber f.dat --json | head``): no traceback.
         # stdout goes to devnull so that the interpreter's last flush stays quiet too.

@@ -41,16 +41,22 @@ def retry_after(response: httpx.Response) -> float:
 
 def sent_options(options: Options) -> dict[str, Any]:
     """The ``options`` object of a request for ``options``: the fields that differ from their
-    defaults.
+    defaults, the extraction's among them.
 
     Examples
     --------
     >>> from camberline import ImageKind
-    >>> sent_options(Options(resolution=200, images={ImageKind.RIDGE}))
+    >>> sent_options(Options(camberline.Options(resolution=200), images={ImageKind.RIDGE}))
     {'resolution': 200, 'images': {<ImageKind.RIDGE: 'ridge'>}}
     """
-    return {field.name: getattr(options, field.name) for field in dataclasses.fields(options)
-            if getattr(options, field.name) != field.default}
+    return dict((*_changed(options.extraction), *_changed(options)))
+
+
+def _changed(options: Any) -> list[tuple[str, Any]]:
+    # (The extraction itself has a default factory, no default: it is never listed.)
+    return [(field.name, getattr(options, field.name)) for field in dataclasses.fields(options)
+            if field.default is not dataclasses.MISSING
+            and getattr(options, field.name) != field.default]
 
 
 async def fan_out(files: Sequence[Path], options: Options, url: str, *,

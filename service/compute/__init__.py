@@ -4,23 +4,28 @@ Importing this package loads neither an HTTP library nor the core; the task
 (:mod:`.task`) is imported by whoever sends it, and by the workers' fork server.
 """
 
-from .pool import (
-    ComputePool,
+from .errors import (
+    LimitError,
     OverloadedError,
     PoolError,
-    Restart,
     TaskTimeoutError,
+    TooCostlyError,
+    TooManyPointsError,
+    TooManyTrianglesError,
     WorkerLostError,
-    in_lanes,
-    start_fork_server,
 )
+from .pool import ComputePool, Restart, in_lanes, start_fork_server
 
 __all__ = [
     "ComputePool",
+    "LimitError",
     "OverloadedError",
     "PoolError",
     "Restart",
     "TaskTimeoutError",
+    "TooCostlyError",
+    "TooManyPointsError",
+    "TooManyTrianglesError",
     "WorkerLostError",
     "in_lanes",
     "start_fork_server",

@@ -20,11 +20,9 @@ shared with the HTTP server and the other worker).
 from __future__ import annotations
 
 import math
-from dataclasses import astuple, dataclass, replace
+from dataclasses import astuple, dataclass
 
-from camberline import GridPlan, Method
-from camberline.grid import MARGIN_CELLS
-from camberline.options import RESOLUTION_RANGE
+from camberline import RESOLUTION_RANGE, GridPlan, Method
 
 __all__ = [
     "REFERENCE",
@@ -32,7 +30,6 @@ __all__ = [
     "Budget",
     "CostModel",
     "Work",
-    "box_plan",
     "features",
     "largest_resolution",
     "refusal",
@@ -44,7 +41,6 @@ reference machine the model under-estimated single runs by up to 1.8 times (a se
 many outline points or at the edge of the caches), and two workers computing at once ran up
 to 1.6 times slower each (the heat equation is bound by memory bandwidth)."""
 
-_MARGIN = 1 + 2 * MARGIN_CELLS  # grid cells beyond the section's extent, along each axis
 _SPARE = 0.1
 
 
@@ -95,7 +91,7 @@ class CostModel:
 
         Examples
         --------
-        >>> plan = box_plan(thickness=0.12, resolution=2048, points=160)
+        >>> plan = GridPlan.of_box(thickness=0.12, resolution=2048, points=160)
         >>> round(REFERENCE.seconds(Work.of(plan, Method.HEAT)))
         19
         """
@@ -126,27 +122,6 @@ class Budget:
         return self.time_limit_s / SAFETY
 
 
-def box_plan(thickness: float, resolution: int, points: int) -> GridPlan:
-    """The grid plan of a section whose oriented box is ``thickness`` box lengths thick.
-
-    Examples
-    --------
-    >>> box_plan(thickness=0.12, resolution=1000, points=160).shape
-    (127, 1007)
-    """
-    across = thickness * resolution
-    return GridPlan(points=points, resolution=resolution,
-                    shape=(math.ceil(across) + _MARGIN, resolution + _MARGIN), across=across)
-
-
-def _at_resolution(plan: GridPlan, resolution: int) -> GridPlan:
-    # The section's extent scales with the resolution; the margin does not.
-    scale = resolution / plan.resolution
-    ny, nx = plan.shape
-    shape = (round((ny - _MARGIN) * scale) + _MARGIN, round((nx - _MARGIN) * scale) + _MARGIN)
-    return replace(plan, resolution=resolution, shape=shape, across=plan.across * scale)
-
-
 def _fits(plan: GridPlan, method: Method, budget: Budget, model: CostModel,
           spent_s: float) -> bool:
     return (plan.cells <= budget.cells
@@ -161,17 +136,17 @@ def largest_resolution(plan: GridPlan, method: Method, budget: Budget,
     Examples
     --------
     >>> budget = Budget(time_limit_s=10.0, cells=4_000_000)
-    >>> largest_resolution(box_plan(0.12, 2048, 160), Method.HEAT, budget)
+    >>> largest_resolution(GridPlan.of_box(0.12, 2048, 160), Method.HEAT, budget)
     1320
-    >>> largest_resolution(box_plan(0.12, 4096, 160), Method.FMM, budget)
+    >>> largest_resolution(GridPlan.of_box(0.12, 4096, 160), Method.FMM, budget)
     4096
     """
     lo, hi = RESOLUTION_RANGE.lo, plan.resolution
-    if not _fits(_at_resolution(plan, lo), method, budget, model, spent_s):
+    if not _fits(plan.at_resolution(lo), method, budget, model, spent_s):
         return None
     while lo < hi:  # the cost grows with the resolution: bisect for the last that fits
         middle = (lo + hi + 1) // 2
-        if _fits(_at_resolution(plan, middle), method, budget, model, spent_s):
+        if _fits(plan.at_resolution(middle), method, budget, model, spent_s):
             lo = middle
         else:
             hi = middle - 1
@@ -187,9 +162,9 @@ def refusal(plan: GridPlan, method: Method, budget: Budget,
     Examples
     --------
     >>> budget = Budget(time_limit_s=10.0, cells=4_000_000)
-    >>> refusal(box_plan(0.12, 1024, 160), Method.HEAT, budget) is None
+    >>> refusal(GridPlan.of_box(0.12, 1024, 160), Method.HEAT, budget) is None
     True
-    >>> reason = refusal(box_plan(0.12, 2048, 160), Method.HEAT, budget)
+    >>> reason = refusal(GridPlan.of_box(0.12, 2048, 160), Method.HEAT, budget)
     >>> print(reason)  # doctest: +NORMALIZE_WHITESPACE
     the computation would take about 19 s (the heat equation on a grid of 519,915 cells),
     over the 3.3 s this service admits per section (1/3 of its 10 s time limit): ask for a

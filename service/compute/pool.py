@@ -31,18 +31,10 @@ from multiprocessing.process import BaseProcess
 from typing import Any, Protocol, TypeVar, cast
 
 from . import channel
+from .errors import OverloadedError, TaskTimeoutError, WorkerLostError
 from .threads import pin_threads
 
-__all__ = [
-    "ComputePool",
-    "OverloadedError",
-    "PoolError",
-    "Restart",
-    "TaskTimeoutError",
-    "WorkerLostError",
-    "in_lanes",
-    "start_fork_server",
-]
+__all__ = ["ComputePool", "Restart", "in_lanes", "start_fork_server"]
 
 T = TypeVar("T")
 
@@ -61,22 +53,6 @@ def start_fork_server(preload: Sequence[str]) -> None:
     pin_threads()
     _FORKSERVER.set_forkserver_preload([*preload, __name__])
     multiprocessing.forkserver.ensure_running()
-
-
-class PoolError(Exception):
-    """The pool could not run a task; the task itself never failed."""
-
-
-class OverloadedError(PoolError):
-    """Every slot is taken: refused at once, try again shortly."""
-
-
-class TaskTimeoutError(PoolError):
-    """The task ran past the time limit; its worker was killed and replaced."""
-
-
-class WorkerLostError(PoolError):
-    """The worker died during the task, none could be started, or the pool is closing."""
 
 
 class Restart(StrEnum):

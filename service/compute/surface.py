@@ -20,10 +20,10 @@ import numpy as np
 import orjson
 
 import camberline
-from camberline import Convention, Cut, MeshFormat, Method, Outline
+from camberline import Cut, MeshFormat
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
-from ..problems import TooManyPointsError, TooManyTrianglesError
+from .errors import TooManyPointsError, TooManyTrianglesError
 from .pool import ComputePool, in_lanes
 from .task import Blade, Limits, admission, ms_since
 
@@ -51,11 +51,7 @@ class SurfaceOptions:
     <Cut.PLANE: 'plane'>
     """
 
-    method: Method = Method.FMM
-    resolution: int | None = None
-    plain: bool = False
-    convention: Convention = Convention.MEDIAL
-    outline: Outline | None = None
+    extraction: camberline.Options = field(default_factory=camberline.Options)
     stations: int | Sequence[float] | None = None
     span_axis: Sequence[float] | None = None
     cut: Cut = Cut.PLANE
@@ -128,7 +124,7 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
     found, timings = await pool.call(cut, surface, limits)
     started = time.perf_counter()
     # Read as the cut advises (a mesh's as polygons) unless the options say otherwise.
-    options = replace(surface.options, outline=surface.options.outline or found.reading)
+    options = replace(surface.options, extraction=found.read(surface.options.extraction))
     stations = await _stations(pool, lanes, found.outlines, options, limits, on_station)
     timings["stations"] = ms_since(started)
     return await pool.call(assemble, found, stations, surface.options, timings)
@@ -136,7 +132,7 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
 
 def _check(surface: Surface, limits: SurfaceLimits) -> None:
     """The limits that the request itself shows, before any work."""
-    limits.check_resolution(surface.options.resolution)
+    limits.check_resolution(surface.options.extraction.resolution)
     count = surface.station_count
     if count > limits.max_stations:
         raise camberline.SurfaceError(camberline.ErrorCode.TOO_MANY_STATIONS,
@@ -215,11 +211,9 @@ def compute_station(outline: np.ndarray, options: SurfaceOptions, limits: Limits
     """
     blade = None if options.blade is None else {"axial": options.blade.axial,
                                                 "pitch": options.blade.pitch}
-    station = camberline.camber_station(outline, blade=blade, method=options.method,
-                                        resolution=options.resolution, plain=options.plain,
-                                        convention=options.convention, outline=options.outline,
-                                        admit=admission(limits, options.method,
-                                                        time.perf_counter()))
+    station = camberline.camber_station(
+        outline, options.extraction, blade=blade,
+        admit=admission(limits, options.extraction.method, time.perf_counter()))
     if station.section is None:
         return station
     return replace(station, section=station.section.without_fields())
@@ -230,7 +224,8 @@ def assemble(found: camberline.SurfaceCut, stations: Sequence[camberline.Surface
     """Task: the surface from its stations, with its mesh if asked for, as the answer's JSON
     (encoded here, in a worker, as the section tasks do)."""
     started = time.perf_counter()
-    surface = camberline.assemble_surface(found, stations)
+    surface = camberline.assemble_surface(
+        found, stations, n_points=options.extraction.n_points or camberline.DEFAULT_N_POINTS)
     timings["assemble"] = ms_since(started)
     mesh = None
     if options.export is not None:

@@ -1,9 +1,9 @@
 """The compute task: one section in, its answer out; what a worker runs, and ``camber FILE``
 in its own process.
 
-Pipeline refusals propagate as the core's :class:`~camberline.CamberError` and the service's
-limits as :class:`~camberline.service.problems.ServiceError`, both of which pickle across the
-process boundary; anything else is a bug.
+Pipeline refusals propagate as the core's :class:`~camberline.CamberError` and the limits its
+caller set as :class:`~camberline.service.compute.errors.LimitError`, both of which pickle
+across the process boundary; anything else is a bug.
 """
 
 from __future__ import annotations
@@ -18,11 +18,11 @@ import numpy as np
 import orjson
 
 import camberline
-from camberline import Convention, ImageKind, Method, OptionError, Outline
+from camberline import ImageKind, Method, OptionError
 
 from ..answer import Extraction, camber_answer
-from ..problems import TooCostlyError, TooManyPointsError
 from .cost import REFERENCE, Budget, CostModel, refusal
+from .errors import TooCostlyError, TooManyPointsError
 
 __all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "admission", "compute",
            "compute_json", "extract", "ms_since"]
@@ -45,20 +45,17 @@ class Blade:
 
 @dataclass(frozen=True)
 class Options:
-    """How to extract the camber line: the ``options`` of ``POST /v1/camber``, already
-    validated (the contract's ``CamberOptions`` documents each; a test keeps the two alike).
+    """What to answer for a section: the ``options`` of ``POST /v1/camber``, already
+    validated (the contract's ``CamberOptions`` documents each; a test keeps the two alike):
+    the core's extraction options, and what the answer carries besides.
 
     Examples
     --------
-    >>> Options(method=Method.HEAT).convention
+    >>> Options(camberline.Options(method="heat")).extraction.convention
     <Convention.MEDIAL: 'medial'>
     """
 
-    method: Method = Method.FMM
-    resolution: int | None = None
-    plain: bool = False
-    convention: Convention = Convention.MEDIAL
-    outline: Outline = Outline.SMOOTH
+    extraction: camberline.Options = field(default_factory=camberline.Options)
     images: Collection[ImageKind] = frozenset()
     stations: Sequence[float] | None = None
     contour: bool = False
@@ -118,14 +115,13 @@ def admission(limits: Limits, method: Method, began: float
 
     Examples
     --------
-    >>> from .cost import box_plan
     >>> tight = Limits(max_points=1000, max_resolution=4096, budget=Budget(1.0, 10**6))
     >>> admit = admission(tight, Method.HEAT, time.perf_counter())
-    >>> admit(box_plan(thickness=0.12, resolution=300, points=160))
-    >>> admit(box_plan(thickness=0.12, resolution=4096, points=160))
+    >>> admit(camberline.GridPlan.of_box(thickness=0.12, resolution=300, points=160))
+    >>> admit(camberline.GridPlan.of_box(thickness=0.12, resolution=4096, points=160))
     Traceback (most recent call last):
     ...
-    camberline.service.problems.TooCostlyError: the grid would have 2,047,397 cells, ...
+    camberline.service.compute.errors.TooCostlyError: the grid would have 2,047,397 cells, ...
     """
 
     def admit(plan: camberline.GridPlan) -> None:
@@ -158,7 +154,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
     (0.12, ['refine', 'ridge'])
     """
     options = section.options
-    limits.check_resolution(options.resolution)
+    limits.check_resolution(options.extraction.resolution)
     timings: dict[str, float] = {}
     began = time.perf_counter()
     if section.dat is not None:
@@ -170,10 +166,8 @@ def extract(section: Section, limits: Limits) -> Extraction:
         raise TooManyPointsError(
             f"{len(points)} points; this service accepts at most {limits.max_points}")
 
-    result = camberline.extract_camber(points, method=options.method, resolution=options.resolution,
-                                       plain=options.plain, convention=options.convention,
-                                       outline=options.outline,
-                                       admit=admission(limits, options.method, began))
+    result = camberline.extract_camber(
+        points, options.extraction, admit=admission(limits, options.extraction.method, began))
     stations = (None if options.stations is None
                 else camberline.sample_stations(result, options.stations))
     blade = None

@@ -16,6 +16,7 @@ import pytest
 from support.server import Server, camber_service
 
 CHROMIUM = Path("/usr/bin/chromium")
+PLAYWRIGHT_MISSING = "playwright is not installed: pip install -e '.[test]'"
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
@@ -24,7 +25,9 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     if not CHROMIUM.exists():
         for item in items:
             if Path(item.fspath).parent == Path(__file__).parent:
-                item.add_marker(pytest.mark.skip(reason=f"{CHROMIUM} is absent"))
+                item.add_marker(pytest.mark.skip(reason=(
+                    f"Debian's chromium ({CHROMIUM}) is not installed: apt-get install "
+                    "chromium, as .ci/run does")))
 
 
 @pytest.fixture(scope="package")
@@ -37,7 +40,7 @@ def server() -> Iterator[Server]:
 # thread's running loop, and every async test after it would fail to start its own.
 @pytest.fixture(scope="package")
 def browser() -> Iterator[Any]:
-    sync_api = pytest.importorskip("playwright.sync_api")
+    sync_api = pytest.importorskip("playwright.sync_api", reason=PLAYWRIGHT_MISSING)
     with sync_api.sync_playwright() as playwright:
         browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
         yield browser

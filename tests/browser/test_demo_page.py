@@ -13,9 +13,9 @@ import camberline
 from support.sections import PRITCHARD_SAMPLE, blade_dat
 from support.truth import DATA
 
-from .conftest import submit
+from .conftest import PLAYWRIGHT_MISSING, submit
 
-sync_api = pytest.importorskip("playwright.sync_api")
+sync_api = pytest.importorskip("playwright.sync_api", reason=PLAYWRIGHT_MISSING)
 
 @pytest.fixture
 def page(open_page) -> sync_api.Page:

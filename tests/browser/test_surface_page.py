@@ -16,9 +16,9 @@ import pytest
 from support.server import Server
 from support.wings import RotorBlade, Wing
 
-from .conftest import submit
+from .conftest import PLAYWRIGHT_MISSING, submit
 
-sync_api = pytest.importorskip("playwright.sync_api")
+sync_api = pytest.importorskip("playwright.sync_api", reason=PLAYWRIGHT_MISSING)
 
 WING = Wing()
 PLOTS = ("chord", "twist_deg", "max_camber", "max_thickness")

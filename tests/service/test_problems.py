@@ -11,7 +11,14 @@ import pytest
 
 from camberline import CamberError, ContourError, ErrorCode, OptionError
 from camberline.service.api.schemas import Problem
-from camberline.service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
+from camberline.service.compute import (
+    OverloadedError,
+    TaskTimeoutError,
+    TooCostlyError,
+    TooManyPointsError,
+    TooManyTrianglesError,
+    WorkerLostError,
+)
 from camberline.service.problems import (
     CODES,
     BodyTimeoutError,
@@ -20,9 +27,7 @@ from camberline.service.problems import (
     InvalidRequestError,
     ServiceCode,
     ServiceError,
-    TooCostlyError,
     TooManyItemsError,
-    TooManyPointsError,
     UnsupportedMediaTypeError,
     problem,
 )
@@ -39,7 +44,7 @@ FAILURES = [
     TooManyPointsError("too many"), TooManyItemsError("too many"), BodyTooLargeError("big"),
     TooCostlyError("too slow"), UnsupportedMediaTypeError("text/plain"),
     BodyTimeoutError("too slow"), ClientClosedError("gone"), OverloadedError("busy"),
-    TaskTimeoutError("slow"), WorkerLostError("died"),
+    TaskTimeoutError("slow"), WorkerLostError("died"), TooManyTrianglesError("a big mesh"),
 ]
 
 

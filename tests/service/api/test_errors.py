@@ -9,13 +9,17 @@ from camberline import CamberError, ContourError, OptionError
 from camberline.service.api.app import create_app
 from camberline.service.api.errors import error_response
 from camberline.service.api.settings import Settings
-from camberline.service.compute import OverloadedError, TaskTimeoutError, WorkerLostError
+from camberline.service.compute import (
+    OverloadedError,
+    TaskTimeoutError,
+    TooManyPointsError,
+    WorkerLostError,
+)
 from camberline.service.problems import (
     PROBLEM_JSON,
     BodyTooLargeError,
     ClientClosedError,
     TooManyItemsError,
-    TooManyPointsError,
     problem,
 )
 

@@ -46,15 +46,18 @@ def test_defaults() -> None:
     assert request.points.shape == (len(POINTS), 2) and not request.points.flags.writeable
 
 
-def test_options_are_the_compute_tasks() -> None:
-    # Same fields, same defaults: a request's options reach the task whole.
-    assert list(CamberOptions.model_fields) == [f.name for f in dataclasses.fields(Options)]
-    assert CamberOptions().to_options() == Options()
+def test_options_are_the_cores_and_the_compute_tasks() -> None:
+    # The core's extraction options, then the task's own, with their defaults (the contract's
+    # outline says the core's default reading): a request's options reach both whole.
+    core = [info.name for info in camberline.Options.info()]
+    own = [f.name for f in dataclasses.fields(Options) if f.name != "extraction"]
+    assert list(CamberOptions.model_fields) == core + own
+    assert CamberOptions().to_options() == Options(camberline.Options(outline="smooth"))
     options = CamberOptions.model_validate({"method": "heat", "images": ["ridge"],
                                             "convention": "chord-normal"}).to_options()
-    assert (options.method, options.convention, options.images) == (
+    assert (options.extraction.method, options.extraction.convention, options.images) == (
         camberline.Method.HEAT, camberline.Convention.CHORD_NORMAL, {camberline.ImageKind.RIDGE})
-    assert type(options.method) is camberline.Method  # the core's member, not a bare string
+    assert type(options.extraction.method) is camberline.Method  # the core's member
 
 
 def test_choices_are_the_cores() -> None:

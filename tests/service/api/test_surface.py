@@ -274,10 +274,12 @@ async def test_a_rotor_blade_on_cylinders_gives_its_metal_angles(
     assert np.abs(np.array(radius) - middle[:, None]).max() < 1e-12
 
 
-def test_options_are_the_compute_tasks() -> None:
-    # Same fields, same defaults: a request's options reach the tasks whole.
-    assert list(SurfaceOptions.model_fields) == [
-        f.name for f in dataclasses.fields(task.SurfaceOptions)]
+def test_options_are_the_cores_and_the_compute_tasks() -> None:
+    # The core's extraction options, then the tasks' own, with their defaults: a request's
+    # options reach both whole.
+    core = [info.name for info in camberline.Options.info()]
+    own = [f.name for f in dataclasses.fields(task.SurfaceOptions) if f.name != "extraction"]
+    assert list(SurfaceOptions.model_fields) == core + own
     assert SurfaceOptions().to_options() == task.SurfaceOptions()
     options = SurfaceOptions.model_validate({
         "stations": [1.0, 2.0], "cut": "cylinder", "span_axis": [0, 0, 1],

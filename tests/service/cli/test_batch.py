@@ -19,6 +19,7 @@ from camberline.service.cli.batch import (
     result_line,
     resume,
 )
+from camberline.service.cli.command import main
 from camberline.service.compute.task import Options
 from support.truth import DATA
 
@@ -71,7 +72,7 @@ def test_a_local_run_answers_as_the_service_does(tmp_path: Path) -> None:
     bad = tmp_path / "bad.dat"
     bad.write_text("not an airfoil\n")
     lines = local_run([DATA / "e694.dat", bad, tmp_path],  # a folder: cannot be read
-                      Options(convention=camberline.Convention.CHORD_NORMAL))
+                      Options(camberline.Options(convention="chord-normal")))
     ok, line = lines["e694.dat"]
     assert ok and line["result"]["convention"] == "chord-normal"
     CamberResponse.model_validate(line["result"])
@@ -84,9 +85,12 @@ def test_a_local_run_answers_as_the_service_does(tmp_path: Path) -> None:
     assert "IsADirectoryError" in line["error"]["detail"]
 
 
-def test_a_local_run_of_options_out_of_range() -> None:
-    ((ok, line),) = local_run([DATA / "e694.dat"], Options(resolution=8)).values()
-    assert not ok and line["error"]["code"] == "invalid_option"
+def test_options_out_of_range_are_refused_before_any_file(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "results.jsonl"
+    assert main(["batch", str(DATA), "--out", str(out), "--resolution", "8"]) == 1
+    assert "invalid_option: resolution must be" in capsys.readouterr().err
+    assert not out.exists()
 
 
 def test_nothing_to_do_starts_no_worker() -> None:

@@ -65,9 +65,8 @@ def test_json_is_the_service_answer(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([str(E694), "--json", "--method", "heat", "--resolution", "200"]) == 0
     answer = json.loads(capsys.readouterr().out)
     CamberResponse.model_validate(answer)
-    expected = compute(Section(dat=E694.read_text(),
-                               options=Options(method=camberline.Method.HEAT, resolution=200)),
-                       NO_LIMITS)
+    heat = camberline.Options(method=camberline.Method.HEAT, resolution=200)
+    expected = compute(Section(dat=E694.read_text(), options=Options(heat)), NO_LIMITS)
     assert answer.keys() == expected.keys()
     assert {k: v for k, v in answer.items() if k != "timings_ms"} == {
         k: v for k, v in expected.items() if k != "timings_ms"}

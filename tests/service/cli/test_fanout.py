@@ -69,7 +69,8 @@ def test_unreachable_service_fails_and_records_nothing(folder: Path, tmp_path: P
 
 def test_only_the_options_that_differ_from_the_defaults_are_sent() -> None:
     assert sent_options(Options()) == {}
-    assert sent_options(Options(convention=camberline.Convention.CHORD_NORMAL, stations=[0.5])) == {
+    chord_normal = camberline.Options(convention=camberline.Convention.CHORD_NORMAL)
+    assert sent_options(Options(chord_normal, stations=[0.5])) == {
         "convention": "chord-normal", "stations": [0.5]}
 
 

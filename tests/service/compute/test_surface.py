@@ -21,6 +21,8 @@ from camberline.service.compute.surface import (
     SurfaceOptions,
     compute_surface,
 )
+from camberline.service.compute.task import Blade
+from camberline.service.problems import problem
 from support.wings import Wing
 
 pytestmark = pytest.mark.anyio
@@ -71,9 +73,9 @@ async def test_the_stations_run_in_lanes() -> None:
 
 async def test_the_first_failure_is_the_surfaces() -> None:
     pool = RecordingPool()
-    refused = SurfaceOptions(plain=True, convention=camberline.Convention.CHORD_NORMAL)
+    refused = SurfaceOptions(blade=Blade(pitch=1e-3))  # every station overlaps its neighbours
     sections = [section.tolist() for section in WING.sections()[::5]]
-    with pytest.raises(camberline.OptionError, match="plain"):
+    with pytest.raises(camberline.OptionError, match="pitch"):
         await compute_surface(pool, Surface(sections=sections, options=refused),
                               NO_SURFACE_LIMITS, 2)
     assert pool.calls == ["cut", "compute_station", "compute_station"]  # the lanes stopped
@@ -84,10 +86,11 @@ async def test_limits_are_checked_before_any_task() -> None:
     limits = SurfaceLimits(max_points=10, max_resolution=100, max_stations=3, max_triangles=10)
     for surface, code in [
         (Surface(mesh=b"", options=SurfaceOptions(stations=4)), "too_many_stations"),
-        (Surface(mesh=b"", options=SurfaceOptions(resolution=200)), "invalid_option"),
+        (Surface(mesh=b"", options=SurfaceOptions(camberline.Options(resolution=200))),
+         "invalid_option"),
         (Surface(sections=[[[0.0, 0.0, 0.0]] * 11]), "too_many_points"),
     ]:
         with pytest.raises(Exception) as caught:
             await compute_surface(pool, surface, limits, 1)
-        assert getattr(caught.value, "code", None) == code
+        assert problem(caught.value)["code"] == code
     assert pool.calls == []

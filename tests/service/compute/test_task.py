@@ -12,16 +12,21 @@ import pytest
 
 import camberline
 from camberline import ContourError, OptionError
+from camberline.service.compute import TooCostlyError, TooManyPointsError
 from camberline.service.compute.cost import Budget
 from camberline.service.compute.task import Limits, Options, Section, compute, compute_json
-from camberline.service.problems import TooCostlyError, TooManyPointsError
 from support.sections import naca_points
 
 LIMITS = Limits(max_points=20_000, max_resolution=4096)
 
 
+CORE = {info.name for info in camberline.Options.info()}
+
+
 def answer_of(points: Any = None, dat: str | None = None, **options: Any) -> dict[str, Any]:
-    return compute(Section(points=points, dat=dat, options=Options(**options)), LIMITS)
+    extraction = camberline.Options(**{name: options.pop(name) for name in CORE & set(options)})
+    return compute(Section(points=points, dat=dat, options=Options(extraction, **options)),
+                   LIMITS)
 
 
 def test_naca4412_parameters() -> None:
@@ -146,7 +151,7 @@ def test_too_many_points_in_a_dat_file() -> None:
 
 
 def test_resolution_over_the_service_limit() -> None:
-    section = Section(points=naca_points(), options=Options(resolution=1000))
+    section = Section(points=naca_points(), options=Options(camberline.Options(resolution=1000)))
     with pytest.raises(OptionError) as caught:
         compute(section, Limits(max_points=100, max_resolution=512))
     assert caught.value.code == "invalid_option"
@@ -168,18 +173,19 @@ def test_the_json_is_the_answer() -> None:
 
 def test_costly_work_is_refused_before_any_field_is_computed() -> None:
     limits = Limits(max_points=20_000, max_resolution=4096, budget=Budget(10.0, 4_000_000))
-    section = Section(points=naca_points("4412"), options=Options(method=camberline.Method.HEAT,
-                                                                   resolution=4096))
+    heat = camberline.Options(method=camberline.Method.HEAT, resolution=4096)
+    section = Section(points=naca_points("4412"), options=Options(heat))
     started = time.perf_counter()
     with pytest.raises(TooCostlyError) as caught:
         compute(section, limits)
     assert time.perf_counter() - started < 1  # hours of heat equation, never begun
-    assert "ask for a resolution of at most" in caught.value.detail
-    small = Section(points=naca_points("4412"), options=Options(resolution=256))
+    assert "ask for a resolution of at most" in str(caught.value)
+    small = Section(points=naca_points("4412"), options=Options(camberline.Options(resolution=256)))
     assert compute(small, limits)["resolution"] == 256
 
 
 def test_memory_is_admitted_by_grid_cells() -> None:
     limits = Limits(max_points=20_000, max_resolution=4096, budget=Budget(10.0, 100_000))
     with pytest.raises(TooCostlyError, match=r"cells, over the 100,000"):
-        compute(Section(points=naca_points("4412"), options=Options(resolution=2048)), limits)
+        fine = Options(camberline.Options(resolution=2048))
+        compute(Section(points=naca_points("4412"), options=fine), limits)
