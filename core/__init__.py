@@ -9,7 +9,7 @@ The public API is what this module exports; the stage modules behind it are priv
 """
 
 from .blade import BladeParameters, EdgeCircle, blade_parameters
-from .camber import CamberResult, Fields, extract_camber
+from .camber import CamberResult, Fields, extract_camber, plan_extraction
 from .contour import Contour, decode_text, prepare_contour, read_dat
 from .errors import (
     AnswerWarning,
@@ -101,6 +101,7 @@ __all__ = [
     "naca",
     "naca_half_thickness",
     "naca_surfaces",
+    "plan_extraction",
     "prepare_contour",
     "read_dat",
     "read_mesh",

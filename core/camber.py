@@ -33,7 +33,7 @@ from .edges import (
     trailing_edge,
 )
 from .errors import AnswerWarning, ContourError, ErrorCode, WarningCode
-from .frame import Frame, chord_frame, oriented_box
+from .frame import Frame, OrientedBox, chord_frame, oriented_box
 from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
 from .options import (
     AUTO_RESOLUTION,
@@ -58,7 +58,7 @@ from .refine import chord_normal_points, medial_points, ridge_guess, until_strai
 from .ridge import central_gradient, ridge_cells
 from .spacing import cosine_spacing
 
-__all__ = ["CamberResult", "Fields", "extract_camber"]
+__all__ = ["CamberResult", "Fields", "extract_camber", "plan_extraction"]
 
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
@@ -458,17 +458,57 @@ def extract_camber(
     )
 
 
+def plan_extraction(points: np.ndarray, options: Options | None = None, **fields: Any
+                    ) -> GridPlan:
+    """The grid an extraction of ``points`` would lay out, before any field is computed:
+    what :func:`extract_camber` hands its ``admit``, to weigh many computations' cost at
+    once (a surface's stations, say). An outline of many points may be read through fewer
+    (the plan then counts them all: its cost is over-estimated, never under).
+
+    Parameters
+    ----------
+    points, options, **fields
+        As :func:`extract_camber` takes them.
+
+    Returns
+    -------
+    GridPlan
+
+    Raises
+    ------
+    ContourError, OptionError
+        As :func:`extract_camber` would, before its grid.
+
+    Examples
+    --------
+    >>> import camberline
+    >>> plan = plan_extraction(camberline.naca("0012", 120), resolution=200)
+    >>> plan.resolution, plan.shape
+    (200, (31, 208))
+    """
+    options = Options.given(options, **fields)
+    contour = prepare_contour(points)
+    _, ring_g, cells, grid = _laid_grid(contour.ring, contour.frame, options.resolution)
+    return grid_plan(grid, ring_g, cells)
+
+
+def _laid_grid(ring: np.ndarray, normalised: Frame, resolution: int | None
+               ) -> tuple[OrientedBox, np.ndarray, int, Grid]:
+    """The oriented box of a ring (normalised frame), the ring in it, and the grid laid over
+    it at ``resolution`` cells along it (or as many as its thickness asks for)."""
+    box = oriented_box(ring)
+    ring_g = box.frame.to_local(ring)
+    cells = resolution if resolution is not None else _auto_resolution(ring_g)
+    return box, ring_g, cells, cartesian_grid(ring_g, cells, normalised.then(box.frame))
+
+
 def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,
                     resolution: int | None, plain: bool,
                     admit: Callable[[GridPlan], None] | None, watch: _Stopwatch) -> _Ridge:
     """The report's grid stages: oriented frame, mesh, distance field, ridge, longest chain."""
-    box = oriented_box(ring)
+    box, ring_g, cells, grid = _laid_grid(ring, normalised, resolution)
     oriented = box.frame
-    ring_g = oriented.to_local(ring)
     watch.lap("frame")
-
-    cells = resolution if resolution is not None else _auto_resolution(ring_g)
-    grid = cartesian_grid(ring_g, cells, normalised.then(oriented))
     if admit is not None:
         admit(grid_plan(grid, ring_g, cells))
     inside = inside_mask(grid, ring_g)

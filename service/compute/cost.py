@@ -20,6 +20,7 @@ shared with the HTTP server and the other worker).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import astuple, dataclass
 
 from camberline import RESOLUTION_RANGE, GridPlan, Method
@@ -33,6 +34,7 @@ __all__ = [
     "features",
     "largest_resolution",
     "refusal",
+    "surface_refusal",
 ]
 
 SAFETY = 3.0
@@ -195,3 +197,57 @@ def refusal(plan: GridPlan, method: Method, budget: Budget,
     if not remedies:
         remedies.append("fewer outline points")
     return f"{problem}: ask for {', or '.join(remedies)}"
+
+
+def surface_refusal(plans: Sequence[GridPlan], method: Method, budget: Budget, lanes: int,
+                    model: CostModel = REFERENCE, spent_s: float = 0.0) -> str | None:
+    """Why a whole surface is refused, naming what to lower; None to admit it.
+
+    Its stations' estimated work, spread over the ``lanes`` workers it holds, after the
+    ``spent_s`` its cut took, must end within the time limit: each station is admitted as a
+    section (:func:`refusal`), but many stations within a section's budget each can hold
+    workers for minutes. (A sum of many estimates errs less than each: the whole time limit
+    is the bound, not the share :data:`SAFETY` leaves a section.)
+
+    Examples
+    --------
+    >>> budget = Budget(time_limit_s=10.0, cells=4_000_000)
+    >>> plans = [GridPlan.of_box(0.12, 1024, 300)] * 20
+    >>> surface_refusal(plans, Method.FMM, budget, lanes=1) is None
+    True
+    >>> print(surface_refusal(plans * 10, Method.FMM, budget, lanes=1))
+    ... # doctest: +NORMALIZE_WHITESPACE
+    the surface's 200 stations would take about 16.4 s on 1 worker, over the 10 s time limit
+    of this service: ask for at most 109 stations, or a resolution of at most 677
+    """
+    def wall_s(each: Sequence[GridPlan]) -> float:
+        work = math.fsum(model.seconds(Work.of(plan, method)) for plan in each)
+        return spent_s + work / lanes
+
+    seconds = wall_s(plans)
+    if seconds <= budget.time_limit_s:
+        return None
+    # Named with a tenth of the limit to spare, as a section's remedies are.
+    fits = (1.0 - _SPARE) * budget.time_limit_s
+    remedies = []
+    per_station = (seconds - spent_s) * lanes / len(plans)
+    if (count := math.floor((fits - spent_s) * lanes / per_station)) >= 1:
+        remedies.append(f"at most {count} stations")
+    lo, hi = RESOLUTION_RANGE.lo, max(plan.resolution for plan in plans)
+    if wall_s([plan.at_resolution(lo) for plan in plans]) <= fits:
+        while lo < hi:  # the cost grows with the resolution: bisect for the last that fits
+            middle = (lo + hi + 1) // 2
+            if wall_s([plan.at_resolution(middle) for plan in plans]) <= fits:
+                lo = middle
+            else:
+                hi = middle - 1
+        remedies.append(f"a resolution of at most {lo}")
+    if method is Method.HEAT and surface_refusal(plans, Method.FMM, budget, lanes, model,
+                                                 spent_s + _SPARE * budget.time_limit_s) is None:
+        remedies.append("method fmm")
+    if not remedies:
+        remedies.append("fewer outline points")
+    workers = f"{lanes} worker{'s' if lanes > 1 else ''}"
+    return (f"the surface's {len(plans)} stations would take about {seconds:.3g} s on "
+            f"{workers}, over the {budget.time_limit_s:g} s time limit of this service: ask "
+            f"for {', or '.join(remedies)}")

@@ -8,8 +8,9 @@ a worker never idles while a task waits and the loop is busy elsewhere. A task o
 limit, a cancelled one (its caller left) and a worker that died (crash, OOM kill) each cost
 only that worker, which is killed if need be and replaced at once. The queues of tasks
 waiting for a free worker are the pool's own: their depth is exact and their order first
-come, first served, a background task (an item of a batch) going out only when no other
-waits.
+come, first served, a background task (an item of a batch, a surface's station) going out
+only when no other waits, and to all workers but one at most: however much background work
+is admitted, a single request waits for a worker no longer than a single task takes.
 
 The pool knows nothing of its callers: they hand it the worker's initializer and the
 modules to preload, and map its :class:`PoolError` subclasses to answers of their own.
@@ -203,7 +204,13 @@ class ComputePool:
         """:meth:`reserve` for background tasks (a batch's items, a surface's stations): up to
         ``wanted`` slots, but one worker at least is left to single requests (unless the pool
         has only one), so that background work never holds them all."""
-        return self.reserve(min(wanted, max(1, self.size - 1)))
+        return self.reserve(min(wanted, self._background_share))
+
+    @property
+    def _background_share(self) -> int:
+        """Workers that may run background tasks at once: all but one (one of a one-worker
+        pool), whatever number of callers hold background slots."""
+        return max(1, self.size - 1)
 
     async def run(self, function: Callable[..., T], *args: Any) -> T:
         """``function(*args)`` in a worker, under a slot of its own (see :meth:`call`)."""
@@ -231,7 +238,7 @@ class ComputePool:
         if self._closed:
             raise WorkerLostError("the service is shutting down; retry")
         # Pickled now, so that a worker coming free is handed this task by a plain write.
-        task = _Task(channel.frame((function, args)))
+        task = _Task(channel.frame((function, args)), background)
         queue = self._background if background else self._queue
         queue.append(task)
         self._dispatch()
@@ -250,8 +257,15 @@ class ComputePool:
         raise value
 
     def _dispatch(self) -> None:
-        """Hand queued tasks to free workers, in order, the background ones last."""
-        while self._free and (queue := self._queue or self._background):
+        """Hand queued tasks to free workers, in order, the background ones last and on
+        :attr:`_background_share` workers at most."""
+        while self._free:
+            if self._queue:
+                queue = self._queue
+            elif self._background and self._background_running() < self._background_share:
+                queue = self._background
+            else:
+                return
             one, task = self._free.popleft(), queue[0]
             try:
                 one.run(task, self.timeout)
@@ -259,6 +273,10 @@ class ComputePool:
                 self._retire(one, Restart.REBUILT)
                 continue  # the task stays first in line
             queue.popleft()
+
+    def _background_running(self) -> int:
+        return sum(1 for one in self._workers
+                   if one is not None and one.task is not None and one.task.background)
 
     def _fail_queued(self, error: Exception) -> None:
         for queue in (self._queue, self._background):
@@ -387,12 +405,13 @@ def _ping() -> None:
 
 
 class _Task:
-    """One call: its frame, the future of its answer's payload, the worker running it."""
+    """One call: its frame, whether it is background work, the future of its answer's
+    payload, the worker running it."""
 
-    __slots__ = ("answer", "frame", "worker")
+    __slots__ = ("answer", "background", "frame", "worker")
 
-    def __init__(self, frame: bytes) -> None:
-        self.frame = frame
+    def __init__(self, frame: bytes, background: bool) -> None:
+        self.frame, self.background = frame, background
         self.answer: asyncio.Future[bytes] = asyncio.get_running_loop().create_future()
         self.worker: _Worker | None = None
 

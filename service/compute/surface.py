@@ -23,7 +23,8 @@ import camberline
 from camberline import Cut, MeshFormat
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
-from .errors import TooManyPointsError, TooManyTrianglesError
+from .cost import surface_refusal
+from .errors import TooCostlyError, TooManyPointsError, TooManyTrianglesError
 from .pool import ComputePool, in_lanes
 from .task import Blade, Limits, admission, ms_since
 
@@ -117,17 +118,29 @@ async def compute_surface(pool: ComputePool, surface: Surface, limits: SurfaceLi
         ``too_many_stations`` and ``invalid_option`` also past the service's limits.
     TooManyPointsError, TooManyTrianglesError
         A section or the mesh over the service's limits.
+    TooCostlyError
+        The stations' work, over ``lanes`` workers, would not end within the time limit
+        (:func:`~.cost.surface_refusal`); refused once cut, before any station.
     PoolError
         A task timed out or lost its worker.
     """
     _check(surface, limits)
-    found, timings = await pool.call(cut, surface, limits)
+    began = time.perf_counter()
+    # Every task of a surface is background work, on all workers but one at most: a single
+    # request still finds one as soon as the single requests before it are done.
+    found, plans, timings = await pool.call(cut, surface, limits, background=True)
+    method = surface.options.extraction.method
+    if limits.budget is not None and (reason := surface_refusal(
+            [plan for plan in plans if plan is not None] or [], method, limits.budget, lanes,
+            limits.cost, spent_s=time.perf_counter() - began)) is not None:
+        raise TooCostlyError(reason)
     started = time.perf_counter()
     # Read as the cut advises (a mesh's as polygons) unless the options say otherwise.
     options = replace(surface.options, extraction=found.read(surface.options.extraction))
     stations = await _stations(pool, lanes, found.outlines, options, limits, on_station)
     timings["stations"] = ms_since(started)
-    return await pool.call(assemble, found, stations, surface.options, timings)
+    return await pool.call(assemble, found, stations, surface.options, timings,
+                           background=True)
 
 
 def _check(surface: Surface, limits: SurfaceLimits) -> None:
@@ -169,17 +182,21 @@ async def _stations(pool: ComputePool, lanes: int,
     return [station for station in done if station is not None]  # every one, by now
 
 
-def cut(surface: Surface, limits: SurfaceLimits) -> tuple[camberline.SurfaceCut, dict[str, float]]:
-    """Task: the surface's stations cut into outlines (the mesh read first), with the time
-    each phase took.
+def cut(surface: Surface, limits: SurfaceLimits
+        ) -> tuple[camberline.SurfaceCut, list[camberline.GridPlan | None], dict[str, float]]:
+    """Task: the surface's stations cut into outlines (the mesh read first), the grid each
+    station's extraction would lay out (None where it has no outline), and the time each
+    phase took.
 
     Examples
     --------
     >>> import trimesh
     >>> box = trimesh.creation.box(extents=(1.0, 2.0, 4.0)).export(file_type="stl")
-    >>> found, timings = cut(Surface(mesh=box, file_type="stl"), NO_SURFACE_LIMITS)
+    >>> found, plans, timings = cut(Surface(mesh=box, file_type="stl"), NO_SURFACE_LIMITS)
     >>> len(found.stations), sorted(timings)
-    (20, ['cut', 'read'])
+    (20, ['cut', 'plan', 'read'])
+    >>> plans[0] is None  # its four corners are too few points for a section
+    True
     """
     options, timings = surface.options, {}
     started = time.perf_counter()
@@ -195,7 +212,20 @@ def cut(surface: Surface, limits: SurfaceLimits) -> tuple[camberline.SurfaceCut,
     found = camberline.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
                                    cut=options.cut, axis_point=options.axis_point)
     timings["cut"] = ms_since(started)
-    return found, timings
+    started = time.perf_counter()
+    plans = [_plan(outline, found.read(options.extraction)) for outline in found.outlines]
+    timings["plan"] = ms_since(started)
+    return found, plans, timings
+
+
+def _plan(outline: np.ndarray | camberline.CamberError, options: camberline.Options
+          ) -> camberline.GridPlan | None:
+    if isinstance(outline, camberline.CamberError):
+        return None
+    try:
+        return camberline.plan_extraction(outline, options)
+    except camberline.CamberError:  # the station will say why
+        return None
 
 
 def compute_station(outline: np.ndarray, options: SurfaceOptions, limits: Limits

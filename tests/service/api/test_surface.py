@@ -88,7 +88,7 @@ async def test_a_mesh_upload_is_the_cores_surface(client: httpx.AsyncClient) -> 
     assert [blade["solidity"] for blade in answer["blades"]] == pytest.approx(
         [blade.solidity for blade in surface.blades], abs=1e-12)
     assert answer["mesh"] is None
-    assert set(answer["timings_ms"]) == {"read", "cut", "stations", "assemble"}
+    assert set(answer["timings_ms"]) == {"read", "cut", "plan", "stations", "assemble"}
 
 
 async def test_stacked_sections_as_json(client: httpx.AsyncClient) -> None:

@@ -199,6 +199,23 @@ async def test_background_tasks_wait_behind_the_others() -> None:
         assert pool.queue_depth == 0
 
 
+async def test_background_work_leaves_a_worker_to_single_requests() -> None:
+    # Two callers' background tasks (two batches, say) on a pool of three: they run on two
+    # workers at most, and a single request arriving meanwhile runs at once on the third.
+    async with running(3, capacity=8) as (pool, _):
+        async def background(lanes: int) -> None:
+            async with pool.reserve_background(lanes) as count:
+                await asyncio.gather(*(pool.call(time.sleep, 0.3, background=True)
+                                       for _ in range(count)))
+
+        batches = [asyncio.ensure_future(background(2)) for _ in range(2)]
+        await asyncio.sleep(0.05)  # both batches hold their slots and their tasks queue
+        started = time.perf_counter()
+        await pool.run(time.sleep, 0.0)
+        assert time.perf_counter() - started < 0.2  # not behind a background task
+        await asyncio.gather(*batches)
+
+
 async def test_cancelling_a_queued_background_task_drops_it() -> None:
     async with running(1, capacity=2) as (pool, _):
         busy = asyncio.ensure_future(pool.run(time.sleep, 0.2))

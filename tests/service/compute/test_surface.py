@@ -14,6 +14,8 @@ import pytest
 
 import camberline
 from camberline.service.answer import SurfaceExtraction, surface_answer
+from camberline.service.compute import TooCostlyError
+from camberline.service.compute.cost import Budget
 from camberline.service.compute.surface import (
     NO_SURFACE_LIMITS,
     Surface,
@@ -68,7 +70,18 @@ async def test_the_stations_run_in_lanes() -> None:
         answer["timings_ms"]))
     assert answer == orjson.loads(orjson.dumps(expected))
     assert answer["errors"][4]["code"] == "not_planar"
-    assert set(answer["timings_ms"]) == {"cut", "stations", "assemble"}
+    assert set(answer["timings_ms"]) == {"cut", "plan", "stations", "assemble"}
+
+
+async def test_a_surface_past_the_time_limit_is_refused_before_any_station() -> None:
+    pool = RecordingPool()
+    sections = [section.tolist() for section in WING.sections()]
+    limits = SurfaceLimits(max_points=10_000, max_resolution=4096,
+                           budget=Budget(time_limit_s=1.0, cells=10**7))
+    costly = SurfaceOptions(camberline.Options(method="heat", resolution=1024))
+    with pytest.raises(TooCostlyError, match=r"26 stations would take about .* ask for a resol"):
+        await compute_surface(pool, Surface(sections=sections, options=costly), limits, 1)
+    assert pool.calls == ["cut"]
 
 
 async def test_the_first_failure_is_the_surfaces() -> None:
