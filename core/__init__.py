@@ -8,6 +8,8 @@ The public API is what this module exports; the stage modules behind it are priv
 (0.04, 0.4)
 """
 
+# First: it refuses compiled kernels older than the sources beside them.
+from . import _build  # noqa: F401
 from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber, plan_extraction
 from .contour import Contour, decode_text, prepare_contour, read_dat

@@ -30,6 +30,13 @@ from libc.math cimport (
 )
 from libc.stdint cimport int64_t
 
+
+cdef extern from *:
+    const char *KERNELS_DIGEST  # setup.py's: the sources' SHA-256 when this module was built
+
+DIGEST = KERNELS_DIGEST.decode()
+"""The SHA-256 of the sources (``_*.pxi`` in name order, then this file) it was built from."""
+
 include "_polyline.pxi"
 include "_grid.pxi"
 include "_ridge.pxi"
