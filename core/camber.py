@@ -105,6 +105,10 @@ _THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _STRAY_MARGIN
 :func:`_loose_pieces` lets pass unsolved on a chord of a quarter of the section's length."""
 _FIRST_STATIONS = 65
 """Cosine stations solved first when the count is automatic; more are added where needed."""
+_CREST_STATIONS = 7
+_CREST_ROUNDS = 2
+"""Stations solved between a crest's neighbours in each round that reads the section's
+parameters: two rounds of seven narrow a crest to a hundredth of the stations' spacing."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -310,6 +314,17 @@ class _Line:
     te_thickness: float
     """Fraction of the chord."""
     warnings: tuple[AnswerWarning, ...] = ()
+    measured: tuple[np.ndarray, np.ndarray] | None = None
+    """The points and thickness the section's parameters are read off, where they are not
+    ``points`` and ``thickness``: the line solved to its tolerance with more stations round
+    its crests (:func:`_crests`)."""
+
+    @property
+    def parameters(self) -> tuple[float, float, float, float]:
+        """Max camber and where, max thickness and where (fractions of the chord)."""
+        points, thickness = self.measured or (self.points, self.thickness)
+        return (*extremum(points[:, 0], points[:, 1], signed=True),
+                *extremum(points[:, 0], thickness, signed=False))
 
 
 def _auto_resolution(ring: np.ndarray) -> int:
@@ -422,8 +437,7 @@ def extract_camber(
 
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
-    max_camber, max_camber_at = extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
-    max_thickness, max_thickness_at = extremum(camber_c[:, 0], line.thickness, signed=False)
+    max_camber, max_camber_at, max_thickness, max_thickness_at = line.parameters
     notes = [*_spikes(contour), *line.warnings]
     if line.te_thickness > _TE_GAP_WARNING * max_thickness:
         notes.append(AnswerWarning(WarningCode.LARGE_TE_GAP, (
@@ -619,17 +633,51 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
         return measure(xs, ridge_guess(ridge_c, xs) if guess is None else guess, enough)
 
     ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
-    # Automatic: as many stations as keep the line straight, from a first cosine set.
-    first, most = (_FIRST_STATIONS, N_POINTS_RANGE.hi) if n_points is None else (n_points,
-                                                                                 n_points)
-    x, height, thickness = until_straight(solve, cosine_spacing(first)[1:-1], ends, most)
+    # As many stations as keep the line straight, from a first cosine set: what the
+    # section's parameters are read off, whatever count is asked for (a few points would
+    # miss its crests).
+    x, height, thickness = until_straight(solve, cosine_spacing(_FIRST_STATIONS)[1:-1], ends,
+                                          N_POINTS_RANGE.hi)
     points = np.column_stack([x, height])
     if (outline_points is None and convention is Convention.MEDIAL
             and curve.reading is Outline.SMOOTH):
         notes.extend(_readings_disagree(curve, nose, te, chord, points, thickness))
+    measured = _crests(solve, x, height, thickness)
+    if n_points is not None:  # the points asked for, each solved at its station
+        x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
+                                              n_points)
+        points = np.column_stack([x, height])
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
-                 te_thickness=te_thickness, warnings=tuple(notes))
+                 te_thickness=te_thickness, warnings=tuple(notes), measured=measured)
+
+
+def _crests(solve: Callable[[np.ndarray, np.ndarray | None, np.ndarray],
+                             tuple[np.ndarray, np.ndarray]],
+            x: np.ndarray, height: np.ndarray, thickness: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The line's points and thickness with more stations round the crests of its height and
+    thickness, each solved: what the section's parameters are read off. The line's
+    stations keep its height straight, not its thickness, which a symmetric section's first
+    stations leave a parabola's overshoot off (a NACA 0060's max thickness 0.0016 chord off,
+    0.015 chord aside); :data:`_CREST_ROUNDS` rounds of :data:`_CREST_STATIONS` between the
+    crests' neighbours put them within the line's tolerance."""
+    for _ in range(_CREST_ROUNDS):
+        stations = []
+        for values in (np.abs(height), thickness):
+            best = int(np.nanargmax(values))
+            if 0 < best < len(x) - 1:
+                stations.append(np.linspace(x[best - 1], x[best + 1], _CREST_STATIONS + 2)[1:-1])
+        xs = np.setdiff1d(np.concatenate(stations or [np.empty(0)]), x)  # sorted, each once
+        if not len(xs):
+            break
+        found, value = solve(xs, np.interp(xs, x, height), np.zeros(len(xs)))
+        solved = np.isfinite(found) & np.isfinite(value)
+        x, height, thickness = (np.concatenate([a, b[solved]]) for a, b in (
+            (x, xs), (height, found), (thickness, value)))
+        order = np.argsort(x, kind="stable")
+        x, height, thickness = x[order], height[order], thickness[order]
+    return np.column_stack([x, height]), thickness
 
 
 def _thinned_ends(ring: np.ndarray, kept: np.ndarray, nose: SectionEnd, tail: SectionEnd

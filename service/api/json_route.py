@@ -81,9 +81,7 @@ def _decoded(body: bytes) -> Any:
 class _Request(Request):
     async def json(self) -> Any:
         if not hasattr(self, "_json"):
-            body = await self.body()
-            with _collector_paused():
-                self._json = _decoded(body)
+            self._json = _decoded(await self.body())
         return self._json
 
 

@@ -290,6 +290,25 @@ def test_result_is_frozen() -> None:
         result.timings_ms["grid"] = 0.0  # type: ignore[index]
 
 
+@pytest.mark.parametrize("code", ["2412", "0060", "23015"])
+@pytest.mark.parametrize("n_points", [3, 5, 11])
+def test_the_parameters_do_not_depend_on_how_many_points_are_asked_for(
+        code: str, n_points: int) -> None:
+    """A few cosine stations miss the crests (five read a NACA 2412 as 15 % thick): the
+    parameters are the line's solved to its tolerance, and the points asked for lie on it."""
+    points = camberline.naca(code, 100)
+    full = camberline.extract_camber(points)
+    few = camberline.extract_camber(points, n_points=n_points)
+    assert len(few.camber) == n_points
+    for name in ("max_camber", "max_camber_at", "max_thickness", "max_thickness_at"):
+        assert getattr(few, name) == getattr(full, name)
+    # (Off the nose, where reading the full line between its points is exact enough: its
+    # points keep its height straight, not its thickness.)
+    aft = few.chord_fraction >= 0.05
+    at = camberline.sample_stations(full, few.chord_fraction[aft])
+    np.testing.assert_allclose(few.camber[aft], at.camber, rtol=0, atol=1e-5)
+
+
 def test_result_reports_fields_and_timings() -> None:
     result = camberline.extract_camber(camberline.naca("4412", 100), n_points=51)
     fields = result.fields
