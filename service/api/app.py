@@ -15,6 +15,7 @@ from ..problems import ServiceCode
 from . import demo
 from .body_limit import BodyLimitMiddleware
 from .errors import install_handlers
+from .fast_path import CamberFastPath
 from .json_route import large_bodies
 from .metrics import Metrics, MetricsMiddleware
 from .openapi import install_openapi
@@ -79,7 +80,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_surface_page(app, settings.max_resolution)
     install_handlers(app)
     install_openapi(app)
-    # Added innermost first: metrics see every answer, CORS headers reach the 413s too.
+    # Added innermost first: metrics see every answer, CORS headers reach the 413s too, and
+    # the hot endpoint's common requests are answered below the body limit, without routing.
+    app.add_middleware(CamberFastPath)
     app.add_middleware(BodyLimitMiddleware, max_bytes=settings.max_body_bytes,
                        timeout_s=settings.body_timeout_s,
                        path_limits={SURFACE_PATH: settings.max_mesh_bytes})

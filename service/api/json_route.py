@@ -40,9 +40,10 @@ from ..problems import UnsupportedMediaTypeError
 from .openapi import MULTIPART
 from .settings import BATCH_LIMIT_MAX
 
-__all__ = ["JSONRoute", "accepts", "body_error", "large_bodies"]
+__all__ = ["LARGE_BODY_BYTES", "JSONRoute", "accepts", "body_error", "large_bodies"]
 
-_LARGE_BODY_BYTES = 1 << 16  # a body this long takes a millisecond or more to decode
+LARGE_BODY_BYTES = 1 << 16
+"""A body this long takes a millisecond or more to decode."""
 _TURN_S = 0.001
 """How long a large body's steps let the loop run between them: a timer rather than
 ``sleep(0)``, so that what comes ready meanwhile (a probe's request) runs before the next
@@ -169,7 +170,7 @@ class JSONRoute(APIRoute):
             if expected is not None and not accepts(expected, content_type):
                 raise UnsupportedMediaTypeError(f"this endpoint takes a body of {expected}")
             ours = _Request(request.scope, request.receive)
-            if model is not None and len(await ours.body()) >= _LARGE_BODY_BYTES:
+            if model is not None and len(await ours.body()) >= LARGE_BODY_BYTES:
                 await _validated(ours, model)
             return await handler(ours)
 

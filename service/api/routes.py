@@ -42,8 +42,11 @@ from .schemas import (
 )
 from .settings import Settings
 
-__all__ = ["PROBE_PATHS", "problem_responses", "refuse_repeated", "router", "unless_disconnected"]
+__all__ = ["CAMBER_PATH", "PROBE_PATHS", "problem_responses", "refuse_repeated", "router",
+           "unless_disconnected"]
 
+CAMBER_PATH = "/v1/camber"
+"""The hot endpoint: also answered by :mod:`.fast_path`."""
 HEALTH_PATH, READY_PATH = "/healthz", "/readyz"
 PROBE_PATHS = frozenset({HEALTH_PATH, READY_PATH})
 """The probes' paths: the connection cap keeps a reserve for them (:mod:`.protocol`)."""
@@ -133,7 +136,7 @@ async def _compute(request: Request, body: CamberRequest) -> Response:
 
 
 @router.post(
-    "/v1/camber",
+    CAMBER_PATH,
     operation_id="extract_camber",
     summary="Mean camber line of one airfoil",
     response_model=CamberResponse,
