@@ -20,7 +20,8 @@ services:
         - import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4)
       interval: 30s
       timeout: 5s
-      start_period: 20s
+      # Ready within a few seconds of its start (bench/startup.py): nothing compiles at start.
+      start_period: 10s
       retries: 3
     restart: unless-stopped
     init: true

@@ -52,12 +52,15 @@ spec:
             limits:
               cpu: "2"
               memory: 1Gi
+          # The kernels are compiled into the image: the service answers within a few seconds
+          # of its start, read-only and unprivileged as here (bench/startup.py). Probed every
+          # second, it is restarted if it has not answered in 20.
           startupProbe:
             httpGet:
               path: /healthz
               port: http
-            periodSeconds: 2
-            failureThreshold: 30
+            periodSeconds: 1
+            failureThreshold: 20
           livenessProbe:
             httpGet:
               path: /healthz

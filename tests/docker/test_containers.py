@@ -61,6 +61,20 @@ def exec_form(args: str) -> list[str]:
     return parsed
 
 
+def shell_commands(stage: list[tuple[str, str]]) -> list[str]:
+    """The commands of a stage's RUN instructions, each ``&&``-joined part on its own."""
+    return [part.strip() for keyword, args in stage if keyword == "RUN"
+            for part in args.split("&&")]
+
+
+def seconds(duration: str) -> float:
+    """A Docker or compose duration (``10s``, ``1m30s``) in seconds."""
+    units = {"h": 3600, "m": 60, "s": 1, "ms": 1e-3}
+    parts = re.findall(r"(\d+(?:\.\d+)?)(ms|h|m|s)", duration)
+    assert parts and "".join(n + u for n, u in parts) == duration, duration
+    return sum(float(n) * units[u] for n, u in parts)
+
+
 def load_yaml(path: Path) -> dict:
     return yaml.safe_load(path.read_text())
 
@@ -85,6 +99,17 @@ def dockerfile() -> list[tuple[str, str]]:
 @pytest.fixture(scope="module")
 def runtime(dockerfile) -> list[tuple[str, str]]:
     return stages(dockerfile)[-1]
+
+
+@pytest.fixture(scope="module")
+def builder(dockerfile) -> list[tuple[str, str]]:
+    return stages(dockerfile)[0]
+
+
+@pytest.fixture(scope="module")
+def dockerignore() -> list[str]:
+    lines = (ROOT / ".dockerignore").read_text().splitlines()
+    return [line.strip() for line in lines if line.strip() and not line.startswith("#")]
 
 
 @pytest.fixture(scope="module")
@@ -180,12 +205,69 @@ def test_runtime_environment(runtime):
     assert re.search(r"\bCAMBER_\w+=", env)
 
 
-def test_dockerignore_keeps_the_context_to_the_sources():
-    lines = (ROOT / ".dockerignore").read_text().splitlines()
-    patterns = [line.strip() for line in lines if line.strip() and not line.startswith("#")]
-    assert patterns[0] == "*"  # allow-list: .git, .venv and tests never reach the daemon
-    for needed in ("pyproject.toml", "core/", "service/"):
-        assert f"!{needed}" in patterns
+def test_dockerignore_keeps_the_context_to_the_sources(dockerignore):
+    assert dockerignore[0] == "*"  # allow-list: .git, .venv and tests never reach the daemon
+    for needed in ("pyproject.toml", "setup.py", "core/", "service/"):
+        assert f"!{needed}" in dockerignore
+    # An editable install's C and module beside the sources: the image builds its own.
+    assert {"core/*.c", "core/*.so"} <= set(dockerignore)
+
+
+def test_builder_copies_every_build_file_the_context_lets_through(builder, dockerignore):
+    copied = {path.rstrip("/") for keyword, args in builder if keyword == "COPY"
+              for path in args.split()[:-1]}
+    # setup.py compiles the kernels: without it the wheel would be pure Python, and broken.
+    assert copied == {"pyproject.toml", "setup.py", "README.md", "core", "service"}
+    for path in copied:
+        assert f"!{path}" in dockerignore or f"!{path}/" in dockerignore
+
+
+def test_builder_installs_the_wheel_it_built_with_the_service_extra(builder):
+    commands = shell_commands(builder)
+    (wheel,) = (c for c in commands if c.startswith("pip wheel"))
+    assert "--no-deps" in wheel.split() and wheel.split()[-1] == "."
+    wheel_dir = re.search(r"--wheel-dir[= ](\S+)", wheel).group(1)
+    assert any(f"{wheel_dir}/camberline-*.whl" in c for c in commands)
+    (install,) = (c for c in commands if c.startswith("pip install"))
+    assert install.endswith('[service]"')  # the wheel's path, with the service's extra
+    assert commands.index(wheel) < commands.index(install)
+
+
+def test_shipped_venv_is_byte_compiled_then_read_only(builder, runtime):
+    commands = shell_commands(builder)
+    (install,) = (c for c in commands if c.startswith("pip install"))
+    (compiled,) = (c for c in commands if "-m compileall" in c)
+    # Again (-f), by hash rather than by the sources' times, which a copy between stages need
+    # not keep: a stale-looking module would be compiled again at start, and not saved.
+    assert "/opt/venv" in compiled and "checked-hash" in compiled and "-f" in compiled.split()
+    (frozen,) = (c for c in commands if c.startswith("chmod"))
+    assert frozen == "chmod -R a-w /opt/venv"
+    assert commands.index(install) < commands.index(compiled) < commands.index(frozen)
+    copies = [args for keyword, args in runtime if keyword == "COPY"]
+    assert copies == ["--from=builder /opt/venv /opt/venv"]  # as built: no --chown, no --chmod
+
+
+def test_nothing_compiles_at_run_time(dockerfile, builder, runtime, container, job_container):
+    assert "numba" not in (DOCKER / "Dockerfile").read_text().lower()
+    (service,) = load_yaml(DOCKER / "compose.yaml")["services"].values()
+    names = {
+        *re.findall(r"\b(\w+)=", " ".join(a for k, a in dockerfile if k == "ENV")),
+        *service["environment"],
+        *(variable["name"] for variable in container["env"]),
+        *(variable["name"] for variable in job_container["env"]),
+    }
+    assert not {name for name in names if name.startswith("NUMBA")}
+    # The compilers are the builder's alone; the runtime installs nothing (checked above).
+    assert any("gcc" in c for c in shell_commands(builder))
+    assert not any("gcc" in args for keyword, args in runtime)
+
+
+def test_healthcheck_waits_seconds_not_a_compile(runtime):
+    options = dict(runtime)["HEALTHCHECK"].partition("CMD ")[0]
+    start = re.search(r"--start-period=(\S+)", options).group(1)
+    (service,) = load_yaml(DOCKER / "compose.yaml")["services"].values()
+    assert service["healthcheck"]["start_period"] == start
+    assert 5 <= seconds(start) <= 15
 
 
 def test_hadolint_passes():
@@ -231,6 +313,13 @@ def test_camber_variables_name_real_settings(runtime, container):
 
 def test_kustomization_lists_the_manifests(kustomization):
     assert sorted(kustomization["resources"]) == ["deployment.yaml", "hpa.yaml", "service.yaml"]
+
+
+def test_startup_probe_gives_seconds_not_a_compile(container):
+    probe = container["startupProbe"]
+    assert probe["httpGet"]["path"] == "/healthz"
+    # The service answers in seconds (bench/startup.py); a minute would hide a broken start.
+    assert 10 <= probe["periodSeconds"] * probe["failureThreshold"] <= 30
 
 
 def test_probes_hit_healthz_and_readyz_on_the_container_port(container):
