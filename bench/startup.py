@@ -26,8 +26,11 @@ block before left in it):
 
 ``--env NAME=VALUE`` (repeatable) is set in every run; ``{TMPDIR}`` in VALUE is the block's
 own temporary directory (``--env 'NUMBA_CACHE_DIR={TMPDIR}/numba'``, as the image of the numba
-version set it). The table gives each figure and the goal it is held to; a step that failed
-is reported with the end of what it printed.
+version set it). The table gives each figure (wall seconds, the median where there are
+several) and the goal it is held to, and the CPU time the processes took for it (at
+``/readyz``'s 200, the service and every process below it): where others load the machine,
+the wall times grow and the CPU times much less. A step that failed is reported with the end
+of what it printed.
 
     .venv/bin/python bench/startup.py [--source DIR] [--editable] [--runs 3] [--python PY]
         [--stranger-python PY] [--env NAME=VALUE ...]
@@ -37,6 +40,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shlex
 import shutil
 import signal
@@ -49,11 +53,13 @@ import tomllib
 import urllib.error
 import urllib.request
 from collections.abc import Callable, Sequence
+from contextlib import suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from support.processes import cpu_seconds, descendants
 from support.server import free_port
 from support.stranger import (
     NOBODY,
@@ -82,11 +88,16 @@ class Figure:
     label: str
     goal_s: float | None = None
     samples: list[float] = field(default_factory=list)
+    cpu_s: list[float] = field(default_factory=list)
     error: str | None = None
 
     @property
     def seconds(self) -> float | None:
         return statistics.median(self.samples) if self.samples else None
+
+    @property
+    def cpu(self) -> float | None:
+        return statistics.median(self.cpu_s) if self.cpu_s else None
 
 
 @dataclass
@@ -235,20 +246,22 @@ def as_a_stranger(block: Path, python: str, spec: Install, data: Path, runs: int
     return [install, first, later, ready, ready_later]
 
 
-def extraction_s(runner: Runner, data: Path) -> float:
-    """Wall time of one ``camber FILE`` process, from its start to its exit."""
+def extraction_s(runner: Runner, data: Path) -> tuple[float, float]:
+    """Wall and CPU time of one ``camber FILE`` process, from its start to its exit."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
     done = subprocess.run([runner.path("camber"), str(data)], capture_output=True, text=True,
                           timeout=PROCESS_TIMEOUT_S, check=False, **runner.kwargs)
     elapsed = time.perf_counter() - started
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0 or "max camber" not in done.stdout:
         raise StepError(f"camber exited {done.returncode}", done.stdout + done.stderr)
-    return elapsed
+    return elapsed, after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
 
 
-def ready_s(runner: Runner) -> float:
-    """Seconds from the start of ``camber-service`` to its first 200 on ``/readyz``; the
-    service is then stopped."""
+def ready_s(runner: Runner) -> tuple[float, float]:
+    """Seconds from the start of ``camber-service`` to its first 200 on ``/readyz``, and the
+    CPU time its processes had taken by then; the service is then stopped."""
     port = free_port()
     url = f"http://127.0.0.1:{port}/readyz"
     with tempfile.TemporaryFile("a+") as log:  # appended to by the service, read back here
@@ -262,7 +275,7 @@ def ready_s(runner: Runner) -> float:
                     log.seek(0)
                     raise StepError(f"camber-service exited {service.returncode}", log.read())
                 if _answers_200(url):
-                    return time.perf_counter() - started
+                    return time.perf_counter() - started, _tree_cpu_s(service.pid)
                 time.sleep(POLL_S)
             raise StepError(f"not ready in {PROCESS_TIMEOUT_S:.0f} s", "")
         finally:
@@ -289,26 +302,43 @@ def print_report(spec: Install, python: str, stranger: str, extra: dict[str, str
         print("env      " + " ".join(f"{k}={shlex.quote(v)}" for k, v in extra.items()))
     print()
     width = max(len(f.label) for f in figures)
-    print(f"{'':{width}}  {'seconds':>8}  {'goal':>6}  samples")
+    print(f"{'':{width}}  {'seconds':>8}  {'goal':>6}  {'CPU s':>6}  samples")
     for figure in figures:
         seconds = "failed" if figure.seconds is None else f"{figure.seconds:.2f}"
         goal = "" if figure.goal_s is None else f"<= {figure.goal_s:g}"
+        cpu = "" if figure.cpu is None else f"{figure.cpu:.2f}"
         samples = ", ".join(f"{s:.2f}" for s in figure.samples) if len(figure.samples) > 1 \
             else ""
-        print(f"{figure.label:{width}}  {seconds:>8}  {goal:>6}  {samples}".rstrip())
+        print(f"{figure.label:{width}}  {seconds:>8}  {goal:>6}  {cpu:>6}  {samples}".rstrip())
     for figure in figures:
         if figure.error:
             print(f"\n{figure.label}: {figure.error}")
 
 
-def _sample(figure: Figure, measure: Callable[[], float]) -> None:
+def _sample(figure: Figure, measure: Callable[[], tuple[float, float]]) -> None:
     # A failure is reported once, with the tail of what the command printed.
     try:
-        figure.samples.append(measure())
+        wall_s, cpu_s = measure()
     except StepError as error:
         if figure.error is None:
             tail = "\n".join(error.output.strip().splitlines()[-6:])
             figure.error = f"{error}\n{tail}".strip()
+        return
+    figure.samples.append(wall_s)
+    figure.cpu_s.append(cpu_s)
+
+
+def _tree_cpu_s(pid: int) -> float:
+    # A process may end between the listing and the reading: it is then left out (its time
+    # is its parent's once waited for).
+    processes = {pid}
+    with suppress(FileNotFoundError):
+        processes |= descendants(pid)
+    total = 0.0
+    for process in processes:
+        with suppress(FileNotFoundError, ProcessLookupError):
+            total += cpu_seconds(process)
+    return total
 
 
 def _own_runner(block: Path, python: str, extra: dict[str, str]) -> Runner:

@@ -1,5 +1,5 @@
-"""Processes as Linux's ``/proc`` shows them (state, page faults, liveness, descendants), and
-a task that tells which process ran it."""
+"""Processes as Linux's ``/proc`` shows them (state, page faults, CPU time, liveness,
+descendants), and a task that tells which process ran it."""
 
 from __future__ import annotations
 
@@ -7,7 +7,9 @@ import os
 import time
 from pathlib import Path
 
-__all__ = ["alive", "descendants", "page_faults", "pid_after", "process_state"]
+__all__ = ["alive", "cpu_seconds", "descendants", "page_faults", "pid_after", "process_state"]
+
+_TICKS_PER_S = os.sysconf("SC_CLK_TCK")
 
 
 def _stat_fields(pid: int) -> list[str]:
@@ -23,6 +25,13 @@ def process_state(pid: int) -> str:
 def page_faults(pid: int) -> int:
     """Minor page faults of process ``pid`` so far."""
     return int(_stat_fields(pid)[7])
+
+
+def cpu_seconds(pid: int) -> float:
+    """User and system CPU time of process ``pid`` so far, with that of its children it has
+    waited for."""
+    utime, stime, cutime, cstime = (int(f) for f in _stat_fields(pid)[11:15])
+    return (utime + stime + cutime + cstime) / _TICKS_PER_S
 
 
 def alive(pid: int) -> bool:
