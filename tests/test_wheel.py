@@ -5,7 +5,7 @@ its ``service`` extra into a fresh venv beside decoy top-level packages ``core``
 ``service`` whose import fails, and the venv made read-only. Then a stranger (``nobody``
 when the tests run as root, else the current user) with no home directory, in a working
 directory it cannot write, runs the ``camber`` command, imports the library, and starts the
-service: nothing may need the checkout, a writable venv, a home or a compiler. About 40 s,
+service: nothing may need the checkout, a writable venv, a home or a compiler. About a minute,
 most of it compiling the kernels and installing the dependencies (from pip's cache when warm).
 """
 
