@@ -63,6 +63,9 @@ its line (the chain stops well short of a thin trailing edge)."""
 _BASE_ACROSS = 0.5
 """Two corners make a base when the line between them is within 60 degrees of square to the
 camber direction (|cos| below this)."""
+_BASE_PATH = 1.6
+"""A base's outline is at most this many times as long as the line between its corners (a
+semicircle's is 1.57 times)."""
 _SHARPER = np.radians(10.0)
 """Two sharp ends whose included angles differ by less than this are alike."""
 _ALIKE = 1.25
@@ -245,6 +248,10 @@ def _read_end(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, point: np
     cap[tip] = True
     run = _run(cap, tip)  # the contiguous stretch of the cap round its tip
     found = run[corners[run] & (turn[run] > 0)]
+    if len(found) == 1:
+        # The cap's band, a few radii of the chain's end wide, may hold one corner of a base
+        # only: the heat equation's chain runs on into the base, where its radius is nil.
+        found = _with_base_partner(ring, corners, turn, int(found[0]), direction, offset)
     if len(found) >= 2:
         first, last = int(found[0]), int(found[-1])
         chord = ring[last] - ring[first]
@@ -258,6 +265,35 @@ def _read_end(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, point: np
         return SectionEnd(EndKind.SHARP, (corner, corner), point, direction, radius,
                           float(np.pi - turn[corner]), 0.0)
     return SectionEnd(EndKind.ROUND, (-1, -1), point, direction, radius, float(np.pi), 0.0)
+
+
+def _with_base_partner(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, corner: int,
+                       direction: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """``corner`` and the neighbouring corner it makes a base with, walked forward: the next
+    convex corner either way along the ring, not behind the chain's end, both sharp, the line
+    between them across the camber direction and the outline between them about as long as
+    that line (flat, or rounded no more than a semicircle); ``corner`` alone if neither is.
+    """
+    n = len(ring)
+    convex = np.flatnonzero(corners & (turn > 0))
+    if len(convex) < 2 or turn[corner] < SHARP_TURN:
+        return np.array([corner])
+    at = int(np.searchsorted(convex, corner))
+    best, pair = np.inf, np.array([corner])
+    for first, last in ((corner, int(convex[(at + 1) % len(convex)])),
+                        (int(convex[at - 1]), corner)):
+        other = last if first == corner else first
+        chord = ring[last] - ring[first]
+        width = float(np.hypot(*chord))
+        # (The chain may end closer to the base than its slant puts the far corner ahead.)
+        if other == corner or turn[other] < SHARP_TURN or offset[other] @ direction < -width:
+            continue
+        steps = (first + np.arange((last - first) % n + 1)) % n
+        path = float(np.hypot(*np.diff(ring[steps], axis=0).T).sum())
+        slant = abs(chord @ direction) / width
+        if slant < _BASE_ACROSS and path <= _BASE_PATH * width and slant < best:
+            best, pair = slant, np.array([first, last])
+    return pair
 
 
 def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,

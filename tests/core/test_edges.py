@@ -25,6 +25,7 @@ from camberline.options import Outline
 from camberline.outline import Side, find_corners, nearest_points, read_outline
 from support import shapes
 from support.blades import circular_arc, round_edged_blade
+from support.truth import DATA
 
 ALONG = np.array([1.0, 0.0])  # camber direction towards the trailing edge
 EXACT = 1e-12  # O(1) coordinates, a few operations each
@@ -288,3 +289,16 @@ def test_a_naca_nose_is_no_drawn_circle(name: str, points: np.ndarray, drawn: tu
     continued from farther back (to the analytic leading edge); a sharp tail has no circle."""
     _, circles = _edge_circles(points)
     assert tuple(None if circle is None else circle.drawn for circle in circles) == drawn, name
+
+
+@pytest.mark.parametrize("resolution", [160, 256, 400, 512, 700])
+def test_a_blunt_base_is_one_whichever_corner_the_ridge_runs_to(resolution: int) -> None:
+    """s4094's base (2.5 % of the chord): the heat equation's ridge runs on into it, its
+    last cells a corner's neighbours, where fast marching's stops short; both read the
+    base, and the trailing edge is its middle at every resolution."""
+    points = camberline.read_dat((DATA / "s4094.dat").read_text())
+    fmm = camberline.extract_camber(points, resolution=resolution)
+    heat = camberline.extract_camber(points, method="heat", resolution=resolution)
+    assert heat.te_thickness == pytest.approx(fmm.te_thickness, rel=1e-9)
+    assert np.hypot(*(heat.trailing_edge - fmm.trailing_edge)) <= 1e-9
+    assert heat.max_camber == pytest.approx(fmm.max_camber, abs=1e-4)

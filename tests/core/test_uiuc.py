@@ -69,3 +69,35 @@ def test_accuracy_distribution(outcomes: dict) -> None:
     assert trailing.max() <= 0.01, summary
     assert np.mean(leading <= 0.01) >= 0.96, summary
     assert leading.max() <= 0.02, summary
+
+
+@pytest.fixture(scope="module")
+def by_method() -> dict[str, dict[str, camberline.CamberResult]]:
+    """Per file, its answer by fast marching and by the heat equation."""
+    found: dict[str, dict[str, camberline.CamberResult]] = {}
+    for path in FILES:
+        points = camberline.read_dat(camberline.decode_text(path.read_bytes()))
+        found[path.name] = {method: camberline.extract_camber(points, method=method)
+                            for method in camberline.Method}
+    return found
+
+
+def test_both_distance_methods_find_the_same_section(by_method: dict) -> None:
+    """The heat equation's distance field and fast marching's give the same leading and
+    trailing edge (within 0.5 % chord) and max camber (1e-4) on every file: the ends are
+    read off the outline, whichever field's ridge pointed at them (the heat equation's runs
+    on into a blunt base, by a corner of it)."""
+    apart = {}
+    for name, answers in by_method.items():
+        fmm, heat = answers["fmm"], answers["heat"]
+        apart[name] = (np.hypot(*(fmm.leading_edge - heat.leading_edge)) / fmm.chord,
+                       np.hypot(*(fmm.trailing_edge - heat.trailing_edge)) / fmm.chord,
+                       abs(fmm.max_camber - heat.max_camber))
+    ends = max(max(le, te) for le, te, _ in apart.values())
+    camber = max(c for _, _, c in apart.values())
+    off = {name: gaps for name, gaps in apart.items()
+           if max(gaps[:2]) > 0.005 or gaps[2] > 1e-4}
+    print(f"heat vs fmm over {len(apart)} files: ends within {ends:.1e} chord, max camber "
+          f"within {camber:.1e}")
+    assert len(apart) == 250
+    assert off == {}
