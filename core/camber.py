@@ -409,7 +409,11 @@ def extract_camber(
     else:
         kept, nose, te, whole_te = _thinned_ends(contour.ring, kept, nose, tail)
         ring = contour.ring[kept]
-    _check_whole(contour, whole_te, ridge)
+    nose_base = None
+    if nose.kind is EndKind.BASE:
+        nose_base = nose.corners if kept is None else (int(kept[nose.corners[0]]),
+                                                       int(kept[nose.corners[1]]))
+    _check_whole(contour, whole_te, ridge, nose_base)
     if plain:
         line = _plain_line(ring, te, ridge, watch)
     else:
@@ -578,7 +582,9 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
               ) -> tuple[np.ndarray, np.ndarray]:
         return measure(xs, ridge_guess(ridge_c, xs) if guess is None else guess, enough)
 
-    ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
+    # A square nose is as thick as its base, as a blunt trailing edge is.
+    le_thickness = _gap(ring_c, nose_end.corners) if nose_end.kind is EndKind.BASE else 0.0
+    ends = (np.array([0.0, 0.0, le_thickness]), np.array([1.0, 0.0, te_thickness]))
     # Automatic: as many stations as keep the line straight, from a first cosine set.
     first, most = (_FIRST_STATIONS, N_POINTS_RANGE.hi) if n_points is None else (n_points,
                                                                                  n_points)
@@ -661,18 +667,23 @@ def _loose_pieces(curve: Curve, chord: Frame, apart: float) -> tuple[np.ndarray,
     return ((np.minimum(x, x_next) - bound)[loose], (np.maximum(x, x_next) + bound)[loose])
 
 
-def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
+def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge,
+                 nose_corners: tuple[int, int] | None = None) -> None:
     """Refuse an open input whose opening is no trailing edge: one surface alone, a file cut
-    short (the opening runs along the section, or spans more than its thickness)."""
+    short (the opening runs along the section, or spans more than its thickness).
+    ``nose_corners``: a square nose's base (ring indices), which may hold the opening too (a
+    plate's points given without their closing vertex)."""
     ring, n = contour.ring, len(contour.ring)
     if not contour.open_gap:
         return
     edges = edge_lengths(ring)
     opening = float(edges[-1])
-    if opening <= _OPENING_EDGES * float(np.median(edges)):
+    # As long as the edges beside it (a coarse nose on a dense plate), or as most are.
+    if opening <= _OPENING_EDGES * max(float(np.median(edges)), edges[-2], edges[0]):
         return  # a ring given without its closing vertex: its last edge is an edge
     thickness = 2.0 * float(ridge.radius.max())
-    at_base = te.corners in ((n - 1, 0), (0, n - 1))
+    at_base = te.corners in ((n - 1, 0), (0, n - 1)) or (
+        nose_corners is not None and _closes_base(nose_corners, n))
     if at_base and opening <= _OPENING_THICKNESS * thickness:
         return
     where = "" if at_base else ", not across its trailing edge"
@@ -682,6 +693,12 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
         f"({opening / thickness:.1f} times its thickness){where}: one surface only, or a file "
         "cut short",
     )
+
+
+def _closes_base(corners: tuple[int, int], n: int) -> bool:
+    """Whether a base's stretch (its corners walked forward) holds the ring's closing edge."""
+    first, last = corners
+    return first != last and (n - 1 - first) % n < (last - first) % n
 
 
 def _spikes(contour: Contour) -> list[AnswerWarning]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from . import _kernels
 from .frame import Frame
@@ -29,6 +30,12 @@ CORNER_RATIO = 3.0
 """...and this many times more than its neighbours do."""
 SHARP_TURN = np.radians(60.0)
 """Turns this sharp are corners if they stand out against their gentler neighbours."""
+_STRAIGHT_TURN = 1e-9
+"""A vertex where the outline turns less than this (radians) lies on a straight run: points
+on one line to round-off, as a flat plate's or a flat bottom's are given."""
+_PLATE_SIDE = 0.1
+"""A plate's flat side, a straight run facing another, is at least this share of its outline
+(each is nearly half of it)."""
 _THIN_START = 128
 """Vertices kept, evenly by index, before :func:`thin_outline` splits pieces where needed..."""
 _THIN_ROUNDS = 8
@@ -238,8 +245,83 @@ def read_outline(ring: np.ndarray, reading: Outline, corners: np.ndarray | None 
         return Curve(ring, knots, _kernels.pieces(ring, knots, lengths, every, False), every,
                      reading)
     corners = find_corners(ring) if corners is None else corners
-    return Curve(ring, knots, _kernels.pieces(ring, knots, lengths, corners, True), corners,
-                 reading)
+    coefficients = _kernels.pieces(ring, knots, lengths, corners, True)
+    on_line = _plate_sides(ring, lengths)
+    if on_line.any():
+        coefficients = _straight_runs(ring, knots, lengths, corners, on_line, coefficients)
+    return Curve(ring, knots, coefficients, corners, reading)
+
+
+def _plate_sides(ring: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The edges on straight runs that face another straight run across the section, as a
+    boolean mask (edge ``k`` from vertex ``k`` to ``k + 1``): a plate's flat sides. A run is
+    two edges or more on one line to round-off (:data:`_STRAIGHT_TURN`), as long as
+    :data:`_PLATE_SIDE` of the outline at least; it faces the run that the inward normal from
+    its middle edge's midpoint first meets."""
+    straight = np.abs(turn_angles(ring)) <= _STRAIGHT_TURN
+    on_line = straight | cyclic_shift(straight, -1)
+    if not straight.any() or on_line.all():
+        return np.zeros(len(ring), dtype=bool)
+    # Runs of edges on a line, numbered; the first starts after an edge off every line.
+    start = int(np.argmin(on_line))
+    order = (start + np.arange(len(ring))) % len(ring)
+    run = np.full(len(ring), -1)
+    run[order] = np.where(on_line[order], np.cumsum(~on_line[order]), -1)
+    direction = (cyclic_shift(ring, -1) - ring) / lengths[:, None]
+    # Short runs are left to the splines: four-digit coordinates put a few points on a line.
+    run_length = np.bincount(run[on_line], weights=lengths[on_line])
+    run[on_line & (run_length[np.maximum(run, 0)] < _PLATE_SIDE * lengths.sum())] = -1
+    facing = np.zeros(len(ring), dtype=bool)
+    for label in np.unique(run[run >= 0]):
+        edges = np.flatnonzero(run == label)
+        middle = edges[len(edges) // 2]
+        hit = _first_hit(ring, ring[middle] + 0.5 * lengths[middle] * direction[middle],
+                         np.array([-direction[middle, 1], direction[middle, 0]]), middle)
+        if hit >= 0 and run[hit] >= 0 and run[hit] != label:
+            facing[edges] = True
+    return facing
+
+
+def _first_hit(ring: np.ndarray, origin: np.ndarray, ray: np.ndarray, skip: int) -> int:
+    """The edge that the ray from ``origin`` along ``ray`` first crosses (not edge ``skip``,
+    which holds the origin); -1 if none."""
+    a = ring - origin
+    edge = cyclic_shift(ring, -1) - ring
+    denominator = ray[0] * edge[:, 1] - ray[1] * edge[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        along = (a[:, 0] * edge[:, 1] - a[:, 1] * edge[:, 0]) / denominator
+        share = (a[:, 0] * ray[1] - a[:, 1] * ray[0]) / denominator
+    crossed = (along > 0) & (share >= 0) & (share <= 1) & np.isfinite(along)
+    crossed[skip] = False
+    return int(np.argmin(np.where(crossed, along, np.inf))) if crossed.any() else -1
+
+
+def _straight_runs(ring: np.ndarray, knots: np.ndarray, lengths: np.ndarray,
+                   corners: np.ndarray, on_line: np.ndarray, coefficients: np.ndarray
+                   ) -> np.ndarray:
+    """The smooth reading's pieces with straight runs kept straight: the edges ``on_line``
+    are lines, and the curved runs between them are splines that leave each line along it
+    (clamped, the tangent continuous), or start at a corner as before (not-a-knot). A
+    spline through the whole ring bulges where a flat side meets a tight cap (a plate's
+    round end), by a share of the plate's thickness."""
+    n = len(ring)
+    junction = on_line != cyclic_shift(on_line, 1)
+    direction = (cyclic_shift(ring, -1) - ring) / lengths[:, None]
+    breaks = np.flatnonzero(corners | junction)
+    out = coefficients.copy()
+    for j, first in enumerate(breaks):
+        last = int(breaks[(j + 1) % len(breaks)])
+        edges = (first + np.arange((last - first - 1) % n + 1)) % n
+        if on_line[edges[0]]:
+            out[:2, edges], out[2, edges], out[3, edges] = 0.0, direction[edges], ring[edges]
+            continue
+        at = np.concatenate([[0.0], (knots[first] + np.cumsum(lengths[edges])) - knots[first]])
+        points = ring[np.append(edges, last % n)]
+        start = (1, direction[first - 1]) if junction[first] and not corners[first] else (
+            "not-a-knot")
+        end = (1, direction[last]) if junction[last] and not corners[last] else "not-a-knot"
+        out[:, edges] = CubicSpline(at, points, bc_type=(start, end)).c
+    return out
 
 
 def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarray | None:

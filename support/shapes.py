@@ -41,20 +41,22 @@ def biconvex(thickness: float, n: int = 60) -> np.ndarray:
     return np.concatenate([lower, upper[::-1][1:-1]])
 
 
-def square_plate(thickness: float, n: int = 40) -> np.ndarray:
+def square_plate(thickness: float, n: int = 40, ends: int = 3) -> np.ndarray:
     """A flat plate with square ends: its chord runs from the middle of one end to the
-    middle of the other, (0, 0) to (1, 0)."""
+    middle of the other, (0, 0) to (1, 0); ``ends`` points between the corners of each end,
+    ``n`` along each side."""
     x = np.linspace(0.0, 1.0, n)
     h = 0.5 * thickness
-    ends = np.linspace(-h, h, 5)[1:-1]
+    across = np.linspace(-h, h, ends + 2)[1:-1]
     return np.concatenate([np.column_stack([x, np.full(n, -h)]),
-                           np.column_stack([np.ones(3), ends]),
+                           np.column_stack([np.ones(ends), across]),
                            np.column_stack([x[::-1], np.full(n, h)]),
-                           np.column_stack([np.zeros(3), ends[::-1]])])
+                           np.column_stack([np.zeros(ends), across[::-1]])])
 
 
 def round_plate(thickness: float, n: int = 40, cap: int = 15) -> np.ndarray:
-    """A flat plate with semicircular ends, (0, 0) to (1, 0) at the caps' tips."""
+    """A flat plate with semicircular ends, (0, 0) to (1, 0) at the caps' tips; ``n``
+    points along each side, ``cap - 2`` round each end."""
     h = 0.5 * thickness
     x = np.linspace(h, 1.0 - h, n)
     t = np.linspace(-np.pi / 2, np.pi / 2, cap)[1:-1]

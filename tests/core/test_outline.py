@@ -9,7 +9,7 @@ from scipy.interpolate import CubicSpline
 from scipy.spatial import cKDTree
 
 import camberline
-from camberline._kernels import cubic_spline
+from camberline._kernels import cubic_spline, pieces
 from camberline.options import Outline
 from camberline.outline import Side, find_corners, nearest_points, read_outline
 from camberline.polyline import edge_lengths
@@ -165,3 +165,24 @@ def test_nearest_points_anywhere_round_a_section_are_the_dense_curves() -> None:
     points = np.random.default_rng(7).uniform([-0.1, -0.2], [1.1, 0.2], (4000, 2))
     for side, found in zip(sides, nearest_points(sides, points), strict=True):
         assert np.all(found.distance <= dense_distances(side, points) + MISSED)
+
+
+def test_a_plates_flat_sides_stay_flat() -> None:
+    """A round-ended plate 0.5 % thick, 40 points a side and 13 round each end: its flat
+    sides are lines and its caps leave them along them, so the smooth reading stays within
+    the plate (a spline through the whole outline bulged by a fifth of its thickness where
+    the sides meet the caps); one flat run facing a curved side is the spline's as before."""
+    h = 0.0025
+    curve = read_outline(shapes.round_plate(2 * h, 40, 15), Outline.SMOOTH)
+    s = np.linspace(0.0, curve.length, 20001)
+    points = curve.at(s)
+    assert np.abs(points[:, 1]).max() <= h * (1 + 1e-3)
+    caps = np.hypot(points[:, 0] - np.clip(points[:, 0], h, 1 - h), points[:, 1])
+    assert np.abs(caps - h).max() <= 1e-3 * h
+    flat_bottom = camberline.naca("2412", 80)[:-1]
+    flat_bottom[flat_bottom[:, 1] < 0, 1] = 0.0
+    ring = camberline.prepare_contour(flat_bottom).ring
+    lengths = edge_lengths(ring)
+    knots = np.concatenate([[0.0], np.cumsum(lengths)])
+    whole = pieces(ring, knots, lengths, find_corners(ring), True)
+    assert np.array_equal(read_outline(ring, Outline.SMOOTH).coefficients, whole)

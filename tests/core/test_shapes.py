@@ -59,6 +59,38 @@ def test_round_ended_plate(reading: str) -> None:
     assert result.le_radius == pytest.approx(0.025, rel=0.02)  # the caps' radius
 
 
+PLATE_THICKNESS = (0.005, 0.01, 0.02, 0.05)
+PLATE_SIDES = (20, 40, 100, 300)  # points along each flat side
+
+
+@pytest.mark.parametrize("sent", ["ordered", "cloud"])
+@pytest.mark.parametrize(("kind", "ends"), [("square", (0, 1, 3, 5)), ("round", (5, 9, 15, 31))])
+def test_a_plate_is_as_thick_as_it_is(kind: str, ends: tuple[int, ...], sent: str) -> None:
+    """Plates 0.5-5 % thick, 20-300 points a side, square ends with 0-5 points between their
+    corners or round ends of 3-29 points, in order (without their closing vertex) or
+    shuffled: the thickness within 2 %, the chord within 0.2 %, no camber. A spline through
+    the whole outline bulged by up to 85 % of the thickness where a flat side meets a tight
+    cap; the square nose's thickness was nil, and a parabola through it overshot by 56 %."""
+    rng = np.random.default_rng(24)
+    worst = 0.0
+    for thickness in PLATE_THICKNESS:
+        for n in PLATE_SIDES:
+            for count in ends:
+                points = (shapes.square_plate(thickness, n, count) if kind == "square"
+                          else shapes.round_plate(thickness, n, count))
+                if sent == "cloud":
+                    points = rng.permutation(points)
+                result = camberline.extract_camber(points)
+                error = result.max_thickness / thickness - 1.0
+                worst = max(worst, abs(error))
+                case = (thickness, n, count)
+                assert abs(error) <= 0.02, case
+                assert result.chord == pytest.approx(1.0, abs=2e-3), case
+                assert np.abs(result.camber[:, 1]).max() <= SYMMETRIC_CAMBER, case
+                assert abs(result.max_camber) <= SYMMETRIC_CAMBER, case
+    print(f"{kind} plates, {sent}: thickness within {worst:.1e}")
+
+
 @pytest.mark.parametrize("reading", READINGS)
 @pytest.mark.parametrize(("code", "cut"), [("0035", 0.8), ("4430", 0.7)])
 def test_flatback_bases(code: str, cut: float, reading: str) -> None:
