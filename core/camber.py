@@ -159,7 +159,10 @@ class CamberResult:
     max_thickness, max_thickness_at : float
         Largest thickness (twice the largest inscribed radius) and where it occurs.
     le_radius : float
-        Radius of curvature of the outline at the leading edge (local polynomial fit).
+        Radius of the osculating circle at the leading edge: of the polynomial fitted to the
+        outline's points round it where they pin it down, else of the circle fitted to the
+        smooth reading within half a nose radius of arc (see
+        :func:`camberline.edges.le_radius`).
     te_thickness : float
         Trailing-edge gap: the distance between the corners of a blunt or open trailing
         edge (0 for a sharp edge).

@@ -75,6 +75,20 @@ _NOSE_FIT = 0.15
 _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
+_NOSE_PINNED = 0.005
+"""The nose polynomial's radius is taken where its fit pins it down to this share (the
+standard error of its square term, from the residual): exact points do, scattered ones do
+not (seven coefficients fitted to a dozen points hand the radius their scatter over the
+radius many times over, where the circle averages it out)..."""
+_NOSE_FIT_POINTS = 4
+"""...fitted to at least this many points either side of the leading edge (with three, a
+sparse thin nose is fitted by curves of every radius)..."""
+_NOSE_STABLE = 0.01
+"""...and keeping its radius to this share when fitted to a point more each side: a nose of
+another kind than NACA's is fitted as closely by the polynomial over a sparse file's
+points, but not as steadily..."""
+_NOSE_AGREES = 0.5
+"""...and within this factor of the circle's radius (a guard)."""
 MIN_ARC_POINTS = 5
 """Outline points an edge's arc needs to be fitted as a circle; fewer make it a sharp edge."""
 DESIGNED_SPAN = np.radians(120.0)
@@ -651,11 +665,16 @@ def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
 
 
 def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
-    """Radius of the nose: a circle (:func:`circle_fit`) fitted to the outline within
-    :data:`_RADIUS_WINDOW` nose radii (the radius of curvature there, first) of the leading
-    edge, and the number of the outline's own points within one nose radius.
+    """Radius of the nose, the osculating circle's at the leading edge, and the number of
+    the outline's own points within one nose radius.
 
-    On a polygon the vertices in the window are fitted (at least two either side).
+    A circle (:func:`circle_fit`) fitted to the outline within :data:`_RADIUS_WINDOW` nose
+    radii (the radius of curvature there, first) of the leading edge reads it to a few per
+    cent where the nose is nearly a circle; a NACA nose is not (its curvature falls off as
+    ``|y|`` from the tip, steeply on a thick section). Where the points pin it down
+    (:data:`_NOSE_PINNED`), the radius is the osculating circle's of the curve ``x(y)`` that
+    :func:`_nose_polynomial` fits to them instead. On a polygon the
+    vertices in the window are fitted with a circle (at least two either side).
 
     Examples
     --------
@@ -678,7 +697,55 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
         window = np.union1d(np.flatnonzero(np.abs(offset) <= reach),
                             (nearest + np.arange(-2, 3)) % n)
         return circle_fit(curve.vertices[window])[1], inside
-    return circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1], inside
+    radius = circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1]
+    return _nose_polynomial(curve, leading, offset, radius), inside
+
+
+def _nose_polynomial(curve: Curve, leading: float, offset: np.ndarray, radius: float) -> float:
+    """The osculating radius at the leading edge of the polynomial ``x(y)`` least-squares
+    fitted to the outline's points round it, in the frame of the curve's tangent there
+    (``x`` into the section): powers of ``y`` to the fourth and odd powers of ``|y|`` to the
+    fifth, which a nose of the NACA kind (``y ~ sqrt(x)`` plus a series in ``x``) follows,
+    and a circle too, over :data:`_RADIUS_WINDOW` of ``radius`` (the circle's) or the
+    :data:`_NOSE_FIT_POINTS` nearest points each side. The fit must pin its radius down
+    (its standard error within :data:`_NOSE_PINNED`) and keep it, within
+    :data:`_NOSE_STABLE`, when a point more each side is fitted; else ``radius``."""
+    before, after = np.sort(-offset[offset < 0]), np.sort(offset[offset > 0])
+    if min(len(before), len(after)) <= _NOSE_FIT_POINTS:
+        return radius
+    point, tangent, _ = curve.jet(np.array(leading))
+    tangent = tangent / np.hypot(*tangent)
+    local = curve.vertices - point
+    x, y = local @ np.array([-tangent[1], tangent[0]]), local @ tangent
+    found = []
+    for points in (_NOSE_FIT_POINTS, _NOSE_FIT_POINTS + 1):
+        reach = max(_RADIUS_WINDOW * radius, before[points - 1], after[points - 1])
+        near = np.abs(offset) <= reach * (1.0 + 1e-9)
+        found.append(_polynomial_radius(x[near], y[near]))
+    (first, error), (wider, _) = found
+    if not (error <= _NOSE_PINNED and abs(wider / first - 1.0) <= _NOSE_STABLE
+            and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
+        return radius
+    return first
+
+
+def _polynomial_radius(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """:func:`_nose_polynomial`'s radius from the points ``(x, y)`` of its frame, and its
+    relative standard error (from the fit's residual: noise leaves the radius unknown to
+    that share); NaN and infinity where no such fit holds (too few points, a curve bent the
+    other way)."""
+    size = float(np.abs(y).max())
+    if not size > 0:
+        return np.nan, np.inf
+    u = y / size  # scaled: the powers' columns stay of one order
+    columns = np.column_stack([np.ones_like(u), u, u**2, u**3, np.abs(u) ** 3, u**4,
+                               np.abs(u) ** 5])
+    c, residual, rank, _ = np.linalg.lstsq(columns, x / size, rcond=None)
+    spare = len(u) - columns.shape[1]
+    if rank < columns.shape[1] or spare < 1 or not c[2] > 0:
+        return np.nan, np.inf
+    variance = float(residual[0]) / spare * np.linalg.inv(columns.T @ columns)[2, 2]
+    return float(size * (1.0 + c[1] ** 2) ** 1.5 / (2.0 * c[2])), float(np.sqrt(variance) / c[2])
 
 
 def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False

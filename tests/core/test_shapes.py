@@ -178,6 +178,35 @@ def test_thick_sections_have_a_chord() -> None:
     assert "sparse_nose" not in codes(result)
 
 
+@pytest.mark.parametrize("n", [100, 160, 200, 400])
+def test_naca_00tt_leading_edge_radius(n: int) -> None:
+    """The osculating circle at the nose, 1.1019 t^2 for NACA 00tt, within 2 % from 4 % to
+    60 % thick, or the nose flagged as sparse: a circle fitted over half a radius of arc
+    read thick noses 3.5-14 % small (their curvature falls off as |y| from the tip) and thin
+    ones 2-4 % large; the polynomial fitted to the points instead keeps within 0.7 %."""
+    worst = 0.0
+    for tt in (4, 6, 9, 12, 15, 20, 30, 40, 50, 60):
+        result = camberline.extract_camber(camberline.naca(f"00{tt:02d}", n))
+        error = result.le_radius / (1.1019 * (tt / 100) ** 2) - 1.0
+        if "sparse_nose" not in codes(result):
+            worst = max(worst, abs(error))
+            assert abs(error) <= 0.02, tt
+    print(f"NACA 00tt of {n} points: leading-edge radius within {worst:.1e} of 1.1019 t^2")
+    assert worst <= 0.01
+
+
+def test_a_noisy_nose_keeps_the_circles_radius() -> None:
+    """Scattered points (1e-5 chord) do not pin the nose polynomial down: the radius is the
+    circle's, within 3 % of the nominal on each of ten scatters (the polynomial's would be
+    off by 13 % on some)."""
+    rng = np.random.default_rng(5)
+    clean = camberline.naca("0012", 160)
+    for _ in range(10):
+        points = clean + rng.normal(0.0, 1e-5, clean.shape) * [0.0, 1.0] * (clean[:, :1] < 0.8)
+        result = camberline.extract_camber(points)
+        assert result.le_radius == pytest.approx(1.1019 * 0.12**2, rel=0.03)
+
+
 def test_a_spike_is_flagged() -> None:
     points = camberline.naca("2412", 120)
     points[30] += [0.0, 0.2]  # flung 0.2 chord off the upper surface
