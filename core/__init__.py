@@ -10,7 +10,8 @@ The public API is what this module exports; the stage modules behind it are priv
 
 from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber
-from .contour import Contour, decode_text, prepare_contour, read_dat
+from .contour import Contour, decode_text, prepare_contour, read_dat, read_dat_elements
+from .elements import MultiElementResult, extract_elements
 from .errors import (
     AnswerWarning,
     CamberError,
@@ -82,6 +83,7 @@ __all__ = [
     "IntRange",
     "MeshFormat",
     "Method",
+    "MultiElementResult",
     "OptionError",
     "OptionInfo",
     "Options",
@@ -98,11 +100,13 @@ __all__ = [
     "cut_surface",
     "decode_text",
     "extract_camber",
+    "extract_elements",
     "naca",
     "naca_half_thickness",
     "naca_surfaces",
     "prepare_contour",
     "read_dat",
+    "read_dat_elements",
     "read_mesh",
     "render_images",
     "sample_stations",

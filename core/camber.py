@@ -90,6 +90,9 @@ does (sides within 75 degrees of the chord), the lines' points are within four t
 _STRAY_MARGIN = 1.1
 """A thinned outline's polygon strays from its smooth reading by this much more than at its
 edges' middles, where :func:`camberline.outline.thin_outline` measures it."""
+_WAIST = 0.25
+"""A cloud's outline thinner than this share of the thickness on both sides of it pinches
+between two lobes (see :func:`_refuse_waist`)."""
 _TE_GAP_WARNING = 0.5
 """A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
@@ -427,6 +430,8 @@ def extract_camber(
                              n_points, convention, watch,
                              outline_points=None if kept is None else contour.ring)
 
+    if contour.kind is InputKind.POINT_CLOUD:
+        _refuse_waist(line)
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
     max_camber, max_camber_at = extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
@@ -696,6 +701,28 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge,
         f"({opening / thickness:.1f} times its thickness){where}: one surface only, or a file "
         "cut short",
     )
+
+
+def _refuse_waist(line: _Line) -> None:
+    """Refuse a cloud whose outline, as its order was recovered, pinches between two lobes:
+    the thickness falls somewhere below :data:`_WAIST` of the thinner of the largest ahead
+    and behind, each half the section's thickness at least (a section thickens from its
+    nose and thins to its tail). Two bodies
+    touching, or one outline crossing itself (a figure of eight), give such points."""
+    thickness = line.thickness[np.argsort(line.points[:, 0], kind="stable")]
+    ahead = np.maximum.accumulate(thickness)
+    behind = np.maximum.accumulate(thickness[::-1])[::-1]
+    lobes = np.minimum(ahead[:-2], behind[2:])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        depth = np.where(lobes >= 0.5 * thickness.max(), thickness[1:-1] / lobes, np.inf)
+    if len(depth) and float(depth.min()) < _WAIST:
+        k = int(np.argmin(depth)) + 1
+        at = float(np.sort(line.points[:, 0])[k])
+        raise ContourError(ErrorCode.CLOUD_AMBIGUOUS, (
+            f"the unordered points, joined as tightly as they go, pinch to "
+            f"{float(depth.min()):.0%} of the thickness on either side at {at:.2f} of the "
+            "length: two bodies touching, or an outline that crosses itself (a figure of "
+            "eight); send each outline's points in order"))
 
 
 def _closes_base(corners: tuple[int, int], n: int) -> bool:

@@ -14,15 +14,21 @@ import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 
+from .bodies import separate_bodies
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .options import InputKind
 from .polyline import edge_lengths, signed_area
 
-__all__ = ["MIN_POINTS", "Contour", "decode_text", "prepare_contour", "read_dat"]
+__all__ = ["MIN_POINTS", "SEVERAL_BODIES", "Contour", "decode_text", "prepare_contour", "read_dat",
+           "read_dat_elements"]
 
 MIN_POINTS = 10
 """Fewest distinct points accepted: fewer cannot describe a leading edge and two surfaces."""
+SEVERAL_BODIES = ("A section of several elements (slat, main element, flap) is read one "
+                  "element at a time by camberline.extract_elements and POST "
+                  "/v1/camber/elements.")
+"""What a refusal of several bodies adds: where they are read."""
 
 # Relative tolerances in the normalised frame (largest extent 1).
 _DUPLICATE = 1e-12
@@ -32,7 +38,12 @@ _MIN_AREA = 1e-7
 # reported as self-intersecting rather than silently re-ordered.
 _CLOUD_PATH_RATIO = 3.0
 _CONCAVE_RATIOS = (0.0, 0.02, 0.05, 0.1, 0.2)
+_JUMP = 3.0
+"""An ordered path's step this many times longer than both steps beside it may cross from one
+body to another (the path from an element's last point to the next's first)."""
 
+_MSES_SEPARATOR = [999.0, 999.0]
+"""The line MSES puts between the elements of a blade file."""
 _FORTRAN_EXPONENT = re.compile(r"(?<=[\d.])[dD](?=[+-]?\d)")
 _COMMENT_PREFIXES = ("#", "!", "%", "//")
 _MINUS_SIGNS = dict.fromkeys(map(ord, "\u2010\u2011\u2012\u2013\u2014\u2015\u2212\ufe63\uff0d"),
@@ -176,11 +187,11 @@ def read_dat(text: str) -> np.ndarray:
         rows.append((number, _numbers(line)))
     coordinate = [i for i, (_, v) in enumerate(rows) if v is not None and len(v) in (2, 3)]
     if not coordinate:
-        where = f"line {rows[0][0]} is not a coordinate line" if rows else "the text is empty"
-        raise ContourError(ErrorCode.PARSE_ERROR, f"no coordinates found: {where}")
+        raise ContourError(ErrorCode.PARSE_ERROR, f"no coordinates found: {_no_pairs(rows)}")
     first, last = coordinate[0], coordinate[-1]
     for number, values in rows[first : last + 1]:
-        if values is None or len(values) not in (2, 3):
+        if values is None or len(values) not in (2, 3) or values == _MSES_SEPARATOR:
+            _refuse_elements(text)
             what = "text" if values is None else f"{len(values)} numbers"
             raise ContourError(
                 ErrorCode.PARSE_ERROR, f"line {number}: {what} inside the coordinate block"
@@ -199,6 +210,130 @@ def read_dat(text: str) -> np.ndarray:
     if points.shape[1] == 3:
         points = _drop_constant_column(points)
     return _from_lednicer(points, rows[first][0])
+
+
+def _no_pairs(rows: list[tuple[int, list[float] | None]]) -> str:
+    """Why lines read hold no coordinates, in a file's terms."""
+    if not rows:
+        return "the text is empty"
+    numbers = [(number, values) for number, values in rows if values is not None]
+    if not numbers:
+        return f"line {rows[0][0]} is not a coordinate line, nor is any other"
+    widths = sorted({len(values) for _, values in numbers})
+    number, values = numbers[0]
+    counts = " or ".join(str(width) for width in widths)
+    return (f"its lines of numbers hold {counts} numbers each (line {number}: {len(values)}); "
+            "coordinates are two numbers a line (x y), or three (x y z) in a plane")
+
+
+def _refuse_elements(text: str) -> None:
+    """Refuse, as several outlines, a file of several elements' blocks
+    (:func:`read_dat_elements`), each a closed outline of :data:`MIN_POINTS` points."""
+    try:
+        blocks = read_dat_elements(text)
+    except ContourError:
+        return
+    if len(blocks) > 1 and all(len(points) >= MIN_POINTS and _closes(points)
+                               for _, points in blocks):
+        raise ContourError(ErrorCode.MULTIPLE_LOOPS, (
+            f"the file holds {len(blocks)} blocks of coordinates, one element each "
+            f"(separated by name lines, blank lines or MSES's 999.0 999.0 lines). "
+            f"{SEVERAL_BODIES}"))
+
+
+def read_dat_elements(text: str) -> list[tuple[str, np.ndarray]]:
+    """Read the elements of a multi-element section from one ``.dat`` file: a block of
+    coordinates per element, each after its name line, or the blocks separated by blank
+    lines or by MSES's ``999.0 999.0`` lines (after a name line and an ISES domain line).
+
+    Each block is read as :func:`read_dat` reads a file (Lednicer blocks included); blocks
+    split by blank lines only are elements if each closes on itself (its first and last
+    points within a tenth of its extent), else one outline (a Lednicer file's surfaces).
+    The blocks are named by the name lines before them if each has one (else a name line
+    is the file's title).
+
+    Parameters
+    ----------
+    text : str
+        The file's content.
+
+    Returns
+    -------
+    list of (str, ndarray)
+        Each element's name (its name line, or ``""`` for all) and points, in file order.
+
+    Raises
+    ------
+    ContourError
+        ``parse_error`` as :func:`read_dat`, naming the line.
+
+    Examples
+    --------
+    >>> square = "0 0\\n1 0\\n1 1\\n0 1\\n0 0\\n"
+    >>> text = "slat\\n" + square + "main\\n" + square.replace("1", "2")
+    >>> [(name, len(points)) for name, points in read_dat_elements(text)]
+    [('slat', 5), ('main', 5)]
+    >>> mses = "two\\n" + square + "999.0 999.0\\n" + square
+    >>> [len(points) for _, points in read_dat_elements(mses)]
+    [5, 5]
+    """
+    groups: list[tuple[str, list[list[tuple[int, list[float]]]]]] = []
+    name, runs, seen = "", [[]], False
+
+    def close() -> None:
+        if any(runs):
+            groups.append((name, [run for run in runs if run]))
+
+    for number, raw in enumerate(text.translate(_INVISIBLE).splitlines(), start=1):
+        line = raw.strip()
+        if line.startswith(_COMMENT_PREFIXES):
+            continue
+        if not line:
+            if runs[-1]:
+                runs.append([])
+            continue
+        values = _numbers(line)
+        if values is None or values == _MSES_SEPARATOR:
+            close()
+            name, runs = ("" if values is not None else line), [[]]
+            continue
+        if len(values) == 4 and not seen:  # an ISES domain line
+            continue
+        seen = True
+        runs[-1].append((number, values))
+    close()
+    blocks = []
+    for block_name, block_runs in groups:
+        points = [_block_points(run) for run in block_runs]
+        if len(points) > 1 and not all(_closes(p) for p in points):
+            points = [_block_points([row for run in block_runs for row in run])]
+        blocks += [(block_name if k == 0 else "", p) for k, p in enumerate(points)]
+    if not blocks:
+        raise ContourError(ErrorCode.PARSE_ERROR, "no coordinates found: the text holds none")
+    if not all(block_name for block_name, _ in blocks):  # a title line, not a name each
+        blocks = [("", points) for _, points in blocks]
+    return blocks
+
+
+def _block_points(rows: list[tuple[int, list[float]]]) -> np.ndarray:
+    """One block's lines of numbers as its points (as :func:`read_dat` reads them)."""
+    for number, values in rows:
+        if len(values) not in (2, 3):
+            raise ContourError(ErrorCode.PARSE_ERROR, f"line {number}: {len(values)} numbers "
+                               "inside a block of coordinates")
+    if len({len(values) for _, values in rows}) > 1:
+        raise ContourError(ErrorCode.PARSE_ERROR, f"lines {rows[0][0]}-{rows[-1][0]}: "
+                           "coordinate lines mix two and three columns")
+    points = np.array([values for _, values in rows], dtype=float)
+    if points.shape[1] == 3:
+        points = _drop_constant_column(points)
+    return _from_lednicer(points, rows[0][0])
+
+
+def _closes(points: np.ndarray) -> bool:
+    """Whether a block's first and last points are within a tenth of its extent."""
+    extent = float(np.ptp(points, axis=0).max()) if len(points) > 2 else 0.0
+    return extent > 0 and float(np.hypot(*(points[-1] - points[0]))) <= 0.1 * extent
 
 
 def _drop_constant_column(xyz: np.ndarray) -> np.ndarray:
@@ -283,8 +418,11 @@ def prepare_contour(points: np.ndarray) -> Contour:
     # point by point.
     hull = shapely.convex_hull(shapely.linestrings(path))
     if _looks_unordered(path, hull):
+        _refuse_several_bodies(path)
         ring, kind, open_gap = _concave_outline(path), InputKind.POINT_CLOUD, False
     else:
+        if _jumps(path):
+            _refuse_several_bodies(path)
         open_gap = bool(np.hypot(*(local[-1] - local[0])) > _DUPLICATE)
         ring, kind = _ordered_outline(path, float(shapely.area(hull))), InputKind.ORDERED
     return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap)
@@ -321,9 +459,27 @@ def _reject_extra_loops(path: np.ndarray) -> None:
     """An outline that returns to its start and goes on holds a second loop."""
     back_at_start = np.flatnonzero(np.hypot(*(path[1:] - path[0]).T) <= _DUPLICATE) + 1
     if len(back_at_start) and len(path) - back_at_start[0] >= 3:
-        raise ContourError(
-            ErrorCode.MULTIPLE_LOOPS, "the points describe more than one closed outline"
-        )
+        raise ContourError(ErrorCode.MULTIPLE_LOOPS, "the points return to their first point "
+                           f"and go on: more than one closed outline. {SEVERAL_BODIES}")
+
+
+def _jumps(path: np.ndarray) -> bool:
+    """Whether an ordered path may step from one body to another somewhere: a step longer
+    than :data:`_JUMP` times both steps beside it (one UIUC sample file has such a step)."""
+    steps = np.hypot(*np.diff(path, axis=0).T)
+    if len(steps) < 3:
+        return False
+    beside = np.maximum(np.concatenate([[0.0], steps[:-1]]), np.concatenate([steps[1:], [0.0]]))
+    return bool(np.any(steps > _JUMP * beside))
+
+
+def _refuse_several_bodies(path: np.ndarray) -> None:
+    """Refuse points that fall into several bodies (:func:`camberline.bodies.separate_bodies`)."""
+    bodies = separate_bodies(path, MIN_POINTS)
+    if len(bodies) > 1:
+        raise ContourError(ErrorCode.MULTIPLE_LOOPS, (
+            f"the points fall into {len(bodies)} separate bodies of "
+            f"{', '.join(str(len(body)) for body in bodies)} points. {SEVERAL_BODIES}"))
 
 
 def _counter_clockwise(ring: np.ndarray) -> np.ndarray:
