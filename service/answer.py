@@ -19,8 +19,8 @@ import numpy as np
 
 import camberline
 
-__all__ = ["PNG_DATA_URL", "Extraction", "MeshFile", "SurfaceExtraction", "camber_answer",
-           "surface_answer"]
+__all__ = ["PNG_DATA_URL", "ElementsExtraction", "Extraction", "MeshFile", "SurfaceExtraction",
+           "camber_answer", "elements_answer", "surface_answer"]
 
 PNG_DATA_URL = "data:image/png;base64,"
 """How an image starts in the answer."""
@@ -94,6 +94,52 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
             for kind, png in extraction.images.items()},
         "contour": result.contour.tolist() if extraction.contour else None,
         "blade": None if extraction.blade is None else _blade(extraction.blade),
+        "timings_ms": dict(extraction.timings_ms),
+    }
+
+
+@dataclass(frozen=True)
+class ElementsExtraction:
+    """A multi-element section's computation as the core gave it.
+
+    Attributes
+    ----------
+    result : camberline.MultiElementResult
+    elements : tuple of Extraction
+        Each element's, front to back (its result is ``result.elements[k]``).
+    timings_ms : mapping of str to float
+        Wall time of the whole: the core's phases and the total.
+    """
+
+    result: camberline.MultiElementResult
+    elements: tuple[Extraction, ...]
+    timings_ms: Mapping[str, float]
+
+
+def elements_answer(extraction: ElementsExtraction) -> dict[str, Any]:
+    """The answer of ``POST /v1/camber/elements``: each element as ``POST /v1/camber``
+    answers it, and the configuration.
+
+    Examples
+    --------
+    >>> flap = 0.3 * camberline.naca("4412") + [1.05, -0.08]
+    >>> found = camberline.extract_elements([camberline.naca("2412"), flap])
+    >>> answer = elements_answer(ElementsExtraction(
+    ...     found, tuple(Extraction(e, e.timings_ms) for e in found.elements), {}))
+    >>> answer["main"], [round(e["chord"], 3) for e in answer["elements"]]
+    (0, [1.0, 0.3])
+    >>> round(answer["overlap"][0], 3), len(answer["gap_points"][0])
+    (-0.05, 2)
+    """
+    found = extraction.result
+    return {
+        "elements": [camber_answer(element) for element in extraction.elements],
+        "names": list(found.names),
+        "main": found.main,
+        "angle_deg": found.angle_deg.tolist(),
+        "gap": found.gap.tolist(),
+        "gap_points": found.gap_points.tolist(),
+        "overlap": found.overlap.tolist(),
         "timings_ms": dict(extraction.timings_ms),
     }
 

@@ -17,7 +17,7 @@ from starlette.datastructures import FormData
 import camberline
 
 from ..compute import ComputePool, in_lanes
-from ..compute.task import Limits, compute_json
+from ..compute.task import Limits, compute_elements_json, compute_json
 from ..problems import (
     FAILURES,
     MAX_LISTED_ERRORS,
@@ -36,6 +36,8 @@ from .schemas import (
     CamberOptions,
     CamberRequest,
     CamberResponse,
+    ElementsRequest,
+    ElementsResponse,
     Problem,
     Status,
     file_part,
@@ -143,6 +145,25 @@ async def _compute(request: Request, body: CamberRequest) -> Response:
 async def extract_camber(body: CamberRequest, request: Request) -> Response:
     """Extract the mean camber line and section parameters from coordinates or .dat text."""
     return await _compute(request, body)
+
+
+@router.post(
+    "/v1/camber/elements",
+    operation_id="extract_elements",
+    summary="Camber lines of a multi-element section (slat, main element, flaps)",
+    response_model=ElementsResponse,
+    responses=problem_responses(400, 408, 413, 415, 422, 503, 504),
+    tags=["camber"],
+)
+async def extract_elements(body: ElementsRequest, request: Request) -> Response:
+    """Each element as ``/v1/camber`` answers it, front to back, and how they stand: each
+    chord's angle to the main element's, and for each element and the next, the gap from its
+    trailing edge and the overlap along the main chord. The elements come as one array each,
+    as a ``.dat`` file with a block per element, or as one set of points (a cloud of several
+    bodies); one computation in one worker, within the time limit of a single request."""
+    answer = await unless_disconnected(request, _pool(request).run(
+        compute_elements_json, body.to_elements(), _limits(request)))
+    return Response(answer, media_type="application/json")
 
 
 _FORM_PARTS = ("file", "options")

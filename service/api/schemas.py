@@ -38,11 +38,12 @@ from pydantic_core import PydanticCustomError, PydanticKnownError
 import camberline
 
 from ..compute.cost import SAFETY, Budget, largest_resolution
-from ..compute.task import Blade, Options, Section
+from ..compute.task import Blade, Elements, Options, Section
 from ..problems import CODES, MAX_LISTED_ERRORS, InvalidRequestError, ServiceCode
 from .settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX, Settings
 
 __all__ = [
+    "MAX_ELEMENTS",
     "AnswerPart",
     "BatchItemResult",
     "BatchRequest",
@@ -53,6 +54,8 @@ __all__ = [
     "CamberRequest",
     "CamberResponse",
     "EdgeCircle",
+    "ElementsRequest",
+    "ElementsResponse",
     "Extremum",
     "FieldError",
     "Problem",
@@ -694,6 +697,89 @@ class CamberResponse(AnswerPart):
         description="Wall time per stage in the worker: parse (dat input), contour, frame, "
         "grid, distance, ridge, chain, edges, refine, parameters, blade, images."
     )
+
+
+MAX_ELEMENTS = 64
+"""Elements a multi-element request may hold (its points are bounded by the service's limit)."""
+
+
+class ElementsRequest(RequestPart):
+    """A multi-element section: exactly one of ``elements``, ``dat`` and ``points``, and the
+    options each element is extracted with."""
+
+    model_config = ConfigDict(
+        json_schema_extra={
+            # The "exactly one" rule of _one_source, in the contract: a null counts as absent.
+            "oneOf": [
+                {"required": ["elements"], "properties": {"elements": {"type": "array"}}},
+                {"required": ["dat"], "properties": {"dat": {"type": "string"}}},
+                {"required": ["points"], "properties": {"points": {"type": "array"}}}],
+            "examples": [
+                {"elements": [_NACA0012, [[x * 0.3 + 1.02, y * 0.3 - 0.05] for x, y in
+                                          _NACA0012]]},
+                {"dat": "main\n" + _NACA0012_DAT.split("\n", 1)[1] + "flap\n" + "".join(
+                    f"{x * 0.3 + 1.02:.4f} {y * 0.3 - 0.05:.4f}\n" for x, y in _NACA0012),
+                 "options": {"method": "heat"}},
+            ],
+        },
+    )
+
+    elements: list[Points] | None = Field(
+        None, min_length=1, max_length=MAX_ELEMENTS,
+        description="Each element's outline coordinates [[x, y], ...], as the points of "
+        "/v1/camber (ordered or a cloud); in any order of elements; at most "
+        f"{MAX_ELEMENTS} elements, and the service's limit of points in all "
+        f"({Settings.model_fields['max_points'].default} by default).")
+    dat: str | None = Field(
+        None, description="Text of a .dat file with a block of coordinates per element, "
+        "each after its name line, or the blocks separated by blank lines or by MSES's "
+        "999.0 999.0 lines.")
+    points: Points | None = Field(
+        None, description="All the elements' points at once: an unordered cloud, or their "
+        "closed outlines one after another; split into the bodies they fall into.")
+    options: CamberOptions = Field(default_factory=CamberOptions)
+
+    @model_validator(mode="after")
+    def _one_source(self) -> ElementsRequest:
+        if sum(source is not None for source in (self.elements, self.dat, self.points)) != 1:
+            raise ValueError("give exactly one of 'elements', 'dat' and 'points'")
+        return self
+
+    def to_elements(self) -> Elements:
+        """The compute task's input."""
+        return Elements(elements=self.elements, dat=self.dat, points=self.points,
+                        options=self.options.to_options())
+
+
+class ElementsResponse(AnswerPart):
+    """The camber lines of a multi-element section's elements, front to back, and the
+    configuration; lengths in the input's units."""
+
+    elements: list[CamberResponse] = Field(
+        description="Each element as /v1/camber answers it, front to back (by its leading "
+        "edge's position along the main chord).")
+    names: list[str] = Field(
+        description="Each element's name: its .dat block's name line, or \"\" (for all, "
+        "where the blocks are not each named).")
+    main: int = Field(description="Index of the main element: the longest chord.")
+    angle_deg: list[float] = Field(
+        description="Each element's chord angle relative to the main element's, degrees, "
+        "counter-clockwise, in (-180, 180]: a flap turned down is negative when the section "
+        "is drawn nose left.")
+    gap: list[float] = Field(
+        description="For each element and the next: the shortest distance from its trailing "
+        "edge to the next element's outline (its smooth reading).")
+    gap_points: list[tuple[XY, XY]] = Field(
+        description="The gap's ends [[x, y], [x, y]]: the trailing edge, then the nearest "
+        "point of the next outline.")
+    overlap: list[float] = Field(
+        description="For each element and the next: the distance along the main chord from "
+        "the next element's leading edge to this one's trailing edge; positive where the "
+        "trailing edge lies behind it (over the next element), negative for a gap along the "
+        "chord.")
+    timings_ms: dict[str, float] = Field(
+        description="Wall time in the worker: split (reading the input into elements), "
+        "elements (their extractions), configuration, total.")
 
 
 def _item_or_errors(value: Any) -> CamberRequest | InvalidRequestError:

@@ -20,12 +20,13 @@ import orjson
 import camberline
 from camberline import ImageKind, Method, OptionError
 
-from ..answer import Extraction, camber_answer
+from ..answer import ElementsExtraction, Extraction, camber_answer, elements_answer
 from .cost import REFERENCE, Budget, CostModel, refusal
 from .errors import TooCostlyError, TooManyPointsError
 
-__all__ = ["NO_LIMITS", "Blade", "Limits", "Options", "Section", "admission", "compute",
-           "compute_json", "extract", "ms_since"]
+__all__ = ["NO_LIMITS", "Blade", "Elements", "Limits", "Options", "Section", "admission",
+           "compute", "compute_elements_json", "compute_json", "extract", "extract_elements",
+           "ms_since"]
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,18 @@ class Section:
 
     points: Sequence[Sequence[float]] | None = None
     dat: str | None = None
+    options: Options = field(default_factory=Options)
+
+
+@dataclass(frozen=True)
+class Elements:
+    """A multi-element section to compute: its elements' points (a list each), the text of
+    a ``.dat`` file of a block each, or one set of points (a cloud of several bodies, or
+    their loops one after another); and the options each element is extracted with."""
+
+    elements: Sequence[Sequence[Sequence[float]]] | None = None
+    dat: str | None = None
+    points: Sequence[Sequence[float]] | None = None
     options: Options = field(default_factory=Options)
 
 
@@ -168,6 +181,12 @@ def extract(section: Section, limits: Limits) -> Extraction:
 
     result = camberline.extract_camber(
         points, options.extraction, admit=admission(limits, options.extraction.method, began))
+    return _extras(result, options, timings)
+
+
+def _extras(result: camberline.CamberResult, options: Options, timings: dict[str, float]
+            ) -> Extraction:
+    """One section's extraction with what its options ask for besides the core's answer."""
     stations = (None if options.stations is None
                 else camberline.sample_stations(result, options.stations))
     blade = None
@@ -185,6 +204,55 @@ def extract(section: Section, limits: Limits) -> Extraction:
                       images=images, contour=options.contour, blade=blade)
 
 
+def extract_elements(elements: Elements, limits: Limits) -> ElementsExtraction:
+    """Extract the elements of a multi-element section, each with what its options ask for
+    besides (as :func:`extract` does one section's).
+
+    Raises
+    ------
+    CamberError
+        The core's refusals (naming the element), and ``invalid_option`` as :func:`extract`.
+    TooManyPointsError
+        More points in all than the limit.
+    TooCostlyError
+        An element's computation would not fit what is left of the budget.
+
+    Examples
+    --------
+    >>> flap = 0.3 * camberline.naca("4412") + [1.05, -0.08]
+    >>> found = extract_elements(Elements(elements=[camberline.naca("2412").tolist(),
+    ...                                             flap.tolist()]), NO_LIMITS)
+    >>> [round(e.result.chord, 3) for e in found.elements], round(float(found.result.gap[0]), 3)
+    ([1.0, 0.3], 0.09)
+    """
+    options = elements.options
+    limits.check_resolution(options.extraction.resolution)
+    began = time.perf_counter()
+    source: Any
+    if elements.dat is not None:
+        source = elements.dat
+    elif elements.points is not None:
+        source = np.asarray(elements.points, dtype=float).reshape(-1, 2)
+    else:
+        source = [np.asarray(points, dtype=float).reshape(-1, 2)
+                  for points in elements.elements or ()]
+    count = (len(source) if isinstance(source, np.ndarray)
+             else sum(map(len, source)) if isinstance(source, list) else 0)
+    if count > limits.max_points:
+        raise TooManyPointsError(
+            f"{count} points in all; this service accepts at most {limits.max_points}")
+    found = camberline.extract_elements(
+        source, options.extraction, admit=admission(limits, options.extraction.method, began))
+    if isinstance(source, str):
+        total = sum(len(element.contour) for element in found.elements)
+        if total > limits.max_points:  # (the text is bounded by the body limit)
+            raise TooManyPointsError(
+                f"{total} points in all; this service accepts at most {limits.max_points}")
+    extractions = tuple(_extras(result, options, {}) for result in found.elements)
+    return ElementsExtraction(found, extractions, {**found.timings_ms,
+                                                  "total": ms_since(began)})
+
+
 def compute(section: Section, limits: Limits) -> dict[str, Any]:
     """:func:`extract`'s answer, as ``POST /v1/camber`` gives it.
 
@@ -195,6 +263,12 @@ def compute(section: Section, limits: Limits) -> dict[str, Any]:
     (0.04, None)
     """
     return camber_answer(extract(section, limits))
+
+
+def compute_elements_json(elements: Elements, limits: Limits) -> bytes:
+    """:func:`extract_elements`' answer, as ``POST /v1/camber/elements`` gives it, serialised
+    in the worker (see :func:`compute_json`)."""
+    return orjson.dumps(elements_answer(extract_elements(elements, limits)))
 
 
 def compute_json(section: Section, limits: Limits) -> bytes:

@@ -33,6 +33,7 @@ def test_operation_ids(spec: dict) -> None:
         "/v1/camber": {"post": "extract_camber"},
         "/v1/camber/file": {"post": "extract_camber_file"},
         "/v1/camber/batch": {"post": "extract_camber_batch"},
+        "/v1/camber/elements": {"post": "extract_elements"},
         "/v1/camber/surface": {"post": "camber_surface"},
         "/healthz": {"get": "healthz"},
         "/readyz": {"get": "readyz"},
@@ -45,6 +46,8 @@ def test_errors_are_declared_as_problems(spec: dict) -> None:
     for path, statuses in {"/v1/camber": {"400", "408", "413", "415", "422", "503", "504"},
                            "/v1/camber/file": {"400", "408", "413", "415", "422", "503", "504"},
                            "/v1/camber/batch": {"400", "408", "413", "415", "422", "503"},
+                           "/v1/camber/elements": {"400", "408", "413", "415", "422", "503",
+                                                   "504"},
                            "/v1/camber/surface": {"400", "408", "413", "415", "422", "503",
                                                   "504"},
                            "/readyz": {"503", "504"}}.items():
@@ -70,6 +73,16 @@ def test_exactly_one_source_is_in_the_contract(spec: dict) -> None:
         {"required": ["points"], "properties": {"points": {"type": "array"}}},
         {"required": ["dat"], "properties": {"dat": {"type": "string"}}},
     ]
+
+
+def test_elements_take_exactly_one_source(spec: dict) -> None:
+    request = spec["components"]["schemas"]["ElementsRequest"]
+    assert [list(one["properties"]) for one in request["oneOf"]] == [["elements"], ["dat"],
+                                                                     ["points"]]
+    assert request["properties"]["options"]["$ref"] == "#/components/schemas/CamberOptions"
+    answer = spec["paths"]["/v1/camber/elements"]["post"]["responses"]["200"]["content"]
+    assert answer["application/json"]["schema"] == {
+        "$ref": "#/components/schemas/ElementsResponse"}
 
 
 def test_upload_options_are_a_json_part(spec: dict) -> None:

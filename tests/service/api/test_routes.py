@@ -10,9 +10,11 @@ import signal
 import time
 
 import httpx
+import numpy as np
 import pytest
 
 from camberline.service.api.schemas import CamberRequest
+from support.configurations import SLAT_MAIN_FLAP, as_dat, slat_main_flap
 from support.processes import process_state
 from support.sections import SLOW_OPTIONS, naca_points
 from support.truth import DATA
@@ -280,3 +282,50 @@ async def test_routing_errors_are_problems(client: httpx.AsyncClient) -> None:
     response = await client.get("/v1/camber")
     problem(response, 405, "method_not_allowed")
     assert response.headers["allow"] == "POST"
+
+
+async def test_a_multi_element_section(client: httpx.AsyncClient) -> None:
+    """The same slat, main element and flap as arrays, a .dat file and a cloud: the same
+    elements front to back, each as /v1/camber answers it, and the configuration."""
+    outlines = slat_main_flap(160)
+    bodies = [{"elements": [outline.tolist() for outline in outlines[::-1]]},
+              {"dat": as_dat(outlines, ["slat", "main", "flap"], separator="mses"),
+               "options": {"stations": [0.5]}},
+              {"points": np.random.default_rng(7).permutation(np.vstack(outlines)).tolist()}]
+    answers = []
+    for body in bodies:
+        response = await client.post("/v1/camber/elements", json=body)
+        assert response.status_code == 200, response.text
+        assert response.headers["content-type"] == "application/json"
+        answers.append(response.json())
+    for answer in answers:
+        assert answer["main"] == 1
+        assert [element["chord"] for element in answer["elements"]] == pytest.approx(
+            [element.chord for element in SLAT_MAIN_FLAP], rel=2e-3)
+        assert answer["angle_deg"] == pytest.approx([30.0, 0.0, -30.0], abs=0.1)
+        assert answer["gap"] == pytest.approx(answers[0]["gap"], abs=1e-6)
+    assert answers[1]["elements"][2]["stations"]["chord_fraction"] == [0.5]
+    assert [e["input_kind"] for e in answers[2]["elements"]] == ["point_cloud"] * 3
+
+
+async def test_several_bodies_at_v1_camber_point_to_the_elements(client: httpx.AsyncClient
+                                                                 ) -> None:
+    cloud = np.random.default_rng(8).permutation(np.vstack(slat_main_flap(160))).tolist()
+    body = problem(await client.post("/v1/camber", json={"points": cloud}), 422,
+                   "multiple_loops")
+    assert "/v1/camber/elements" in body["detail"]
+
+
+async def test_a_refused_element_is_named(client: httpx.AsyncClient) -> None:
+    outlines = slat_main_flap(160)
+    body = problem(await client.post("/v1/camber/elements", json={
+        "elements": [outlines[0].tolist(), outlines[1][:5].tolist()]}), 422, "too_few_points")
+    assert body["detail"].startswith("element 2 of 2: ")
+
+
+async def test_elements_count_their_points_together() -> None:
+    outlines = slat_main_flap(160)
+    async with serve(max_points=300) as (_, client):
+        body = problem(await client.post("/v1/camber/elements", json={
+            "elements": [outline.tolist() for outline in outlines]}), 422, "too_many_points")
+    assert "480 points in all" in body["detail"]

@@ -7,6 +7,7 @@ import json
 import time
 from typing import Any
 
+import orjson
 import pytest
 from pydantic import TypeAdapter, ValidationError
 
@@ -17,6 +18,8 @@ from camberline.service.api.schemas import (
     CamberOptions,
     CamberRequest,
     CamberResponse,
+    ElementsRequest,
+    ElementsResponse,
     FieldError,
     Point,
     Status,
@@ -24,8 +27,15 @@ from camberline.service.api.schemas import (
     invalid_request,
 )
 from camberline.service.api.settings import BATCH_LIMIT_MAX, POINTS_LIMIT_MAX
-from camberline.service.compute.task import NO_LIMITS, Options, Section, compute
+from camberline.service.compute.task import (
+    NO_LIMITS,
+    Options,
+    Section,
+    compute,
+    compute_elements_json,
+)
 from camberline.service.problems import MAX_LISTED_ERRORS, InvalidRequestError, problem
+from support.configurations import as_dat, slat_main_flap
 from support.sections import naca_points
 from support.truth import DATA
 
@@ -230,6 +240,26 @@ def test_answers_are_what_the_contract_declares(options: dict[str, Any]) -> None
     answer = compute(request.to_section(), NO_LIMITS)
     assert CamberResponse.model_validate(answer).model_dump(mode="json") == answer
     assert answer.keys() == CamberResponse.model_fields.keys()
+
+
+@pytest.mark.parametrize("options", [{}, {"stations": [0.5], "contour": True,
+                                      "blade": {"pitch": 0.8}}], ids=json.dumps)
+def test_an_elements_answer_is_what_the_contract_declares(options: dict[str, Any]) -> None:
+    outlines = slat_main_flap(100)
+    request = ElementsRequest.model_validate({"dat": as_dat(outlines, ["slat", "main", "flap"]),
+                                              "options": options})
+    answer = orjson.loads(compute_elements_json(request.to_elements(), NO_LIMITS))
+    assert ElementsResponse.model_validate(answer).model_dump(mode="json") == answer
+    assert answer.keys() == ElementsResponse.model_fields.keys()
+    assert [element.keys() for element in answer["elements"]] == [
+        CamberResponse.model_fields.keys()] * 3
+
+
+@pytest.mark.parametrize("body", [{}, {"dat": "x", "points": [[0.0, 0.0]]},
+                                  {"elements": []}, {"elements": [[[0.0, "1"]]]}])
+def test_an_elements_request_takes_one_source(body: dict[str, Any]) -> None:
+    with pytest.raises(ValidationError):
+        ElementsRequest.model_validate(body)
 
 
 def test_a_batch_answer_is_what_the_contract_declares() -> None:
