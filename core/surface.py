@@ -326,9 +326,9 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
                            f"mesh files are read as {', '.join(MeshFormat)}, not {kind!r}")
     try:
         mesh = trimesh.load_mesh(io.BytesIO(bytes(data)), file_type=kind)
-    except Exception as error:  # parsers of untrusted bytes fail in many ways; all mean this
-        raise SurfaceError(ErrorCode.NOT_A_MESH, f"the data is not a readable {kind} mesh "
-                           f"({type(error).__name__})") from None
+    except Exception:  # parsers of untrusted bytes fail in many ways; all mean this
+        raise SurfaceError(ErrorCode.NOT_A_MESH, f"the data is not a readable {kind} mesh: "
+                           f"{_FORMAT_SHAPES[MeshFormat(kind)]}") from None
     faces = getattr(mesh, "faces", None)
     if faces is None or len(faces) == 0:
         raise SurfaceError(ErrorCode.NOT_A_MESH, f"the {kind} data holds no triangles")
@@ -339,6 +339,20 @@ def read_mesh(data: bytes, file_type: str) -> trimesh.Trimesh:
         # as holes to the cut.
         mesh.merge_vertices(merge_tex=True, merge_norm=True)
     return mesh
+
+
+_FORMAT_SHAPES = {
+    MeshFormat.STL: "a binary STL is an 80-byte header, a triangle count and 50 bytes a "
+                    "triangle, an ASCII one solid, facet and vertex lines",
+    MeshFormat.OBJ: "an OBJ file is 'v x y z' vertex lines and 'f i j k' face lines",
+    MeshFormat.PLY: "a PLY file is a 'ply' header declaring its vertex and face elements, "
+                    "then those elements",
+    MeshFormat.OFF: "an OFF file is an 'OFF' line, the counts of vertices and faces, then the "
+                    "vertices and the faces",
+    MeshFormat.GLB: "a GLB file is binary glTF: the 'glTF' magic, a JSON chunk and a binary "
+                    "chunk",
+}
+"""What each mesh format's bytes must be, for a refusal's detail."""
 
 
 def _trimesh() -> Any:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import io
 import pickle
+import re
 
 import numpy as np
 import pytest
@@ -244,6 +245,9 @@ def test_bytes_that_are_not_a_mesh_are_refused(data: bytes, file_type: str) -> N
     with pytest.raises(camberline.SurfaceError) as refused:
         camberline.read_mesh(data, file_type)
     assert refused.value.code == "not_a_mesh"
+    # Told in the file's terms, not the parser's exception ("(ValueError)" before).
+    assert not re.search(r"\b[A-Z][a-z]+(Error|Exception)\b", refused.value.message)
+    assert file_type in refused.value.message.lower()
 
 
 @pytest.mark.parametrize("file_type", ["obj", "ply", "off", "glb"])
