@@ -16,7 +16,7 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import Any, NamedTuple
+from typing import Any, BinaryIO, NamedTuple
 
 import orjson
 from tqdm import tqdm
@@ -143,22 +143,29 @@ async def _outcome(pool: ComputePool, path: Path, options: Options) -> Outcome:
         answer = await pool.call(compute_json, Section(dat=text, options=options), NO_LIMITS)
     except FAILURES as error:
         return error_line(path.name, problem(error))
-    except Exception as error:  # one unreadable file or bug must not stop the whole batch
-        return error_line(path.name, problem(ServiceError(f"{type(error).__name__}: {error}")))
+    except OSError as error:  # one unreadable file must not stop the whole batch
+        return error_line(path.name, problem(ServiceError(
+            f"the file cannot be read: {error.strerror or error}")))
+    except Exception as error:  # nor a bug: it is recorded as the service would answer it
+        return error_line(path.name, problem(ServiceError(f"an internal error: {error}")))
     return result_line(path.name, answer)
 
 
 class ResultFile:
     """The output JSON Lines file, appended to line by line, with counts and a progress bar
-    on stderr."""
+    on stderr; opened with its first line, so that a run that records nothing (a service
+    that cannot be reached) leaves no file behind."""
 
     def __init__(self, path: Path, total: int) -> None:
         self.results = self.errors = 0
-        self._file = path.open("ab")
+        self._path = path
+        self._file: BinaryIO | None = None
         self._bar = tqdm(total=total, unit="file", file=sys.stderr)
 
     def write(self, outcome: Outcome) -> None:
         """Append one file's line."""
+        if self._file is None:
+            self._file = self._path.open("ab")
         self._file.write(outcome.line + b"\n")
         if outcome.ok:
             self.results += 1
@@ -172,4 +179,5 @@ class ResultFile:
     def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
                  trace: TracebackType | None) -> None:
         self._bar.close()
-        self._file.close()
+        if self._file is not None:
+            self._file.close()

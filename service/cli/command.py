@@ -29,12 +29,22 @@ from PIL import Image  # noqa: E402
 
 import camberline  # noqa: E402
 
-from ..answer import camber_answer  # noqa: E402
+from ..answer import camber_answer, elements_answer  # noqa: E402
 from ..compute.surface import SurfaceOptions  # noqa: E402
-from ..compute.task import NO_LIMITS, Blade, Options, Section, extract  # noqa: E402
+from ..compute.task import (  # noqa: E402
+    NO_LIMITS,
+    Blade,
+    Elements,
+    Options,
+    Section,
+    extract,
+    extract_elements,
+)
 from . import batch, surface  # noqa: E402
+from .text import ROUND_OFF, shown  # noqa: E402
 
-__all__ = ["PICTURE", "blade_table", "main", "picture", "table"]
+__all__ = ["PICTURE", "ROUND_OFF", "blade_table", "elements_table", "main", "picture", "shown",
+           "stacked", "table"]
 
 PICTURE = (camberline.ImageKind.DISTANCE, camberline.ImageKind.RIDGE)
 """The images stacked into ``--png``: the distance field, then the outline and camber line
@@ -103,14 +113,16 @@ def table(name: str, result: camberline.CamberResult) -> str:
     --------
     >>> print(table("naca4412", camberline.extract_camber(camberline.naca("4412"))).splitlines()[4])
       max thickness  0.1200 at 0.300
+    >>> print(table("naca0012", camberline.extract_camber(camberline.naca("0012"))).splitlines()[3])
+      max camber     0.0000 at 0.022
     """
     rows = [
         ("chord", f"{result.chord:.6g}"),
-        ("angle", f"{result.angle_deg:.2f} deg"),
-        ("max camber", f"{result.max_camber:.4f} at {result.max_camber_at:.3f}"),
+        ("angle", f"{shown(result.angle_deg, '.2f')} deg"),
+        ("max camber", f"{shown(result.max_camber, '.4f')} at {result.max_camber_at:.3f}"),
         ("max thickness", f"{result.max_thickness:.4f} at {result.max_thickness_at:.3f}"),
-        ("LE radius", f"{result.le_radius:.4f}"),
-        ("TE thickness", f"{result.te_thickness:.4f}"),
+        ("LE radius", f"{shown(result.le_radius, '.4f')}"),
+        ("TE thickness", f"{shown(result.te_thickness, '.4f')}"),
         ("input", f"{result.input_kind}, {result.points_used} points"),
         *(("warning", f"{warning.code}: {warning.detail}") for warning in result.warnings),
     ]
@@ -129,14 +141,22 @@ def blade_table(blade: camberline.BladeParameters, axial: Sequence[float]) -> st
     >>> print(blade_table(camberline.blade_parameters(result, pitch=0.8), (1, 0)).splitlines()[1])
       inlet angle    10.83 deg
     """
+    scale = blade.chord
+
     def degrees(value: float) -> str:
-        return f"{value:.2f} deg"
+        return f"{shown(value, '.2f')} deg"
+
+    def length(value: float) -> str:
+        return shown(value, ".6g", scale)
+
+    def point(xy: Sequence[float]) -> str:
+        return f"({length(xy[0])}, {length(xy[1])})"
 
     def circle(found: camberline.EdgeCircle | None) -> str:
         if found is None:
             return "none (sharp or square)"
-        x, y = found.centre
-        return f"radius {found.radius:.6g} at ({x:.6g}, {y:.6g}), residual {found.residual:.2g}"
+        return (f"radius {found.radius:.6g} at {point(found.centre)}, residual "
+                f"{found.residual:.2g}")
 
     rows = [
         ("inlet angle", degrees(blade.inlet_angle_deg)),
@@ -152,17 +172,55 @@ def blade_table(blade: camberline.BladeParameters, axial: Sequence[float]) -> st
         ("camber length", f"{blade.camber_length:.6g}"),
         ("max thickness", f"{blade.max_thickness:.6g} at {blade.max_thickness_at:.3f}"),
         ("area", f"{blade.area:.6g}"),
-        ("centroid", "({:.6g}, {:.6g})".format(*blade.centroid)),
-        ("Ixx Iyy Ixy", f"{blade.ixx:.6g} {blade.iyy:.6g} {blade.ixy:.6g}"),
+        ("centroid", point(blade.centroid)),
+        ("Ixx Iyy Ixy", " ".join(shown(value, ".6g", scale**4)
+                                 for value in (blade.ixx, blade.iyy, blade.ixy))),
     ]
     if blade.throat is not None:
         assert blade.throat_points is not None and blade.solidity is not None
-        (nx, ny), (fx, fy) = blade.throat_points
-        rows += [("throat", f"{blade.throat:.6g} from ({nx:.6g}, {ny:.6g}) to "
-                            f"({fx:.6g}, {fy:.6g})"),
+        near, far = blade.throat_points
+        rows += [("throat", f"{blade.throat:.6g} from {point(near)} to {point(far)}"),
                  ("solidity", f"{blade.solidity:.4f}")]
     title = ("blade: angles counter-clockwise from axial ({:g}, {:g}), lengths in input "
              "units".format(*axial))
+    return _aligned(title, rows)
+
+
+def elements_table(name: str, found: camberline.MultiElementResult) -> str:
+    """The configuration of a multi-element section as aligned text lines: each element's
+    chord, angle to the main element, leading and trailing edges, and each gap and overlap.
+
+    Examples
+    --------
+    >>> flap = 0.3 * camberline.naca("4412") + [1.05, -0.08]
+    >>> found = camberline.extract_elements([camberline.naca("2412"), flap])
+    >>> print(elements_table("config", found))  # doctest: +NORMALIZE_WHITESPACE
+    config: 2 elements, main element 1 (lengths in input units, angles counter-clockwise
+    from the main chord)
+      element 1 (main)  chord 1, angle 0.00 deg, LE (0.0000, 0.0000), TE (1.0000, 0.0000)
+      element 2         chord 0.300001, angle 0.00 deg, LE (1.0500, -0.0800), TE (1.3500, -0.0800)
+      gap 1-2           0.0903 from (1.0000, 0.0000) to (1.0551, -0.0715); overlap -0.0500
+    """
+    scale = found.elements[found.main].chord
+
+    def point(xy: Sequence[float]) -> str:
+        return f"({shown(xy[0], '.4f', scale)}, {shown(xy[1], '.4f', scale)})"
+
+    def label(k: int) -> str:
+        names = [found.names[k]] if found.names[k] else []
+        names += ["main"] if k == found.main else []
+        return f"element {k + 1}" + (f" ({', '.join(names)})" if names else "")
+
+    rows = [(label(k), f"chord {element.chord:.6g}, angle "
+                       f"{shown(float(found.angle_deg[k]), '.2f')} deg, LE "
+                       f"{point(element.leading_edge)}, TE {point(element.trailing_edge)}")
+            for k, element in enumerate(found.elements)]
+    rows += [(f"gap {k + 1}-{k + 2}", f"{found.gap[k]:.4f} from {point(ends[0])} to "
+                                      f"{point(ends[1])}; overlap "
+                                      f"{shown(float(found.overlap[k]), '.4f', scale)}")
+             for k, ends in enumerate(found.gap_points)]
+    title = (f"{name}: {len(found.elements)} elements, main element {found.main + 1} (lengths "
+             "in input units, angles counter-clockwise from the main chord)")
     return _aligned(title, rows)
 
 
@@ -173,7 +231,12 @@ def _aligned(title: str, rows: Sequence[tuple[str, str]]) -> str:
 
 def picture(images: Mapping[camberline.ImageKind, bytes]) -> bytes:
     """The :data:`PICTURE` images, stacked on white, as one PNG."""
-    pictures = [Image.open(io.BytesIO(images[kind])).convert("RGBA") for kind in PICTURE]
+    return stacked([images[kind] for kind in PICTURE])
+
+
+def stacked(pngs: Sequence[bytes]) -> bytes:
+    """PNG images one above the other, on white, as one PNG."""
+    pictures = [Image.open(io.BytesIO(png)).convert("RGBA") for png in pngs]
     gap = 8
     canvas = Image.new("RGBA", (max(image.width for image in pictures),
                                 sum(image.height for image in pictures)
@@ -193,17 +256,23 @@ def _one(argv: Sequence[str]) -> int:
         epilog="A folder of files: camber batch DIR --out results.jsonl (see camber batch -h). "
         "A wing or blade: camber surface MESH.stl --out surface.obj (see camber surface -h).",
     )
-    parser.add_argument("file", type=Path, help="a Selig or Lednicer .dat file")
+    parser.add_argument("file", type=Path, help="a Selig or Lednicer .dat file, or one with a "
+                        "block per element of a multi-element section")
     parser.add_argument("--json", action="store_true",
                         help="print the full answer, as POST /v1/camber gives it")
     parser.add_argument("--png", type=Path, metavar="OUT.png",
                         help="write a picture of the distance field, outline and camber line")
     _add_options(parser, outline_default="smooth")
     args = parser.parse_args(argv)
+    if args.file.is_dir():
+        parser.error(f"{args.file} is a folder: `camber batch {args.file} --out "
+                     "results.jsonl` writes a line for each of its .dat files")
     try:
         text = camberline.decode_text(args.file.read_bytes())
     except OSError as error:
         parser.error(f"cannot read {args.file}: {error.strerror}")
+    if _several_elements(text):
+        return _elements(args, text)
     section = Section(dat=text, options=_options(args, PICTURE if args.png else ()))
     try:
         extraction = extract(section, NO_LIMITS)
@@ -220,6 +289,42 @@ def _one(argv: Sequence[str]) -> int:
         if extraction.blade is not None:
             assert section.options.blade is not None
             print(blade_table(extraction.blade, section.options.blade.axial))
+    return 0
+
+
+def _several_elements(text: str) -> bool:
+    """Whether a file holds the blocks of several elements (an unreadable one is left to the
+    single section's reading, which says why)."""
+    try:
+        return len(camberline.read_dat_elements(text)) > 1
+    except camberline.CamberError:
+        return False
+
+
+def _elements(args: argparse.Namespace, text: str) -> int:
+    """``camber FILE`` for a multi-element file: a table per element and the configuration
+    (``--json``: the answer of POST /v1/camber/elements; ``--png``: each element's picture,
+    front to back)."""
+    elements = Elements(dat=text, options=_options(args, PICTURE if args.png else ()))
+    try:
+        extraction = extract_elements(elements, NO_LIMITS)
+    except camberline.CamberError as error:
+        print(f"camber: {args.file}: {error.code}: {error.message}", file=sys.stderr)
+        return 1
+    if args.png:
+        args.png.write_bytes(stacked([picture(element.images) for element in
+                                      extraction.elements if element.images is not None]))
+    if args.json:
+        print(orjson.dumps(elements_answer(extraction), option=orjson.OPT_INDENT_2).decode())
+        return 0
+    found = extraction.result
+    for k, element in enumerate(extraction.elements):
+        name = found.names[k] or f"element {k + 1}"
+        print(table(f"{args.file.name} {name}", element.result))
+        if element.blade is not None:
+            assert elements.options.blade is not None
+            print(blade_table(element.blade, elements.options.blade.axial))
+    print(elements_table(args.file.name, found))
     return 0
 
 
@@ -267,7 +372,8 @@ def _batch(argv: Sequence[str]) -> int:
                 asyncio.run(fan_out(files, options, args.url, concurrency=args.concurrency,
                                     retries=args.retries, record=sink.write))
             except httpx.TransportError as error:
-                print(f"camber: cannot reach {args.url}: {error!r}", file=sys.stderr)
+                print(f"camber: cannot reach {args.url}: {error or 'no connection'}; nothing "
+                      f"was written to {args.out}", file=sys.stderr)
                 return 1
         else:
             startup_s = asyncio.run(

@@ -23,6 +23,7 @@ import camberline
 from ..compute import ComputePool, worker
 from ..compute.surface import NO_SURFACE_LIMITS, Surface, SurfaceOptions, compute_surface
 from ..problems import FAILURES, problem
+from .text import shown
 
 __all__ = ["parse_stations", "parse_vector", "read_surface", "run", "table"]
 
@@ -143,5 +144,36 @@ def table(name: str, answer: dict[str, Any]) -> str:
                      f"{answer['twist_deg'][k]:>14.2f}{answer['max_camber'][k]:>12.4f}"
                      f"{answer['max_camber_at'][k]:>7.3f}{answer['max_thickness'][k]:>15.4f}"
                      f"{answer['max_thickness_at'][k]:>7.3f}")
+    if answer["blades"] is not None:
+        lines += ["", *_blade_lines(answer)]
     return "\n".join(lines)
+
+
+def _blade_lines(answer: dict[str, Any]) -> list[str]:
+    """The blade parameters of each station (the ``blade`` option): its metal angles,
+    stagger, edge radii and, with a pitch, the throat and the solidity."""
+    lines = ["blades: angles counter-clockwise from axial in each station's frame (degrees), "
+             "lengths in input units",
+             f"{'span':>10}{'inlet':>9}{'outlet':>9}{'camber':>9}{'stagger':>9}"
+             f"{'LE radius':>11}{'TE radius':>11}{'throat':>10}{'solidity':>10}"]
+
+    def radius(circle: dict[str, Any] | None) -> str:
+        return f"{'-' if circle is None else format(circle['radius'], '.4g'):>11}"
+
+    def optional(value: float | None, spec: str, width: int) -> str:
+        return f"{'-' if value is None else format(value, spec):>{width}}"
+
+    for k, station in enumerate(answer["stations"]):
+        blade = answer["blades"][k]
+        if blade is None:
+            lines.append(f"{station:>10.4g}  none: {answer['errors'][k]['code']}")
+            continue
+        lines.append(f"{station:>10.4g}{shown(blade['inlet_angle_deg'], '.2f'):>9}"
+                     f"{shown(blade['outlet_angle_deg'], '.2f'):>9}"
+                     f"{shown(blade['camber_angle_deg'], '.2f'):>9}"
+                     f"{shown(blade['stagger_deg'], '.2f'):>9}"
+                     f"{radius(blade['le_circle'])}{radius(blade['te_circle'])}"
+                     f"{optional(blade['throat'], '.4g', 10)}"
+                     f"{optional(blade['solidity'], '.4f', 10)}")
+    return lines
 

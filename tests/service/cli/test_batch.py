@@ -82,7 +82,8 @@ def test_a_local_run_answers_as_the_service_does(tmp_path: Path) -> None:
         "status": 422, "detail": line["error"]["detail"], "code": "parse_error"}
     ok, line = lines[tmp_path.name]
     assert not ok and (line["error"]["status"], line["error"]["code"]) == (500, "internal")
-    assert "IsADirectoryError" in line["error"]["detail"]
+    # In the user's terms, not the exception's name ("IsADirectoryError: ..." before).
+    assert line["error"]["detail"] == "the file cannot be read: Is a directory"
 
 
 def test_options_out_of_range_are_refused_before_any_file(

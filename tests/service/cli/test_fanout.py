@@ -64,7 +64,7 @@ def test_unreachable_service_fails_and_records_nothing(folder: Path, tmp_path: P
                  "--retries", "0")
     assert run.returncode == 1
     assert "cannot reach" in run.stderr
-    assert out.read_text() == ""  # a later run does every file
+    assert not out.exists()  # no empty file left behind; a later run does every file
 
 
 def test_only_the_options_that_differ_from_the_defaults_are_sent() -> None:
