@@ -43,8 +43,10 @@ Errors are `application/problem+json` (RFC 9457) with a stable `code`. Codes 503
 Every request is bounded before it reaches an endpoint: a request line and headers over the
 service's limit are answered 431 `{ServiceCode.HEADERS_TOO_LARGE}`, headers that take too long
 408 `{ServiceCode.HEADER_TIMEOUT}`, a body that takes too long 408
-`{ServiceCode.BODY_TIMEOUT}`, and a connection past the service's limit of open ones 503
-`{ServiceCode.TOO_MANY_CONNECTIONS}`; each of these closes the connection.
+`{ServiceCode.BODY_TIMEOUT}`, a connection past the service's limit of open ones 503
+`{ServiceCode.TOO_MANY_CONNECTIONS}`, and a request that is not valid HTTP/1.1 (a bad header
+byte, a `Content-Length` beside chunked encoding) 400 `{ServiceCode.BAD_REQUEST}`; each of
+these closes the connection.
 """
 
 

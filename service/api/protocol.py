@@ -22,7 +22,9 @@ protocol here adds, below the app:
 - a deadline for a body that still arrives after its answer (a 413, or the 408 of the
   app's own deadline for reading it, :class:`~.body_limit.BodyLimitMiddleware`, which answers
   through the app and its metrics): what comes is dropped until then, and the connection
-  closed.
+  closed;
+- a problem document for a request the parser cannot read (400 ``bad_request``, naming
+  llhttp's reason), where uvicorn answers plain text.
 
 A connection is closed after its answer has gone out whole: the server's side is shut down
 first and what the client still sends is read and dropped for up to a second, so that the
@@ -35,6 +37,7 @@ Memory per connection is bounded by ``head_bytes`` plus one read, for at most
 from __future__ import annotations
 
 import asyncio
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from http import HTTPStatus
@@ -67,6 +70,13 @@ class ConnectionLimits:
     """The paths that connections past the cap may still ask for, once each."""
     probe_reserve: int = 8
     """Connections past the cap kept for those paths."""
+
+
+_PARSER_REASONS = {
+    "Pause on PRI/Upgrade": "an HTTP/2 connection preface: the service speaks HTTP/1.1",
+    "User callback error": "a request line or header the service cannot read",
+}
+"""llhttp's reasons that say nothing to a client, in its terms."""
 
 
 def _request_path(head: bytes) -> str | None:
@@ -198,6 +208,24 @@ class _GuardedProtocol(HttpToolsProtocol):
             # as it comes, until the body's deadline.
             remaining = self._body_from + self.limits.body_timeout_s - self.loop.time()
             self._arm(max(remaining, 0.0), self._close)
+
+    def send_400_response(self, msg: str) -> None:
+        """What uvicorn answers a request its parser cannot read (a bad header byte, a
+        Content-Length beside chunked encoding, a request line that is no HTTP/1.1): a 400
+        ``bad_request`` problem document naming the defect, not uvicorn's plain text. It is
+        called in the ``except`` clause of the parser's error, whose reason (llhttp's, never
+        the request's bytes) is the detail."""
+        reason = sys.exc_info()[1]
+        said = str(reason).strip().rstrip(".") if reason is not None else ""
+        first = said.split(" ", 1)[0]
+        if said in _PARSER_REASONS:
+            said = _PARSER_REASONS[said]
+        elif first.istitle() and "-" not in first:  # a sentence's capital, not a header's
+            said = said[:1].lower() + said[1:]
+        detail = "the request is not valid HTTP/1.1" + (f" ({said})" if said else "")
+        self.on_refusal(ServiceCode.BAD_REQUEST)
+        self.transport.write(refusal_bytes(ServiceCode.BAD_REQUEST, detail))
+        self._close()
 
     def _arm(self, delay: float, callback: Callable[[], None]) -> None:
         self._disarm()

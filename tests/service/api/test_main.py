@@ -19,7 +19,7 @@ import uvicorn
 from camberline.service.api.server import main
 from support.processes import alive, descendants
 from support.sections import ADMIT_ALL, SLOW_OPTIONS, naca_points
-from support.server import COMMAND, Server, camber_service
+from support.server import COMMAND, Server, camber_service, refused_total
 from support.truth import SAMPLE
 
 from ..helpers import problem
@@ -121,6 +121,54 @@ def test_declared_length_is_refused_before_any_body_is_sent(server: Server) -> N
         assert response.status == 413
         assert response.getheader("content-type") == "application/problem+json"
         assert json.loads(response.read())["code"] == "body_too_large"
+
+
+UNREADABLE = {
+    "content-length with chunked": (b"POST /v1/camber HTTP/1.1\r\nHost: t\r\nContent-Length: 5"
+                                    b"\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n",
+                                    "Transfer-Encoding can't be present with Content-Length"),
+    "a bad header byte": (b"GET /healthz HTTP/1.1\r\nHost: t\r\nX-Secret: s3cr3t\x01\r\n\r\n",
+                          "invalid header value char"),
+    "a space in a header name": (b"GET /healthz HTTP/1.1\r\nHost: t\r\nS3cr3t Name: x\r\n\r\n",
+                                 "invalid header token"),
+    "no request line": (b"s3cr3t\r\n\r\n", "invalid method encountered"),
+    "http/2": (b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n",
+               "an HTTP/2 connection preface: the service speaks HTTP/1.1"),
+    "a byte past ascii in the path": (b"GET /\xffs3cr3t HTTP/1.1\r\nHost: t\r\n\r\n",
+                                      "invalid char in url path"),
+    "a bad chunk size": (b"POST /v1/camber HTTP/1.1\r\nHost: t\r\nTransfer-Encoding: chunked"
+                         b"\r\nContent-Type: application/json\r\n\r\nzz\r\ns3cr3t\r\n0\r\n\r\n",
+                         "invalid character in chunk size"),
+    "two lengths": (b"POST /v1/camber HTTP/1.1\r\nHost: t\r\nContent-Length: 2\r\n"
+                    b"Content-Length: 3\r\n\r\n{}", "duplicate Content-Length"),
+    "HTTP/1.2": (b"GET /healthz HTTP/1.2\r\nHost: t\r\n\r\n", "invalid HTTP version"),
+    "a folded header": (b"GET /healthz HTTP/1.1\r\nHost: t\r\nX-A: a\r\n b\r\n\r\n",
+                        "unexpected whitespace after header value"),
+}
+
+
+@pytest.mark.parametrize("name", list(UNREADABLE))
+def test_requests_the_parser_cannot_read_are_problems(server: Server, name: str) -> None:
+    """uvicorn answered these with a plain-text "Invalid HTTP request received."; now with a
+    400 bad_request problem document naming the defect, nothing of the request echoed, the
+    connection closed, and the refusal counted."""
+    sent, reason = UNREADABLE[name]
+    before = refused_total(server.url)["bad_request"]
+    host, port = server.url.removeprefix("http://").split(":")
+    with socket.create_connection((host, int(port)), timeout=5) as sock:
+        sock.sendall(sent)
+        response = http.client.HTTPResponse(sock)
+        response.begin()
+        body = response.read()
+        assert sock.recv(1) == b""  # closed
+    assert response.status == 400
+    assert response.getheader("content-type") == "application/problem+json"
+    assert response.getheader("connection") == "close"
+    document = json.loads(body)
+    assert document["code"] == "bad_request" and document["status"] == 400
+    assert document["detail"] == f"the request is not valid HTTP/1.1 ({reason})"
+    assert b"s3cr3t" not in body
+    assert refused_total(server.url)["bad_request"] == before + 1
 
 
 @pytest.mark.anyio
