@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import camberline
+from support.configurations import as_dat, slat_main_flap
 from support.sections import PRITCHARD_SAMPLE, blade_dat
 from support.truth import DATA
 
@@ -27,6 +28,12 @@ def shown(page: sync_api.Page, param: str) -> list[float]:
     """The numbers of one row of the parameter table."""
     text = page.text_content(f'td[data-param="{param}"]') or ""
     return [float(number) for number in re.findall(r"-?\d+\.\d+", text)]
+
+
+def shown_numbers(page: sync_api.Page, param: str) -> list[float]:
+    """Every number of one row of the parameter table, as written."""
+    text = page.text_content(f'td[data-param="{param}"]') or ""
+    return [float(number) for number in re.findall(r"-?\d+(?:\.\d+)?(?:e-?\d+)?", text)]
 
 
 def svg_point(text: str) -> tuple[float, float]:
@@ -223,3 +230,33 @@ def test_distribution_and_downloads(page: sync_api.Page) -> None:
     np.testing.assert_array_equal(table[:, 0], answer["thickness"]["chord_fraction"])
     np.testing.assert_array_equal(table[:, 1:3], answer["camber"])
     np.testing.assert_array_equal(table[:, 3], answer["thickness"]["thickness"])
+
+
+def test_a_multi_element_section_draws_every_element_and_the_gaps(page: sync_api.Page) -> None:
+    """A file of a block per element: /v1/camber refuses several bodies, the page asks
+    /v1/camber/elements and draws each element's outline, chord, camber line and edges, and
+    a line for each gap between the trailing edge and the next element."""
+    page.fill("#dat", as_dat(slat_main_flap(160), ["slat", "main", "flap"]))
+    answer = submit(page, "/v1/camber/elements")
+    sync_api.expect(page.locator("#result-title")).to_have_text(
+        "Multi-element section: 3 elements, front to back")
+    assert page.is_visible("#result") and page.is_hidden("#error")
+    for k, element in enumerate(answer["elements"], start=1):
+        outline = page.get_attribute(f"#element-{k}-outline", "points").split()
+        assert len(outline) == element["points_used"]
+        camber = page.get_attribute(f"#element-{k}-camber", "points").split()
+        assert len(camber) == len(element["camber"])
+        le = (float(page.get_attribute(f"#element-{k}-le", "cx")),
+              float(page.get_attribute(f"#element-{k}-le", "cy")))
+        assert svg_point(camber[0]) == le
+    for k in (1, 2):
+        # The gap's line starts where the upstream element's trailing edge is drawn.
+        start = (float(page.get_attribute(f"#gap-{k}", "x1")),
+                 float(page.get_attribute(f"#gap-{k}", "y1")))
+        te = (float(page.get_attribute(f"#element-{k}-te", "cx")),
+              float(page.get_attribute(f"#element-{k}-te", "cy")))
+        assert start == pytest.approx(te, abs=0.02)
+        assert shown_numbers(page, f"gap-{k}")[:2] == pytest.approx(
+            [answer["gap"][k - 1], answer["overlap"][k - 1]], rel=1e-3)
+    assert "main" in page.text_content("#params")
+    assert page.locator("#plot .gap").count() == 2

@@ -34,10 +34,77 @@ function readBlade() {
 async function extract(event) {
   event.preventDefault();
   const options = readOptions();
-  await post("v1/camber", {
+  const request = {
     headers: { "Content-Type": "application/json" },
     body: JSON.stringify({ dat: $("dat").value, options }),
-  }, (answer) => showAnswer(answer, options));
+  };
+  // Several bodies (a slat, a main element, a flap) are refused by /v1/camber, whose detail
+  // names the endpoint that reads each: the page asks it.
+  await post("v1/camber", request, (answer) => showAnswer(answer, options), async (problem) => {
+    if (problem?.code !== "multiple_loops") return false;
+    await post("v1/camber/elements", request, showElements);
+    return true;
+  });
+}
+
+function showElements(answer) {
+  // Every element (outline, chord, camber line, edges) and each gap, in one drawing; the
+  // table lists the elements and the gaps; the distribution is the main element's.
+  const count = answer.elements.length;
+  $("result-title").textContent = `Multi-element section: ${count} elements, front to back`;
+  drawElements(answer);
+  fillElementsTable(answer);
+  $("blade-view").hidden = true;
+  drawDistribution(answer.elements[answer.main]);
+  offerDownloads(answer, answer.elements[answer.main]);
+  showImages(Object.fromEntries(answer.elements.flatMap((element, k) =>
+    Object.entries(element.images || {}).map(([kind, url]) => [`${kind}-${k + 1}`, url]))));
+}
+
+function drawElements(answer) {
+  const svg = $("plot");
+  const all = answer.elements.flatMap((element) => [...(element.contour || []),
+                                                    ...element.camber]);
+  const { at, points } = trueAspect(svg, all, PLOT_MAX_HEIGHT);
+  answer.elements.forEach((element, k) => {
+    const id = `element-${k + 1}`;
+    const [le, te] = [at(element.leading_edge), at(element.trailing_edge)];
+    if (element.contour) {
+      svg.append(svgElement("polygon", { id: `${id}-outline`, class: "outline",
+                                         points: points(element.contour) }));
+    }
+    svg.append(
+      svgElement("line", { id: `${id}-chord`, class: "chord", x1: le[0], y1: le[1], x2: te[0],
+                           y2: te[1] }),
+      svgElement("polyline", { id: `${id}-camber`, class: "camber",
+                               points: points(element.camber) }),
+      svgElement("circle", { id: `${id}-le`, class: "le", cx: le[0], cy: le[1], r: 4 }),
+      svgElement("circle", { id: `${id}-te`, class: "te", cx: te[0], cy: te[1], r: 4 }),
+    );
+  });
+  answer.gap_points.forEach((ends, k) => {
+    const [[x1, y1], [x2, y2]] = ends.map(at);
+    svg.append(svgElement("line", { id: `gap-${k + 1}`, class: "gap", x1, y1, x2, y2 }));
+  });
+}
+
+function fillElementsTable(answer) {
+  const f4 = (v) => v.toFixed(4);
+  const name = (k) => `Element ${k + 1}` + (answer.names[k] ? ` (${answer.names[k]})` : "") +
+    (k === answer.main && answer.names[k] !== "main" ? ", main" : "");
+  const rows = answer.elements.map((element, k) => [
+    `element-${k + 1}`, name(k),
+    `chord ${element.chord.toPrecision(6)}, angle ${answer.angle_deg[k].toFixed(2)}° to the ` +
+    `main chord; max camber ${f4(element.max_camber.value)} at ` +
+    `${element.max_camber.at.toFixed(3)}, max thickness ${f4(element.max_thickness.value)} ` +
+    `at ${element.max_thickness.at.toFixed(3)}`]);
+  answer.gap.forEach((gap, k) => rows.push([
+    `gap-${k + 1}`, `Gap ${k + 1}–${k + 2}`,
+    `${gap.toPrecision(4)}; overlap ${answer.overlap[k].toPrecision(4)} (input units)`]));
+  answer.elements.forEach((element, k) => element.warnings.forEach((warning, index) =>
+    rows.push([`warning-${k + 1}-${index}`, `Warning (element ${k + 1}): ${warning.code}`,
+               warning.detail])));
+  fillRows($("params"), rows, "data-param");
 }
 
 function showAnswer(answer, options) {
@@ -217,11 +284,12 @@ function drawDistribution(answer) {
   $("exaggeration").textContent = `vertical scale ×${(up / across).toFixed(1)}`;
 }
 
-function offerDownloads(answer) {
-  // Object URLs of this answer; the previous answer's are let go.
+function offerDownloads(answer, section = answer) {
+  // Object URLs of this answer (and of one section's camber line, for the CSV); the previous
+  // answer's are let go.
   const name = ($("file").files[0]?.name ?? "camber").replace(/\.[^.]*$/, "");
-  const rows = answer.camber.map(([x, y], i) =>
-    [answer.thickness.chord_fraction[i], x, y, answer.thickness.thickness[i]].join(","));
+  const rows = section.camber.map(([x, y], i) =>
+    [section.thickness.chord_fraction[i], x, y, section.thickness.thickness[i]].join(","));
   const files = {
     json: new Blob([JSON.stringify(answer, null, 2)], { type: "application/json" }),
     csv: new Blob([["chord_fraction,x,y,thickness", ...rows, ""].join("\n")],
@@ -257,9 +325,14 @@ function fillTable(answer) {
 }
 
 function showImages(images) {
-  // Each kind's caption comes with its checkbox, which the service renders into the page.
-  const caption = (kind) =>
-    document.querySelector(`input[name=image][value="${kind}"]`)?.dataset.caption ?? kind;
+  // Each kind's caption comes with its checkbox, which the service renders into the page; an
+  // element's images are keyed "kind-k".
+  const caption = (key) => {
+    const [kind, k] = key.split("-");
+    const text = document.querySelector(`input[name=image][value="${kind}"]`)?.dataset.caption
+      ?? kind;
+    return k ? `Element ${k}: ${text}` : text;
+  };
   $("images").replaceChildren(...Object.entries(images).map(([kind, url]) => {
     const figure = document.createElement("figure");
     figure.append(element("img", "", { id: `image-${kind}`, src: url, alt: caption(kind) }),

@@ -40,8 +40,9 @@ function showProblem(response, problem) {
 }
 
 // POST to the service, the submit button held and the status line kept meanwhile; an answer
-// shows the result (the problem panel hidden) for onAnswer to fill, a problem the problem panel.
-async function post(path, request, onAnswer) {
+// shows the result (the problem panel hidden) for onAnswer to fill, a problem the problem panel
+// unless onProblem (given the problem) takes it over and resolves to true.
+async function post(path, request, onAnswer, onProblem = null) {
   const started = performance.now();
   $("submit").disabled = true;
   $("status").textContent = "Computing…";
@@ -57,7 +58,7 @@ async function post(path, request, onAnswer) {
       $("result").hidden = false;
       onAnswer(body);
       $("status").textContent = `Answered in ${Math.round(performance.now() - started)} ms.`;
-    } else {
+    } else if (!(onProblem && await onProblem(body))) {
       showProblem(response, body);
       $("status").textContent = "";
     }
