@@ -28,8 +28,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parser.parse_args(argv)
     try:
         settings = Settings(**{k: v for k, v in vars(args).items() if v is not None})
-    except ValidationError as error:
-        parser.error(str(error))
+    except ValidationError as error:  # told by flag or variable, not pydantic's report
+        flags = {name for name, value in vars(args).items() if value is not None}
+        parser.error("; ".join(
+            f"{_setting(str(found['loc'][0]) if found['loc'] else '', flags)}: {found['msg']}"
+            for found in error.errors()))
     app = create_app(settings)
     # The ~90k objects of the imported libraries and the app live as long as the process: a
     # full collection that scans them pauses the event loop for 50-100 ms under load, every
@@ -45,6 +48,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     uvicorn.run(app, host=settings.host, port=settings.port, access_log=settings.access_log,
                 http=guarded_protocol(limits, app.state.metrics.connection_refused),
                 ws="none", timeout_keep_alive=settings.keep_alive_timeout_s)
+
+
+def _setting(name: str, flags: set[str]) -> str:
+    """How a setting was given: its flag, or its ``CAMBER_*`` environment variable."""
+    return f"--{name.replace('_', '-')}" if name in flags else f"CAMBER_{name.upper()}"
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ import asyncio
 import gc
 import http.client
 import json
+import os
 import signal
 import socket
 import subprocess
@@ -54,6 +55,20 @@ def test_rejects_a_nonsense_pool_size() -> None:
     result = subprocess.run([COMMAND, "--workers", "0"], capture_output=True, text=True)
     assert result.returncode == 2
     assert "workers" in result.stderr
+
+
+def test_settings_refused_in_the_terms_they_were_given() -> None:
+    """By flag or variable and what is wrong, not pydantic's report (its error count, its
+    input types and its documentation link)."""
+    flag = subprocess.run([COMMAND, "--workers", "0"], capture_output=True, text=True)
+    assert flag.stderr.strip().endswith(
+        "error: --workers: Input should be greater than or equal to 1")
+    variable = subprocess.run([COMMAND], capture_output=True, text=True,
+                              env={**os.environ, "CAMBER_MAX_POINTS": "many"})
+    assert variable.returncode == 2
+    assert "error: CAMBER_MAX_POINTS: Input should be a valid integer" in variable.stderr
+    for leak in (flag.stderr, variable.stderr):
+        assert "validation error" not in leak and "pydantic" not in leak
 
 
 def test_startup_objects_are_frozen_before_serving(monkeypatch: pytest.MonkeyPatch) -> None:
