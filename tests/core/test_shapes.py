@@ -68,7 +68,8 @@ PLATE_SIDES = (20, 40, 100, 300)  # points along each flat side
 def test_a_plate_is_as_thick_as_it_is(kind: str, ends: tuple[int, ...], sent: str) -> None:
     """Plates 0.5-5 % thick, 20-300 points a side, square ends with 0-5 points between their
     corners or round ends of 3-29 points, in order (without their closing vertex) or
-    shuffled: the thickness within 2 %, the chord within 0.2 %, no camber. A spline through
+    shuffled: the thickness within 2 %, the chord within 0.2 %, no camber, the leading-edge
+    radius the caps' (2 %) or nil. A spline through
     the whole outline bulged by up to 85 % of the thickness where a flat side meets a tight
     cap; the square nose's thickness was nil, and a parabola through it overshot by 56 %."""
     rng = np.random.default_rng(24)
@@ -88,6 +89,9 @@ def test_a_plate_is_as_thick_as_it_is(kind: str, ends: tuple[int, ...], sent: st
                 assert result.chord == pytest.approx(1.0, abs=2e-3), case
                 assert np.abs(result.camber[:, 1]).max() <= SYMMETRIC_CAMBER, case
                 assert abs(result.max_camber) <= SYMMETRIC_CAMBER, case
+                # The caps' radius (a cloud's was once read as 33.7 chords), or a square end.
+                radius = 0.5 * thickness if kind == "round" else 0.0
+                assert result.le_radius == pytest.approx(radius, rel=0.02), case
     print(f"{kind} plates, {sent}: thickness within {worst:.1e}")
 
 
