@@ -717,16 +717,17 @@ def _nose_polynomial(curve: Curve, leading: float, offset: np.ndarray, radius: f
     tangent = tangent / np.hypot(*tangent)
     local = curve.vertices - point
     x, y = local @ np.array([-tangent[1], tangent[0]]), local @ tangent
-    found = []
-    for points in (_NOSE_FIT_POINTS, _NOSE_FIT_POINTS + 1):
+
+    def fitted(points: int) -> tuple[float, float]:
         reach = max(_RADIUS_WINDOW * radius, before[points - 1], after[points - 1])
         near = np.abs(offset) <= reach * (1.0 + 1e-9)
-        found.append(_polynomial_radius(x[near], y[near]))
-    (first, error), (wider, _) = found
-    if not (error <= _NOSE_PINNED and abs(wider / first - 1.0) <= _NOSE_STABLE
-            and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
-        return radius
-    return first
+        return _polynomial_radius(x[near], y[near])
+
+    first, error = fitted(_NOSE_FIT_POINTS)
+    if not (error <= _NOSE_PINNED and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
+        return radius  # (scattered points: the wider fit is spared)
+    wider, _ = fitted(_NOSE_FIT_POINTS + 1)
+    return first if abs(wider / first - 1.0) <= _NOSE_STABLE else radius
 
 
 def _polynomial_radius(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
