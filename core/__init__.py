@@ -12,7 +12,8 @@ The public API is what this module exports; the stage modules behind it are priv
 from . import _build  # noqa: F401
 from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber, plan_extraction
-from .contour import Contour, decode_text, prepare_contour, read_dat
+from .contour import Contour, decode_text, prepare_contour, read_dat, read_dat_elements
+from .elements import MultiElementResult, extract_elements
 from .errors import (
     AnswerWarning,
     CamberError,
@@ -84,6 +85,7 @@ __all__ = [
     "IntRange",
     "MeshFormat",
     "Method",
+    "MultiElementResult",
     "OptionError",
     "OptionInfo",
     "Options",
@@ -100,12 +102,14 @@ __all__ = [
     "cut_surface",
     "decode_text",
     "extract_camber",
+    "extract_elements",
     "naca",
     "naca_half_thickness",
     "naca_surfaces",
     "plan_extraction",
     "prepare_contour",
     "read_dat",
+    "read_dat_elements",
     "read_mesh",
     "render_images",
     "sample_stations",

@@ -90,6 +90,9 @@ does (sides within 75 degrees of the chord), the lines' points are within four t
 _STRAY_MARGIN = 1.1
 """A thinned outline's polygon strays from its smooth reading by this much more than at its
 edges' middles, where :func:`camberline.outline.thin_outline` measures it."""
+_WAIST = 0.25
+"""A cloud's outline thinner than this share of the thickness on both sides of it pinches
+between two lobes (see :func:`_refuse_waist`)."""
 _TE_GAP_WARNING = 0.5
 """A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
@@ -163,7 +166,10 @@ class CamberResult:
     max_thickness, max_thickness_at : float
         Largest thickness (twice the largest inscribed radius) and where it occurs.
     le_radius : float
-        Radius of curvature of the outline at the leading edge (local polynomial fit).
+        Radius of the osculating circle at the leading edge: of the polynomial fitted to the
+        outline's points round it where they pin it down, else of the circle fitted to the
+        smooth reading within half a nose radius of arc (see
+        :func:`camberline.edges.le_radius`).
     te_thickness : float
         Trailing-edge gap: the distance between the corners of a blunt or open trailing
         edge (0 for a sharp edge).
@@ -424,7 +430,11 @@ def extract_camber(
     else:
         kept, nose, te, whole_te = _thinned_ends(contour.ring, kept, nose, tail)
         ring = contour.ring[kept]
-    _check_whole(contour, whole_te, ridge)
+    nose_base = None
+    if nose.kind is EndKind.BASE:
+        nose_base = nose.corners if kept is None else (int(kept[nose.corners[0]]),
+                                                       int(kept[nose.corners[1]]))
+    _check_whole(contour, whole_te, ridge, nose_base)
     if plain:
         line = _plain_line(ring, te, ridge, watch)
     else:
@@ -435,6 +445,8 @@ def extract_camber(
                              n_points, convention, watch,
                              outline_points=None if kept is None else contour.ring)
 
+    if contour.kind is InputKind.POINT_CLOUD:
+        _refuse_waist(line)
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
     max_camber, max_camber_at, max_thickness, max_thickness_at = line.parameters
@@ -632,7 +644,9 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
               ) -> tuple[np.ndarray, np.ndarray]:
         return measure(xs, ridge_guess(ridge_c, xs) if guess is None else guess, enough)
 
-    ends = (np.zeros(3), np.array([1.0, 0.0, te_thickness]))
+    # A square nose is as thick as its base, as a blunt trailing edge is.
+    le_thickness = _gap(ring_c, nose_end.corners) if nose_end.kind is EndKind.BASE else 0.0
+    ends = (np.array([0.0, 0.0, le_thickness]), np.array([1.0, 0.0, te_thickness]))
     # As many stations as keep the line straight, from a first cosine set: what the
     # section's parameters are read off, whatever count is asked for (a few points would
     # miss its crests).
@@ -749,18 +763,23 @@ def _loose_pieces(curve: Curve, chord: Frame, apart: float) -> tuple[np.ndarray,
     return ((np.minimum(x, x_next) - bound)[loose], (np.maximum(x, x_next) + bound)[loose])
 
 
-def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
+def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge,
+                 nose_corners: tuple[int, int] | None = None) -> None:
     """Refuse an open input whose opening is no trailing edge: one surface alone, a file cut
-    short (the opening runs along the section, or spans more than its thickness)."""
+    short (the opening runs along the section, or spans more than its thickness).
+    ``nose_corners``: a square nose's base (ring indices), which may hold the opening too (a
+    plate's points given without their closing vertex)."""
     ring, n = contour.ring, len(contour.ring)
     if not contour.open_gap:
         return
     edges = edge_lengths(ring)
     opening = float(edges[-1])
-    if opening <= _OPENING_EDGES * float(np.median(edges)):
+    # As long as the edges beside it (a coarse nose on a dense plate), or as most are.
+    if opening <= _OPENING_EDGES * max(float(np.median(edges)), edges[-2], edges[0]):
         return  # a ring given without its closing vertex: its last edge is an edge
     thickness = 2.0 * float(ridge.radius.max())
-    at_base = te.corners in ((n - 1, 0), (0, n - 1))
+    at_base = te.corners in ((n - 1, 0), (0, n - 1)) or (
+        nose_corners is not None and _closes_base(nose_corners, n))
     if at_base and opening <= _OPENING_THICKNESS * thickness:
         return
     where = "" if at_base else ", not across its trailing edge"
@@ -770,6 +789,36 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
         f"({opening / thickness:.1f} times its thickness){where}: one surface only, or a file "
         "cut short",
     )
+
+
+def _refuse_waist(line: _Line) -> None:
+    """Refuse a cloud whose outline, as its order was recovered, pinches between two lobes:
+    the thickness falls somewhere below :data:`_WAIST` of the thinner of the largest ahead
+    and behind, each half the section's thickness at least (a section thickens from its
+    nose and thins to its tail). Two bodies
+    touching, or one outline crossing itself (a figure of eight), give such points."""
+    points, thickness = line.measured or (line.points, line.thickness)
+    order = np.argsort(points[:, 0], kind="stable")
+    thickness = thickness[order]
+    ahead = np.maximum.accumulate(thickness)
+    behind = np.maximum.accumulate(thickness[::-1])[::-1]
+    lobes = np.minimum(ahead[:-2], behind[2:])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        depth = np.where(lobes >= 0.5 * thickness.max(), thickness[1:-1] / lobes, np.inf)
+    if len(depth) and float(depth.min()) < _WAIST:
+        k = int(np.argmin(depth)) + 1
+        at = float(points[order[k], 0])
+        raise ContourError(ErrorCode.CLOUD_AMBIGUOUS, (
+            f"the unordered points, joined as tightly as they go, pinch to "
+            f"{float(depth.min()):.0%} of the thickness on either side at {at:.2f} of the "
+            "length: two bodies touching, or an outline that crosses itself (a figure of "
+            "eight); send each outline's points in order"))
+
+
+def _closes_base(corners: tuple[int, int], n: int) -> bool:
+    """Whether a base's stretch (its corners walked forward) holds the ring's closing edge."""
+    first, last = corners
+    return first != last and (n - 1 - first) % n < (last - first) % n
 
 
 def _spikes(contour: Contour) -> list[AnswerWarning]:

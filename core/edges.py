@@ -63,6 +63,9 @@ its line (the chain stops well short of a thin trailing edge)."""
 _BASE_ACROSS = 0.5
 """Two corners make a base when the line between them is within 60 degrees of square to the
 camber direction (|cos| below this)."""
+_BASE_PATH = 1.6
+"""A base's outline is at most this many times as long as the line between its corners (a
+semicircle's is 1.57 times)."""
 _SHARPER = np.radians(10.0)
 """Two sharp ends whose included angles differ by less than this are alike."""
 _ALIKE = 1.25
@@ -72,6 +75,20 @@ _NOSE_FIT = 0.15
 _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
+_NOSE_PINNED = 0.005
+"""The nose polynomial's radius is taken where its fit pins it down to this share (the
+standard error of its square term, from the residual): exact points do, scattered ones do
+not (seven coefficients fitted to a dozen points hand the radius their scatter over the
+radius many times over, where the circle averages it out)..."""
+_NOSE_FIT_POINTS = 4
+"""...fitted to at least this many points either side of the leading edge (with three, a
+sparse thin nose is fitted by curves of every radius)..."""
+_NOSE_STABLE = 0.01
+"""...and keeping its radius to this share when fitted to a point more each side: a nose of
+another kind than NACA's is fitted as closely by the polynomial over a sparse file's
+points, but not as steadily..."""
+_NOSE_AGREES = 0.5
+"""...and within this factor of the circle's radius (a guard)."""
 MIN_ARC_POINTS = 5
 """Outline points an edge's arc needs to be fitted as a circle; fewer make it a sharp edge."""
 DESIGNED_SPAN = np.radians(120.0)
@@ -245,6 +262,10 @@ def _read_end(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, point: np
     cap[tip] = True
     run = _run(cap, tip)  # the contiguous stretch of the cap round its tip
     found = run[corners[run] & (turn[run] > 0)]
+    if len(found) == 1:
+        # The cap's band, a few radii of the chain's end wide, may hold one corner of a base
+        # only: the heat equation's chain runs on into the base, where its radius is nil.
+        found = _with_base_partner(ring, corners, turn, int(found[0]), direction, offset)
     if len(found) >= 2:
         first, last = int(found[0]), int(found[-1])
         chord = ring[last] - ring[first]
@@ -258,6 +279,35 @@ def _read_end(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, point: np
         return SectionEnd(EndKind.SHARP, (corner, corner), point, direction, radius,
                           float(np.pi - turn[corner]), 0.0)
     return SectionEnd(EndKind.ROUND, (-1, -1), point, direction, radius, float(np.pi), 0.0)
+
+
+def _with_base_partner(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, corner: int,
+                       direction: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """``corner`` and the neighbouring corner it makes a base with, walked forward: the next
+    convex corner either way along the ring, not behind the chain's end, both sharp, the line
+    between them across the camber direction and the outline between them about as long as
+    that line (flat, or rounded no more than a semicircle); ``corner`` alone if neither is.
+    """
+    n = len(ring)
+    convex = np.flatnonzero(corners & (turn > 0))
+    if len(convex) < 2 or turn[corner] < SHARP_TURN:
+        return np.array([corner])
+    at = int(np.searchsorted(convex, corner))
+    best, pair = np.inf, np.array([corner])
+    for first, last in ((corner, int(convex[(at + 1) % len(convex)])),
+                        (int(convex[at - 1]), corner)):
+        other = last if first == corner else first
+        chord = ring[last] - ring[first]
+        width = float(np.hypot(*chord))
+        # (The chain may end closer to the base than its slant puts the far corner ahead.)
+        if other == corner or turn[other] < SHARP_TURN or offset[other] @ direction < -width:
+            continue
+        steps = (first + np.arange((last - first) % n + 1)) % n
+        path = float(np.hypot(*np.diff(ring[steps], axis=0).T).sum())
+        slant = abs(chord @ direction) / width
+        if slant < _BASE_ACROSS and path <= _BASE_PATH * width and slant < best:
+            best, pair = slant, np.array([first, last])
+    return pair
 
 
 def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
@@ -615,11 +665,16 @@ def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
 
 
 def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
-    """Radius of the nose: a circle (:func:`circle_fit`) fitted to the outline within
-    :data:`_RADIUS_WINDOW` nose radii (the radius of curvature there, first) of the leading
-    edge, and the number of the outline's own points within one nose radius.
+    """Radius of the nose, the osculating circle's at the leading edge, and the number of
+    the outline's own points within one nose radius.
 
-    On a polygon the vertices in the window are fitted (at least two either side).
+    A circle (:func:`circle_fit`) fitted to the outline within :data:`_RADIUS_WINDOW` nose
+    radii (the radius of curvature there, first) of the leading edge reads it to a few per
+    cent where the nose is nearly a circle; a NACA nose is not (its curvature falls off as
+    ``|y|`` from the tip, steeply on a thick section). Where the points pin it down
+    (:data:`_NOSE_PINNED`), the radius is the osculating circle's of the curve ``x(y)`` that
+    :func:`_nose_polynomial` fits to them instead. On a polygon the
+    vertices in the window are fitted with a circle (at least two either side).
 
     Examples
     --------
@@ -642,7 +697,56 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
         window = np.union1d(np.flatnonzero(np.abs(offset) <= reach),
                             (nearest + np.arange(-2, 3)) % n)
         return circle_fit(curve.vertices[window])[1], inside
-    return circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1], inside
+    radius = circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1]
+    return _nose_polynomial(curve, leading, offset, radius), inside
+
+
+def _nose_polynomial(curve: Curve, leading: float, offset: np.ndarray, radius: float) -> float:
+    """The osculating radius at the leading edge of the polynomial ``x(y)`` least-squares
+    fitted to the outline's points round it, in the frame of the curve's tangent there
+    (``x`` into the section): powers of ``y`` to the fourth and odd powers of ``|y|`` to the
+    fifth, which a nose of the NACA kind (``y ~ sqrt(x)`` plus a series in ``x``) follows,
+    and a circle too, over :data:`_RADIUS_WINDOW` of ``radius`` (the circle's) or the
+    :data:`_NOSE_FIT_POINTS` nearest points each side. The fit must pin its radius down
+    (its standard error within :data:`_NOSE_PINNED`) and keep it, within
+    :data:`_NOSE_STABLE`, when a point more each side is fitted; else ``radius``."""
+    before, after = np.sort(-offset[offset < 0]), np.sort(offset[offset > 0])
+    if min(len(before), len(after)) <= _NOSE_FIT_POINTS:
+        return radius
+    point, tangent, _ = curve.jet(np.array(leading))
+    tangent = tangent / np.hypot(*tangent)
+    local = curve.vertices - point
+    x, y = local @ np.array([-tangent[1], tangent[0]]), local @ tangent
+
+    def fitted(points: int) -> tuple[float, float]:
+        reach = max(_RADIUS_WINDOW * radius, before[points - 1], after[points - 1])
+        near = np.abs(offset) <= reach * (1.0 + 1e-9)
+        return _polynomial_radius(x[near], y[near])
+
+    first, error = fitted(_NOSE_FIT_POINTS)
+    if not (error <= _NOSE_PINNED and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
+        return radius  # (scattered points: the wider fit is spared)
+    wider, _ = fitted(_NOSE_FIT_POINTS + 1)
+    return first if abs(wider / first - 1.0) <= _NOSE_STABLE else radius
+
+
+def _polynomial_radius(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """:func:`_nose_polynomial`'s radius from the points ``(x, y)`` of its frame, and its
+    relative standard error (from the fit's residual: noise leaves the radius unknown to
+    that share); NaN and infinity where no such fit holds (too few points, a curve bent the
+    other way)."""
+    size = float(np.abs(y).max())
+    if not size > 0:
+        return np.nan, np.inf
+    u = y / size  # scaled: the powers' columns stay of one order
+    columns = np.column_stack([np.ones_like(u), u, u**2, u**3, np.abs(u) ** 3, u**4,
+                               np.abs(u) ** 5])
+    c, residual, rank, _ = np.linalg.lstsq(columns, x / size, rcond=None)
+    spare = len(u) - columns.shape[1]
+    if rank < columns.shape[1] or spare < 1 or not c[2] > 0:
+        return np.nan, np.inf
+    variance = float(residual[0]) / spare * np.linalg.inv(columns.T @ columns)[2, 2]
+    return float(size * (1.0 + c[1] ** 2) ** 1.5 / (2.0 * c[2])), float(np.sqrt(variance) / c[2])
 
 
 def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False

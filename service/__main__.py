@@ -7,6 +7,11 @@ import sys
 
 def main() -> None:
     """Run the HTTP server, or say which extra to install when the web stack is missing."""
+    # The workers' fork server imports the core while this process imports the web stack,
+    # as `camber batch` starts it: the two imports take about a second each.
+    from .compute import start_fork_server, worker
+
+    start_fork_server(worker.PRELOAD)
     try:
         from .api.server import main as serve
     except ImportError as error:  # a base install: the core and the command only

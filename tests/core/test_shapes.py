@@ -59,6 +59,42 @@ def test_round_ended_plate(reading: str) -> None:
     assert result.le_radius == pytest.approx(0.025, rel=0.02)  # the caps' radius
 
 
+PLATE_THICKNESS = (0.005, 0.01, 0.02, 0.05)
+PLATE_SIDES = (20, 40, 100, 300)  # points along each flat side
+
+
+@pytest.mark.parametrize("sent", ["ordered", "cloud"])
+@pytest.mark.parametrize(("kind", "ends"), [("square", (0, 1, 3, 5)), ("round", (5, 9, 15, 31))])
+def test_a_plate_is_as_thick_as_it_is(kind: str, ends: tuple[int, ...], sent: str) -> None:
+    """Plates 0.5-5 % thick, 20-300 points a side, square ends with 0-5 points between their
+    corners or round ends of 3-29 points, in order (without their closing vertex) or
+    shuffled: the thickness within 2 %, the chord within 0.2 %, no camber, the leading-edge
+    radius the caps' (2 %) or nil. A spline through
+    the whole outline bulged by up to 85 % of the thickness where a flat side meets a tight
+    cap; the square nose's thickness was nil, and a parabola through it overshot by 56 %."""
+    rng = np.random.default_rng(24)
+    worst = 0.0
+    for thickness in PLATE_THICKNESS:
+        for n in PLATE_SIDES:
+            for count in ends:
+                points = (shapes.square_plate(thickness, n, count) if kind == "square"
+                          else shapes.round_plate(thickness, n, count))
+                if sent == "cloud":
+                    points = rng.permutation(points)
+                result = camberline.extract_camber(points)
+                error = result.max_thickness / thickness - 1.0
+                worst = max(worst, abs(error))
+                case = (thickness, n, count)
+                assert abs(error) <= 0.02, case
+                assert result.chord == pytest.approx(1.0, abs=2e-3), case
+                assert np.abs(result.camber[:, 1]).max() <= SYMMETRIC_CAMBER, case
+                assert abs(result.max_camber) <= SYMMETRIC_CAMBER, case
+                # The caps' radius (a cloud's was once read as 33.7 chords), or a square end.
+                radius = 0.5 * thickness if kind == "round" else 0.0
+                assert result.le_radius == pytest.approx(radius, rel=0.02), case
+    print(f"{kind} plates, {sent}: thickness within {worst:.1e}")
+
+
 @pytest.mark.parametrize("reading", READINGS)
 @pytest.mark.parametrize(("code", "cut"), [("0035", 0.8), ("4430", 0.7)])
 def test_flatback_bases(code: str, cut: float, reading: str) -> None:
@@ -144,6 +180,35 @@ def test_thick_sections_have_a_chord() -> None:
     assert result.max_thickness == pytest.approx(0.6, abs=5e-3)
     assert result.le_radius == pytest.approx(1.1019 * 0.6**2, rel=0.2)  # 0.397 nominal
     assert "sparse_nose" not in codes(result)
+
+
+@pytest.mark.parametrize("n", [100, 160, 200, 400])
+def test_naca_00tt_leading_edge_radius(n: int) -> None:
+    """The osculating circle at the nose, 1.1019 t^2 for NACA 00tt, within 2 % from 4 % to
+    60 % thick, or the nose flagged as sparse: a circle fitted over half a radius of arc
+    read thick noses 3.5-14 % small (their curvature falls off as |y| from the tip) and thin
+    ones 2-4 % large; the polynomial fitted to the points instead keeps within 0.7 %."""
+    worst = 0.0
+    for tt in (4, 6, 9, 12, 15, 20, 30, 40, 50, 60):
+        result = camberline.extract_camber(camberline.naca(f"00{tt:02d}", n))
+        error = result.le_radius / (1.1019 * (tt / 100) ** 2) - 1.0
+        if "sparse_nose" not in codes(result):
+            worst = max(worst, abs(error))
+            assert abs(error) <= 0.02, tt
+    print(f"NACA 00tt of {n} points: leading-edge radius within {worst:.1e} of 1.1019 t^2")
+    assert worst <= 0.01
+
+
+def test_a_noisy_nose_keeps_the_circles_radius() -> None:
+    """Scattered points (1e-5 chord) do not pin the nose polynomial down: the radius is the
+    circle's, within 3 % of the nominal on each of ten scatters (the polynomial's would be
+    off by 13 % on some)."""
+    rng = np.random.default_rng(5)
+    clean = camberline.naca("0012", 160)
+    for _ in range(10):
+        points = clean + rng.normal(0.0, 1e-5, clean.shape) * [0.0, 1.0] * (clean[:, :1] < 0.8)
+        result = camberline.extract_camber(points)
+        assert result.le_radius == pytest.approx(1.1019 * 0.12**2, rel=0.03)
 
 
 def test_a_spike_is_flagged() -> None:
