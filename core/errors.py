@@ -41,7 +41,8 @@ class ErrorCode(_DescribedCode):
     NON_FINITE = "non_finite", "a coordinate is NaN or infinite"
     ZERO_AREA = "zero_area", "the outline encloses no area"
     SELF_INTERSECTING = "self_intersecting", "the outline crosses or touches itself"
-    MULTIPLE_LOOPS = "multiple_loops", "the points describe more than one closed outline"
+    MULTIPLE_LOOPS = ("multiple_loops", "the points describe more than one closed outline "
+                      "(several bodies: see extract_elements and /v1/camber/elements)")
     CLOUD_AMBIGUOUS = "cloud_ambiguous", "an unordered cloud that is not one closed outline"
     UNRESOLVED = "unresolved", "the grid resolves no ridge: raise the resolution"
     INCOMPLETE_OUTLINE = ("incomplete_outline", "the points are not a whole section: one "

@@ -92,7 +92,8 @@ class ServiceCode(StrEnum):
     INVALID_REQUEST = ("invalid_request", 422, "Invalid request",
                        "the request does not match the schema; errors says where")
     BAD_REQUEST = ("bad_request", 400, "Bad Request",
-                   "the body cannot be decoded (not UTF-8, nested too deep, a broken form)")
+                   "the request cannot be parsed (a malformed request line or header, HTTP/2) "
+                   "or its body decoded (not UTF-8, nested too deep, a broken form)")
     BODY_TOO_LARGE = ("body_too_large", 413, "Request body too large",
                       "the body is over the service's size limit")
     UNSUPPORTED_MEDIA_TYPE = ("unsupported_media_type", 415, "Unsupported Media Type",
