@@ -445,3 +445,72 @@ def run_bounds(const unsigned char[::1] mask, Py_ssize_t index):
     while behind < n and mask[wrap(index - behind, n)]:
         behind += 1
     return wrap(index - behind + 1, n), ahead + behind - 1
+
+
+def radius_fit(const double[::1] u, const double[::1] target):
+    """The least-squares fit of ``target`` by the columns ``1, u, u^2, u^3, |u|^3, u^4,
+    |u|^5`` (Householder's QR: numpy's lstsq and inverse spend ten times as long in their
+    set-up on the dozen points of a nose): the coefficients of ``u`` and ``u^2``, the
+    residual's sum of squares and the ``[2, 2]`` entry of the normal matrix's inverse; None
+    where the points do not fix the seven coefficients (fewer of them, or columns dependent
+    to round-off)."""
+    cdef Py_ssize_t n = u.shape[0], i, j, k
+    if n < 7:
+        return None
+    cdef double[:, ::1] a = np.empty((n, 7))
+    cdef double[::1] b = np.empty(n)
+    cdef double[7] c
+    cdef double[7][7] inverse
+    cdef double norm, alpha, dot, scale = 0.0, v0, residual = 0.0, total, entry = 0.0
+    for i in range(n):
+        a[i, 0], a[i, 1], a[i, 2], a[i, 3] = 1.0, u[i], u[i] * u[i], u[i] * u[i] * u[i]
+        a[i, 4], a[i, 5] = fabs(u[i]) * u[i] * u[i], u[i] * u[i] * u[i] * u[i]
+        a[i, 6] = fabs(u[i]) * u[i] * u[i] * u[i] * u[i]
+        b[i] = target[i]
+    for j in range(7):
+        norm = 0.0
+        for i in range(j, n):
+            norm += a[i, j] * a[i, j]
+        norm = sqrt(norm)
+        scale = max(scale, norm)
+        if not norm > 1e-12 * scale:
+            return None
+        alpha = -norm if a[j, j] > 0 else norm  # the reflection away from a[j, j]
+        v0 = a[j, j] - alpha
+        a[j, j] = v0
+        # The reflector is (v0, a[j + 1:, j]); its squared norm is -2 alpha v0.
+        for k in range(j + 1, 7):
+            dot = 0.0
+            for i in range(j, n):
+                dot += a[i, j] * a[i, k]
+            dot /= alpha * v0
+            for i in range(j, n):
+                a[i, k] += dot * a[i, j]
+        dot = 0.0
+        for i in range(j, n):
+            dot += a[i, j] * b[i]
+        dot /= alpha * v0
+        for i in range(j, n):
+            b[i] += dot * a[i, j]
+        a[j, j] = alpha  # R's diagonal; the rows below hold the reflector, no longer needed
+    for j in range(6, -1, -1):  # R c = the first seven of Q^T b
+        total = b[j]
+        for k in range(j + 1, 7):
+            total -= a[j, k] * c[k]
+        c[j] = total / a[j, j]
+    for i in range(7, n):
+        residual += b[i] * b[i]
+    # (A^T A)^-1 = R^-1 R^-T: its [2, 2] entry is row 2 of R^-1 squared.
+    for j in range(7):
+        for k in range(7):
+            inverse[j][k] = 0.0
+    for k in range(7):
+        inverse[k][k] = 1.0 / a[k, k]
+        for j in range(k - 1, -1, -1):
+            total = 0.0
+            for i in range(j + 1, k + 1):
+                total += a[j, i] * inverse[i][k]
+            inverse[j][k] = -total / a[j, j]
+    for k in range(7):
+        entry += inverse[2][k] * inverse[2][k]
+    return c[1], c[2], residual, entry

@@ -52,7 +52,7 @@ from .outline import (
     read_outline,
     thin_outline,
 )
-from .parameters import extremum
+from .parameters import crest_rise, extremum
 from .polyline import cyclic_shift, edge_lengths, signed_area
 from .refine import chord_normal_points, medial_points, ridge_guess, until_straight
 from .ridge import central_gradient, ridge_cells
@@ -108,10 +108,14 @@ _THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _STRAY_MARGIN
 :func:`_loose_pieces` lets pass unsolved on a chord of a quarter of the section's length."""
 _FIRST_STATIONS = 65
 """Cosine stations solved first when the count is automatic; more are added where needed."""
+_CREST_RISE = 1e-6
+"""Chords: a smooth crest whose parabola through its three best samples rises less above
+the best is read off them (on the sample's files, within a twentieth of that); any other
+gets stations of its own..."""
 _CREST_STATIONS = 7
 _CREST_ROUNDS = 2
-"""Stations solved between a crest's neighbours in each round that reads the section's
-parameters: two rounds of seven narrow a crest to a hundredth of the stations' spacing."""
+"""...solved between its neighbours, in each round that reads the section's parameters: two
+rounds of seven narrow a crest to a hundredth of the stations' spacing."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -656,7 +660,10 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     if (outline_points is None and convention is Convention.MEDIAL
             and curve.reading is Outline.SMOOTH):
         notes.extend(_readings_disagree(curve, nose, te, chord, points, thickness))
-    measured = _crests(solve, x, height, thickness)
+    # The medial line of a smooth reading is smooth at its crests, which a parabola reads to
+    # far less than its rise; a polygon's, and every chord-normal cut, may crest at a kink.
+    smooth = convention is Convention.MEDIAL and curve.reading is Outline.SMOOTH
+    measured = _crests(solve, x, height, thickness, _CREST_RISE if smooth else 0.0)
     if n_points is not None:  # the points asked for, each solved at its station
         x, height, thickness = until_straight(solve, cosine_spacing(n_points)[1:-1], ends,
                                               n_points)
@@ -668,23 +675,25 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
 
 def _crests(solve: Callable[[np.ndarray, np.ndarray | None, np.ndarray],
                              tuple[np.ndarray, np.ndarray]],
-            x: np.ndarray, height: np.ndarray, thickness: np.ndarray
+            x: np.ndarray, height: np.ndarray, thickness: np.ndarray, rise: float
             ) -> tuple[np.ndarray, np.ndarray]:
     """The line's points and thickness with more stations round the crests of its height and
     thickness, each solved: what the section's parameters are read off. The line's
-    stations keep its height straight, not its thickness, which a symmetric section's first
-    stations leave a parabola's overshoot off (a NACA 0060's max thickness 0.0016 chord off,
-    0.015 chord aside); :data:`_CREST_ROUNDS` rounds of :data:`_CREST_STATIONS` between the
-    crests' neighbours put them within the line's tolerance."""
+    stations keep its height straight, not its thickness: a thick symmetric section's first
+    stations leave its thickness's crest so far apart that the parabola through the
+    thickest three overshoots it. :data:`_CREST_ROUNDS` rounds of :data:`_CREST_STATIONS`
+    between the crests' neighbours put them within the line's tolerance. A crest whose
+    parabola rises ``rise`` or less above its best sample is left as it is."""
     for _ in range(_CREST_ROUNDS):
         stations = []
-        for values in (np.abs(height), thickness):
-            best = int(np.nanargmax(values))
-            if 0 < best < len(x) - 1:
-                stations.append(np.linspace(x[best - 1], x[best + 1], _CREST_STATIONS + 2)[1:-1])
-        xs = np.setdiff1d(np.concatenate(stations or [np.empty(0)]), x)  # sorted, each once
-        if not len(xs):
+        for values, signed in ((height, True), (thickness, False)):
+            best = int(np.argmax(np.abs(values) if signed else values))
+            if 0 < best < len(x) - 1 and crest_rise(x, values, signed=signed) > rise:
+                inside = np.linspace(x[best - 1], x[best + 1], _CREST_STATIONS + 2)[1:-1]
+                stations.append(inside[inside != x[best]])  # the only station already solved
+        if not stations:
             break
+        xs = np.unique(np.concatenate(stations))  # two crests may share their stations
         found, value = solve(xs, np.interp(xs, x, height), np.zeros(len(xs)))
         solved = np.isfinite(found) & np.isfinite(value)
         x, height, thickness = (np.concatenate([a, b[solved]]) for a, b in (

@@ -738,15 +738,14 @@ def _polynomial_radius(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     size = float(np.abs(y).max())
     if not size > 0:
         return np.nan, np.inf
-    u = y / size  # scaled: the powers' columns stay of one order
-    columns = np.column_stack([np.ones_like(u), u, u**2, u**3, np.abs(u) ** 3, u**4,
-                               np.abs(u) ** 5])
-    c, residual, rank, _ = np.linalg.lstsq(columns, x / size, rcond=None)
-    spare = len(u) - columns.shape[1]
-    if rank < columns.shape[1] or spare < 1 or not c[2] > 0:
+    # Scaled: the powers' columns stay of one order.
+    fit = _kernels.radius_fit(np.ascontiguousarray(y / size), np.ascontiguousarray(x / size))
+    spare = len(y) - 7
+    if fit is None or spare < 1 or not fit[1] > 0:
         return np.nan, np.inf
-    variance = float(residual[0]) / spare * np.linalg.inv(columns.T @ columns)[2, 2]
-    return float(size * (1.0 + c[1] ** 2) ** 1.5 / (2.0 * c[2])), float(np.sqrt(variance) / c[2])
+    slope, bend, residual, entry = fit
+    variance = residual / spare * entry
+    return float(size * (1.0 + slope**2) ** 1.5 / (2.0 * bend)), float(np.sqrt(variance) / bend)
 
 
 def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["extremum"]
+__all__ = ["crest_rise", "extremum"]
 
 
 _KINK_BEND = 10.0
@@ -62,6 +62,28 @@ def extremum(x: np.ndarray, values: np.ndarray, *, signed: bool) -> tuple[float,
             abs(_bend(x, values, i - 1)), abs(_bend(x, values, i + 1))):
         return float(values[i]), float(x[i])
     return float(v1 + b * top + a * top * top), float(x[i] + top)
+
+
+def crest_rise(x: np.ndarray, values: np.ndarray, *, signed: bool) -> float:
+    """How far the parabola through the best sample (as :func:`extremum` takes it) and its
+    neighbours rises above that sample: how far the samples may be from pinning the crest
+    down (zero at an end, or where the parabola does not bend towards a crest).
+
+    Examples
+    --------
+    >>> x = np.array([0.0, 0.4, 1.0])
+    >>> round(crest_rise(x, 1.0 - (x - 0.5) ** 2, signed=False), 6)  # the top is at 0.5
+    0.01
+    """
+    magnitude = np.abs(values) if signed else values
+    i = int(np.argmax(magnitude))
+    if not 0 < i < len(values) - 1:
+        return 0.0
+    a = _bend(x, magnitude, i)
+    if not a < 0:
+        return 0.0
+    b = (magnitude[i + 1] - magnitude[i]) / (x[i + 1] - x[i]) - a * (x[i + 1] - x[i])
+    return float(-b * b / (4 * a))
 
 
 def _bend(x: np.ndarray, values: np.ndarray, i: int) -> float:
