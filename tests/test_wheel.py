@@ -114,7 +114,7 @@ def test_wheel_holds_only_the_camberline_package(wheel):
     dist_info = f"camberline-{version('camberline')}.dist-info"
     assert {name.split("/")[0] for name in names} == {"camberline", dist_info}
     assert zipfile.Path(wheel, f"{dist_info}/top_level.txt").read_text().split() == ["camberline"]
-    (kernels,) = (name for name in names if name.startswith("camberline/_kernels."))
+    (kernels,) = (name for name in names if name.startswith("camberline/_compiled."))
     assert kernels.endswith(".so")  # compiled, and no sources of it shipped beside it
     assert "camberline/service/api/demo.html" in names
 

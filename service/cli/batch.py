@@ -11,6 +11,7 @@ so that the pods of an Indexed Job split a folder without talking to each other.
 from __future__ import annotations
 
 import asyncio
+import os
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -27,9 +28,11 @@ from ..compute import ComputePool, worker
 from ..compute.task import NO_LIMITS, Options, Section, compute_json
 from ..problems import FAILURES, ServiceError, problem
 
+_IMPORTED = time.perf_counter()
+
 __all__ = [
     "Outcome", "ResultFile", "compute_locally", "dat_files", "error_line", "parse_shard",
-    "result_line", "resume",
+    "process_seconds", "result_line", "resume",
 ]
 
 
@@ -104,6 +107,23 @@ def resume(out: Path) -> set[str]:
         with out.open("r+b") as file:
             file.truncate(complete)
     return {orjson.loads(line)["file"] for line in data[:complete].splitlines() if line.strip()}
+
+
+def process_seconds() -> float:
+    """Seconds since this process started (by the kernel's clock of it, in clock ticks, on
+    Linux; elsewhere since this module was imported): what a batch's rate counts from.
+
+    Examples
+    --------
+    >>> 0.0 < process_seconds() < 1e5
+    True
+    """
+    try:
+        stat = Path("/proc/self/stat").read_text()
+        started = int(stat[stat.rindex(")") + 2:].split()[19]) / os.sysconf("SC_CLK_TCK")
+        return float(Path("/proc/uptime").read_text().split()[0]) - started
+    except (OSError, ValueError, IndexError):
+        return time.perf_counter() - _IMPORTED
 
 
 async def compute_locally(files: Sequence[Path], options: Options, workers: int,

@@ -379,11 +379,12 @@ def _batch(argv: Sequence[str]) -> int:
             startup_s = asyncio.run(
                 batch.compute_locally(files, options, args.workers, sink.write))
     elapsed = time.perf_counter() - started
+    whole = batch.process_seconds()  # from the command's start: Python's and its imports too
     print(f"{len(shard)} files: {sink.results} results, {sink.errors} errors, "
           f"{len(shard) - len(files)} already in {args.out}; {len(files)} done in "
-          f"{elapsed:.2f} s ({_rate(len(files), elapsed)} files/s"
-          + (f"; {_rate(len(files), elapsed - startup_s)} files/s after {startup_s:.2f} s "
-             f"starting {args.workers} workers)" if startup_s else ")"))
+          f"{whole:.2f} s from the command's start ({_rate(len(files), whole)} files/s"
+          + (f"; {_rate(len(files), elapsed - startup_s)} files/s once its {args.workers} "
+             f"workers were up" if startup_s else "") + ")")
     return 0
 
 

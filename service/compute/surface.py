@@ -20,7 +20,17 @@ import numpy as np
 import orjson
 
 import camberline
-from camberline import Cut, MeshFormat
+
+# What the tasks run, imported with this module rather than at its first use (see .task).
+from camberline import (
+    Cut,
+    MeshFormat,
+    assemble_surface,
+    camber_station,
+    cut_surface,
+    plan_extraction,
+    read_mesh,
+)
 
 from ..answer import MeshFile, SurfaceExtraction, surface_answer
 from .cost import surface_refusal
@@ -166,7 +176,7 @@ async def _stations(pool: ComputePool, lanes: int,
 
     async def run_station(index: int, outline: np.ndarray | camberline.CamberError) -> None:
         # A station the cut already failed needs no worker: the core answers it here.
-        done[index] = (camberline.camber_station(outline)
+        done[index] = (camber_station(outline)
                        if isinstance(outline, camberline.CamberError)
                        else await pool.call(compute_station, outline, options, limits,
                                             background=True))
@@ -201,7 +211,7 @@ def cut(surface: Surface, limits: SurfaceLimits
     options, timings = surface.options, {}
     started = time.perf_counter()
     if surface.mesh is not None:
-        source = camberline.read_mesh(surface.mesh, surface.file_type or "")
+        source = read_mesh(surface.mesh, surface.file_type or "")
         if len(source.faces) > limits.max_triangles:
             raise TooManyTrianglesError(f"{len(source.faces)} triangles; this service accepts "
                                         f"at most {limits.max_triangles}")
@@ -209,7 +219,7 @@ def cut(surface: Surface, limits: SurfaceLimits
         started = time.perf_counter()
     else:
         source = surface.sections
-    found = camberline.cut_surface(source, stations=options.stations, span_axis=options.span_axis,
+    found = cut_surface(source, stations=options.stations, span_axis=options.span_axis,
                                    cut=options.cut, axis_point=options.axis_point)
     timings["cut"] = ms_since(started)
     started = time.perf_counter()
@@ -223,7 +233,7 @@ def _plan(outline: np.ndarray | camberline.CamberError, options: camberline.Opti
     if isinstance(outline, camberline.CamberError):
         return None
     try:
-        return camberline.plan_extraction(outline, options)
+        return plan_extraction(outline, options)
     except camberline.CamberError:  # the station will say why
         return None
 
@@ -241,7 +251,7 @@ def compute_station(outline: np.ndarray, options: SurfaceOptions, limits: Limits
     """
     blade = None if options.blade is None else {"axial": options.blade.axial,
                                                 "pitch": options.blade.pitch}
-    station = camberline.camber_station(
+    station = camber_station(
         outline, options.extraction, blade=blade,
         admit=admission(limits, options.extraction.method, time.perf_counter()))
     if station.section is None:
@@ -254,7 +264,7 @@ def assemble(found: camberline.SurfaceCut, stations: Sequence[camberline.Surface
     """Task: the surface from its stations, with its mesh if asked for, as the answer's JSON
     (encoded here, in a worker, as the section tasks do)."""
     started = time.perf_counter()
-    surface = camberline.assemble_surface(
+    surface = assemble_surface(
         found, stations, n_points=options.extraction.n_points or camberline.DEFAULT_N_POINTS)
     timings["assemble"] = ms_since(started)
     mesh = None

@@ -18,7 +18,19 @@ import numpy as np
 import orjson
 
 import camberline
-from camberline import ImageKind, Method, OptionError
+
+# What the tasks run, imported with this module rather than at its first use: the workers'
+# fork server imports it once, and every worker forks with the core's stages loaded.
+from camberline import (
+    ImageKind,
+    Method,
+    OptionError,
+    blade_parameters,
+    extract_camber,
+    read_dat,
+    render_images,
+    sample_stations,
+)
 
 from ..answer import ElementsExtraction, Extraction, camber_answer, elements_answer
 from .cost import REFERENCE, Budget, CostModel, refusal
@@ -171,7 +183,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
     timings: dict[str, float] = {}
     began = time.perf_counter()
     if section.dat is not None:
-        points = camberline.read_dat(section.dat)
+        points = read_dat(section.dat)
         timings["parse"] = ms_since(began)
     else:
         points = np.asarray(section.points, dtype=float).reshape(-1, 2)
@@ -179,7 +191,7 @@ def extract(section: Section, limits: Limits) -> Extraction:
         raise TooManyPointsError(
             f"{len(points)} points; this service accepts at most {limits.max_points}")
 
-    result = camberline.extract_camber(
+    result = extract_camber(
         points, options.extraction, admit=admission(limits, options.extraction.method, began))
     return _extras(result, options, timings)
 
@@ -188,17 +200,17 @@ def _extras(result: camberline.CamberResult, options: Options, timings: dict[str
             ) -> Extraction:
     """One section's extraction with what its options ask for besides the core's answer."""
     stations = (None if options.stations is None
-                else camberline.sample_stations(result, options.stations))
+                else sample_stations(result, options.stations))
     blade = None
     if options.blade is not None:
         started = time.perf_counter()
-        blade = camberline.blade_parameters(result, axial=options.blade.axial,
+        blade = blade_parameters(result, axial=options.blade.axial,
                                             pitch=options.blade.pitch)
         timings["blade"] = ms_since(started)
     images = None
     if options.images:
         started = time.perf_counter()
-        images = camberline.render_images(result, sorted(options.images))
+        images = render_images(result, sorted(options.images))
         timings["images"] = ms_since(started)
     return Extraction(result, {**result.timings_ms, **timings}, stations=stations,
                       images=images, contour=options.contour, blade=blade)

@@ -121,7 +121,8 @@ def test_batch_accounts_for_every_file_and_resumes(folder: Path, tmp_path: Path)
     run = camber("batch", folder, "--out", out, "--workers", "2")
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("9 files: 8 results, 1 errors, 0 already in")
-    assert re.search(r"files/s after \d+\.\d\d s starting 2 workers\)$", run.stdout.strip())
+    assert re.search(r"done in \d+\.\d\d s from the command's start \(\d+ files/s; \d+ "
+                     r"files/s once its 2 workers were up\)$", run.stdout.strip())
     found = result_lines(out)
     assert sorted(found) == sorted(p.name for p in folder.glob("*.dat"))
     assert found["zz-bad.dat"]["error"]["code"] == "parse_error"

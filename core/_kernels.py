@@ -1,9 +1,9 @@
-"""The compiled kernels checked against their sources, where the sources are at hand.
+"""The core's compiled kernels (:mod:`camberline._compiled`), checked against their sources
+where the sources are at hand: what the stage modules import.
 
-An editable install (``pip install -e .``) builds :mod:`camberline._kernels` beside its
-sources; edited and not built again, the module would run the old code. Importing this
-module (``camberline`` does, first) refuses it instead, with the command that builds it. An
-installed wheel holds no sources: nothing to check.
+An editable install (``pip install -e .``) builds the compiled module beside its sources;
+edited and not built again, it would run the old code. It is refused instead, with the
+command that builds it. An installed wheel holds no sources: nothing to check.
 """
 
 from __future__ import annotations
@@ -11,18 +11,20 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-from . import _kernels
+from ._compiled import *  # noqa: F403 (every kernel the stages call, through this module)
+from ._compiled import DIGEST
 
 __all__ = ["check_kernels"]
 
 
 def check_kernels(digest: str, folder: Path) -> None:
-    """Refuse a kernels module built from other sources than those in ``folder``.
+    """Refuse a compiled module built from other sources than those in ``folder``.
 
     Parameters
     ----------
     digest : str
-        The module's :data:`camberline._kernels.DIGEST`.
+        The module's :data:`camberline._compiled.DIGEST`: the SHA-256 of the sources
+        (``_*.pxi`` in name order, then ``_compiled.pyx``) it was built from.
     folder : Path
         Where the sources would be.
 
@@ -37,7 +39,7 @@ def check_kernels(digest: str, folder: Path) -> None:
     >>> with tempfile.TemporaryDirectory() as empty:
     ...     check_kernels("anything", Path(empty))  # no sources: an installed wheel
     """
-    main = folder / "_kernels.pyx"
+    main = folder / "_compiled.pyx"
     if not main.exists():
         return
     sources = [*sorted(folder.glob("_*.pxi")), main]
@@ -46,7 +48,7 @@ def check_kernels(digest: str, folder: Path) -> None:
         raise ImportError(
             f"camberline's compiled kernels are older than their sources in {folder}: "
             "build them again with `pip install -e .` (or `python setup.py build_ext "
-            "--inplace`)", name="camberline._kernels")
+            "--inplace`)", name="camberline._compiled")
 
 
-check_kernels(_kernels.DIGEST, Path(__file__).parent)
+check_kernels(DIGEST, Path(__file__).parent)

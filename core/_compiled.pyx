@@ -1,7 +1,7 @@
 """The core's compiled kernels, in one extension module built with the package.
 
 Each stage's loops live beside it, ``_<stage>.pxi`` beside ``<stage>.py``, which imports them
-from here. One module, so that the kernels call each other directly, the small ones inlined
+through :mod:`camberline._kernels` (that checks this module against its sources). One module, so that the kernels call each other directly, the small ones inlined
 across stages (a nose's search runs the medial solve, which runs the nearest-point search,
 which evaluates the pieces), and are built as one unit.
 """
