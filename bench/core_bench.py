@@ -9,11 +9,14 @@ Prints, on the same files and interleaved file by file:
   through the file's points (the smooth section);
 - the accuracy table by reading (smooth, polygon): share of checked points and of files
   within 1e-4 chord, median and p95 of each file's worst error, ends within 1 % chord;
-- the time by number of points (NACA 4412 at 200, 2,000 and 20,000 points);
+- the median time of each stage;
+- the time by number of points (cambered, symmetric and blunt sections at 200, 2,000 and
+  20,000 points);
 - whether the heat equation and fast marching agree on max camber to 1e-4 chord on every
   file.
 
 engeom runs in a child process with a time limit per file: it panics or hangs on some files.
+Without engeom installed the core is timed alone (said at once).
 
     python bench/core_bench.py [--files DIR] [--repeat 3] [--timeout 5] [--skip-engeom]
 """
@@ -21,6 +24,7 @@ engeom runs in a child process with a time limit per file: it panics or hangs on
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -50,6 +54,16 @@ class Answer:
     leading: np.ndarray | None = None
     trailing: np.ndarray | None = None
     refused: str = ""
+    stages: dict[str, float] | None = None  # the fastest run's, ours only
+
+
+KINDS = {
+    "NACA 4412 (cambered)": lambda n: camberline.naca("4412", n),
+    "NACA 0012 (symmetric)": lambda n: camberline.naca("0012", n),
+    "NACA 23015 (reflex)": lambda n: camberline.naca("23015", n),
+    "NACA 4412 blunt, open TE": lambda n: camberline.naca("4412", n, closed_te=False),
+}
+"""The sections of the point-count table, by number of points."""
 
 
 def load(folder: Path) -> list[tuple[str, np.ndarray]]:
@@ -58,15 +72,18 @@ def load(folder: Path) -> list[tuple[str, np.ndarray]]:
 
 
 def ours(points: np.ndarray, repeat: int, **options) -> Answer:
-    best = np.inf
+    best, fastest = np.inf, None
     try:
         for _ in range(repeat):
             start = time.perf_counter()
             result = camberline.extract_camber(points, **options)
-            best = min(best, time.perf_counter() - start)
+            if (seconds := time.perf_counter() - start) < best:
+                best, fastest = seconds, result
     except camberline.CamberError as error:
         return Answer(refused=error.code)
-    return Answer(best, result.camber, result.leading_edge, result.trailing_edge)
+    assert fastest is not None
+    return Answer(best, fastest.camber, fastest.leading_edge, fastest.trailing_edge,
+                  stages=dict(fastest.timings_ms))
 
 
 def errors_of(answer: Answer, points: np.ndarray) -> np.ndarray:
@@ -168,7 +185,13 @@ def main() -> None:
     airfoils = load(args.files)
     print(f"{len(airfoils)} airfoils from {args.files}")
 
-    engeom = None if args.skip_engeom else Engeom(args.timeout)
+    engeom = None
+    if not args.skip_engeom:
+        if importlib.util.find_spec("engeom") is None:
+            print("engeom is not installed (pip install -e '.[bench]'): the core is timed "
+                  "alone", flush=True)
+        else:
+            engeom = Engeom(args.timeout)
     smooth, theirs = [], []
     for _, points in airfoils:  # interleaved, file by file
         smooth.append(ours(points, args.repeat))
@@ -189,7 +212,10 @@ def main() -> None:
         print(f"engeom: median {1e3 * np.nanmedian(other):.2f} ms; answered "
               f"{np.mean(np.isfinite(other)):.1%} ({', '.join(refusals) or 'all'}); median "
               f"time ratio core / engeom {np.median(mine[both] / other[both]):.2f} on the "
-              f"{both.sum()} files both answer (goal: 0.5)")
+              f"{both.sum()} files both answer (goal: 0.4)")
+    stages = [a.stages for a in smooth if a.stages]
+    print("stages, median ms: " + ", ".join(
+        f"{stage} {np.median([s[stage] for s in stages]):.3f}" for stage in stages[0]))
 
     print("\naccuracy: medial error at vertices and segment midpoints, 5-95 % chord, against "
           "the file's spline")
@@ -200,13 +226,12 @@ def main() -> None:
     if theirs:
         print(summary("engeom", theirs, airfoils))
 
-    print("\ntime by number of points (NACA 4412, cosine):")
-    base = None
-    for count in (200, 2000, 20000):
-        answer = ours(camberline.naca("4412", count), args.repeat)
-        base = base or answer.seconds
-        print(f"  {count:>6} points: {1e3 * answer.seconds:8.2f} ms "
-              f"({answer.seconds / base:.1f}x the 200-point time; goal at 20,000: 10x)")
+    print("\ntime by number of points (cosine spacing; goal at 20,000: 5x the 200-point time):")
+    print(f"  {'section':<24}{'200':>9}{'2,000':>9}{'20,000':>9}{'ratio':>8}")
+    for name, make in KINDS.items():
+        times = [ours(make(count), args.repeat).seconds for count in (200, 2000, 20000)]
+        print(f"  {name:<24}" + "".join(f"{1e3 * t:>7.2f}ms" for t in times)
+              + f"{times[-1] / times[0]:>7.1f}x")
 
     print("\nheat against fast marching, max camber on every file:")
     gaps = []

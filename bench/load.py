@@ -1,7 +1,7 @@
 """Load benchmark of the camber service on loopback (not a test).
 
 Starts ``camber-service`` on a free loopback port (or targets ``--url``, loopback only), POSTs
-a 160-point NACA 4412 to ``/v1/camber`` from 1, 4, 8 and 16 concurrent clients, and prints
+a 160-point NACA 4412 to ``/v1/camber`` from 1, 8 and 64 concurrent clients, and prints
 requests/s, p50 and p99 latency, and the throughput as a fraction of the compute limit:
 workers / median in-process ``camberline.extract_camber`` time (this process given the workers'
 heap settings, so that the limit is as high as this process can make it).
@@ -174,7 +174,7 @@ def main(argv: Sequence[str] | None = None) -> None:
                         help="seconds of load per concurrency level (default 12)")
     parser.add_argument("--window", type=float, default=1.0,
                         help="seconds per load window (default 1)")
-    parser.add_argument("--concurrency", type=int, nargs="+", default=[1, 4, 8, 16])
+    parser.add_argument("--concurrency", type=int, nargs="+", default=[1, 8, 64])
     parser.add_argument("--sample", type=float, default=0.4,
                         help="seconds of in-process compute timings between windows "
                         "(default 0.4)")
@@ -207,6 +207,7 @@ def main(argv: Sequence[str] | None = None) -> None:
                   f"{level.percentile_ms(99):>8.1f} "
                   f"{1e3 * level.compute_median_s:>8.2f} {limit:>7.1f} "
                   f"{level.rate / limit:>9.0%} {level.rejected:>6} {level.failed:>6}")
+        print("goal at 8 clients: 80 % of the limit or more, p99 within 1.5 times p50")
 
 
 if __name__ == "__main__":
