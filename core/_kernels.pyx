@@ -31,6 +31,7 @@ from libc.math cimport (
 from libc.stdint cimport int64_t
 
 include "_polyline.pxi"
+include "_measured.pxi"
 include "_grid.pxi"
 include "_ridge.pxi"
 include "_chain.pxi"

@@ -1,0 +1,243 @@
+# The kernels of camberline.measured: a penalised spline's banded solve, its fitted values'
+# trace by the selected inverse within the band, and the leave-one-out cubics that tell a
+# ring's scatter.
+
+from libc.math cimport atan2, cos, sin
+
+
+def penalised_solve(const double[:, ::1] gram, const double[:, ::1] penalty,
+                    const double[:, ::1] rhs, double lam, double squares):
+    """Coefficients ``c`` of ``(gram + lam * penalty) c = rhs``, the trace of
+    ``(gram + lam * penalty)^-1 gram`` and the residual sum of squares ``squares - 2 c.rhs +
+    c.gram.c`` (``squares`` the data's), both matrices symmetric and banded in lower storage
+    (``band[k, i]`` holds entry ``(i + k, i)``): a banded LDL^T factorisation, its two
+    triangular solves, and the inverse's entries within the band by Hutchinson and de Hoog's
+    recursion (all the trace needs), in O(K b^2) for K coefficients and bandwidth b."""
+    cdef Py_ssize_t b = gram.shape[0] - 1, size = gram.shape[1], d = rhs.shape[1]
+    cdef Py_ssize_t i, j, k, col
+    cdef double total, trace = 0.0
+    lower_ = np.zeros((b + 1, size))
+    inverse_ = np.zeros((b + 1, size))
+    coef_ = np.array(rhs, dtype=float, copy=True)
+    cdef double[:, ::1] lower = lower_, inverse = inverse_, coef = coef_
+    cdef double[::1] diagonal = np.empty(size)
+    # LDL^T: lower[k, j] holds L[j + k, j] (unit diagonal), diagonal[j] holds D[j].
+    for j in range(size):
+        total = gram[0, j] + lam * penalty[0, j]
+        for k in range(max(0, j - b), j):
+            total -= lower[j - k, k] * lower[j - k, k] * diagonal[k]
+        diagonal[j] = total
+        for i in range(j + 1, min(j + b + 1, size)):
+            total = gram[i - j, j] + lam * penalty[i - j, j]
+            for k in range(max(0, i - b), j):
+                total -= lower[i - k, k] * lower[j - k, k] * diagonal[k]
+            lower[i - j, j] = total / diagonal[j]
+    for col in range(d):
+        for i in range(size):
+            for k in range(max(0, i - b), i):
+                coef[i, col] -= lower[i - k, k] * coef[k, col]
+        for i in range(size):
+            coef[i, col] /= diagonal[i]
+        for i in range(size - 1, -1, -1):
+            for k in range(i + 1, min(i + b + 1, size)):
+                coef[i, col] -= lower[k - i, i] * coef[k, col]
+    # The inverse's band from the last row up: S[j, i] = -sum_k L[k, i] S[k, j] for j > i,
+    # S[i, i] = 1 / D[i] - sum_k L[k, i] S[k, i], k over i + 1 .. i + b.
+    for i in range(size - 1, -1, -1):
+        for j in range(min(i + b, size - 1), i, -1):
+            total = 0.0
+            for k in range(i + 1, min(i + b + 1, size)):
+                total -= lower[k - i, i] * (inverse[k - j, j] if k >= j else inverse[j - k, k])
+            inverse[j - i, i] = total
+        total = 1.0 / diagonal[i]
+        for k in range(i + 1, min(i + b + 1, size)):
+            total -= lower[k - i, i] * inverse[k - i, i]
+        inverse[0, i] = total
+    for i in range(size):
+        trace += inverse[0, i] * gram[0, i]
+        for k in range(1, min(b + 1, size - i)):
+            trace += 2.0 * inverse[k, i] * gram[k, i]
+    cdef double rss = squares
+    for col in range(d):
+        for i in range(size):
+            rss -= 2.0 * coef[i, col] * rhs[i, col]
+            rss += gram[0, i] * coef[i, col] * coef[i, col]
+            for k in range(1, min(b + 1, size - i)):
+                rss += 2.0 * gram[k, i] * coef[i + k, col] * coef[i, col]
+    return coef_, trace, rss
+
+
+def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
+    """For each vertex ``i`` of a closed ring, its distance across the cubic through the
+    vertices ``i - 2 step``, ``i - step``, ``i + step``, ``i + 2 step`` (Lagrange's, in the
+    axes of their chord), signed: the leave-one-out residuals whose median tells the ring's
+    scatter. NaN where the four project onto fewer than four places."""
+    cdef Py_ssize_t n = ring.shape[0], i, j, m, at
+    out_ = np.empty(n)
+    cdef double[::1] out = out_
+    cdef double ax, ay, length, dx, dy, x, pred, weight
+    cdef double[5] u, v
+    cdef Py_ssize_t[5] offsets = [-2, -1, 0, 1, 2]
+    for i in range(n):
+        ax = ring[wrap(i + 2 * step, n), 0] - ring[wrap(i - 2 * step, n), 0]
+        ay = ring[wrap(i + 2 * step, n), 1] - ring[wrap(i - 2 * step, n), 1]
+        length = hypot(ax, ay)
+        if not length > 0.0:
+            out[i] = NAN
+            continue
+        ax, ay = ax / length, ay / length
+        for j in range(5):
+            at = wrap(i + offsets[j] * step, n)
+            dx = ring[at, 0] - ring[wrap(i - 2 * step, n), 0]
+            dy = ring[at, 1] - ring[wrap(i - 2 * step, n), 1]
+            u[j], v[j] = dx * ax + dy * ay, dy * ax - dx * ay
+        x, pred = u[2], 0.0
+        for j in range(5):
+            if j == 2:
+                continue
+            weight = 1.0
+            for m in range(5):
+                if m == 2 or m == j:
+                    continue
+                if u[j] == u[m]:
+                    weight = NAN
+                    break
+                weight *= (x - u[m]) / (u[j] - u[m])
+            pred += weight * v[j]
+        out[i] = v[2] - pred
+    return out_
+
+
+def spatial_groups(const double[:, ::1] points, double length):
+    """Start indices of the runs of consecutive points that each stay within ``length`` of
+    the run's first point (the first run starts at 0)."""
+    cdef Py_ssize_t n = points.shape[0], i, count = 1, first = 0
+    starts_ = np.empty(n, dtype=np.int64)
+    cdef int64_t[::1] starts = starts_
+    starts[0] = 0
+    for i in range(1, n):
+        if hypot(points[i, 0] - points[first, 0], points[i, 1] - points[first, 1]) > length:
+            starts[count] = i
+            count += 1
+            first = i
+    return starts_[:count]
+
+
+cdef void _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way, double reach,
+                          Py_ssize_t fewest, bint sides, double* dx, double* dy,
+                          double* lever, double* rough) noexcept:
+    """The unit direction of the points within ``reach`` of vertex ``i`` on one side (``way``
+    -1 behind, +1 ahead), walked outwards, at least ``fewest`` and at most a quarter of the
+    ring: the principal axis of their scatter with the vertex, pointing along the walk
+    towards ``i`` (behind) or away from it (ahead); the standard deviation of its angle per
+    unit scatter of the points (``sqrt(12 / count)`` over their extent, as for points evenly
+    spread along it); and, ``sides``, the root-mean-square residual of the quadratic
+    least-squares fitted to the side's points (the vertex left out) across that axis (how far
+    they are from a gently bent side)."""
+    cdef Py_ssize_t n = ring.shape[0], j = i, k, count = 0, last = 0, a, b
+    cdef double x0 = ring[i, 0], y0 = ring[i, 1], x, y, u, v, far
+    cdef double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0
+    cdef double mx, my, cxx, cxy, cyy, angle, ux, uy, scale = 0.0, total
+    cdef double[3][3] normal
+    cdef double[3] rhs, c
+    for k in range(1, n // 4 + 1):
+        j += way
+        if j < 0:
+            j += n
+        elif j >= n:
+            j -= n
+        x, y = ring[j, 0] - x0, ring[j, 1] - y0
+        far = x * x + y * y
+        if k > fewest and far > reach * reach:
+            break
+        sx += x
+        sy += y
+        sxx += x * x
+        sxy += x * y
+        syy += y * y
+        scale = max(scale, far)
+        count += 1
+        last = k
+    # The axis through the side's points and the vertex itself (its own offset is 0).
+    count += 1
+    mx, my = sx / count, sy / count
+    cxx, cxy, cyy = sxx / count - mx * mx, sxy / count - mx * my, syy / count - my * my
+    angle = 0.5 * atan2(2.0 * cxy, cxx - cyy)
+    ux, uy = cos(angle), sin(angle)
+    if (ux * mx + uy * my) * way < 0.0:
+        ux, uy = -ux, -uy
+    dx[0], dy[0] = ux, uy
+    scale = sqrt(scale)
+    lever[0] = sqrt(12.0 / count) / scale if scale > 0.0 else INFINITY
+    rough[0] = 0.0
+    # The quadratic v(u) across the axis, u scaled by the farthest point's distance, from the
+    # sums of its normal equations (its residual too: the sum of squares less the fitted part).
+    if not sides or count < 6 or not scale > 0.0:
+        return
+    cdef double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, t0 = 0.0, t1 = 0.0
+    cdef double t2 = 0.0, vv = 0.0, u2
+    # The side's own points only: across a gap (a base without points) the vertex lies off
+    # the far side's surface, whose points a quadratic still follows.
+    for k in range(1, last + 1):
+        j = wrap(i + way * k, n)
+        x, y = ring[j, 0] - x0, ring[j, 1] - y0
+        u, v = (x * ux + y * uy) / scale, y * ux - x * uy
+        u2 = u * u
+        s0 += 1.0
+        s1 += u
+        s2 += u2
+        s3 += u2 * u
+        s4 += u2 * u2
+        t0 += v
+        t1 += u * v
+        t2 += u2 * v
+        vv += v * v
+    normal[0][0], normal[0][1], normal[0][2] = s0, s1, s2
+    normal[1][0], normal[1][1], normal[1][2] = s1, s2, s3
+    normal[2][0], normal[2][1], normal[2][2] = s2, s3, s4
+    rhs[0], rhs[1], rhs[2] = t0, t1, t2
+    _solve3(normal, rhs, c)
+    total = vv - (c[0] * t0 + c[1] * t1 + c[2] * t2)
+    rough[0] = sqrt(max(total, 0.0) / (count - 4))
+
+
+cdef void _solve3(double[3][3] matrix, double[3] rhs, double[3] x) noexcept:
+    """``matrix @ x = rhs`` for a 3 x 3 system, by Cramer's rule (0 when singular)."""
+    cdef double det = (matrix[0][0] * (matrix[1][1] * matrix[2][2] - matrix[1][2] * matrix[2][1])
+                       - matrix[0][1] * (matrix[1][0] * matrix[2][2] - matrix[1][2] * matrix[2][0])
+                       + matrix[0][2] * (matrix[1][0] * matrix[2][1] - matrix[1][1] * matrix[2][0]))
+    cdef int col, r
+    cdef double[3][3] m
+    if det == 0.0:
+        x[0] = x[1] = x[2] = 0.0
+        return
+    for col in range(3):
+        for r in range(3):
+            m[r][0], m[r][1], m[r][2] = matrix[r][0], matrix[r][1], matrix[r][2]
+            m[r][col] = rhs[r]
+        x[col] = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                  - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                  + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) / det
+
+
+def side_turns(const double[:, ::1] ring, double reach, Py_ssize_t fewest,
+               const int64_t[::1] at, bint sides):
+    """The turn of a ring at vertices ``at`` between the lines through the points within
+    ``reach`` behind and ahead of each, ``fewest`` at least (see :func:`_side_direction`),
+    signed (positive where a counter-clockwise ring is convex); its standard deviation per
+    unit scatter of the points; and, ``sides``, the larger of the two sides' residuals about
+    a quadratic. A corner turns the lines by its angle between sides that a quadratic
+    follows to their scatter, a bend by its curvature times the reach, scattered points by
+    their scatter over the reach."""
+    cdef Py_ssize_t m = at.shape[0], q, i
+    turns_, spread_, rough_ = np.empty(m), np.empty(m), np.empty(m)
+    cdef double[::1] turns = turns_, spread = spread_, rough = rough_
+    cdef double bx, by, ax, ay, behind, ahead, lever_b, lever_a
+    for q in range(m):
+        i = at[q]
+        _side_direction(ring, i, -1, reach, fewest, sides, &bx, &by, &lever_b, &behind)
+        _side_direction(ring, i, 1, reach, fewest, sides, &ax, &ay, &lever_a, &ahead)
+        turns[q] = atan2(bx * ay - by * ax, bx * ax + by * ay)
+        spread[q] = hypot(lever_b, lever_a)
+        rough[q] = max(behind, ahead)
+    return turns_, spread_, rough_
