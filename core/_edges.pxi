@@ -94,14 +94,16 @@ cpdef (double, double, double, double) stretches(double nose_back, double nose_f
 def round_nose(const double[::1] knots, const double[:, :, ::1] coefficients,
                const double[:, ::1] vertices, bint polygon, double anchor, double trailing_x,
                double trailing_y, double first, double last, const double[:, ::1] ridge,
-               double nose_fit):
+               double nose_fit, int degree=3, double shift=INFINITY):
     """:func:`camberline.edges.leading_edge` on a round nose but its edge circle, both rounds
     in one kernel (each is a dozen small steps: a frame, the moved curve, its sides, the
     medial points, the fit, the extreme point), on the curve's knots, coefficients and
     vertices: the leading edge's parameter and the camber line's unit tangent there.
     ``anchor``: the point farthest from the trailing edge; ``first``, ``last``: where the
     sides end; ``ridge``: nose end first; ``nose_fit``: the chord the tangent is fitted
-    over."""
+    over; ``degree``: the fitted polynomial's (a quadratic where fewer than six stations
+    hold a medial point); ``shift``: the farthest (chords) the leading edge is sought from
+    ``anchor``."""
     cdef double period = knots[knots.shape[0] - 1], x, y, length, s, tangent_x, tangent_y
     cdef double origin_x, origin_y, scale, x_axis, y_axis, radius, start, slope, along_x
     cdef double along_y, allowed, forward_lo, forward_hi, backward_lo, backward_hi, unused
@@ -143,12 +145,12 @@ def round_nose(const double[::1] knots, const double[:, :, ::1] coefficients,
                 count += 1
         if count < 4:
             break
-        slope = slope_at_zero(found_x[:count], found_y[:count], 3 if count >= 6 else 2)
+        slope = slope_at_zero(found_x[:count], found_y[:count], degree if count >= 6 else 2)
         # (1, slope) in the chord frame, in the curve's coordinates.
         along_x, along_y = x_axis - y_axis * slope, y_axis + x_axis * slope
         length = hypot(along_x, along_y)
         tangent_x, tangent_y = along_x / length, along_y / length
-        allowed = max(0.5, fabs(atan(slope))) * radius * scale
+        allowed = min(max(0.5, fabs(atan(slope))) * radius, shift) * scale
         s = extreme_point(knots, coefficients, polygon, tangent_x, tangent_y, anchor, allowed)
     return s, tangent_x, tangent_y
 

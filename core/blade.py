@@ -203,7 +203,8 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     ring = frame.to_local(result.contour)
     ends = np.array([[0.0, 0.0], [1.0, 0.0]])
     leading, trailing = (_edge(ring, point, frame, circle)
-                         for point, circle in zip(ends, round_edges(ring, ends), strict=True))
+                         for point, circle in zip(
+                             ends, round_edges(ring, ends, scatter=result.noise), strict=True))
     camber = frame.to_local(result.camber)
     inlet = _metal_direction(leading, camber, 1.0)
     outlet = _metal_direction(trailing, camber, -1.0)

@@ -16,6 +16,7 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
+import shapely
 
 from .chain import chain_points
 from .contour import Contour, prepare_contour
@@ -35,6 +36,7 @@ from .edges import (
 from .errors import AnswerWarning, ContourError, ErrorCode, WarningCode
 from .frame import Frame, chord_frame, oriented_box
 from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
+from .measured import estimate_noise, fit_outline
 from .options import (
     AUTO_RESOLUTION,
     N_POINTS_RANGE,
@@ -103,6 +105,8 @@ _THIN_TOLERANCE = 1e-8
 _THIN_STRAY = 0.25 * _APART_SHARE * _READINGS_TOLERANCE / _STRAY_MARGIN
 """...when their polygon strays less than this from the smooth reading: readings that
 :func:`_loose_pieces` lets pass unsolved on a chord of a quarter of the section's length."""
+_EXACT_SCATTER = 1e-9
+"""A fit asked of exact points is fitted with at least this scatter (normalised frame)."""
 _FIRST_STATIONS = 65
 """Cosine stations solved first when the count is automatic; more are added where needed."""
 
@@ -178,11 +182,16 @@ class CamberResult:
         The grid stages' arrays, for pictures; None in a result :meth:`without_fields`.
     warnings : tuple of AnswerWarning
         What looks wrong in this answer (code and detail): a spike, a sparse nose, a very
-        large trailing-edge gap, readings of the points that disagree.
+        large trailing-edge gap, readings of the points that disagree, points read as a fit
+        because they scatter (``noisy_outline``).
     outline : Outline
-        How the points were read (the plain recipe reads a polygon).
+        How the points were read (the plain recipe reads a polygon; the automatic reading
+        smooth or fit).
     timings_ms : Mapping of str to float
         Wall time per stage.
+    noise : float
+        The points' estimated scatter about the section (standard deviation, fraction of the
+        chord) where they were read as measured (a fit), else 0.
     """
 
     camber: np.ndarray
@@ -209,6 +218,7 @@ class CamberResult:
     warnings: tuple[AnswerWarning, ...]
     outline: Outline
     timings_ms: Mapping[str, float]
+    noise: float = 0.0
 
     def without_fields(self) -> CamberResult:
         """The same result without its grid arrays: small enough to keep many of or to send
@@ -391,9 +401,10 @@ def extract_camber(
     options = Options.given(options, **fields)
     method, resolution, plain = options.method, options.resolution, options.plain
     n_points, convention = options.n_points, options.convention
-    outline = options.outline or Outline.SMOOTH
     watch = _Stopwatch()
     contour = prepare_contour(points)
+    points_used = len(contour.ring)
+    contour, outline, noise, reading = _read_points(contour, options.outline, plain)
     kept = None
     if outline is Outline.SMOOTH and not plain and len(contour.ring) > _THIN_ABOVE:
         kept = thin_outline(contour.ring, _THIN_TOLERANCE, _THIN_STRAY)
@@ -414,6 +425,8 @@ def extract_camber(
         line = _plain_line(ring, te, ridge, watch)
     else:
         curve = read_outline(ring, outline, corners if kept is None else None)
+        if outline is Outline.FIT:  # edge circles drawn through the points, within their scatter
+            curve = dataclasses.replace(curve, scatter=noise)
         # A thinned outline's polygon strays too little from its smooth reading for their
         # lines to differ: the readings are not compared.
         line = _refined_line(curve, nose, round_trailing_edge(curve, tail, te), ridge,
@@ -425,6 +438,12 @@ def extract_camber(
     max_camber, max_camber_at = extremum(camber_c[:, 0], camber_c[:, 1], signed=True)
     max_thickness, max_thickness_at = extremum(camber_c[:, 0], line.thickness, signed=False)
     notes = [*_spikes(contour), *line.warnings]
+    noise_c = noise / line.chord.scale
+    if reading is Outline.FIT:
+        notes.append(AnswerWarning(WarningCode.NOISY_OUTLINE, (
+            f"the points scatter about a smooth section by {noise_c:.1e} chord (estimated "
+            "standard deviation): the outline is a penalised least-squares fit through them, "
+            "its corners kept")))
     if line.te_thickness > _TE_GAP_WARNING * max_thickness:
         notes.append(AnswerWarning(WarningCode.LARGE_TE_GAP, (
             f"the trailing edge is {line.te_thickness:.3f} chord wide, "
@@ -446,16 +465,42 @@ def extract_camber(
         te_thickness=line.te_thickness,
         contour=_frozen(contour.frame.to_input(contour.ring)),
         input_kind=contour.kind,
-        points_used=len(contour.ring),
+        points_used=points_used,
         method=method,
         resolution=ridge.cells,
         plain=plain,
         convention=convention,
         fields=ridge.fields,
         warnings=tuple(notes),
-        outline=Outline.POLYGON if plain else outline,
+        outline=Outline.POLYGON if plain else reading,
         timings_ms=MappingProxyType(watch.laps),
+        noise=float(noise_c),
     )
+
+
+def _read_points(contour: Contour, asked: Outline | None, plain: bool
+                 ) -> tuple[Contour, Outline, float, Outline]:
+    """How the points are read: the contour the rest reads (a fit's, for measured points),
+    the curve's reading of it, the points' scatter (normalised frame; 0 for exact ones) and
+    the reading reported. The automatic reading fits the points that scatter as measured
+    ones do (:attr:`Contour.noise`) and reads the others smooth; a polygon that crosses
+    itself within the scatter has no other reading than the fit."""
+    if asked in (None, Outline.AUTO):
+        asked = Outline.FIT if contour.noise > 0 and not plain else Outline.SMOOTH
+    if contour.crossing and (plain or asked is not Outline.FIT):
+        raise ContourError(ErrorCode.SELF_INTERSECTING, (
+            "the outline crosses itself within the points' scatter "
+            f"({contour.noise:.1e} of its extent): read them as measured points, outline "
+            "'auto' or 'fit'"))
+    if asked is not Outline.FIT or plain:
+        return contour, asked, contour.noise, asked
+    noise = contour.noise or estimate_noise(contour.ring)
+    fitted = fit_outline(contour.ring, max(noise, _EXACT_SCATTER), contour.open_gap)
+    if not shapely.Polygon(fitted).is_valid:
+        raise ContourError(ErrorCode.SELF_INTERSECTING, (
+            "the fit through the points crosses itself: they do not scatter about one "
+            "simple outline"))
+    return dataclasses.replace(contour, ring=fitted), Outline.FIT, noise, Outline.FIT
 
 
 def _distance_ridge(ring: np.ndarray, normalised: Frame, method: Method,

@@ -16,6 +16,7 @@ from scipy.spatial import cKDTree
 
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
+from .measured import measured_noise, order_cloud, printed_step
 from .options import InputKind
 from .polyline import edge_lengths, signed_area
 
@@ -31,7 +32,15 @@ _MIN_AREA = 1e-7
 # times longer. Between the two, an outline that crosses itself stays "ordered" and is
 # reported as self-intersecting rather than silently re-ordered.
 _CLOUD_PATH_RATIO = 3.0
+# A scan scattered more than it is spaced has a longer path too, but the path through every
+# k-th of its points is short again (k doubled while this many of them remain), where every
+# k-th point of a shuffled cloud still jumps across the section.
+_THINNED_PATH = 64
 _CONCAVE_RATIOS = (0.0, 0.02, 0.05, 0.1, 0.2)
+_FOLDING = 10.0
+"""A hull through every point of a scattered cloud may fold (out along one side of the band
+of points and back along the other) where a twentieth of its edges are shorter than this
+many scatters: the cloud is then ordered along its spanning tree too."""
 
 _FORTRAN_EXPONENT = re.compile(r"(?<=[\d.])[dD](?=[+-]?\d)")
 _COMMENT_PREFIXES = ("#", "!", "%", "//")
@@ -67,12 +76,20 @@ class Contour:
         True when an ordered input did not return to its first point: the closing edge
         ``ring[-1] -> ring[0]`` was not drawn in the input (it may be an open trailing edge,
         or just the ring's last edge when the closing vertex was left out).
+    noise : float
+        The points' scatter about a smooth outline (normalised frame) when they read as
+        measured ones (:func:`camberline.measured.measured_noise`), else 0.
+    crossing : bool
+        True when the ring of measured points crosses itself: only a fit through them may be
+        an outline (if it is simple, the crossings lay within their scatter).
     """
 
     ring: np.ndarray
     frame: Frame
     kind: InputKind
     open_gap: bool
+    noise: float = 0.0
+    crossing: bool = False
 
 
 def decode_text(data: bytes) -> str:
@@ -248,18 +265,30 @@ def prepare_contour(points: np.ndarray) -> Contour:
     -------
     Contour
 
+    Points that scatter as measured ones do (:func:`camberline.measured.measured_noise`)
+    carry their scatter as the contour's ``noise``; their polygon may cross itself
+    (``crossing``: whether within their scatter, the fit through them tells), and an
+    unordered cloud of them is ordered along the longest path of its
+    spanning tree (:func:`camberline.measured.order_cloud`) where no hull passes through all
+    of its points.
+
     Raises
     ------
     ContourError
         ``parse_error`` (not an (n, 2) array), ``non_finite``, ``too_few_points``,
-        ``zero_area``, ``multiple_loops``, ``self_intersecting``, ``cloud_ambiguous``.
+        ``zero_area``, ``multiple_loops``, ``self_intersecting`` (crossings larger than the
+        points' scatter), ``cloud_ambiguous``.
 
     Examples
     --------
     >>> import camberline
     >>> contour = prepare_contour(camberline.naca("0012", 40)[::-1])  # clockwise in, ccw out
-    >>> contour.kind, len(contour.ring), contour.open_gap
-    (<InputKind.ORDERED: 'ordered'>, 39, False)
+    >>> contour.kind, len(contour.ring), contour.open_gap, contour.noise
+    (<InputKind.ORDERED: 'ordered'>, 39, False, 0.0)
+    >>> noisy = camberline.naca("0012", 2000) + np.random.default_rng(0).normal(0, 1e-4, (2000, 2))
+    >>> contour = prepare_contour(noisy)
+    >>> round(contour.noise / 1e-4, 1), contour.crossing
+    (1.0, True)
     """
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 2:
@@ -282,12 +311,16 @@ def prepare_contour(points: np.ndarray) -> Contour:
     # The hull of the path's line is its points' hull; a line is built at once, a multipoint
     # point by point.
     hull = shapely.convex_hull(shapely.linestrings(path))
+    step = printed_step(points) / frame.scale
     if _looks_unordered(path, hull):
-        ring, kind, open_gap = _concave_outline(path), InputKind.POINT_CLOUD, False
+        ring, noise, crossing = _cloud_outline(path, step)
+        kind, open_gap = InputKind.POINT_CLOUD, False
     else:
         open_gap = bool(np.hypot(*(local[-1] - local[0])) > _DUPLICATE)
-        ring, kind = _ordered_outline(path, float(shapely.area(hull))), InputKind.ORDERED
-    return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap)
+        ring, noise, crossing = _ordered_outline(path, float(shapely.area(hull)), step)
+        kind = InputKind.ORDERED
+    return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap, noise=noise,
+                   crossing=crossing)
 
 
 def _drop_repeats(path: np.ndarray) -> np.ndarray:
@@ -299,22 +332,66 @@ def _looks_unordered(path: np.ndarray, hull: shapely.Geometry) -> bool:
     perimeter = float(shapely.length(hull))
     if perimeter == 0:
         raise ContourError(ErrorCode.ZERO_AREA, "all points lie on one line")
-    length = float(edge_lengths(path).sum())
-    return length > _CLOUD_PATH_RATIO * perimeter
+    # Points scattered more than they are spaced lengthen their ordered path too; every
+    # k-th of them does not, where a shuffled cloud's jumps stay long.
+    step = 1
+    while True:
+        if float(edge_lengths(path[::step]).sum()) <= _CLOUD_PATH_RATIO * perimeter:
+            return False
+        step *= 2
+        if len(path) // step < _THINNED_PATH:
+            return True
 
 
-def _ordered_outline(path: np.ndarray, hull_area: float) -> np.ndarray:
+def _ordered_outline(path: np.ndarray, hull_area: float, step: float
+                     ) -> tuple[np.ndarray, float, bool]:
+    """The ring of an ordered path, the points' scatter if they are measured, and whether
+    the ring crosses itself (within that scatter)."""
     _reject_extra_loops(path)
     polygon = shapely.Polygon(path)
     valid = polygon.is_valid
     if hull_area < _MIN_AREA or (valid and polygon.area < _MIN_AREA):
         raise ContourError(ErrorCode.ZERO_AREA, "the outline encloses no area")
-    if not valid:
+    ring = _counter_clockwise(path)
+    if valid:
+        return ring, measured_noise(ring, step), False
+    # Points that scatter as measured ones do may cross their own polygon: whether the
+    # crossings lie within their scatter is the fit's to tell (its outline is simple).
+    noise = measured_noise(ring, step, crossing=True)
+    if not noise > 0:
         reason = shapely.is_valid_reason(polygon).split("[")[0].strip().lower()
         raise ContourError(
             ErrorCode.SELF_INTERSECTING, f"the outline crosses or touches itself ({reason})"
         )
-    return _counter_clockwise(path)
+    return ring, noise, True
+
+
+def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float, bool]:
+    """An unordered cloud in outline order (see :func:`prepare_contour`), the points'
+    scatter if they are measured, and whether the ring crosses itself (within that
+    scatter). Of a measured cloud's orders (the tightest hull through all of its points,
+    where one is, and its spanning tree's), the shorter round: a hull through every point of
+    a band of scattered ones runs out along one side of the band and back along the other."""
+    try:
+        ring = _concave_outline(cloud)
+    except ContourError:
+        ordered = order_cloud(cloud)
+        if ordered is None:
+            raise
+        ring = _counter_clockwise(ordered)
+        simple = bool(shapely.Polygon(ring).is_valid)
+        noise = measured_noise(ring, step, crossing=not simple)
+        if not noise > 0:
+            raise
+        return ring, noise, not simple
+    noise = measured_noise(ring, step)
+    # A hull through every point folds only where they lie closer than their scatter.
+    folds = noise > 0 and np.percentile(edge_lengths(ring), 5) < _FOLDING * noise
+    ordered = order_cloud(ring, noise) if folds else None
+    if ordered is not None and edge_lengths(ordered).sum() < edge_lengths(ring).sum():
+        ring = _counter_clockwise(ordered)
+        return ring, measured_noise(ring, step), not bool(shapely.Polygon(ring).is_valid)
+    return ring, noise, False
 
 
 def _reject_extra_loops(path: np.ndarray) -> None:

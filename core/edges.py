@@ -69,6 +69,11 @@ _ALIKE = 1.25
 """Two round caps (or bases) whose radii (widths) differ by less than this factor are alike."""
 _NOSE_FIT = 0.15
 """The camber line's forward tangent is fitted over this much chord behind the nose."""
+_FIT_NOSE_DEGREE = 2
+"""A fit through measured points has its camber line's forward tangent from a quadratic: the
+cubic's extrapolation to the nose hands it the medial points' scatter (the tangent of a 24 %
+thick section scattered by 3 degrees, its leading edge by 3.5e-3 chord, from 2,000 points at
+5e-4)."""
 _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
@@ -524,11 +529,12 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     s, tangent_x, tangent_y = _kernels.round_nose(
         curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
         float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
-        np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT)
+        np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT,
+        _FIT_NOSE_DEGREE if curve.reading == "fit" else 3)
     point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.
-    circle = _designed_circle(ring, _nearest_vertex(ring, point))
+    circle = _designed_circle(ring, _nearest_vertex(ring, point), curve.scatter)
     if circle is None:
         return (s, s), np.array([tangent_x, tangent_y]), point
     s = _axis_crossing(curve, circle, s)
@@ -563,7 +569,7 @@ def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
         return trailing
     ring = curve.vertices
     vertex = _nearest_vertex(ring, trailing.point)
-    circle = _designed_circle(ring, vertex)
+    circle = _designed_circle(ring, vertex, curve.scatter)
     if circle is None:
         return trailing
     s = _axis_crossing(curve, circle, float(curve.knots[vertex]))
@@ -574,10 +580,11 @@ def _nearest_vertex(ring: np.ndarray, point: np.ndarray) -> int:
     return int(np.argmin(np.hypot(*(ring - point).T)))
 
 
-def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
+def _designed_circle(ring: np.ndarray, vertex: int, scatter: float = 0.0) -> RoundEdge | None:
     """The edge circle at a ring vertex if the outline is drawn on one there (see
-    :data:`DESIGNED_SPAN`), else None."""
-    return round_edges(ring, ring[[vertex]], drawn_only=True)[0]
+    :data:`DESIGNED_SPAN`), else None; ``scatter``: the points' scatter a fit's ring stands
+    for (see :func:`round_edges`)."""
+    return round_edges(ring, ring[[vertex]], drawn_only=True, scatter=scatter)[0]
 
 
 def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
@@ -645,8 +652,8 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
     return circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1], inside
 
 
-def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False
-                ) -> tuple[RoundEdge | None, ...]:
+def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False,
+                scatter: float = 0.0) -> tuple[RoundEdge | None, ...]:
     """Circles fitted to a ring's round edges, one at the vertex nearest each point.
 
     The edge's arc is first the run of vertices around it that bend at least half as hard
@@ -668,6 +675,9 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     drawn_only : bool
         Keep only the circles the outline is drawn on (:attr:`RoundEdge.drawn`), sparing the
         others the fits of their surfaces and every arc the smoothing spline.
+    scatter : float
+        The scatter of the points the ring stands for, when it is a fit's (smooth itself):
+        the outline's scatter is taken as at least this.
 
     Returns
     -------
@@ -695,6 +705,9 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     (True, [0.9, 0.0])
     """
     noise, bend = _local_cubics(ring)
+    # A fit's ring is smooth, but stands for points that scattered: circles drawn through
+    # them are drawn within that scatter.
+    noise = max(noise, scatter)
     # A drawn circle's arc bends evenly, so the local cubics' bends find the same arc as the
     # smoothing spline's curvature (on every UIUC and generated section tried) without its
     # smoothing iterations, half a millisecond on a UIUC file; on a nose that is no circle

@@ -75,6 +75,8 @@ class WarningCode(_DescribedCode):
                     "section's thickness")
     READINGS_DISAGREE = ("readings_disagree", "the smooth and the polygon reading of the points "
                          "give camber lines farther apart than the tolerance")
+    NOISY_OUTLINE = ("noisy_outline", "the points scatter about a smooth section as measured "
+                     "points do: the outline is a least-squares fit through them")
 
 
 @dataclass(frozen=True)

@@ -57,10 +57,16 @@ class Convention(StrEnum):
 class Outline(StrEnum):
     """How the outline's points are read."""
 
+    AUTO = "auto"
+    """As their source calls for: a section's points smooth, or fit where they scatter as
+    measured points do (:func:`camberline.measured.measured_noise`); a mesh's cuts polygons."""
     SMOOTH = "smooth"
     """Samples of a smooth curve: arc-length cubic splines through them, broken at corners."""
     POLYGON = "polygon"
     """The vertices of a polygon: straight edges between them."""
+    FIT = "fit"
+    """Measured points: a penalised least-squares spline through them, broken at the real
+    corners, its scatter estimated from the points themselves."""
 
 
 class ImageKind(StrEnum):
@@ -197,18 +203,23 @@ class Options:
         "(the American definition). chord-normal: the midpoint of the outline's cut normal to "
         "the chord, the cut's length as thickness (as XFOIL reports them); not with plain.",
         choices=Convention))
-    outline: Outline | None = field(default=None, metadata=_about(
+    outline: Outline | None = field(default=Outline.AUTO, metadata=_about(
         "How the points are read: smooth, as samples of a smooth section (an arc-length "
         "spline through them, broken at real corners), whose medial axis the camber line "
-        "follows along its whole length; polygon, as the straight segments between them.",
-        choices=Outline))
-    """None: as their source calls for, a section's points smooth, a mesh's cuts polygons."""
+        "follows along its whole length; polygon, as the straight segments between them; "
+        "fit, as measured points scattered about the section (a penalised least-squares "
+        "spline through them, broken at real corners); auto, smooth for design "
+        "coordinates and fit for points that scatter more than their printed digits and the "
+        "line's accuracy allow.", choices=Outline))
+    """Auto (or None): as their source calls for, a section's points smooth or fit, a mesh's
+    cuts polygons."""
 
     def __post_init__(self) -> None:
         for info in self.info():
             value = getattr(self, info.name)
             if info.choices is not None:
-                if value is None and info.default is None:
+                # None leaves it to the source, as the reading's automatic default does.
+                if value is None and info.default in (None, Outline.AUTO):
                     continue
                 try:
                     object.__setattr__(self, info.name, info.choices(value))

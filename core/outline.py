@@ -114,6 +114,9 @@ class Curve:
     corners : ndarray of bool, shape (n,)
         Vertices where the curve's tangent may jump (every vertex of a polygon).
     reading : Outline
+    scatter : float
+        The scatter of the points a fit's vertices stand for (``fit`` reading), normalised
+        frame: how far a circle drawn through them may miss the curve; 0 otherwise.
     """
 
     vertices: np.ndarray
@@ -121,6 +124,7 @@ class Curve:
     coefficients: np.ndarray
     corners: np.ndarray
     reading: Outline
+    scatter: float = 0.0
 
     @property
     def length(self) -> float:
@@ -196,7 +200,7 @@ class Curve:
         # The pieces' constant terms are the vertices: moved once, as the round nose's kernel
         # moves them.
         return Curve(coefficients[3].copy(), self.knots, coefficients, self.corners,
-                     self.reading)
+                     self.reading, self.scatter / frame.scale)
 
 
 def read_outline(ring: np.ndarray, reading: Outline, corners: np.ndarray | None = None
@@ -209,8 +213,8 @@ def read_outline(ring: np.ndarray, reading: Outline, corners: np.ndarray | None 
         Counter-clockwise vertices, closing edge implied.
     reading : Outline
         ``smooth``: arc-length cubic splines through the vertices between the corners
-        (:func:`find_corners`; one periodic spline when there is none). ``polygon``: the
-        straight edges.
+        (:func:`find_corners`; one periodic spline when there is none); ``fit``, the same
+        through a fit's samples. ``polygon``: the straight edges.
     corners : ndarray of bool, shape (n,), optional
         The ring's :func:`find_corners`, when the caller has them already.
 

@@ -202,7 +202,8 @@ class SurfaceCut:
         gives none there.
     reading : Outline
         How :func:`camberline.extract_camber` should read the outlines unless told otherwise: a
-        mesh's cuts as polygons (see :func:`camber_surface`), given sections as smooth ones.
+        mesh's cuts as polygons (see :func:`camber_surface`), given sections as the automatic
+        reading decides (smooth, or fit where they scatter as measured points do).
     """
 
     cut: Cut
@@ -222,9 +223,11 @@ class SurfaceCut:
         >>> sections = [np.column_stack([camberline.naca("2412", 60), np.full(60, z)])
         ...             for z in (0.0, 1.0)]
         >>> cut_surface(sections).read(Options()).outline
-        <Outline.SMOOTH: 'smooth'>
+        <Outline.AUTO: 'auto'>
+        >>> cut_surface(sections).read(Options(outline="polygon")).outline
+        <Outline.POLYGON: 'polygon'>
         """
-        return options if options.outline is not None else Options.given(
+        return options if options.outline not in (None, Outline.AUTO) else Options.given(
             options, outline=self.reading)
 
 
@@ -494,7 +497,7 @@ def cut_surface(
         axis = _axis(span_axis, cut, lambda: _mean_normal(points))
         frame = _SpanFrame(cut, axis, point, _reference(axis))
         levels, outlines = _section_outlines(points, frame)
-        reading = Outline.SMOOTH
+        reading = Outline.AUTO
     if not np.all(np.isfinite(levels)):  # finite coordinates, but past what a float squares
         raise ContourError(ErrorCode.NON_FINITE, "the span positions overflow: coordinates "
                            "too large")
