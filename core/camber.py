@@ -717,7 +717,7 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
     if opening <= _OPENING_EDGES * float(np.median(edges)):
         return  # a ring given without its closing vertex: its last edge is an edge
     thickness = 2.0 * float(ridge.radius.max())
-    at_base = te.corners in ((n - 1, 0), (0, n - 1))
+    at_base = te.corners in ((n - 1, 0), (0, n - 1)) or _closes_base(te.corners, n)
     if at_base and opening <= _OPENING_THICKNESS * thickness:
         return
     where = "" if at_base else ", not across its trailing edge"
@@ -727,6 +727,12 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge) -> None:
         f"({opening / thickness:.1f} times its thickness){where}: one surface only, or a file "
         "cut short",
     )
+
+
+def _closes_base(corners: tuple[int, int], n: int) -> bool:
+    """Whether a base's stretch (its corners walked forward) holds the ring's closing edge."""
+    first, last = corners
+    return first != last and (n - 1 - first) % n < (last - first) % n
 
 
 def _spikes(contour: Contour) -> list[AnswerWarning]:

@@ -63,12 +63,22 @@ its line (the chain stops well short of a thin trailing edge)."""
 _BASE_ACROSS = 0.5
 """Two corners make a base when the line between them is within 60 degrees of square to the
 camber direction (|cos| below this)."""
+_BASE_PATH = 1.6
+"""A base's outline is at most this many times as long as the line between its corners (a
+semicircle's is 1.57 times)."""
 _SHARPER = np.radians(10.0)
 """Two sharp ends whose included angles differ by less than this are alike."""
 _ALIKE = 1.25
 """Two round caps (or bases) whose radii (widths) differ by less than this factor are alike."""
 _NOSE_FIT = 0.15
 """The camber line's forward tangent is fitted over this much chord behind the nose."""
+_LEADING_REACH = 0.04
+"""A round nose's leading edge is sought within this share of the chord, along the outline, of
+the point farthest from the trailing edge (the UIUC sample's lie within 0.018 of it in a
+straight line, where Goettingen sections' camber lines meet their noses, and NACA 7218's
+within 0.03 along its outline): the tangent of a thick root's camber line, fitted two nose
+radii back (40 % of its chord) where its aft camber bends it, put its leading edge up to 16 %
+of the chord down the lower surface."""
 _FIT_NOSE_DEGREE = 2
 """A fit through measured points has its camber line's forward tangent from a quadratic: the
 cubic's extrapolation to the nose hands it the medial points' scatter (the tangent of a 24 %
@@ -302,6 +312,7 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
                       chain_radius[0], margin)
     last = _read_end(ring, corners, turn, chain[-1], end_direction(chain), chain_radius[-1],
                      margin)
+    first, last = (_widened(ring, corners, turn, end) for end in (first, last))
     if _BLUNTNESS[first.kind] != _BLUNTNESS[last.kind]:
         first_is_tail = _BLUNTNESS[first.kind] > _BLUNTNESS[last.kind]
     elif first.kind is EndKind.SHARP and abs(first.angle - last.angle) > _SHARPER:
@@ -315,6 +326,42 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
     else:  # alike ends: the nose is the one first along the input's x (then y) axis
         first_is_tail = bool(tuple(first.point) > tuple(last.point))
     return (last, first) if first_is_tail else (first, last)
+
+
+def _widened(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, end: SectionEnd
+             ) -> SectionEnd:
+    """A sharp end read at one corner of a base as the base: where the next convex corner
+    either way round the ring (which may turn less sharply: a cambered root's upper surface
+    meets its base at 120 degrees) and this one lie across the chain's direction
+    (:data:`_BASE_ACROSS`) and the outline between them is about as long as the line
+    between them (a flat or gently rounded base; :data:`_BASE_PATH`). A thick root's medial
+    axis forks towards a wide base's two corners, and its chain ends at one of them, whose
+    cap holds no other corner; any other end is returned as it is."""
+    if end.kind is not EndKind.SHARP or turn[end.corners[0]] < SHARP_TURN:
+        return end
+    n, corner = len(ring), end.corners[0]
+    convex = np.flatnonzero(corners & (turn > 0))
+    if len(convex) < 2:
+        return end
+    at = int(np.searchsorted(convex, corner))
+    best = None
+    for first, last in ((corner, int(convex[(at + 1) % len(convex)])),
+                        (int(convex[at - 1]), corner)):
+        if first == last:
+            continue
+        chord = ring[last] - ring[first]
+        width = float(np.hypot(*chord))
+        steps = (first + np.arange((last - first) % n + 1)) % n
+        path = float(np.hypot(*np.diff(ring[steps], axis=0).T).sum())
+        slant = abs(chord @ end.direction) / width
+        if slant < _BASE_ACROSS and path <= _BASE_PATH * width and (
+                best is None or slant < best[0]):
+            best = slant, first, last, width
+    if best is None:
+        return end
+    _, first, last, width = best
+    return SectionEnd(EndKind.BASE, (first, last), end.point, end.direction, end.radius, 0.0,
+                      width)
 
 
 def trailing_edge(ring: np.ndarray, tail: SectionEnd) -> TrailingEdge:
@@ -481,9 +528,9 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     of a nose that is no circle bends away from the line it continues). The point is sought
     no farther from the point farthest from the trailing edge than the camber line's turn
     round a round nose moves it (theta nose radii for a tangent theta off the chord, at
-    least half a radius): beyond, the nose is flat or drooped, not a circle on the camber
-    line. On a polygon the point is a vertex, but on an edge circle, where the polygon
-    crosses the bisector.
+    least half a radius), and no farther than :data:`_LEADING_REACH` of the chord: beyond,
+    the nose is flat or drooped, not a circle on the camber line. On a polygon the point is
+    a vertex, but on an edge circle, where the polygon crosses the bisector.
 
     Returns
     -------
@@ -530,7 +577,7 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
         float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
         np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT,
-        _FIT_NOSE_DEGREE if curve.reading == "fit" else 3)
+        _FIT_NOSE_DEGREE if curve.reading == "fit" else 3, _LEADING_REACH)
     point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.
