@@ -10,6 +10,7 @@ The public API is what this module exports; the stage modules behind it are priv
 
 from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber
+from .compare import COMPARISON_STATIONS, SectionComparison, compare_readings, compare_sections
 from .contour import Contour, decode_text, prepare_contour, read_dat
 from .errors import (
     AnswerWarning,
@@ -56,6 +57,7 @@ from .surface import (
 
 __all__ = [
     "AUTO_RESOLUTION",
+    "COMPARISON_STATIONS",
     "DEFAULT_N_POINTS",
     "DEFAULT_STATIONS",
     "N_POINTS_RANGE",
@@ -86,6 +88,7 @@ __all__ = [
     "OptionInfo",
     "Options",
     "Outline",
+    "SectionComparison",
     "Stations",
     "SurfaceCut",
     "SurfaceError",
@@ -95,6 +98,8 @@ __all__ = [
     "blade_parameters",
     "camber_station",
     "camber_surface",
+    "compare_readings",
+    "compare_sections",
     "cut_surface",
     "decode_text",
     "extract_camber",
