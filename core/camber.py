@@ -481,10 +481,10 @@ def extract_camber(
 def _read_points(contour: Contour, asked: Outline | None, plain: bool
                  ) -> tuple[Contour, Outline, float, Outline]:
     """How the points are read: the contour the rest reads (a fit's, for measured points),
-    the curve's reading of it, the points' scatter (normalised frame; 0 for exact ones) and
-    the reading reported. The automatic reading fits the points that scatter as measured
-    ones do (:attr:`Contour.noise`) and reads the others smooth; a polygon that crosses
-    itself within the scatter has no other reading than the fit."""
+    the curve's reading of it, the points' scatter (normalised frame; 0 unless they are read
+    as a fit) and the reading reported. The automatic reading fits the points that scatter
+    as measured ones do (:attr:`Contour.noise`) and reads the others smooth; a polygon that
+    crosses itself within the scatter has no other reading than the fit."""
     if asked in (None, Outline.AUTO):
         asked = Outline.FIT if contour.noise > 0 and not plain else Outline.SMOOTH
     if contour.crossing and (plain or asked is not Outline.FIT):
@@ -493,7 +493,7 @@ def _read_points(contour: Contour, asked: Outline | None, plain: bool
             f"({contour.noise:.1e} of its extent): read them as measured points, outline "
             "'auto' or 'fit'"))
     if asked is not Outline.FIT or plain:
-        return contour, asked, contour.noise, asked
+        return contour, asked, 0.0, asked
     noise = contour.noise or estimate_noise(contour.ring)
     fitted = fit_outline(contour.ring, max(noise, _EXACT_SCATTER), contour.open_gap)
     if not shapely.Polygon(fitted).is_valid:
