@@ -4,7 +4,9 @@ place their keys are spelled.
 ``POST /v1/camber`` serves the first (the contract's ``CamberResponse`` describes it, and a
 test holds each to the other), ``camber FILE --json`` prints it and ``camber batch`` writes
 one a line; ``POST /v1/camber/surface`` serves the second (``SurfaceResponse``) and ``camber
-surface --json`` writes it. Plain dicts, lists and numbers, ready for orjson.
+surface --json`` writes it; ``POST /v1/camber/compare`` and ``camber compare --json`` give a
+measured section against its nominal (``CompareResponse``). Plain dicts, lists and numbers,
+ready for orjson.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import numpy as np
 import camberline
 
 __all__ = ["PNG_DATA_URL", "Extraction", "MeshFile", "SurfaceExtraction", "camber_answer",
-           "surface_answer"]
+           "comparison_answer", "surface_answer"]
 
 PNG_DATA_URL = "data:image/png;base64,"
 """How an image starts in the answer."""
@@ -87,6 +89,7 @@ def camber_answer(extraction: Extraction) -> dict[str, Any]:
         "plain": result.plain,
         "convention": result.convention,
         "outline": result.outline,
+        "noise": result.noise,
         "warnings": _warnings(result),
         "stations": None if extraction.stations is None else _stations(extraction.stations),
         "images": None if extraction.images is None else {
@@ -180,6 +183,43 @@ def surface_answer(extraction: SurfaceExtraction) -> dict[str, Any]:
             "format": mesh.format, "data": base64.b64encode(mesh.data).decode("ascii"),
             "vertices": mesh.vertices, "faces": mesh.faces},
         "timings_ms": dict(extraction.timings_ms),
+    }
+
+
+def comparison_answer(comparison: camberline.SectionComparison,
+                      timings_ms: Mapping[str, float]) -> dict[str, Any]:
+    """The answer of ``POST /v1/camber/compare``: the deviations of
+    :class:`camberline.SectionComparison` under its names (null where a station's cut
+    misses a surface), and each section's answer as ``POST /v1/camber`` gives it, with the
+    outline used.
+
+    Examples
+    --------
+    >>> nominal = camberline.extract_camber(camberline.naca("2412", 120))
+    >>> answer = comparison_answer(camberline.compare_readings(nominal, nominal, stations=5), {})
+    >>> answer["twist_deg"], answer["camber_deviation"], len(answer["measured"]["contour"])
+    (0.0, [0.0, 0.0, 0.0, 0.0, 0.0], 119)
+    """
+    def section(result: camberline.CamberResult) -> dict[str, Any]:
+        return camber_answer(Extraction(result, result.timings_ms, contour=True))
+
+    return {
+        "chord_fraction": comparison.chord_fraction.tolist(),
+        "camber_deviation": _nullable(comparison.camber_deviation),
+        "thickness_deviation": _nullable(comparison.thickness_deviation),
+        "upper_deviation": _nullable(comparison.upper_deviation),
+        "lower_deviation": _nullable(comparison.lower_deviation),
+        "le_shift": comparison.le_shift.tolist(),
+        "te_shift": comparison.te_shift.tolist(),
+        "twist_deg": comparison.twist_deg,
+        "chord_ratio": comparison.chord_ratio,
+        "max_camber_delta": comparison.max_camber_delta,
+        "max_thickness_delta": comparison.max_thickness_delta,
+        "warnings": [{"code": warning.code, "detail": warning.detail}
+                     for warning in comparison.warnings],
+        "nominal": section(comparison.nominal),
+        "measured": section(comparison.measured),
+        "timings_ms": dict(timings_ms),
     }
 
 

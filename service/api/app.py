@@ -14,6 +14,8 @@ from ..compute import ComputePool, worker
 from ..problems import ServiceCode
 from . import demo
 from .body_limit import BodyLimitMiddleware
+from .compare_page import install_compare_page
+from .compare_routes import router as compare_router
 from .errors import install_handlers
 from .json_route import large_bodies
 from .metrics import Metrics, MetricsMiddleware
@@ -35,7 +37,8 @@ Mean camber line (medial axis) of an airfoil by the distance-field method, with 
 parameters: chord, maximum camber and thickness and where they occur, thickness
 distribution, leading edge radius and trailing edge thickness; and for a wing or blade
 (stacked sections or a triangle mesh) the camber surface, with the section parameters along
-the span.
+the span; and a measured section (a scan: its scatter estimated and fitted) against its
+nominal.
 
 Errors are `application/problem+json` (RFC 9457) with a stable `code`. Codes 503
 ({_RETRYABLE}) carry `Retry-After` and may be retried.
@@ -75,8 +78,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.large_bodies = large_bodies()
     app.include_router(router)
     app.include_router(surface_router)
+    app.include_router(compare_router)
     demo.install_demo(app, settings.max_resolution)
     install_surface_page(app, settings.max_resolution)
+    install_compare_page(app)
     install_handlers(app)
     install_openapi(app)
     # Added innermost first: metrics see every answer, CORS headers reach the 413s too.

@@ -46,8 +46,10 @@ _LABELS: dict[type[StrEnum], dict[str, str]] = {
                         camberline.Method.HEAT: "heat equation"},
     camberline.Convention: {camberline.Convention.MEDIAL: "medial axis",
                             camberline.Convention.CHORD_NORMAL: "chord-normal midpoints"},
-    camberline.Outline: {camberline.Outline.SMOOTH: "smooth section",
-                         camberline.Outline.POLYGON: "polygon"},
+    camberline.Outline: {camberline.Outline.AUTO: "automatic (design or measured)",
+                         camberline.Outline.SMOOTH: "smooth section",
+                         camberline.Outline.POLYGON: "polygon",
+                         camberline.Outline.FIT: "measured points (fit)"},
     camberline.Cut: {camberline.Cut.PLANE: "planes across the span",
                      camberline.Cut.CYLINDER: "cylinders about the axis"},
 }

@@ -454,7 +454,7 @@ SectionOptions = create_model(
 class CamberOptions(SectionOptions):  # type: ignore[misc, valid-type]
     """How to extract the camber line."""
 
-    outline: Outline = extraction_option("outline", default=camberline.Outline.SMOOTH)[1]
+    outline: Outline = extraction_option("outline")[1]
     images: Annotated[set[ImageKind], BeforeValidator(_at_most(_MAX_IMAGE_KINDS))] = Field(
         default_factory=set,
         max_length=_MAX_IMAGE_KINDS,
@@ -674,10 +674,17 @@ class CamberResponse(AnswerPart):
     resolution: int = Field(description="Grid cells along the oriented box actually used.")
     plain: bool
     convention: Convention
-    outline: Outline
+    outline: Outline = Field(description="How the points were read: smooth, polygon, or fit "
+                             "(the automatic reading's for measured points).")
+    noise: float = Field(
+        description="The points' estimated scatter about the section (standard deviation, "
+        "fraction of the chord) where they were read as measured (outline fit); 0 for design "
+        "coordinates."
+    )
     warnings: list[AnswerWarning] = Field(
         description="What was answered but looks wrong (a spike, a sparse nose, a very large "
-        "trailing-edge gap, readings that disagree); empty when nothing does."
+        "trailing-edge gap, readings that disagree, points read as a fit); empty when nothing "
+        "does."
     )
     stations: Stations | None = Field(None, description="Present when stations were asked.")
     images: dict[ImageKind, str] | None = Field(

@@ -60,9 +60,9 @@ class SurfaceOptions(SectionOptions):  # type: ignore[misc, valid-type]
     """How to cut the wing or blade into sections, and extract each one's camber line."""
 
     outline: Outline | None = extraction_option(
-        "outline", remark=" Null: a mesh's cuts as polygons (a plane cuts a faceted surface "
-        "in a polygon whose points lie on facet edges, not samples of the smooth section), "
-        "given sections as smooth ones.")[1]
+        "outline", remark=" Auto or null: a mesh's cuts as polygons (a plane cuts a faceted "
+        "surface in a polygon whose points lie on facet edges, not samples of the smooth "
+        "section), given sections as the automatic reading decides.")[1]
 
     stations: Stations | None = Field(
         None,

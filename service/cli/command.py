@@ -3,8 +3,9 @@
 ``camber FILE.dat`` prints the section parameters (``--json``: the full answer of
 ``POST /v1/camber``; ``--png``: a picture); ``camber batch DIR --out results.jsonl`` writes one
 JSON line per file, on the compute pool of the service or (``--url``) through a running one;
-``camber surface MESH`` computes the camber surface of a wing or blade on that pool. None
-needs FastAPI or pydantic.
+``camber surface MESH`` computes the camber surface of a wing or blade on that pool; ``camber
+compare NOMINAL MEASURED`` compares a measured section with its nominal. None needs FastAPI or
+pydantic.
 """
 
 from __future__ import annotations
@@ -112,6 +113,7 @@ def table(name: str, result: camberline.CamberResult) -> str:
         ("LE radius", f"{result.le_radius:.4f}"),
         ("TE thickness", f"{result.te_thickness:.4f}"),
         ("input", f"{result.input_kind}, {result.points_used} points"),
+        ("noise", f"{result.noise:.2e}" if result.noise else "0 (design coordinates)"),
         *(("warning", f"{warning.code}: {warning.detail}") for warning in result.warnings),
     ]
     title = (f"{name}: {result.method}, {result.convention}, {result.outline} outline, "
@@ -191,14 +193,15 @@ def _one(argv: Sequence[str]) -> int:
     parser = argparse.ArgumentParser(
         prog="camber", description="Mean camber line and section parameters of a .dat file.",
         epilog="A folder of files: camber batch DIR --out results.jsonl (see camber batch -h). "
-        "A wing or blade: camber surface MESH.stl --out surface.obj (see camber surface -h).",
+        "A wing or blade: camber surface MESH.stl --out surface.obj (see camber surface -h). "
+        "A measured section against its nominal: camber compare NOMINAL MEASURED.",
     )
     parser.add_argument("file", type=Path, help="a Selig or Lednicer .dat file")
     parser.add_argument("--json", action="store_true",
                         help="print the full answer, as POST /v1/camber gives it")
     parser.add_argument("--png", type=Path, metavar="OUT.png",
                         help="write a picture of the distance field, outline and camber line")
-    _add_options(parser, outline_default="smooth")
+    _add_options(parser, outline_default="auto")
     args = parser.parse_args(argv)
     try:
         text = camberline.decode_text(args.file.read_bytes())
@@ -240,7 +243,7 @@ def _batch(argv: Sequence[str]) -> int:
                         help="requests in flight with --url (default 8)")
     parser.add_argument("--retries", type=int, default=5,
                         help="tries again per file after a 503 or no connection (default 5)")
-    _add_options(parser, outline_default="smooth")
+    _add_options(parser, outline_default="auto")
     args = parser.parse_args(argv)
     if not args.folder.is_dir():
         parser.error(f"{args.folder} is not a folder")
@@ -308,7 +311,7 @@ def _surface(argv: Sequence[str]) -> int:
                         help="write the answer of POST /v1/camber/surface (its mesh in --out)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="local processes (default: one per CPU)")
-    _add_options(parser, outline_default="polygon for a mesh's cuts, smooth for sections")
+    _add_options(parser, outline_default="polygon for a mesh's cuts, auto for sections")
     args = parser.parse_args(argv)
     if args.out is not None and args.out.suffix.lower()[1:] not in tuple(camberline.MeshFormat):
         parser.error(f"--out: a mesh file {suffixes}")
@@ -331,6 +334,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if argv[:1] == ["surface"]:
             return _surface(argv[1:])
+        if argv[:1] == ["compare"]:
+            from . import compare  # here: its picture and answer are of no use elsewhere
+
+            return compare.run(argv[1:])
         return _batch(argv[1:]) if argv[:1] == ["batch"] else _one(argv)
     except camberline.OptionError as error:  # before any file is read
         print(f"camber: {error.code}: {error.message}", file=sys.stderr)

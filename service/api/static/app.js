@@ -246,6 +246,8 @@ function fillTable(answer) {
     ["te_thickness", "Trailing-edge thickness", f4(answer.te_thickness)],
     ["chord", "Chord", `${answer.chord.toPrecision(6)} (input units)`],
     ["angle_deg", "Chord angle", `${answer.angle_deg.toFixed(2)}°`],
+    ["noise", "Points' noise", answer.noise ? `${answer.noise.toExponential(2)} chord (measured)`
+                                            : "0 (design coordinates)"],
     ["method", "Recipe", `${answer.method}, ${answer.convention}, ${answer.outline} outline, ` +
       `${answer.resolution} cells` + (answer.plain ? ", plain" : "")],
     ["time", "Compute time", `${total.toFixed(1)} ms`],

@@ -34,6 +34,7 @@ def test_operation_ids(spec: dict) -> None:
         "/v1/camber/file": {"post": "extract_camber_file"},
         "/v1/camber/batch": {"post": "extract_camber_batch"},
         "/v1/camber/surface": {"post": "camber_surface"},
+        "/v1/camber/compare": {"post": "compare_sections"},
         "/healthz": {"get": "healthz"},
         "/readyz": {"get": "readyz"},
         "/metrics": {"get": "metrics"},
@@ -46,6 +47,8 @@ def test_errors_are_declared_as_problems(spec: dict) -> None:
                            "/v1/camber/file": {"400", "408", "413", "415", "422", "503", "504"},
                            "/v1/camber/batch": {"400", "408", "413", "415", "422", "503"},
                            "/v1/camber/surface": {"400", "408", "413", "415", "422", "503",
+                                                  "504"},
+                           "/v1/camber/compare": {"400", "408", "413", "415", "422", "503",
                                                   "504"},
                            "/readyz": {"503", "504"}}.items():
         responses = next(iter(spec["paths"][path].values()))["responses"]

@@ -52,7 +52,7 @@ def test_options_are_the_cores_and_the_compute_tasks() -> None:
     core = [info.name for info in camberline.Options.info()]
     own = [f.name for f in dataclasses.fields(Options) if f.name != "extraction"]
     assert list(CamberOptions.model_fields) == core + own
-    assert CamberOptions().to_options() == Options(camberline.Options(outline="smooth"))
+    assert CamberOptions().to_options() == Options(camberline.Options())
     options = CamberOptions.model_validate({"method": "heat", "images": ["ridge"],
                                             "convention": "chord-normal"}).to_options()
     assert (options.extraction.method, options.extraction.convention, options.images) == (
