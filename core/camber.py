@@ -495,7 +495,9 @@ def _read_points(contour: Contour, asked: Outline | None, plain: bool
     if asked is not Outline.FIT or plain:
         return contour, asked, 0.0, asked
     noise = contour.noise or estimate_noise(contour.ring)
-    fitted = fit_outline(contour.ring, max(noise, _EXACT_SCATTER), contour.open_gap)
+    cloud = contour.kind is InputKind.POINT_CLOUD
+    fitted = fit_outline(contour.ring, max(noise, _EXACT_SCATTER),
+                         None if cloud else contour.open_gap)
     if not shapely.Polygon(fitted).is_valid:
         raise ContourError(ErrorCode.SELF_INTERSECTING, (
             "the fit through the points crosses itself: they do not scatter about one "

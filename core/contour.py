@@ -16,7 +16,14 @@ from scipy.spatial import cKDTree
 
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
-from .measured import measured_noise, order_cloud, printed_step
+from .measured import (
+    MIN_MEASURED_POINTS,
+    SCATTER_FLOOR,
+    estimate_noise,
+    measured_noise,
+    order_cloud,
+    printed_step,
+)
 from .options import InputKind
 from .polyline import edge_lengths, signed_area
 
@@ -37,10 +44,10 @@ _CLOUD_PATH_RATIO = 3.0
 # k-th point of a shuffled cloud still jumps across the section.
 _THINNED_PATH = 64
 _CONCAVE_RATIOS = (0.0, 0.02, 0.05, 0.1, 0.2)
-_FOLDING = 10.0
-"""A hull through every point of a scattered cloud may fold (out along one side of the band
-of points and back along the other) where a twentieth of its edges are shorter than this
-many scatters: the cloud is then ordered along its spanning tree too."""
+_HULL_SCATTER = 0.25
+"""A cloud whose tightest hull scatters by this share of the measured points' floor or
+more is ordered along its spanning tree too: measured, it may seem to scatter less along
+the hull than it does."""
 
 _FORTRAN_EXPONENT = re.compile(r"(?<=[\d.])[dD](?=[+-]?\d)")
 _COMMENT_PREFIXES = ("#", "!", "%", "//")
@@ -385,12 +392,18 @@ def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float, b
             raise
         return ring, noise, not simple
     noise = measured_noise(ring, step)
-    # A hull through every point folds only where they lie closer than their scatter.
-    folds = noise > 0 and np.percentile(edge_lengths(ring), 5) < _FOLDING * noise
-    ordered = order_cloud(ring, noise) if folds else None
+    # A hull through every point of measured ones may fold where they lie closer than
+    # their scatter, or cut across a stretch of them and come back; along such a hull they
+    # seem to scatter less (by 0.6 of it, a cloud of 20,000 points).
+    suspect = noise > 0 or (len(ring) >= MIN_MEASURED_POINTS
+                            and estimate_noise(ring) > _HULL_SCATTER * SCATTER_FLOOR)
+    ordered = order_cloud(ring, noise or None) if suspect else None
     if ordered is not None and edge_lengths(ordered).sum() < edge_lengths(ring).sum():
-        ring = _counter_clockwise(ordered)
-        return ring, measured_noise(ring, step), not bool(shapely.Polygon(ring).is_valid)
+        ordered = _counter_clockwise(ordered)
+        scatter = measured_noise(ordered, step)
+        if scatter > 0 or noise > 0:
+            return (ordered, scatter or noise,
+                    not bool(shapely.Polygon(ordered).is_valid))
     return ring, noise, False
 
 

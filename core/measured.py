@@ -119,6 +119,11 @@ round a nose as along the surfaces)."""
 _RUN_SAMPLES = (400, 8, 4000)
 """Samples of each fitted run, for its length, the corners' crossings and the resampling: so
 many per point, within these bounds."""
+_GAP_EDGES = 5.0
+"""A stretch of an unordered cloud's first fit between two of its points this many times
+longer than the stretches beside it (their median, :data:`_GAP_BESIDE` each side) is a gap
+in the outline (a base given without its points), where longer than the corners' reach."""
+_GAP_BESIDE = 2
 _CROSSING_REACH = 50.0
 """Two runs meeting at a corner are cut where they cross within this many scatters of it
 (the surfaces of a sharp trailing edge of 15 degrees cross within 8 of it)..."""
@@ -129,6 +134,9 @@ _CLOUD_NEIGHBOURS = 8
 _CLOUD_LINE = 16
 """Nearest neighbours (the point among them) whose principal axis a cloud's point is moved
 onto before its points are ordered..."""
+_PROJECTION_VERTICES = 4
+"""Vertices of a polyline nearest a point, beside which the point's nearest place on it is
+sought."""
 _CLOUD_REACH = 6.0
 """...those among them within this many scatters."""
 
@@ -293,13 +301,18 @@ def order_cloud(cloud: np.ndarray, noise: float | None = None) -> np.ndarray | N
         noise = float(np.median(_across_spread(cloud, neighbour[:, : k + 1])))
     near = (distance <= _CLOUD_REACH * noise) | (np.arange(neighbour.shape[1]) < 3)
     thinned = _on_local_lines(cloud, neighbour, near)
-    # The cloud's own nearest neighbours hold it together; the edges weigh what they span
-    # on the thinned curve (a hair more, so that points moved onto one place stay apart).
-    rows, cols = np.repeat(np.arange(n), k), neighbour[:, 1 : k + 1].ravel()
-    weights = np.hypot(*(thinned[rows] - thinned[cols]).T) + 1e-6 * distance[:, 1 : k + 1].ravel()
-    graph = coo_matrix((np.maximum(weights, 1e-300), (rows, cols)), shape=(n, n)).tocsr()
-    graph = graph.maximum(graph.T)
-    if connected_components(graph, directed=False)[0] != 1:
+    # The cloud's own nearest neighbours hold it together (twice as many where a dense
+    # stretch of it keeps to itself); the edges weigh what they span on the thinned curve
+    # (a hair more, so that points moved onto one place stay apart).
+    for count in (k, neighbour.shape[1] - 1):
+        rows, cols = np.repeat(np.arange(n), count), neighbour[:, 1 : count + 1].ravel()
+        weights = (np.hypot(*(thinned[rows] - thinned[cols]).T)
+                   + 1e-6 * distance[:, 1 : count + 1].ravel())
+        graph = coo_matrix((np.maximum(weights, 1e-300), (rows, cols)), shape=(n, n)).tocsr()
+        graph = graph.maximum(graph.T)
+        if connected_components(graph, directed=False)[0] == 1:
+            break
+    else:
         return None
     spanning = minimum_spanning_tree(graph)
     spanning = spanning.maximum(spanning.T)
@@ -344,13 +357,21 @@ def _local_axes(points: np.ndarray, neighbours: np.ndarray, use: np.ndarray | No
 
 
 def _by_projection(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.ndarray:
-    """The order of points by where they fall on a polyline (its arc length at each point's
-    nearest point on the two edges beside its nearest vertex)."""
+    """The order of points by where they fall on a polyline (:func:`_projected`)."""
+    return np.argsort(_projected(points, spine, closed), kind="stable")
+
+
+def _projected(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.ndarray:
+    """Where points fall on a polyline: its arc length at each point's nearest point on the
+    edges beside its :data:`_PROJECTION_VERTICES` nearest vertices (the nearest alone may lie
+    on the other side of a thin end, where the polyline's vertices are farther apart than
+    its sides)."""
     count = len(spine)
     arc = _arc_length(np.vstack([spine, spine[:1]]) if closed else spine)
-    _, nearest = cKDTree(spine).query(points)
-    best, where = np.full(len(points), np.inf), arc[nearest].copy()
-    for first in (nearest - 1, nearest):
+    _, nearest = cKDTree(spine).query(points, k=min(_PROJECTION_VERTICES, count))
+    nearest = nearest.reshape(len(points), -1)
+    best, where = np.full(len(points), np.inf), arc[nearest[:, 0]].copy()
+    for first in itertools.chain.from_iterable((near - 1, near) for near in nearest.T):
         if closed:
             a, b = first % count, (first + 1) % count
         else:
@@ -363,10 +384,10 @@ def _by_projection(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.nd
         nearer = distance < best
         best = np.where(nearer, distance, best)
         where = np.where(nearer, arc[a] + share * (arc[a + 1] - arc[a]), where)
-    return np.argsort(where, kind="stable")
+    return where
 
 
-def fit_outline(ring: np.ndarray, noise: float, open_gap: bool = True) -> np.ndarray:
+def fit_outline(ring: np.ndarray, noise: float, open_gap: bool | None = True) -> np.ndarray:
     """The outline of scattered points as a ring of points on their fit: a penalised cubic
     spline through each run of points between real corners, resampled for the smooth
     reading.
@@ -387,10 +408,13 @@ def fit_outline(ring: np.ndarray, noise: float, open_gap: bool = True) -> np.nda
         the last and first is implied.
     noise : float
         Their scatter (:func:`estimate_noise`), normalised frame.
-    open_gap : bool
+    open_gap : bool or None
         Whether the points were given as an open outline, whose first and last points are
         corners of their own where they lie farther apart than the corners' reach (a blunt
-        base given without its points); an unordered cloud's order has no such ends.
+        base given without its points). None: their order is only an estimate (an unordered
+        cloud's, which strays within the scatter where two surfaces come close); they are
+        fitted twice, the second time in the order of where they fall on the first fit,
+        open at a gap between them along it.
 
     Returns
     -------
@@ -410,11 +434,19 @@ def fit_outline(ring: np.ndarray, noise: float, open_gap: bool = True) -> np.nda
     >>> bool(off.max() < 1e-4), len(fitted)
     (True, 240)
     """
-    ring = np.ascontiguousarray(ring, dtype=float)
+    return _fitted(np.ascontiguousarray(ring, dtype=float), noise, open_gap, _SAMPLES)
+
+
+def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
+            ) -> np.ndarray:
+    """:func:`fit_outline` resampled to so many points."""
+    gap = None
+    if open_gap is None:
+        ring, gap = _in_fit_order(ring, noise)
     n = len(ring)
-    corners = _noisy_corners(ring, noise, open_gap)
+    corners = _noisy_corners(ring, noise, open_gap if gap is None else gap, gap is True)
     if not len(corners):
-        return _resample_runs([_periodic_run(ring, noise)], closed=True)
+        return _resample_runs([_periodic_run(ring, noise)], closed=True, samples_out=samples)
     start = int(corners[0])
     order = np.roll(np.arange(n), -start)
     rolled = ring[order]
@@ -423,8 +455,74 @@ def fit_outline(ring: np.ndarray, noise: float, open_gap: bool = True) -> np.nda
     for first, last in itertools.pairwise(ends):
         points = rolled[first : last + 1] if last < n else np.vstack([rolled[first:], rolled[:1]])
         runs.append(_fit_run(points, noise))
-    return _untangled(_resample_runs(_joined(runs, _CROSSING_REACH * noise), closed=False),
-                      noise)
+    joined = _joined(runs, _CROSSING_REACH * noise)
+    if gap and len(joined) > 1:
+        # A cloud's points nearest a gap are those that scatter farthest into it.
+        joined[0] = _trimmed_start(joined[0], runs[0].points, noise)
+        joined[-2] = _trimmed_start(joined[-2][::-1], runs[-2].points, noise)[::-1]
+        joined[-1] = np.vstack([joined[-2][-1], joined[0][0]])
+    return _untangled(_resample_runs(joined, closed=False, samples_out=samples), noise)
+
+
+def _trimmed_start(samples: np.ndarray, points: np.ndarray, noise: float) -> np.ndarray:
+    """A sampled run cut back to where its points start but for their scatter along it:
+    past as many of them as would scatter back beyond a sharp end (density times
+    ``noise`` over the square root of two pi), the density taken over four scatters from
+    four scatters on."""
+    where = np.sort(_projected(points, samples, closed=False))
+    low, high = where[0] + 4.0 * noise, where[0] + 8.0 * noise
+    density = np.count_nonzero((where >= low) & (where < high)) / (4.0 * noise)
+    beyond = int(density * noise / np.sqrt(2.0 * np.pi))
+    if beyond < 1 or beyond >= len(where):
+        return samples
+    arc = _arc_length(samples)
+    cut = float(where[beyond])
+    keep = np.flatnonzero(arc > cut)
+    if len(keep) < 2:
+        return samples
+    head = np.array([np.interp(cut, arc, samples[:, 0]), np.interp(cut, arc, samples[:, 1])])
+    return np.vstack([head, samples[keep]])
+
+
+def _in_fit_order(ring: np.ndarray, noise: float) -> tuple[np.ndarray, bool]:
+    """An unordered cloud's points in the order of where they fall on a first (closed) fit
+    through them, started after a gap between them along it where there is one (a base
+    given without its points): a stretch longer than half the corners' reach and
+    :data:`_GAP_EDGES` times the median of the :data:`_GAP_BESIDE` stretches each side, over
+    which (and as far again each side) the fit turns by
+    :data:`camberline.outline.SHARP_TURN` or more; the one turning most."""
+    # Sampled as densely as the points are (within bounds): a coarse polyline would stray
+    # from the fit by more than the scatter round a nose.
+    first = _fitted(ring, noise, False, int(np.clip(len(ring), _SAMPLES, _RUN_SAMPLES[2])))
+    where = _projected(ring, first, closed=True)
+    order = np.argsort(where, kind="stable")
+    ring, where = np.ascontiguousarray(ring[order]), where[order]
+    arc = _arc_length(np.vstack([first, first[:1]]))
+    gaps = np.append(np.diff(where), where[0] + arc[-1] - where[-1])
+    count = min(_GAP_BESIDE, (len(ring) - 1) // 2)
+    around = np.concatenate([gaps[-count:], gaps, gaps[:count]])
+    window = np.lib.stride_tricks.sliding_window_view(around, 2 * count + 1)
+    beside = np.median(np.delete(window, count, axis=1), axis=1)
+    wide = np.flatnonzero(gaps > np.maximum(_GAP_EDGES * beside, 0.5 * _CORNER_GROUP * noise))
+    if not len(wide):
+        return ring, False
+    # Holes left by chance where the points are dense sit on a smooth stretch of the fit.
+    edges = np.diff(np.vstack([first, first[:1]]), axis=0)
+    heading = np.arctan2(edges[:, 1], edges[:, 0])
+    turning = np.concatenate([[0.0], np.cumsum(np.angle(np.exp(1j * np.diff(heading))))])
+    period = arc[-1]
+
+    def turned(at: np.ndarray) -> np.ndarray:
+        laps = np.floor(at / period)
+        return np.interp(at - laps * period, arc[:-1], turning) + laps * (turning[-1] + np.angle(
+            np.exp(1j * (heading[0] - heading[-1]))))
+
+    start = where[wide] - gaps[wide]
+    turn = np.abs(turned(start + 3.0 * gaps[wide]) - turned(start))
+    if turn.max() < SHARP_TURN:
+        return ring, False
+    last = int(wide[np.argmax(turn)])
+    return np.ascontiguousarray(np.roll(ring, -(last + 1), axis=0)), True
 
 
 def _untangled(ring: np.ndarray, noise: float) -> np.ndarray:
@@ -443,7 +541,8 @@ def _untangled(ring: np.ndarray, noise: float) -> np.ndarray:
     return np.roll(outline, -start, axis=0)
 
 
-def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True) -> np.ndarray:
+def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
+                   gap_found: bool = False) -> np.ndarray:
     """Ring indices of the real corners of scattered points (see :func:`fit_outline`),
     increasing: where the lines through the points within :data:`_CORNER_GROUP` scatters
     behind and ahead of a point turn by :data:`camberline.outline.CORNER_TURN` or more, and by
@@ -470,8 +569,8 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True) -> np.
     candidate[at] = ((wide >= CORNER_TURN) & (wide <= _CORNER_GROWTH * turn[at])
                      & (rough <= _CORNER_SIDES * noise))
     # An open outline's ends are corners of their own across a closing edge wider than the
-    # reach (a blunt base given without its points).
-    open_base = open_gap and float(np.hypot(*(ring[-1] - ring[0]))) > reach
+    # reach (a blunt base given without its points), or a gap found in a cloud.
+    open_base = gap_found or (open_gap and float(np.hypot(*(ring[-1] - ring[0]))) > reach)
     if open_base:
         candidate[[0, -1]] = False
     found = []
@@ -752,15 +851,16 @@ def _within(samples: np.ndarray, corner: np.ndarray, near: float, share: float) 
     return int(max(2, min(most, far[0] if len(far) else most)))
 
 
-def _resample_runs(samples: list[np.ndarray], closed: bool) -> np.ndarray:
-    """The runs' samples (each from corner to corner) resampled to :data:`_SAMPLES` points in
+def _resample_runs(samples: list[np.ndarray], closed: bool, samples_out: int = _SAMPLES
+                   ) -> np.ndarray:
+    """The runs' samples (each from corner to corner) resampled to ``samples_out`` points in
     all, evenly in arc length plus :data:`_SAMPLE_TURN` per radian of turn, the corners kept;
     ``closed``: one run round the whole ring, its last sample its first."""
     measures = [_warped(run) for run in samples]
     total = sum(float(w[-1]) for w in measures)
     out = []
     for run, warped in zip(samples, measures, strict=True):
-        count = max(2, round(_SAMPLES * float(warped[-1]) / max(total, 1e-300)))
+        count = max(2, round(samples_out * float(warped[-1]) / max(total, 1e-300)))
         at = np.linspace(0.0, float(warped[-1]), count + 1)[:-1]
         out.append(np.column_stack([np.interp(at, warped, run[:, 0]),
                                     np.interp(at, warped, run[:, 1])]))
