@@ -202,9 +202,14 @@ def blade_parameters(result: CamberResult, *, axial=(1.0, 0.0), pitch: float | N
     frame = chord_frame(result.leading_edge, result.trailing_edge)
     ring = frame.to_local(result.contour)
     ends = np.array([[0.0, 0.0], [1.0, 0.0]])
+    circles = round_edges(ring, ends, scatter=result.noise)
+    if result.noise > 0:
+        # Within a fit's scatter the arc of a sharp edge's surface passes for a round edge;
+        # a drawn edge circle's does not.
+        circles = tuple(circle if circle is not None and circle.drawn else None
+                        for circle in circles)
     leading, trailing = (_edge(ring, point, frame, circle)
-                         for point, circle in zip(
-                             ends, round_edges(ring, ends, scatter=result.noise), strict=True))
+                         for point, circle in zip(ends, circles, strict=True))
     camber = frame.to_local(result.camber)
     inlet = _metal_direction(leading, camber, 1.0)
     outlet = _metal_direction(trailing, camber, -1.0)

@@ -84,6 +84,11 @@ _FIT_NOSE_DEGREE = 2
 cubic's extrapolation to the nose hands it the medial points' scatter (the tangent of a 24 %
 thick section scattered by 3 degrees, its leading edge by 3.5e-3 chord, from 2,000 points at
 5e-4)."""
+_SCATTERED_CIRCLE_TURN = np.radians(30.0)
+"""A nose circle drawn only within a fit's scatter puts the leading edge where its axis
+crosses it only where the camber line leaves the nose turned this far off the chord or more
+(a blade's inlet; a 24 % NACA section's nose passes for a circle within 5e-4 chord, its
+camber line 11 degrees off the chord, and the circle's axis put its leading edge 2e-3 off)."""
 _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
@@ -584,6 +589,15 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     circle = _designed_circle(ring, _nearest_vertex(ring, point), curve.scatter)
     if circle is None:
         return (s, s), np.array([tangent_x, tangent_y]), point
+    tangent = np.array([tangent_x, tangent_y])
+    # Within a fit's scatter a nose that is no circle (a thick NACA section's) passes for
+    # one: such a circle decides only where the camber line leaves the nose far off the
+    # chord, where the point whose normal is its direction is sought too near the point
+    # farthest from the trailing edge.
+    if (curve.scatter > 0
+            and float(_unit(trailing.point - point) @ tangent) > np.cos(_SCATTERED_CIRCLE_TURN)
+            and _designed_circle(ring, _nearest_vertex(ring, point)) is None):
+        return (s, s), tangent, point
     s = _axis_crossing(curve, circle, s)
     return (s, s), circle.axis, curve.at(np.array(s))
 

@@ -35,11 +35,13 @@ MIN_MEASURED_POINTS = 200
 """Fewer points than this are read as design coordinates unless the fit is asked for: at
 their spacing the cubics through a point's neighbours miss a design file's own shape by as
 much as a scan scatters (the UIUC sample's files of 30 to 140 points, by 1e-6 to 8e-4)."""
-SCATTER_FLOOR = 8e-6
+SCATTER_FLOOR = 1.5e-5
 """Points that scatter less than this (normalised frame: about chords) are read as design
-coordinates: every file of 200 points or more of the UIUC sample scatters less (a smoothed
-or re-panelled one by up to 4e-6), and an interpolation through such points is within a few
-times that of the smooth section anyway..."""
+coordinates unless their polygon crosses itself: every file of 200 points or more of the
+UIUC sample scatters less (a smoothed or re-panelled one by up to 4e-6), an interpolation
+through such points is within about twice that of the smooth section anyway, and a fit's
+own error where the points are sparse about a small edge circle (a blade's of 0.008 chord
+from 600 points) is larger..."""
 _PRINTED_FACTOR = 4.0
 """...as are points whose scatter is within this factor of what their printed digits alone
 make (a step ``q`` scatters by ``q / sqrt(12)``): files printed to four or five decimals
