@@ -126,6 +126,9 @@ _GAP_EDGES = 5.0
 longer than the stretches beside it (their median, :data:`_GAP_BESIDE` each side) is a gap
 in the outline (a base given without its points), where longer than the corners' reach."""
 _GAP_BESIDE = 2
+_LOOP_BAND = 2.0
+"""A loop within the scatter holds no more area than this many scatters times its length
+(half its perimeter)."""
 _CROSSING_REACH = 50.0
 """Two runs meeting at a corner are cut where they cross within this many scatters of it
 (the surfaces of a sharp trailing edge of 15 degrees cross within 8 of it)..."""
@@ -250,9 +253,11 @@ def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> flo
 
 def crossings_inside(path: np.ndarray, noise: float) -> bool:
     """Whether a closed path that crosses itself does so only within its points' scatter:
-    the loops its crossings cut off (the pieces of :func:`shapely.make_valid` but the
-    largest) hold no more area than a band of twice the scatter along the whole path, as the
-    zig-zags of scattered points do and a figure of eight or a twisted outline does not.
+    each loop its crossings cut off (the pieces of :func:`shapely.make_valid` but the
+    largest) holds no more area than a band of twice the scatter along its own length (a
+    lens three scatters wide at most), as the zig-zags of scattered points and the fit's
+    loops where two surfaces meet at a small angle do (0.3 of it at most) and a figure of
+    eight, a twisted outline or surfaces crossed by 40 scatters (8 times it) do not.
 
     Examples
     --------
@@ -264,11 +269,11 @@ def crossings_inside(path: np.ndarray, noise: float) -> bool:
     if not noise > 0:
         return False
     valid = shapely.make_valid(shapely.Polygon(path))
-    areas = np.sort([float(g.area) for g in shapely.get_parts(valid)])
-    if not len(areas):
+    parts = sorted(shapely.get_parts(valid), key=lambda part: float(part.area))
+    if not parts:
         return False
-    loops = float(areas[:-1].sum())
-    return loops <= 2.0 * noise * float(edge_lengths(path).sum())
+    return all(float(loop.area) <= _LOOP_BAND * noise * 0.5 * float(loop.length)
+               for loop in parts[:-1])
 
 
 def order_cloud(cloud: np.ndarray, noise: float | None = None) -> np.ndarray | None:

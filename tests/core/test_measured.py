@@ -1,0 +1,237 @@
+"""Measured sections: scattered points read as a fit, their scatter told from them, crossings
+within it accepted; dense files printed to few decimals and thick flatback roots answered;
+design files read as before."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+import camberline
+from camberline.contour import prepare_contour
+from camberline.measured import (
+    MIN_MEASURED_POINTS,
+    estimate_noise,
+    fit_outline,
+    measured_noise,
+    order_cloud,
+    printed_step,
+)
+from support.scans import (
+    KINDS,
+    ORDERS,
+    clean_section,
+    flatback_root,
+    kind_truth,
+    rounded_naca,
+    scanned,
+)
+from support.truth import SAMPLE, checked_points, medial_errors, naca_truth
+
+SIGMAS = (2e-5, 1e-4, 5e-4)
+COUNTS = (200, 2000, 20000)
+ACCURACY = {200: 1.5, 2000: 0.5, 20000: 0.5}
+"""Largest medial error over 5-95 % chord, in scatters, by point count (the issue's)."""
+ENDS = 3.0, 2e-3
+"""The ends within max(3 sigma, 0.2 % chord) of the clean section's."""
+ESTIMATE = 1.5
+"""The scatter's estimate within this factor of sigma, from 2,000 points."""
+
+
+@functools.cache
+def _clean(kind: str, n: int) -> camberline.CamberResult:
+    return camberline.extract_camber(clean_section(kind, n))
+
+
+@functools.cache
+def _truth(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    return kind_truth(kind)
+
+
+def _medial_error(result: camberline.CamberResult, kind: str) -> float:
+    upper, lower = _truth(kind)
+    points = checked_points(result.camber, result.chord_fraction)
+    return float(medial_errors(points, upper, lower, result.chord).max())
+
+
+@pytest.mark.parametrize("order", ORDERS)
+@pytest.mark.parametrize("sigma", SIGMAS)
+@pytest.mark.parametrize("n", COUNTS)
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_noisy_section_is_answered_on_the_clean_medial_axis(kind, n, sigma, order):
+    """Every noisy section answered at default options, read as a fit (the noisy_outline
+    warning, its scatter estimated), its camber line within the issue's share of sigma of
+    the clean section's medial axis and its ends within max(3 sigma, 0.2 % chord) of the
+    clean section's."""
+    clean = _clean(kind, n)
+    result = camberline.extract_camber(scanned(clean_section(kind, n), sigma, order))
+    assert result.outline is camberline.Outline.FIT
+    assert camberline.WarningCode.NOISY_OUTLINE in {w.code for w in result.warnings}
+    assert _medial_error(result, kind) <= ACCURACY[n] * sigma
+    limit = max(ENDS[0] * sigma, ENDS[1])
+    assert np.hypot(*(result.leading_edge - clean.leading_edge)) <= limit
+    assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= limit
+    if n >= 2000:
+        assert 1 / ESTIMATE <= result.noise / sigma <= ESTIMATE
+    if KINDS[kind][1]:  # the blunt base, given without its points, is still a base
+        assert result.te_thickness == pytest.approx(KINDS[kind][1], abs=limit)
+
+
+def test_camber_line_does_not_follow_the_noise():
+    """The fit's camber line is as smooth as the clean one over 5-95 % chord: no more
+    points, and no turn of its direction between neighbouring segments beyond the clean
+    line's by a tenth of a degree."""
+    clean = _clean("cambered", 2000)
+    result = camberline.extract_camber(scanned(clean_section("cambered", 2000), 1e-4,
+                                               "ordered"))
+    assert len(result.camber) <= 1.2 * len(clean.camber)
+
+    def worst_turn(result: camberline.CamberResult) -> float:
+        inside = (result.chord_fraction >= 0.05) & (result.chord_fraction <= 0.95)
+        heading = np.unwrap(np.arctan2(*np.diff(result.camber[inside], axis=0).T[::-1]))
+        return float(np.degrees(np.abs(np.diff(heading)).max()))
+
+    assert worst_turn(result) <= worst_turn(clean) + 0.1
+
+
+def test_design_coordinates_are_read_as_before():
+    """A design file is not measured: noise 0, the smooth reading, no warning, and the
+    automatic reading's answer is the smooth one's."""
+    points = camberline.naca("4412", 2000)
+    result = camberline.extract_camber(points)
+    assert result.noise == 0.0 and result.outline is camberline.Outline.SMOOTH
+    assert result.warnings == ()
+    smooth = camberline.extract_camber(points, outline="smooth")
+    np.testing.assert_array_equal(result.camber, smooth.camber)
+
+
+def test_fit_on_request_reads_design_coordinates_as_measured():
+    """outline='fit' on a design file: its scatter estimated (below a hundredth of 1e-4),
+    the warning given, the line within 1e-5 chord of the smooth reading's medial axis."""
+    result = camberline.extract_camber(camberline.naca("4412", 400), outline="fit")
+    assert result.outline is camberline.Outline.FIT
+    assert camberline.WarningCode.NOISY_OUTLINE in {w.code for w in result.warnings}
+    assert 0.0 < result.noise < 1e-6
+    upper, lower = naca_truth("4412")
+    points = checked_points(result.camber, result.chord_fraction)
+    assert medial_errors(points, upper, lower, result.chord).max() <= 1e-5
+
+
+def test_smooth_on_request_keeps_interpolating_measured_points():
+    result = camberline.extract_camber(
+        scanned(clean_section("cambered", 200), 1e-4, "ordered"), outline="smooth")
+    assert result.outline is camberline.Outline.SMOOTH and result.noise == 0.0
+    assert result.warnings == ()
+
+
+def test_crossings_within_the_scatter_are_noise():
+    """2,000 points at 1e-4 cross their own polygon (a noisy sharp trailing edge, a densely
+    drawn nose): the contour carries the crossing, the fit answers, and the interpolation,
+    asked for, is refused as self-intersecting."""
+    points = scanned(clean_section("sharp", 2000), 1e-4, "ordered")
+    contour = prepare_contour(points)
+    assert contour.crossing and contour.noise > 0
+    assert camberline.extract_camber(points).outline is camberline.Outline.FIT
+    with pytest.raises(camberline.ContourError) as error:
+        camberline.extract_camber(points, outline="smooth")
+    assert error.value.code == camberline.ErrorCode.SELF_INTERSECTING
+
+
+@pytest.mark.parametrize("sigma", [0.0, 1e-4])
+def test_crossings_larger_than_the_scatter_are_refused(sigma):
+    """A section whose upper surface crosses the lower near the trailing edge by 4e-3 chord,
+    exact or scattered by 1e-4, is no noisy section."""
+    points = scanned(clean_section("sharp", 2000), sigma, "ordered")
+    points[1:40, 1] -= 4e-3
+    with pytest.raises(camberline.ContourError) as error:
+        camberline.extract_camber(points)
+    assert error.value.code == camberline.ErrorCode.SELF_INTERSECTING
+
+
+@pytest.mark.parametrize("decimals", [5, 6])
+@pytest.mark.parametrize("n", [2000, 4000, 10000, 20000])
+def test_dense_rounded_files_are_answered(n, decimals):
+    """NACA 4412 at up to 20,000 cosine-spaced points written with 5 or 6 decimals (the
+    rounding larger than the spacing at the nose): answered within 1e-4 chord of the
+    analytic section's medial axis (measured: 3.1e-6 at most)."""
+    result = camberline.extract_camber(rounded_naca("4412", n, decimals))
+    upper, lower = naca_truth("4412")
+    points = checked_points(result.camber, result.chord_fraction)
+    assert medial_errors(points, upper, lower, result.chord).max() <= 1e-4
+    assert result.noise <= 10.0 ** -decimals
+
+
+FILES = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
+
+
+@pytest.mark.skipif(not FILES, reason=f"{SAMPLE} is absent")
+def test_no_uiuc_file_reads_as_measured():
+    """Every file of the UIUC sample is design coordinates: its contour's noise is 0, so the
+    automatic reading is the smooth one (whose answers test_uiuc.py checks)."""
+    noisy = []
+    for path in FILES:
+        points = camberline.read_dat(camberline.decode_text(path.read_bytes()))
+        try:
+            contour = prepare_contour(points)
+        except camberline.ContourError:
+            continue
+        if contour.noise > 0:
+            noisy.append(path.name)
+    assert noisy == []
+
+
+@pytest.mark.parametrize("thickness, base", [(0.47, 0.11), (0.48, 0.23)])
+@pytest.mark.parametrize("camber", [0.0, 0.02])
+@pytest.mark.parametrize("drawn", [0, 3, 8])
+def test_thick_flatback_roots_are_answered(thickness, base, camber, drawn):
+    """Roots 47-48 % thick with bases of 0.11 and 0.23 chord, the base given without points,
+    partly or fully drawn: answered, the leading edge within 2 % chord of the nose (the
+    smallest-x point), the line ending on the base's middle, the base's length as
+    trailing-edge thickness."""
+    ring = flatback_root(thickness, base, camber, drawn=drawn)
+    result = camberline.extract_camber(ring)
+    upper, lower = ring[0], ring[len(ring) - 1 - drawn]
+    nose = ring[np.argmin(ring[:, 0])]
+    assert np.hypot(*(result.leading_edge - nose)) <= 0.02
+    assert np.hypot(*(result.trailing_edge - (upper + lower) / 2)) <= 1e-3
+    assert result.te_thickness == pytest.approx(base, rel=0.01)
+
+
+def test_printed_step_is_the_coarsest_decimal_lattice():
+    points = np.round(camberline.naca("2412", 300), 5)
+    assert printed_step(points) == pytest.approx(1e-5)
+    assert printed_step(camberline.naca("2412", 300)) == 0.0
+
+
+@pytest.mark.parametrize("n", [200, 2000, 20000])
+def test_scatter_estimate(n):
+    """The leave-one-out estimate is within 20 % of the scatter, however dense the points;
+    below the measured floor, or from fewer than MIN_MEASURED_POINTS, it is no measurement."""
+    ring = prepare_contour(clean_section("cambered", n)).ring
+    rng = np.random.default_rng(3)
+    assert estimate_noise(ring + rng.normal(0.0, 1e-4, ring.shape)) / 1e-4 == pytest.approx(
+        1.0, abs=0.2)
+    assert measured_noise(ring, 0.0) == 0.0
+    few = ring[:: int(np.ceil(n / (MIN_MEASURED_POINTS - 50)))]
+    assert measured_noise(few + rng.normal(0.0, 1e-4, few.shape), 0.0) == 0.0
+
+
+def test_fit_outline_keeps_a_sharp_corner():
+    """A noisy sharp trailing edge stays sharp in the fit: its tip within 3 scatters of the
+    clean tip."""
+    contour = prepare_contour(scanned(clean_section("sharp", 2000), 1e-4, "ordered"))
+    fitted = fit_outline(contour.ring, contour.noise, contour.open_gap)
+    tip = contour.frame.to_input(fitted)[np.argmax(contour.frame.to_input(fitted)[:, 0])]
+    assert np.hypot(*(tip - [1.0, 0.0])) <= 3e-4
+
+
+def test_order_cloud_follows_the_outline():
+    """A shuffled noisy cloud ordered round its outline: consecutive points never jump
+    across the section."""
+    points = scanned(clean_section("thick", 2000), 1e-4, "shuffled")
+    ordered = order_cloud(points)
+    assert ordered is not None and len(ordered) == len(points)
+    jumps = np.hypot(*np.diff(ordered, axis=0).T)
+    assert jumps.max() <= 0.05
