@@ -3,6 +3,7 @@ checkers alike: each name, and the stage it comes from."""
 
 from .blade import BladeParameters, EdgeCircle, blade_parameters
 from .camber import CamberResult, Fields, extract_camber, plan_extraction
+from .compare import COMPARISON_STATIONS, SectionComparison, compare_readings, compare_sections
 from .contour import Contour, decode_text, prepare_contour, read_dat, read_dat_elements
 from .elements import MultiElementResult, extract_elements
 from .errors import (
@@ -50,6 +51,7 @@ from .surface import (
 
 __all__ = [
     "AUTO_RESOLUTION",
+    "COMPARISON_STATIONS",
     "DEFAULT_N_POINTS",
     "DEFAULT_STATIONS",
     "N_POINTS_RANGE",
@@ -81,6 +83,7 @@ __all__ = [
     "OptionInfo",
     "Options",
     "Outline",
+    "SectionComparison",
     "Stations",
     "SurfaceCut",
     "SurfaceError",
@@ -90,6 +93,8 @@ __all__ = [
     "blade_parameters",
     "camber_station",
     "camber_surface",
+    "compare_readings",
+    "compare_sections",
     "cut_surface",
     "decode_text",
     "extract_camber",

@@ -72,6 +72,23 @@ _ALIKE = 1.25
 """Two round caps (or bases) whose radii (widths) differ by less than this factor are alike."""
 _NOSE_FIT = 0.15
 """The camber line's forward tangent is fitted over this much chord behind the nose."""
+_LEADING_REACH = 0.04
+"""A round nose's leading edge is sought within this share of the chord, along the outline, of
+the point farthest from the trailing edge (the UIUC sample's lie within 0.018 of it in a
+straight line, where Goettingen sections' camber lines meet their noses, and NACA 7218's
+within 0.03 along its outline): the tangent of a thick root's camber line, fitted two nose
+radii back (40 % of its chord) where its aft camber bends it, put its leading edge up to 16 %
+of the chord down the lower surface."""
+_FIT_NOSE_DEGREE = 2
+"""A fit through measured points has its camber line's forward tangent from a quadratic: the
+cubic's extrapolation to the nose hands it the medial points' scatter (the tangent of a 24 %
+thick section scattered by 3 degrees, its leading edge by 3.5e-3 chord, from 2,000 points at
+5e-4)."""
+_SCATTERED_CIRCLE_TURN = np.radians(30.0)
+"""A nose circle drawn only within a fit's scatter puts the leading edge where its axis
+crosses it only where the camber line leaves the nose turned this far off the chord or more
+(a blade's inlet; a 24 % NACA section's nose passes for a circle within 5e-4 chord, its
+camber line 11 degrees off the chord, and the circle's axis put its leading edge 2e-3 off)."""
 _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
@@ -347,6 +364,7 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
                       chain_radius[0], margin)
     last = _read_end(ring, corners, turn, chain[-1], end_direction(chain), chain_radius[-1],
                      margin)
+    first, last = (_widened(ring, corners, turn, end) for end in (first, last))
     if _BLUNTNESS[first.kind] != _BLUNTNESS[last.kind]:
         first_is_tail = _BLUNTNESS[first.kind] > _BLUNTNESS[last.kind]
     elif first.kind is EndKind.SHARP and abs(first.angle - last.angle) > _SHARPER:
@@ -360,6 +378,42 @@ def section_ends(ring: np.ndarray, corners: np.ndarray, chain: np.ndarray,
     else:  # alike ends: the nose is the one first along the input's x (then y) axis
         first_is_tail = bool(tuple(first.point) > tuple(last.point))
     return (last, first) if first_is_tail else (first, last)
+
+
+def _widened(ring: np.ndarray, corners: np.ndarray, turn: np.ndarray, end: SectionEnd
+             ) -> SectionEnd:
+    """A sharp end read at one corner of a base as the base: where the next convex corner
+    either way round the ring (which may turn less sharply: a cambered root's upper surface
+    meets its base at 120 degrees) and this one lie across the chain's direction
+    (:data:`_BASE_ACROSS`) and the outline between them is about as long as the line
+    between them (a flat or gently rounded base; :data:`_BASE_PATH`). A thick root's medial
+    axis forks towards a wide base's two corners, and its chain ends at one of them, whose
+    cap holds no other corner; any other end is returned as it is."""
+    if end.kind is not EndKind.SHARP or turn[end.corners[0]] < SHARP_TURN:
+        return end
+    n, corner = len(ring), end.corners[0]
+    convex = np.flatnonzero(corners & (turn > 0))
+    if len(convex) < 2:
+        return end
+    at = int(np.searchsorted(convex, corner))
+    best = None
+    for first, last in ((corner, int(convex[(at + 1) % len(convex)])),
+                        (int(convex[at - 1]), corner)):
+        if first == last:
+            continue
+        chord = ring[last] - ring[first]
+        width = float(np.hypot(*chord))
+        steps = (first + np.arange((last - first) % n + 1)) % n
+        path = float(np.hypot(*np.diff(ring[steps], axis=0).T).sum())
+        slant = abs(chord @ end.direction) / width
+        if slant < _BASE_ACROSS and path <= _BASE_PATH * width and (
+                best is None or slant < best[0]):
+            best = slant, first, last, width
+    if best is None:
+        return end
+    _, first, last, width = best
+    return SectionEnd(EndKind.BASE, (first, last), end.point, end.direction, end.radius, 0.0,
+                      width)
 
 
 def trailing_edge(ring: np.ndarray, tail: SectionEnd) -> TrailingEdge:
@@ -526,9 +580,9 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     of a nose that is no circle bends away from the line it continues). The point is sought
     no farther from the point farthest from the trailing edge than the camber line's turn
     round a round nose moves it (theta nose radii for a tangent theta off the chord, at
-    least half a radius): beyond, the nose is flat or drooped, not a circle on the camber
-    line. On a polygon the point is a vertex, but on an edge circle, where the polygon
-    crosses the bisector.
+    least half a radius), and no farther than :data:`_LEADING_REACH` of the chord: beyond,
+    the nose is flat or drooped, not a circle on the camber line. On a polygon the point is
+    a vertex, but on an edge circle, where the polygon crosses the bisector.
 
     Returns
     -------
@@ -574,13 +628,23 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
     s, tangent_x, tangent_y = _kernels.round_nose(
         curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
         float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
-        np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT)
+        np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT,
+        _FIT_NOSE_DEGREE if curve.reading == "fit" else 3, _LEADING_REACH)
     point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.
-    circle = _designed_circle(ring, _nearest_vertex(ring, point))
+    circle = _designed_circle(ring, _nearest_vertex(ring, point), curve.scatter)
     if circle is None:
         return (s, s), np.array([tangent_x, tangent_y]), point
+    tangent = np.array([tangent_x, tangent_y])
+    # Within a fit's scatter a nose that is no circle (a thick NACA section's) passes for
+    # one: such a circle decides only where the camber line leaves the nose far off the
+    # chord, where the point whose normal is its direction is sought too near the point
+    # farthest from the trailing edge.
+    if (curve.scatter > 0
+            and float(_unit(trailing.point - point) @ tangent) > np.cos(_SCATTERED_CIRCLE_TURN)
+            and _designed_circle(ring, _nearest_vertex(ring, point)) is None):
+        return (s, s), tangent, point
     s = _axis_crossing(curve, circle, s)
     return (s, s), circle.axis, curve.at(np.array(s))
 
@@ -613,7 +677,7 @@ def round_trailing_edge(curve: Curve, tail: SectionEnd, trailing: TrailingEdge
         return trailing
     ring = curve.vertices
     vertex = _nearest_vertex(ring, trailing.point)
-    circle = _designed_circle(ring, vertex)
+    circle = _designed_circle(ring, vertex, curve.scatter)
     if circle is None:
         return trailing
     s = _axis_crossing(curve, circle, float(curve.knots[vertex]))
@@ -624,10 +688,11 @@ def _nearest_vertex(ring: np.ndarray, point: np.ndarray) -> int:
     return int(np.argmin(np.hypot(*(ring - point).T)))
 
 
-def _designed_circle(ring: np.ndarray, vertex: int) -> RoundEdge | None:
+def _designed_circle(ring: np.ndarray, vertex: int, scatter: float = 0.0) -> RoundEdge | None:
     """The edge circle at a ring vertex if the outline is drawn on one there (see
-    :data:`DESIGNED_SPAN`), else None."""
-    return round_edges(ring, ring[[vertex]], drawn_only=True)[0]
+    :data:`DESIGNED_SPAN`), else None; ``scatter``: the points' scatter a fit's ring stands
+    for (see :func:`round_edges`)."""
+    return round_edges(ring, ring[[vertex]], drawn_only=True, scatter=scatter)[0]
 
 
 def _axis_crossing(curve: Curve, circle: RoundEdge, anchor: float) -> float:
@@ -748,8 +813,8 @@ def _polynomial_radius(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     return float(size * (1.0 + slope**2) ** 1.5 / (2.0 * bend)), float(np.sqrt(variance) / bend)
 
 
-def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False
-                ) -> tuple[RoundEdge | None, ...]:
+def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False,
+                scatter: float = 0.0) -> tuple[RoundEdge | None, ...]:
     """Circles fitted to a ring's round edges, one at the vertex nearest each point.
 
     The edge's arc is first the run of vertices around it that bend at least half as hard
@@ -771,6 +836,9 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     drawn_only : bool
         Keep only the circles the outline is drawn on (:attr:`RoundEdge.drawn`), sparing the
         others the fits of their surfaces and every arc the smoothing spline.
+    scatter : float
+        The scatter of the points the ring stands for, when it is a fit's (smooth itself):
+        the outline's scatter is taken as at least this.
 
     Returns
     -------
@@ -798,6 +866,9 @@ def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = Fals
     (True, [0.9, 0.0])
     """
     noise, bend = _local_cubics(ring)
+    # A fit's ring is smooth, but stands for points that scattered: circles drawn through
+    # them are drawn within that scatter.
+    noise = max(noise, scatter)
     # A drawn circle's arc bends evenly, so the local cubics' bends find the same arc as the
     # smoothing spline's curvature (on every UIUC and generated section tried) without its
     # smoothing iterations, half a millisecond on a UIUC file; on a nose that is no circle

@@ -92,6 +92,14 @@ def test_one_section_never_merges_several_bodies(kind: str) -> None:
     assert "/v1/camber/elements" in refusal.value.message
 
 
+def test_points_thinned_across_both_surfaces_stay_one_section() -> None:
+    """Three points dropped on each surface at the same station cut the spanning tree in
+    two; in order, the pieces interleave along the path: one outline, once refused."""
+    points = np.delete(camberline.naca("4412", 128), [12, 13, 14, 113, 114, 115], axis=0)
+    result = camberline.extract_camber(points, outline="polygon")
+    assert result.max_camber == pytest.approx(0.04, abs=1e-3)
+
+
 @pytest.mark.parametrize("pair", [(0, 1), (1, 2)])
 def test_two_elements_as_a_cloud_are_refused(pair: tuple[int, int]) -> None:
     outlines = slat_main_flap(160)
