@@ -28,7 +28,13 @@ _SAME = 1e-12
 """Points closer than this share of the points' extent are one."""
 _CLOSED = 0.3
 """A body's loop closes: the ends of its tree's longest path are nearer each other than this
-share of its extent (an open arc's are at its two ends)."""
+share of its extent (an open arc's are at its two ends)..."""
+_CLOSED_EDGES = 100.0
+"""... and than this many of its long tree edges (:data:`_LONG_EDGE`): a section cut across
+at one station is a U whose ends are its thickness apart (a UIUC sample file's ends are
+50 such edges apart at most)."""
+_LONG_EDGE = 0.9
+"""The quantile of a piece's tree edges that measures its spacing where it is sparse."""
 
 
 def separate_bodies(points: np.ndarray, min_points: int = 10) -> list[np.ndarray]:
@@ -76,33 +82,34 @@ def separate_bodies(points: np.ndarray, min_points: int = 10) -> list[np.ndarray
 
 
 class _Tree:
-    """The minimum spanning tree of distinct points, over their Delaunay edges."""
+    """The minimum spanning tree of distinct points, over their Delaunay edges (``edges``,
+    ``edge_length``)."""
 
     def __init__(self, points: np.ndarray) -> None:
         self.points, self.size = points, len(points)
         try:
-            simplices = Delaunay(points).simplices
+            triangulation = Delaunay(points)
         except QhullError:  # all on one line: one body, nothing to cut
             self.start = self.end = np.zeros(0, dtype=int)
             self.length = np.zeros(0)
+            self.edges, self.edge_length = np.zeros((0, 2), dtype=int), np.zeros(0)
             return
-        edges = np.unique(np.sort(np.concatenate([simplices[:, [0, 1]], simplices[:, [1, 2]],
-                                                  simplices[:, [0, 2]]]), axis=1), axis=0)
+        simplices = triangulation.simplices
+        # Qhull leaves out the points it finds coplanar (within its precision of another, at
+        # a dense nose): each is joined to its nearest vertex.
+        edges = np.unique(np.sort(np.concatenate([
+            simplices[:, [0, 1]], simplices[:, [1, 2]], simplices[:, [0, 2]],
+            triangulation.coplanar[:, [0, 2]]]), axis=1), axis=0)
         lengths = np.hypot(*(points[edges[:, 0]] - points[edges[:, 1]]).T)
         tree = minimum_spanning_tree(coo_matrix((lengths, (edges[:, 0], edges[:, 1])),
                                                 shape=(self.size, self.size))).tocoo()
         self.start, self.end, self.length = tree.row, tree.col, tree.data
+        self.edges, self.edge_length = edges, lengths
 
     def gaps(self) -> np.ndarray:
         """Each tree edge's length over the longest other tree edge at either of its ends
         (0 where it has none)."""
-        longest, second = np.zeros(self.size), np.zeros(self.size)
-        for k in np.argsort(-self.length, kind="stable"):
-            for point in (self.start[k], self.end[k]):
-                if longest[point] == 0.0:
-                    longest[point] = self.length[k]
-                elif second[point] == 0.0:
-                    second[point] = self.length[k]
+        longest, second = self._longest(np.ones(len(self.length), dtype=bool), 2)
 
         def others(point: np.ndarray) -> np.ndarray:
             return np.where(self.length >= longest[point], second[point], longest[point])
@@ -111,49 +118,111 @@ class _Tree:
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(beside > 0, self.length / beside, 0.0)
 
+    def spacing(self, cut: np.ndarray) -> np.ndarray:
+        """Each triangulation edge's spacing: the longest tree edge other than a gap
+        (``cut``) at either of its ends."""
+        longest, = self._longest(~cut, 1)
+        return np.maximum(longest[self.edges[:, 0]], longest[self.edges[:, 1]])
+
+    def _longest(self, kept: np.ndarray, count: int) -> list[np.ndarray]:
+        """The longest (then the second longest, ...) ``kept`` tree edge at each point."""
+        ends = np.concatenate([self.start[kept], self.end[kept]])
+        lengths = np.concatenate([self.length[kept], self.length[kept]])
+        order = np.lexsort((-lengths, ends))
+        ends, lengths = ends[order], lengths[order]
+        first = np.flatnonzero(np.r_[True, ends[1:] != ends[:-1]])
+        runs = np.r_[first[1:], len(ends)] - first
+        found = []
+        for rank in range(count):
+            value, has = np.zeros(self.size), runs > rank
+            value[ends[first[has]]] = lengths[first[has] + rank]
+            found.append(value)
+        return found
+
     def bodies(self, weight: np.ndarray, min_points: int) -> np.ndarray:
         """A body label per point: the tree cut at its gaps, each piece a closed loop of
         ``min_points`` points (by ``weight``, the points each distinct point stands for)
         or joined again to a neighbour across its weakest gap, another such piece first."""
         ratio = self.gaps()
         cut = ratio > GAP_RATIO
+        spacing = self.spacing(cut)
         while True:
             labels = self._labels(~cut)
-            bad = np.array([not self._is_body(labels == label, weight, min_points)
-                            for label in range(labels.max() + 1)])
-            if not bad.any() or len(bad) == 1:
-                return labels if not bad.any() else np.zeros(self.size, dtype=int)
-            pieces = labels[self.start], labels[self.end]
-            for label in np.flatnonzero(bad):
-                touching = cut & ((pieces[0] == label) | (pieces[1] == label))
-                other = np.where(pieces[0] == label, pieces[1], pieces[0])
-                # Two open arcs of one loop are joined before an arc and a body.
-                rank = np.where(touching, ratio - np.where(bad[other], np.inf, 0.0), np.inf)
-                cut[int(np.argmin(rank))] = False  # each piece has a cut edge: the tree is one
+            count = int(labels.max()) + 1
+            if count == 1:
+                return labels
+            # A gap is one beside the spacing typical of the pieces on both sides too (a
+            # dense cluster of scattered points at a sharp edge stands out of its own).
+            typical = self._typical(labels, count, ~cut)
+            weak = cut & (self.length <= GAP_RATIO * np.maximum(typical[labels[self.start]],
+                                                                typical[labels[self.end]]))
+            if weak.any():
+                cut &= ~weak
+                continue
+            # A piece joined to another by an edge that is no gap (the tree passes round
+            # it, as round every loop) is part of one body with it.
+            sides = labels[self.edges]
+            joined = self.edges[(sides[:, 0] != sides[:, 1]) & (
+                self.edge_length <= GAP_RATIO * np.maximum(spacing, typical[sides].max(axis=1)))]
+            joined = joined.ravel()
+            bad = ((np.bincount(labels, weights=weight, minlength=count) < min_points)
+                   | ~self._closed(labels, count, ~cut)
+                   | (np.bincount(labels[joined], minlength=count) > 0))
+            if not bad.any():
+                return labels
+            # Every piece that is no body joins a neighbour at once, across its weakest cut.
+            edges = np.flatnonzero(cut)
+            here = np.concatenate([labels[self.start[edges]], labels[self.end[edges]]])
+            there = np.concatenate([labels[self.end[edges]], labels[self.start[edges]]])
+            edges = np.concatenate([edges, edges])
+            keep = bad[here]
+            here, there, edges = here[keep], there[keep], edges[keep]
+            order = np.lexsort((ratio[edges], ~bad[there], here))
+            first = order[np.r_[True, here[order][1:] != here[order][:-1]]]
+            cut[edges[first]] = False
+
+    def _typical(self, labels: np.ndarray, count: int, kept: np.ndarray, share: float = 0.5
+                 ) -> np.ndarray:
+        """The ``share`` quantile (by default the median) of the lengths of each piece's
+        ``kept`` tree edges (0 for a single point)."""
+        label = labels[self.start[kept]]
+        order = np.lexsort((self.length[kept], label))
+        runs = np.bincount(label, minlength=count)
+        starts = np.r_[0, np.cumsum(runs)[:-1]]
+        typical = np.zeros(count)
+        has = runs > 0
+        rank = np.floor(share * (runs[has] - 1)).astype(int)
+        typical[has] = self.length[kept][order][starts[has] + rank]
+        return typical
 
     def _labels(self, kept: np.ndarray) -> np.ndarray:
         graph = coo_matrix((np.ones(int(kept.sum())), (self.start[kept], self.end[kept])),
                            shape=(self.size, self.size))
         return connected_components(graph, directed=False)[1]
 
-    def _is_body(self, members: np.ndarray, weight: np.ndarray, min_points: int) -> bool:
-        """Whether the tree's piece over ``members`` is a body: enough points, and closed
-        (the ends of its longest path, where a loop's tree leaves out its longest step, lie
-        close beside each other, not at the two ends of an arc)."""
-        if weight[members].sum() < min_points:
-            return False
-        inside = members[self.start] & members[self.end]
-        index = np.flatnonzero(members)
-        local = np.full(self.size, -1)
-        local[index] = np.arange(len(index))
-        graph = coo_matrix((self.length[inside], (local[self.start[inside]],
-                                                  local[self.end[inside]])),
-                           shape=(len(index), len(index)))
-        far = int(np.argmax(dijkstra(graph, directed=False, indices=0)))
-        other = int(np.argmax(dijkstra(graph, directed=False, indices=far)))
-        points = self.points[index]
-        extent = float(np.ptp(points, axis=0).max())
-        return bool(np.hypot(*(points[far] - points[other])) <= _CLOSED * extent)
+    def _closed(self, labels: np.ndarray, count: int, kept: np.ndarray) -> np.ndarray:
+        """Whether each piece of the tree (``labels``, the ``kept`` edges) is closed: the ends
+        of its longest path, where a loop's tree leaves out its longest step, lie close beside
+        each other, not at the two ends of an arc. Every piece at once: two sweeps of the
+        forest from one point of each piece, then from the farthest point found."""
+        graph = coo_matrix((self.length[kept], (self.start[kept], self.end[kept])),
+                           shape=(self.size, self.size)).tocsr()
+        order = np.argsort(labels, kind="stable")
+        starts = np.searchsorted(labels[order], np.arange(count))
+
+        def farthest(sources: np.ndarray) -> np.ndarray:
+            reach = dijkstra(graph, directed=False, indices=sources, min_only=True)
+            ranked = np.lexsort((-reach, labels))
+            return ranked[starts]
+
+        far = farthest(order[starts])
+        other = farthest(far)
+        grouped = self.points[order]
+        extent = np.maximum(*(np.maximum.reduceat(grouped, starts) - np.minimum.reduceat(
+            grouped, starts)).T)
+        apart = np.hypot(*(self.points[far] - self.points[other]).T)
+        long_edge = self._typical(labels, count, kept, _LONG_EDGE)
+        return apart <= np.minimum(_CLOSED * extent, _CLOSED_EDGES * long_edge)
 
 
 def closed_loops(path: np.ndarray, same: float) -> list[np.ndarray] | None:

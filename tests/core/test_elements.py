@@ -100,6 +100,16 @@ def test_points_thinned_across_both_surfaces_stay_one_section() -> None:
     assert result.max_camber == pytest.approx(0.04, abs=1e-3)
 
 
+@pytest.mark.parametrize("sigma", [2e-5, 5e-4])
+def test_a_dense_scattered_cloud_is_one_body(sigma: float) -> None:
+    """Measured points scattered about one section, 20,000 in no order: the spacing of the
+    spanning tree varies with the scatter, and once cut such a section into a front and a
+    back (whose ends lie a thickness apart) or split off the dense cluster at its tail."""
+    rng = np.random.default_rng(0)
+    points = camberline.naca("4412", 20000) + rng.normal(0.0, sigma, (20000, 2))
+    assert len(separate_bodies(rng.permutation(points))) == 1
+
+
 @pytest.mark.parametrize("pair", [(0, 1), (1, 2)])
 def test_two_elements_as_a_cloud_are_refused(pair: tuple[int, int]) -> None:
     outlines = slat_main_flap(160)
