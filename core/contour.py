@@ -54,6 +54,9 @@ _JUMP = 3.0
 """An ordered path's step this many times longer than both steps beside it may cross from one
 body to another (the path from an element's last point to the next's first)."""
 
+_MANY_STEPS = 1000
+"""An ordered path of this many steps has few enough steps between bodies to leave its 99th
+percentile step a step along one (:func:`_jumps`)."""
 _HULL_SCATTER = 0.25
 """A cloud whose tightest hull scatters by this share of the measured points' floor or
 more is ordered along its spanning tree too: measured, it may seem to scatter less along
@@ -556,12 +559,16 @@ def _reject_extra_loops(path: np.ndarray) -> None:
 
 def _jumps(path: np.ndarray) -> bool:
     """Whether an ordered path may step from one body to another somewhere: a step longer
-    than :data:`_JUMP` times both steps beside it (one UIUC sample file has such a step)."""
+    than :data:`_JUMP` times both steps beside it and a long step of the path's (one UIUC
+    sample file has such a step; measured points, whose steps vary with their scatter, have
+    many shorter ones). The long step is the median of a short path's, the 99th percentile
+    of a path of :data:`_MANY_STEPS`, which the few steps between bodies leave in place."""
     steps = np.hypot(*np.diff(path, axis=0).T)
     if len(steps) < 3:
         return False
     beside = np.maximum(np.concatenate([[0.0], steps[:-1]]), np.concatenate([steps[1:], [0.0]]))
-    return bool(np.any(steps > _JUMP * beside))
+    long_step = np.quantile(steps, 0.99 if len(steps) >= _MANY_STEPS else 0.5)
+    return bool(np.any(steps > _JUMP * np.maximum(beside, long_step)))
 
 
 def _refuse_several_bodies(path: np.ndarray, ordered: bool = False) -> None:
