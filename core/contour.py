@@ -54,6 +54,8 @@ _JUMP = 3.0
 """An ordered path's step this many times longer than both steps beside it may cross from one
 body to another (the path from an element's last point to the next's first)."""
 
+_HULL_SAMPLE = 2048
+"""Points of a path its convex hull is taken over (every k-th one, the last included)."""
 _MANY_STEPS = 1000
 """An ordered path of this many steps has few enough steps between bodies to leave its 99th
 percentile step a step along one (:func:`_jumps`)."""
@@ -455,8 +457,10 @@ def prepare_contour(points: np.ndarray) -> Contour:
             ErrorCode.TOO_FEW_POINTS, f"{len(path)} distinct points, at least {MIN_POINTS} needed"
         )
     # The hull of the path's line is its points' hull; a line is built at once, a multipoint
-    # point by point.
-    hull = shapely.convex_hull(shapely.linestrings(path))
+    # point by point. A dense path's hull is its sample's to far below any use of it (its
+    # perimeter against the path's, its area against nothing).
+    sample = path[:: max(1, len(path) // _HULL_SAMPLE)]
+    hull = shapely.convex_hull(shapely.linestrings(np.vstack([sample, path[-1:]])))
     step = printed_step(points) / frame.scale
     if _looks_unordered(path, hull):
         _refuse_several_bodies(path)
@@ -567,8 +571,11 @@ def _jumps(path: np.ndarray) -> bool:
     if len(steps) < 3:
         return False
     beside = np.maximum(np.concatenate([[0.0], steps[:-1]]), np.concatenate([steps[1:], [0.0]]))
-    long_step = np.quantile(steps, 0.99 if len(steps) >= _MANY_STEPS else 0.5)
-    return bool(np.any(steps > _JUMP * np.maximum(beside, long_step)))
+    candidates = steps[steps > _JUMP * beside]
+    if not len(candidates):
+        return False
+    rank = int(0.99 * (len(steps) - 1)) if len(steps) >= _MANY_STEPS else len(steps) // 2
+    return bool(np.any(candidates > _JUMP * np.partition(steps, rank)[rank]))
 
 
 def _refuse_several_bodies(path: np.ndarray, ordered: bool = False) -> None:

@@ -46,6 +46,8 @@ _PRINTED_FACTOR = 4.0
 """...as are points whose scatter is within this factor of what their printed digits alone
 make (a step ``q`` scatters by ``q / sqrt(12)``): files printed to four or five decimals
 scatter by up to 2.9 times that (misfit of the shape included)..."""
+_PRINTED_SAMPLE = 256
+"""Values :func:`printed_step` tries each step on before all of them."""
 _PRINTED_EXTENT = 0.01
 """A decimal step is read as the points' printed digits only when it is at most this share of
 their extent."""
@@ -163,14 +165,19 @@ def printed_step(points: np.ndarray) -> float:
     # A step is the points' digits where it is fine beside their extent (whole millimetres on
     # a section of 100 mm are; coordinates below one thousandth of the step are not).
     coarsest = _PRINTED_EXTENT * float(np.ptp(points, axis=0).max(initial=0.0))
+    def on_grid(values: np.ndarray, digits: int) -> bool:
+        # Parsed from d decimals, a value is a whole number of steps but for its round-off.
+        scaled = values * 10.0**digits
+        return bool(np.all(np.abs(scaled - np.rint(scaled)) <= 1e-6 + 4e-16 * scaled))
+
+    sample = values[:: max(1, len(values) // _PRINTED_SAMPLE)]
     for digits in range(13):
         if 10.0**-digits > coarsest:
             continue
-        scaled = values * 10.0**digits
         if largest * 10.0**digits > 1e13:
             break
-        # Parsed from d decimals, a value is a whole number of steps but for its round-off.
-        if np.all(np.abs(scaled - np.rint(scaled)) <= 1e-6 + 4e-16 * scaled):
+        # A sample rules most steps out before every value is checked.
+        if on_grid(sample, digits) and on_grid(values, digits):
             return 10.0**-digits
     return 0.0
 
