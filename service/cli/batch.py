@@ -25,10 +25,12 @@ from tqdm import tqdm
 import camberline
 
 from ..compute import ComputePool, worker
-from ..compute.task import NO_LIMITS, Options, Section, compute_json
+from ..compute.task import NO_LIMITS, Options, Section, compute_each_json
 from ..problems import FAILURES, ServiceError, problem
 
 _IMPORTED = time.perf_counter()
+_FILES_PER_TASK = 8
+"""Files handed to a worker at once, at most."""
 
 __all__ = [
     "Outcome", "ResultFile", "compute_locally", "dat_files", "error_line", "parse_shard",
@@ -139,16 +141,20 @@ async def compute_locally(files: Sequence[Path], options: Options, workers: int,
     if not files:
         return 0.0
     # A second task waits behind each running one: a worker coming free is handed the next
-    # file at once, not when its lane has recorded the last one.
+    # files at once, not when its lane has recorded the last ones. A task holds a few files
+    # (each hand-over costs this process as much as a small file's extraction costs a
+    # worker), few enough that the lanes finish together.
     started = time.perf_counter()
     async with ComputePool(workers, capacity=2 * workers, initializer=worker.initialize,
                            preload=worker.PRELOAD) as pool:
         startup_s = time.perf_counter() - started
-        queue = iter(files)  # shared: each lane takes the next file
+        size = max(1, min(_FILES_PER_TASK, len(files) // (4 * pool.capacity)))
+        queue = iter([files[at:at + size] for at in range(0, len(files), size)])
 
         async def lane() -> None:
-            for path in queue:
-                record(await _outcome(pool, path, options))
+            for group in queue:  # shared: each lane takes the next files
+                for outcome in await _outcomes(pool, group, options):
+                    record(outcome)
 
         async with pool.reserve(pool.capacity) as lanes, asyncio.TaskGroup() as group:
             for _ in range(lanes):
@@ -156,19 +162,36 @@ async def compute_locally(files: Sequence[Path], options: Options, workers: int,
     return startup_s
 
 
-async def _outcome(pool: ComputePool, path: Path, options: Options) -> Outcome:
+async def _outcomes(pool: ComputePool, paths: Sequence[Path], options: Options
+                    ) -> list[Outcome]:
+    read: dict[int, Section] = {}
+    outcomes: list[Outcome | None] = []
+    for path in paths:
+        try:
+            # Read as the upload endpoint does: undecodable bytes only occur in text lines.
+            read[len(outcomes)] = Section(dat=camberline.decode_text(path.read_bytes()),
+                                          options=options)
+            outcomes.append(None)
+        except OSError as error:  # one unreadable file must not stop the whole batch
+            outcomes.append(error_line(path.name, problem(ServiceError(
+                f"the file cannot be read: {error.strerror or error}"))))
     try:
-        # Read as the upload endpoint does: undecodable bytes only occur in text lines.
-        text = camberline.decode_text(path.read_bytes())
-        answer = await pool.call(compute_json, Section(dat=text, options=options), NO_LIMITS)
-    except FAILURES as error:
-        return error_line(path.name, problem(error))
-    except OSError as error:  # one unreadable file must not stop the whole batch
-        return error_line(path.name, problem(ServiceError(
-            f"the file cannot be read: {error.strerror or error}")))
-    except Exception as error:  # nor a bug: it is recorded as the service would answer it
-        return error_line(path.name, problem(ServiceError(f"an internal error: {error}")))
-    return result_line(path.name, answer)
+        answers: list[bytes | Exception] = await pool.call(
+            compute_each_json, list(read.values()), NO_LIMITS)
+    except Exception as error:  # the task as a whole (a worker lost): each of its files
+        answers = [error] * len(read)
+    for at, answer in zip(read, answers, strict=True):
+        outcomes[at] = _outcome(paths[at].name, answer)
+    return [outcome for outcome in outcomes if outcome is not None]
+
+
+def _outcome(name: str, answer: bytes | Exception) -> Outcome:
+    if isinstance(answer, bytes):
+        return result_line(name, answer)
+    if isinstance(answer, FAILURES):
+        return error_line(name, problem(answer))
+    # A bug is recorded as the service would answer it.
+    return error_line(name, problem(ServiceError(f"an internal error: {answer}")))
 
 
 class ResultFile:

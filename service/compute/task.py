@@ -37,8 +37,8 @@ from .cost import REFERENCE, Budget, CostModel, refusal
 from .errors import TooCostlyError, TooManyPointsError
 
 __all__ = ["NO_LIMITS", "Blade", "Elements", "Limits", "Options", "Section", "admission",
-           "compute", "compute_elements_json", "compute_json", "extract", "extract_elements",
-           "ms_since"]
+           "compute", "compute_each_json", "compute_elements_json", "compute_json", "extract",
+           "extract_elements", "ms_since"]
 
 
 @dataclass(frozen=True)
@@ -288,6 +288,27 @@ def compute_json(section: Section, limits: Limits) -> bytes:
     bytes the server sends unchanged, so the one server process neither re-validates nor
     re-encodes it, and workers, not the event loop, pay for the encoding."""
     return orjson.dumps(compute(section, limits))
+
+
+def compute_each_json(sections: Sequence[Section], limits: Limits) -> list[bytes | Exception]:
+    """:func:`compute_json` of each section, the exception it raised in place of a refused
+    one's answer: several sections (a batch's files) cross the process boundary at once, so
+    that the caller pays one hand-over for them.
+
+    Examples
+    --------
+    >>> good = Section(points=camberline.naca("0012", 40).tolist())
+    >>> bad = Section(points=[[0.0, 0.0], [1.0, 0.0]])
+    >>> [type(answer).__name__ for answer in compute_each_json([good, bad], NO_LIMITS)]
+    ['bytes', 'ContourError']
+    """
+    answers: list[bytes | Exception] = []
+    for section in sections:
+        try:
+            answers.append(compute_json(section, limits))
+        except Exception as error:  # the caller records it as that section's outcome
+            answers.append(error)
+    return answers
 
 
 def ms_since(started: float) -> float:
