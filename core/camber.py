@@ -561,7 +561,7 @@ def _read_points(contour: Contour, asked: Outline | None, plain: bool
     crosses itself within the scatter has no other reading than the fit."""
     if asked in (None, Outline.AUTO):
         asked = Outline.FIT if contour.noise > 0 and not plain else Outline.SMOOTH
-    if contour.crossing and (plain or asked is not Outline.FIT):
+    if (plain or asked is not Outline.FIT) and contour.crossing:
         raise ContourError(ErrorCode.SELF_INTERSECTING, (
             "the outline crosses itself within the points' scatter "
             f"({contour.noise:.1e} of its extent): read them as measured points, outline "

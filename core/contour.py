@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -105,7 +106,8 @@ class Contour:
         measured ones (:func:`camberline.measured.measured_noise`), else 0.
     crossing : bool
         True when the ring of measured points crosses itself: only a fit through them may be
-        an outline (if it is simple, the crossings lay within their scatter).
+        an outline (if it is simple, the crossings lay within their scatter). Found when
+        first asked: a fit through measured points does not ask.
     """
 
     ring: np.ndarray
@@ -113,7 +115,11 @@ class Contour:
     kind: InputKind
     open_gap: bool
     noise: float = 0.0
-    crossing: bool = False
+
+    @cached_property
+    def crossing(self) -> bool:
+        # Any other ring that crosses itself is refused as self-intersecting when prepared.
+        return self.noise > 0 and not shapely.Polygon(self.ring).is_valid
 
 
 def decode_text(data: bytes) -> str:
@@ -464,16 +470,15 @@ def prepare_contour(points: np.ndarray) -> Contour:
     step = printed_step(points) / frame.scale
     if _looks_unordered(path, hull):
         _refuse_several_bodies(path)
-        ring, noise, crossing = _cloud_outline(path, step)
+        ring, noise = _cloud_outline(path, step)
         kind, open_gap = InputKind.POINT_CLOUD, False
     else:
         if _jumps(path):
             _refuse_several_bodies(path, ordered=True)
         open_gap = bool(np.hypot(*(local[-1] - local[0])) > _DUPLICATE)
-        ring, noise, crossing = _ordered_outline(path, float(shapely.area(hull)), step)
+        ring, noise = _ordered_outline(path, float(shapely.area(hull)), step)
         kind = InputKind.ORDERED
-    return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap, noise=noise,
-                   crossing=crossing)
+    return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap, noise=noise)
 
 
 def _drop_repeats(path: np.ndarray) -> np.ndarray:
@@ -497,17 +502,23 @@ def _looks_unordered(path: np.ndarray, hull: shapely.Geometry) -> bool:
 
 
 def _ordered_outline(path: np.ndarray, hull_area: float, step: float
-                     ) -> tuple[np.ndarray, float, bool]:
-    """The ring of an ordered path, the points' scatter if they are measured, and whether
-    the ring crosses itself (within that scatter)."""
+                     ) -> tuple[np.ndarray, float]:
+    """The ring of an ordered path and the points' scatter if they are measured."""
     _reject_extra_loops(path)
-    polygon = shapely.Polygon(path)
-    valid = polygon.is_valid
-    if hull_area < _MIN_AREA or (valid and polygon.area < _MIN_AREA):
+    if hull_area < _MIN_AREA:
         raise ContourError(ErrorCode.ZERO_AREA, "the outline encloses no area")
     ring = _counter_clockwise(path)
+    noise = measured_noise(ring, step)
+    if noise > 0:
+        # Measured points: whether their polygon crosses itself (within their scatter, the
+        # fit through them tells) is asked only of a reading other than the fit.
+        return ring, noise
+    polygon = shapely.Polygon(path)
+    valid = polygon.is_valid
+    if valid and polygon.area < _MIN_AREA:
+        raise ContourError(ErrorCode.ZERO_AREA, "the outline encloses no area")
     if valid:
-        return ring, measured_noise(ring, step), False
+        return ring, 0.0
     # Points that scatter as measured ones do may cross their own polygon: whether the
     # crossings lie within their scatter is the fit's to tell (its outline is simple).
     noise = measured_noise(ring, step, crossing=True)
@@ -516,15 +527,15 @@ def _ordered_outline(path: np.ndarray, hull_area: float, step: float
         raise ContourError(
             ErrorCode.SELF_INTERSECTING, f"the outline crosses or touches itself ({reason})"
         )
-    return ring, noise, True
+    return ring, noise
 
 
-def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float, bool]:
-    """An unordered cloud in outline order (see :func:`prepare_contour`), the points'
-    scatter if they are measured, and whether the ring crosses itself (within that
-    scatter). Of a measured cloud's orders (the tightest hull through all of its points,
-    where one is, and its spanning tree's), the shorter round: a hull through every point of
-    a band of scattered ones runs out along one side of the band and back along the other."""
+def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float]:
+    """An unordered cloud in outline order (see :func:`prepare_contour`) and the points'
+    scatter if they are measured. Of a measured cloud's orders (the tightest hull through
+    all of its points, where one is, and its spanning tree's), the shorter round: a hull
+    through every point of a band of scattered ones runs out along one side of the band and
+    back along the other."""
     try:
         ring = _concave_outline(cloud)
     except ContourError:
@@ -536,7 +547,7 @@ def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float, b
         noise = measured_noise(ring, step, crossing=not simple)
         if not noise > 0:
             raise
-        return ring, noise, not simple
+        return ring, noise
     noise = measured_noise(ring, step)
     # A hull through every point of measured ones may fold where they lie closer than
     # their scatter, or cut across a stretch of them and come back; along such a hull they
@@ -548,9 +559,8 @@ def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float, b
         ordered = _counter_clockwise(ordered)
         scatter = measured_noise(ordered, step)
         if scatter > 0 or noise > 0:
-            return (ordered, scatter or noise,
-                    not bool(shapely.Polygon(ordered).is_valid))
-    return ring, noise, False
+            return ordered, scatter or noise
+    return ring, noise
 
 
 def _reject_extra_loops(path: np.ndarray) -> None:
