@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra, minimum_spanning_tree
-from scipy.spatial import Delaunay, QhullError
+from scipy.spatial import Delaunay, QhullError, cKDTree
 
 __all__ = ["GAP_RATIO", "closed_loops", "separate_bodies"]
 
@@ -33,6 +33,8 @@ _CLOSED_EDGES = 100.0
 """... and than this many of its long tree edges (:data:`_LONG_EDGE`): a section cut across
 at one station is a U whose ends are its thickness apart (a UIUC sample file's ends are
 50 such edges apart at most)."""
+_AROUND = 16
+"""Points whose spacing is the spacing about a point (:meth:`_Tree._around`)."""
 _LONG_EDGE = 0.9
 """The quantile of a piece's tree edges that measures its spacing where it is sparse."""
 
@@ -144,21 +146,18 @@ class _Tree:
         ``min_points`` points (by ``weight``, the points each distinct point stands for)
         or joined again to a neighbour across its weakest gap, another such piece first."""
         ratio = self.gaps()
-        cut = ratio > GAP_RATIO
+        # A gap is one beside the spacing about both its ends too (a dense cluster of
+        # scattered points at a sharp edge stands out of its own).
+        around = self._around()
+        cut = (ratio > GAP_RATIO) & (
+            self.length > GAP_RATIO * np.maximum(around[self.start], around[self.end]))
         spacing = self.spacing(cut)
         while True:
             labels = self._labels(~cut)
             count = int(labels.max()) + 1
             if count == 1:
                 return labels
-            # A gap is one beside the spacing typical of the pieces on both sides too (a
-            # dense cluster of scattered points at a sharp edge stands out of its own).
             typical = self._typical(labels, count, ~cut)
-            weak = cut & (self.length <= GAP_RATIO * np.maximum(typical[labels[self.start]],
-                                                                typical[labels[self.end]]))
-            if weak.any():
-                cut &= ~weak
-                continue
             # A piece joined to another by an edge that is no gap (the tree passes round
             # it, as round every loop) is part of one body with it.
             sides = labels[self.edges]
@@ -180,6 +179,14 @@ class _Tree:
             order = np.lexsort((ratio[edges], ~bad[there], here))
             first = order[np.r_[True, here[order][1:] != here[order][:-1]]]
             cut[edges[first]] = False
+
+    def _around(self) -> np.ndarray:
+        """The spacing about each point: the median of the longest tree edges at its
+        :data:`_AROUND` nearest points."""
+        longest, = self._longest(np.ones(len(self.length), dtype=bool), 1)
+        count = min(_AROUND, self.size)
+        _, nearest = cKDTree(self.points).query(self.points, k=count)
+        return np.median(longest[nearest.reshape(self.size, count)], axis=1)
 
     def _typical(self, labels: np.ndarray, count: int, kept: np.ndarray, share: float = 0.5
                  ) -> np.ndarray:
