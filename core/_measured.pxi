@@ -67,6 +67,49 @@ def penalised_solve(const double[:, ::1] gram, const double[:, ::1] penalty,
     return coef_, trace, rss
 
 
+def spline_normal_equations(const double[::1] s, const double[::1] knots,
+                            const double[:, ::1] points):
+    """The normal equations of a least-squares cubic B-spline on ``knots`` through
+    ``points`` at parameters ``s`` (clipped to the knots' span): ``B^T B`` in lower band
+    storage (``band[k, i]`` holds entry ``(i + k, i)``) and ``B^T points``, each point adding
+    the products of its four nonzero basis values (Cox-de Boor), in O(m)."""
+    cdef Py_ssize_t m = s.shape[0], d = points.shape[1], size = knots.shape[0] - 4
+    cdef Py_ssize_t q, j, r, a, b, lo, hi, mid, mu, dim
+    cdef double x, saved, temp
+    cdef double[4] basis, left, right
+    band_ = np.zeros((4, size))
+    rhs_ = np.zeros((size, d))
+    cdef double[:, ::1] band = band_, rhs = rhs_
+    cdef double first = knots[3], last = knots[size]
+    for q in range(m):
+        x = min(max(s[q], first), last)
+        # The knot interval [knots[mu], knots[mu + 1]) holding x, the last one closed.
+        lo, hi = 3, size - 1
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            if knots[mid] <= x:
+                lo = mid
+            else:
+                hi = mid - 1
+        mu = lo
+        basis[0] = 1.0
+        for j in range(1, 4):
+            left[j] = x - knots[mu + 1 - j]
+            right[j] = knots[mu + j] - x
+            saved = 0.0
+            for r in range(j):
+                temp = basis[r] / (right[r + 1] + left[j - r])
+                basis[r] = saved + right[r + 1] * temp
+                saved = left[j - r] * temp
+            basis[j] = saved
+        for a in range(4):
+            for b in range(a + 1):
+                band[a - b, mu - 3 + b] += basis[a] * basis[b]
+            for dim in range(d):
+                rhs[mu - 3 + a, dim] += basis[a] * points[q, dim]
+    return band_, rhs_
+
+
 def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
     """For each vertex ``i`` of a closed ring, its distance across the cubic through the
     vertices ``i - 2 step``, ``i - step``, ``i + step``, ``i + 2 step`` (Lagrange's, in the

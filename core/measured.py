@@ -698,11 +698,10 @@ def _penalised_spline(s: np.ndarray, points: np.ndarray, basis: int, noise: floa
     inner[-1] = s[-1]
     basis = len(inner) + degree - 1
     knots = np.concatenate([[s[0]] * degree, inner, [s[-1]] * degree])
-    design = BSpline.design_matrix(np.clip(s, s[0], s[-1]), knots, degree).tocsr()
-    gram = _band((design.T @ design).tocsr(), degree)
+    gram, rhs = _kernels.spline_normal_equations(np.ascontiguousarray(s, dtype=float), knots,
+                                                 np.ascontiguousarray(points, dtype=float))
     # A ridge far below the data's weight keeps a coefficient that no point pins solvable.
     gram[0] += 1e-12 * float(gram[0].max())
-    rhs = np.asarray(design.T @ points)
     penalty = _difference_band(basis, _PENALTY_ORDER, weights)
     dims = points.shape[1]
     yty = float(np.sum(points * points))
@@ -737,15 +736,6 @@ def _penalised_spline(s: np.ndarray, points: np.ndarray, basis: int, noise: floa
             fd = risk(d)[0]
     best = 0.5 * (a + b)
     return BSpline(knots, risk(best)[1], degree), best
-
-
-def _band(matrix, bandwidth: int) -> np.ndarray:
-    """A symmetric sparse matrix's lower band, ``band[k, i] = matrix[i + k, i]``."""
-    size = matrix.shape[0]
-    band = np.zeros((bandwidth + 1, size))
-    for k in range(bandwidth + 1):
-        band[k, : size - k] = matrix.diagonal(-k)
-    return band
 
 
 def _difference_band(size: int, order: int, weights: np.ndarray | None) -> np.ndarray:
