@@ -165,20 +165,19 @@ def printed_step(points: np.ndarray) -> float:
     # A step is the points' digits where it is fine beside their extent (whole millimetres on
     # a section of 100 mm are; coordinates below one thousandth of the step are not).
     coarsest = _PRINTED_EXTENT * float(np.ptp(points, axis=0).max(initial=0.0))
-    def on_grid(values: np.ndarray, digits: int) -> bool:
-        # Parsed from d decimals, a value is a whole number of steps but for its round-off.
-        scaled = values * 10.0**digits
-        return bool(np.all(np.abs(scaled - np.rint(scaled)) <= 1e-6 + 4e-16 * scaled))
 
+    def on_grid(values: np.ndarray, digits: np.ndarray) -> np.ndarray:
+        # Parsed from d decimals, a value is a whole number of steps but for its round-off.
+        scaled = values[None, :] * 10.0 ** digits[:, None]
+        return np.all(np.abs(scaled - np.rint(scaled)) <= 1e-6 + 4e-16 * scaled, axis=1)
+
+    tried = np.arange(13)
+    tried = tried[(10.0**-tried <= coarsest) & (largest * 10.0**tried <= 1e13)]
+    # A sample rules most steps out before every value is checked.
     sample = values[:: max(1, len(values) // _PRINTED_SAMPLE)]
-    for digits in range(13):
-        if 10.0**-digits > coarsest:
-            continue
-        if largest * 10.0**digits > 1e13:
-            break
-        # A sample rules most steps out before every value is checked.
-        if on_grid(sample, digits) and on_grid(values, digits):
-            return 10.0**-digits
+    for digits in tried[on_grid(sample, tried)] if len(tried) else ():
+        if len(sample) == len(values) or on_grid(values, digits[None])[0]:
+            return 10.0 ** -int(digits)
     return 0.0
 
 
