@@ -172,7 +172,9 @@ def printed_step(points: np.ndarray) -> float:
         return np.all(np.abs(scaled - np.rint(scaled)) <= 1e-6 + 4e-16 * scaled, axis=1)
 
     tried = np.arange(13)
-    tried = tried[(10.0**-tried <= coarsest) & (largest * 10.0**tried <= 1e13)]
+    # Steps fine beside the extent, of which the largest value holds no more than 13 digits.
+    most = np.log10(1e13 / largest) if largest > 0 else np.inf
+    tried = tried[(10.0**-tried <= coarsest) & (tried <= most)]
     # A sample rules most steps out before every value is checked.
     sample = values[:: max(1, len(values) // _PRINTED_SAMPLE)]
     for digits in tried[on_grid(sample, tried)] if len(tried) else ():
