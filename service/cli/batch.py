@@ -142,8 +142,8 @@ async def compute_locally(files: Sequence[Path], options: Options, workers: int,
         return 0.0
     # A second task waits behind each running one: a worker coming free is handed the next
     # files at once, not when its lane has recorded the last ones. A task holds a few files
-    # (each hand-over costs this process as much as a small file's extraction costs a
-    # worker), few enough that the lanes finish together.
+    # (each hand-over costs this process time on the cores the workers share), few enough
+    # that the lanes finish together.
     started = time.perf_counter()
     async with ComputePool(workers, capacity=2 * workers, initializer=worker.initialize,
                            preload=worker.PRELOAD) as pool:
