@@ -276,8 +276,13 @@ def crossings_inside(path: np.ndarray, noise: float) -> bool:
     """
     if not noise > 0:
         return False
-    valid = shapely.make_valid(shapely.Polygon(path))
-    parts = sorted(shapely.get_parts(valid), key=lambda part: float(part.area))
+    return _loops_inside(shapely.get_parts(shapely.make_valid(shapely.Polygon(path))), noise)
+
+
+def _loops_inside(parts: np.ndarray, noise: float) -> bool:
+    """Whether the pieces of a crossing path's valid polygon, but the largest, lie within
+    the scatter (see :func:`crossings_inside`)."""
+    parts = sorted(parts, key=lambda part: float(part.area))
     if not parts:
         return False
     return all(float(loop.area) <= _LOOP_BAND * noise * 0.5 * float(loop.length)
@@ -546,10 +551,12 @@ def _untangled(ring: np.ndarray, noise: float) -> np.ndarray:
     counter-clockwise, from its vertex nearest the ring's first; the ring as it is when it
     is simple, or when the loops are larger than that."""
     polygon = shapely.Polygon(ring)
-    if polygon.is_valid or not crossings_inside(ring, noise):
+    if polygon.is_valid or not noise > 0:
         return ring
-    pieces = [g for g in shapely.get_parts(shapely.make_valid(polygon))
-              if isinstance(g, shapely.Polygon)]
+    parts = shapely.get_parts(shapely.make_valid(polygon))
+    if not _loops_inside(parts, noise):
+        return ring
+    pieces = [g for g in parts if isinstance(g, shapely.Polygon)]
     outline = np.asarray(shapely.orient_polygons(max(pieces, key=lambda g: g.area))
                          .exterior.coords)[:-1]
     start = int(np.argmin(np.hypot(*(outline - ring[0]).T)))
