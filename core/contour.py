@@ -618,6 +618,8 @@ def _concave_outline(cloud: np.ndarray) -> np.ndarray:
         ring = np.asarray(hull.exterior.coords)[:-1]
         if len(ring) == len(points) and hull.area >= _MIN_AREA:
             return _counter_clockwise(ring)
+        if len(ring) < len(points):
+            break  # a looser hull passes through fewer of them still
     raise ContourError(
         ErrorCode.CLOUD_AMBIGUOUS,
         "the unordered points do not lie on one closed outline; send them in outline order",
