@@ -8,49 +8,19 @@ validated against :class:`~.surface_schemas.SurfaceUpload` with the same field e
 
 from __future__ import annotations
 
-from collections.abc import Callable, Coroutine
 from pathlib import PurePath
-from typing import Any
 
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
-from pydantic import ValidationError
-from starlette.datastructures import UploadFile
-from starlette.exceptions import HTTPException
 
 from ..compute.surface import Surface, SurfaceLimits, compute_surface
-from .json_route import JSONRoute, accepts, body_error
-from .openapi import MULTIPART
-from .routes import problem_responses, refuse_repeated, unless_disconnected
+from .multipart import multipart_body, multipart_route, read_form
+from .routes import problem_responses, unless_disconnected
 from .surface_schemas import SurfaceRequest, SurfaceResponse, SurfaceUpload
 
 __all__ = ["SURFACE_PATH", "router"]
 
 SURFACE_PATH = "/v1/camber/surface"
-
-
-def _upload_schema() -> dict[str, Any]:
-    """The multipart body's schema, its models referred to where the JSON body puts them."""
-    schema = SurfaceUpload.model_json_schema(ref_template="#/components/schemas/{model}")
-    schema.pop("$defs", None)
-    return schema
-
-
-class _SurfaceRoute(JSONRoute):
-    """A route whose multipart bodies go to :func:`_upload`; JSON ones to its endpoint."""
-
-    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
-        handler = super().get_route_handler()
-
-        async def route_handler(request: Request) -> Response:
-            if accepts(MULTIPART, request.headers.get("content-type")):
-                return await _upload(request)
-            return await handler(request)
-
-        return route_handler
-
-
-router = APIRouter(route_class=_SurfaceRoute)
 
 
 async def _compute(request: Request, surface: Surface) -> Response:
@@ -66,26 +36,13 @@ async def _compute(request: Request, surface: Surface) -> Response:
 
 
 async def _upload(request: Request) -> Response:
-    try:
-        # Closes the form's spooled files on the way out.
-        async with request.form() as form:
-            file = form.get("file")
-            name = file.filename if isinstance(file, UploadFile) else None
-            fields = {key: form[key] for key in ("options",) if key in form}
-            if isinstance(file, UploadFile):
-                fields["file"] = await file.read()
-            elif file is not None:
-                fields["file"] = file
-    except Exception as error:  # a broken form, answered as FastAPI answers one
-        raise HTTPException(400, "There was an error parsing the body") from error
-    try:
-        upload = SurfaceUpload.model_validate(fields)
-    except ValidationError as error:
-        raise body_error(error) from None
-    refuse_repeated(form, SurfaceUpload.model_fields)  # as /v1/camber/file, after the fields
+    upload, names = await read_form(request, SurfaceUpload, ("file",))
     return await _compute(request, Surface(mesh=upload.file,
-                                           file_type=PurePath(name or "").suffix,
+                                           file_type=PurePath(names.get("file") or "").suffix,
                                            options=upload.options.to_options()))
+
+
+router = APIRouter(route_class=multipart_route(_upload))
 
 
 @router.post(
@@ -94,7 +51,7 @@ async def _upload(request: Request) -> Response:
     summary="Camber surface of a wing or blade",
     response_model=SurfaceResponse,
     responses=problem_responses(400, 408, 413, 415, 422, 503, 504),
-    openapi_extra={"requestBody": {"content": {MULTIPART: {"schema": _upload_schema()}}}},
+    openapi_extra=multipart_body(SurfaceUpload),
     tags=["surface"],
 )
 async def camber_surface(body: SurfaceRequest, request: Request) -> Response:
