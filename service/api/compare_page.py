@@ -12,12 +12,11 @@ from pathlib import Path
 from string import Template
 
 from fastapi import FastAPI
-from fastapi.responses import HTMLResponse
 
 import camberline
 
 from .compare_schemas import CompareOptions
-from .demo import POLICY, PROBLEM_PANEL, option_tags
+from .demo import PROBLEM_PANEL, option_tags, serve_page
 
 __all__ = ["COMPARE_PAGE", "install_compare_page", "render_compare_page"]
 
@@ -47,10 +46,4 @@ def render_compare_page() -> str:
 
 def install_compare_page(app: FastAPI) -> None:
     """Serve the page at :data:`COMPARE_PAGE` (its assets are the demo page's ``/static``)."""
-    page = render_compare_page()
-
-    async def compare_page() -> HTMLResponse:
-        """The comparison page."""
-        return HTMLResponse(page, headers={"Content-Security-Policy": POLICY})
-
-    app.add_api_route(COMPARE_PAGE, compare_page, methods=["GET"], include_in_schema=False)
+    serve_page(app, COMPARE_PAGE, render_compare_page())

@@ -22,7 +22,8 @@ import camberline
 
 from .schemas import CamberOptions
 
-__all__ = ["POLICY", "PROBLEM_PANEL", "STATIC", "install_demo", "option_tags", "render_page"]
+__all__ = ["POLICY", "PROBLEM_PANEL", "STATIC", "install_demo", "option_tags", "render_page",
+           "serve_page"]
 
 STATIC = Path(__file__).with_name("static")
 _PAGE = Path(__file__).with_name("demo.html")
@@ -103,13 +104,17 @@ def option_tags(vocabulary: type[StrEnum], default: StrEnum | None) -> str:
         f"{escape(labels.get(member, member))}</option>" for member in vocabulary)
 
 
-def install_demo(app: FastAPI, max_resolution: int) -> None:
-    """Serve the page at ``/`` and its assets under ``/static``."""
-    page = render_page(max_resolution)
+def serve_page(app: FastAPI, path: str, page: str) -> None:
+    """Serve the rendered ``page`` at ``path`` under the pages' Content-Security-Policy
+    (:data:`POLICY`), out of the OpenAPI document."""
 
-    async def index() -> HTMLResponse:
-        """The demo page."""
+    async def rendered() -> HTMLResponse:
         return HTMLResponse(page, headers={"Content-Security-Policy": POLICY})
 
-    app.add_api_route("/", index, methods=["GET"], include_in_schema=False)
+    app.add_api_route(path, rendered, methods=["GET"], include_in_schema=False)
+
+
+def install_demo(app: FastAPI, max_resolution: int) -> None:
+    """Serve the page at ``/`` and its assets under ``/static``."""
+    serve_page(app, "/", render_page(max_resolution))
     app.mount("/static", StaticFiles(directory=STATIC), name="static")

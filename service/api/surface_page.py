@@ -12,11 +12,10 @@ from pathlib import Path
 from string import Template
 
 from fastapi import FastAPI
-from fastapi.responses import HTMLResponse
 
 import camberline
 
-from .demo import POLICY, PROBLEM_PANEL, option_tags
+from .demo import PROBLEM_PANEL, option_tags, serve_page
 from .surface_schemas import SurfaceOptions
 
 __all__ = ["SURFACE_PAGE", "install_surface_page", "render_surface_page"]
@@ -49,10 +48,4 @@ def render_surface_page(max_resolution: int) -> str:
 
 def install_surface_page(app: FastAPI, max_resolution: int) -> None:
     """Serve the page at :data:`SURFACE_PAGE` (its assets are the demo page's ``/static``)."""
-    page = render_surface_page(max_resolution)
-
-    async def surface_page() -> HTMLResponse:
-        """The surface page."""
-        return HTMLResponse(page, headers={"Content-Security-Policy": POLICY})
-
-    app.add_api_route(SURFACE_PAGE, surface_page, methods=["GET"], include_in_schema=False)
+    serve_page(app, SURFACE_PAGE, render_surface_page(max_resolution))
