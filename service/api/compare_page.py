@@ -16,7 +16,7 @@ from fastapi import FastAPI
 import camberline
 
 from .compare_schemas import CompareOptions
-from .demo import PROBLEM_PANEL, option_tags, serve_page
+from .demo import PROBLEM_PANEL, reading_selects, serve_page
 
 __all__ = ["COMPARE_PAGE", "install_compare_page", "render_compare_page"]
 
@@ -34,9 +34,7 @@ def render_compare_page() -> str:
     """
     defaults = CompareOptions()
     return Template(_PAGE.read_text()).substitute(
-        method=option_tags(camberline.Method, defaults.method),
-        convention=option_tags(camberline.Convention, defaults.convention),
-        outline=option_tags(camberline.Outline, defaults.outline),
+        readings=reading_selects(defaults),
         stations=defaults.stations,
         stations_help=f"Cosine-spaced chord stations of the deviations, "
                       f"{camberline.N_POINTS_RANGE.lo} to {camberline.N_POINTS_RANGE.hi}",

@@ -13,6 +13,7 @@ from enum import StrEnum
 from html import escape
 from pathlib import Path
 from string import Template
+from typing import Any
 
 from fastapi import FastAPI
 from fastapi.responses import HTMLResponse
@@ -22,8 +23,8 @@ import camberline
 
 from .schemas import CamberOptions
 
-__all__ = ["POLICY", "PROBLEM_PANEL", "STATIC", "install_demo", "option_tags", "render_page",
-           "serve_page"]
+__all__ = ["POLICY", "PROBLEM_PANEL", "STATIC", "install_demo", "option_tags", "reading_selects",
+           "render_page", "serve_page"]
 
 STATIC = Path(__file__).with_name("static")
 _PAGE = Path(__file__).with_name("demo.html")
@@ -64,6 +65,8 @@ _CAPTIONS: dict[camberline.ImageKind, str] = {
 _ASKED = {camberline.ImageKind.DISTANCE}
 """The images the page asks for unless unticked."""
 _INDENT = " " * 12
+_ELEMENT_IDS = {"outline": "outline-reading"}
+"""The page's id of a field's control, where it is not the field's name."""
 
 
 def render_page(max_resolution: int) -> str:
@@ -76,9 +79,7 @@ def render_page(max_resolution: int) -> str:
     """
     defaults = CamberOptions()
     return Template(_PAGE.read_text()).substitute(
-        method=option_tags(camberline.Method, defaults.method),
-        convention=option_tags(camberline.Convention, defaults.convention),
-        outline=option_tags(camberline.Outline, defaults.outline),
+        readings=reading_selects(defaults),
         problem_panel=PROBLEM_PANEL,
         resolution=f"{camberline.RESOLUTION_RANGE.lo} to {max_resolution} cells along the section; "
                    "empty: chosen from its thickness",
@@ -88,6 +89,22 @@ def render_page(max_resolution: int) -> str:
             f'{" checked" if kind in _ASKED else ""}> {escape(kind)}</label>'
             for kind in camberline.ImageKind),
     )
+
+
+_READINGS = (("method", "Distance field", camberline.Method),
+             ("convention", "Camber points", camberline.Convention),
+             ("outline", "Points read as", camberline.Outline))
+"""The reading options both section pages offer: the field, its label, its vocabulary."""
+
+
+def reading_selects(defaults: Any) -> str:
+    """The label and ``<select>`` of each of :data:`_READINGS` (the demo and compare pages'),
+    the choice of ``defaults`` (an options model) selected."""
+    return "\n\n".join(
+        f'          <label for="{_ELEMENT_IDS.get(field, field)}">{label}</label>\n'
+        f'          <select id="{_ELEMENT_IDS.get(field, field)}">\n'
+        f"{option_tags(vocabulary, getattr(defaults, field))}\n          </select>"
+        for field, label, vocabulary in _READINGS)
 
 
 def option_tags(vocabulary: type[StrEnum], default: StrEnum | None) -> str:
