@@ -28,7 +28,7 @@ from libc.math cimport (
     rint,
     sqrt,
 )
-from libc.stdint cimport int64_t
+from libc.stdint cimport int64_t, uint8_t
 
 
 cdef extern from *:

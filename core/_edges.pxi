@@ -449,14 +449,17 @@ def run_bounds(const unsigned char[::1] mask, Py_ssize_t index):
     return wrap(index - behind + 1, n), ahead + behind - 1
 
 
-def radius_fit(const double[::1] u, const double[::1] target):
-    """The least-squares fit of ``target`` by the columns ``1, u, u^2, u^3, |u|^3, u^4,
-    |u|^5`` (Householder's QR: numpy's lstsq and inverse spend ten times as long in their
-    set-up on the dozen points of a nose): the coefficients of ``u`` and ``u^2``, the
-    residual's sum of squares and the ``[2, 2]`` entry of the normal matrix's inverse; None
-    where the points do not fix the seven coefficients (fewer of them, or columns dependent
-    to round-off)."""
-    cdef Py_ssize_t n = u.shape[0], i, j, k
+def nose_fit(const double[::1] depth, const double[::1] along, const uint8_t[::1] upper,
+             const double[::1] weight):
+    """The least-squares fit of ``along`` by the columns ``+-s`` (the sign ``upper``'s) and
+    ``s^2, s^3, s^4`` on each side apart, ``s`` the square root of ``depth``, each point's
+    row and target times its ``weight`` (Householder's
+    QR: numpy's lstsq and inverse spend ten times as long in their set-up on the dozen points
+    of a nose): the coefficient of ``+-s``, the residual's sum of squares and the ``[0, 0]``
+    entry of the normal matrix's inverse; None where the points do not fix the seven
+    coefficients (fewer of them, or columns dependent to round-off)."""
+    cdef Py_ssize_t n = depth.shape[0], i, j, k, side
+    cdef double root
     if n < 7:
         return None
     cdef double[:, ::1] a = np.empty((n, 7))
@@ -465,10 +468,16 @@ def radius_fit(const double[::1] u, const double[::1] target):
     cdef double[7][7] inverse
     cdef double norm, alpha, dot, scale = 0.0, v0, residual = 0.0, total, entry = 0.0
     for i in range(n):
-        a[i, 0], a[i, 1], a[i, 2], a[i, 3] = 1.0, u[i], u[i] * u[i], u[i] * u[i] * u[i]
-        a[i, 4], a[i, 5] = fabs(u[i]) * u[i] * u[i], u[i] * u[i] * u[i] * u[i]
-        a[i, 6] = fabs(u[i]) * u[i] * u[i] * u[i] * u[i]
-        b[i] = target[i]
+        root = sqrt(max(depth[i], 0.0))
+        side = 1 if upper[i] else 2
+        a[i, 0] = root if upper[i] else -root
+        for k in range(1, 7):
+            a[i, k] = 0.0
+        a[i, side], a[i, side + 2], a[i, side + 4] = root * root, root * root * root, \
+            root * root * root * root
+        for k in range(7):
+            a[i, k] *= weight[i]
+        b[i] = along[i] * weight[i]
     for j in range(7):
         norm = 0.0
         for i in range(j, n):
@@ -502,7 +511,7 @@ def radius_fit(const double[::1] u, const double[::1] target):
         c[j] = total / a[j, j]
     for i in range(7, n):
         residual += b[i] * b[i]
-    # (A^T A)^-1 = R^-1 R^-T: its [2, 2] entry is row 2 of R^-1 squared.
+    # (A^T A)^-1 = R^-1 R^-T: its [0, 0] entry is row 0 of R^-1 squared.
     for j in range(7):
         for k in range(7):
             inverse[j][k] = 0.0
@@ -514,5 +523,5 @@ def radius_fit(const double[::1] u, const double[::1] target):
                 total += a[j, i] * inverse[i][k]
             inverse[j][k] = -total / a[j, j]
     for k in range(7):
-        entry += inverse[2][k] * inverse[2][k]
-    return c[1], c[2], residual, entry
+        entry += inverse[0][k] * inverse[0][k]
+    return c[0], residual, entry

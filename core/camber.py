@@ -75,6 +75,10 @@ _OPENING_THICKNESS = 1.2
 """...and one wider than this many times the section's thickness is no trailing edge."""
 _NOSE_POINTS = 3
 """Fewer outline points than this within a nose radius of the leading edge: a sparse nose."""
+_BLUNT_NOSE = 0.03
+"""Chords: a nose radius the points do not pin down, read from a circle, is flagged past this
+(a circle over half a radius of arc reads NACA noses from 30 % thick on 3.5-14 % small: their
+curvature falls off on the chord's scale, which a large radius spans)."""
 _BLUNT_CORNER = np.radians(45.0)
 """A corner nose this blunt (included angle) is likelier a round nose sampled too sparsely."""
 _READINGS_TOLERANCE = 5e-4
@@ -174,9 +178,10 @@ class CamberResult:
     max_thickness, max_thickness_at : float
         Largest thickness (twice the largest inscribed radius) and where it occurs.
     le_radius : float
-        Radius of the osculating circle at the leading edge: of the polynomial fitted to the
-        outline's points round it where they pin it down, else of the circle fitted to the
-        smooth reading within half a nose radius of arc (see
+        Radius of the osculating circle at the leading edge: of the nose series (each side
+        ``+-a sqrt(x)`` and powers of ``sqrt(x)``) fitted to the outline's points round it
+        where they pin it down, else of the circle fitted to the smooth reading within half
+        a nose radius of arc, flagged on a blunt nose (see
         :func:`camberline.edges.le_radius`).
     te_thickness : float
         Trailing-edge gap: the distance between the corners of a blunt or open trailing
@@ -458,8 +463,10 @@ def extract_camber(
             curve = dataclasses.replace(curve, scatter=noise)
         # A thinned outline's polygon strays too little from its smooth reading for their
         # lines to differ: the readings are not compared.
+        # Printed digits round each coordinate by a uniform error of a step's width.
+        scatter = noise if outline is Outline.FIT else contour.step / np.sqrt(12.0)
         line = _refined_line(curve, nose, round_trailing_edge(curve, tail, te), ridge,
-                             n_points, convention, watch,
+                             n_points, convention, watch, scatter,
                              outline_points=None if kept is None else contour.ring)
 
     if contour.kind is InputKind.POINT_CLOUD:
@@ -637,7 +644,7 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
     leading = farthest_vertex(ring, te.point, te.corners)
     chord = chord_frame(ring[leading], te.point)
     polygon = read_outline(ring, Outline.POLYGON)
-    nose, _ = le_radius(polygon, float(polygon.knots[leading]))  # at the vertex's parameter
+    nose, _, _ = le_radius(polygon, float(polygon.knots[leading]))  # at the vertex's parameter
     watch.lap("edges")
     thickness = 2.0 * ridge.distance * ridge.oriented.scale / chord.scale
     line = _Line(chord=chord, points=chord.to_local(ridge.points), thickness=thickness,
@@ -648,19 +655,21 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
 
 def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
                   n_points: int | None, convention: Convention, watch: _Stopwatch,
-                  outline_points: np.ndarray | None = None) -> _Line:
+                  scatter: float, outline_points: np.ndarray | None = None) -> _Line:
     """Camber points with the edges, as many as keep the polyline on the line to
     :data:`camberline.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
     both sides (medial), or midway across the outline on each chord normal (chord-normal).
-    ``outline_points``: all the outline's points, when ``curve`` was read through fewer of
-    them (:func:`camberline.outline.thin_outline`); the readings are then not compared."""
+    ``scatter``: the points' about ``curve`` (normalised frame), a fit's or their printed
+    digits'. ``outline_points``: all the outline's points, when ``curve`` was read through
+    fewer of them (:func:`camberline.outline.thin_outline`); the readings are then not
+    compared."""
     ring = curve.vertices
     nose, _, leading = leading_edge(curve, nose_end, te, ridge.points)
     chord = chord_frame(leading, te.point)
     notes = []
     radius = 0.0
     if nose_end.kind is EndKind.ROUND:
-        radius, nose_points = le_radius(curve, nose[0])
+        radius, nose_points, pinned = le_radius(curve, nose[0], scatter)
         if nose_points < _NOSE_POINTS and outline_points is not None:
             nose_points = int(np.sum(np.hypot(*(outline_points - leading).T) <= radius))
         if nose_points < _NOSE_POINTS:
@@ -668,6 +677,12 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                 f"{nose_points} of the outline's points within a nose radius of the leading "
                 f"edge (fewer than {_NOSE_POINTS}): the leading-edge radius, "
                 f"{radius / chord.scale:.4f} chord, is the spline's between them")))
+        elif not pinned and radius > _BLUNT_NOSE * chord.scale:
+            notes.append(AnswerWarning(WarningCode.UNCERTAIN_LE_RADIUS, (
+                f"the points do not pin the nose's osculating circle down: the leading-edge "
+                f"radius, {radius / chord.scale:.4f} chord, is a circle's fitted over half a "
+                f"radius of arc, which on a nose this blunt (over {_BLUNT_NOSE:.0%} of the "
+                "chord) may be several per cent off")))
     elif nose_end.kind is EndKind.SHARP and nose_end.angle >= _BLUNT_CORNER:
         notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
             f"the nose is one point where the outline turns by "

@@ -42,6 +42,10 @@ SEVERAL_BODIES = ("A section of several elements (slat, main element, flap) is r
 # Relative tolerances in the normalised frame (largest extent 1).
 _DUPLICATE = 1e-12
 _MIN_AREA = 1e-7
+_MAX_FOLD = 16
+"""Vertices either side of a tip that printed digits may round onto each other: a sharp
+trailing edge printed to five decimals puts the last few stations of both surfaces on one
+point (NACA 0006 from 400 cosine stations: the last on y = 0 each side)."""
 # An ordered outline's path is about its convex hull's perimeter; a shuffled cloud's is many
 # times longer. Between the two, an outline that crosses itself stays "ordered" and is
 # reported as self-intersecting rather than silently re-ordered.
@@ -108,6 +112,9 @@ class Contour:
         True when the ring of measured points crosses itself: only a fit through them may be
         an outline (if it is simple, the crossings lay within their scatter). Found when
         first asked: a fit through measured points does not ask.
+    step : float
+        The decimal step the input's coordinates are printed to
+        (:func:`camberline.measured.printed_step`), normalised frame; 0 for computed ones.
     """
 
     ring: np.ndarray
@@ -115,6 +122,7 @@ class Contour:
     kind: InputKind
     open_gap: bool
     noise: float = 0.0
+    step: float = 0.0
 
     @cached_property
     def crossing(self) -> bool:
@@ -478,7 +486,36 @@ def prepare_contour(points: np.ndarray) -> Contour:
         open_gap = bool(np.hypot(*(local[-1] - local[0])) > _DUPLICATE)
         ring, noise = _ordered_outline(path, float(shapely.area(hull)), step)
         kind = InputKind.ORDERED
-    return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap, noise=noise)
+    return Contour(ring=ring, frame=frame, kind=kind, open_gap=open_gap, noise=noise,
+                   step=step)
+
+
+def _unfolded(ring: np.ndarray) -> np.ndarray:
+    """The ring without the vertices that fold back onto themselves round a tip: where the
+    ``m``-th vertex before one is the ``m``-th after it, for ``m`` from 1 up to
+    :data:`_MAX_FOLD`, the pairs are dropped and the tip kept (a zero-width spike of
+    rounded stations, the surfaces' last points printed onto one).
+
+    Examples
+    --------
+    >>> ring = np.array([[0.0, 0.0], [1.0, -0.1], [2.0, 0.0], [2.5, 0.0], [2.0, 0.0],
+    ...                  [1.0, 0.1]])
+    >>> _unfolded(ring).tolist()
+    [[0.0, 0.0], [1.0, -0.1], [2.5, 0.0], [1.0, 0.1]]
+    """
+    n = len(ring)
+    depth = np.zeros(n, dtype=int)
+    folding = np.ones(n, dtype=bool)
+    for m in range(1, min(_MAX_FOLD, (n - 1) // 2) + 1):
+        folding &= np.all(np.roll(ring, m, axis=0) == np.roll(ring, -m, axis=0), axis=1)
+        if not folding.any():
+            break
+        depth[folding] = m
+    drop = np.zeros(n, dtype=bool)
+    for tip in np.flatnonzero(depth):
+        drop[(tip + np.concatenate([np.arange(1, depth[tip] + 1),
+                                    -np.arange(1, depth[tip] + 1)])) % n] = True
+    return ring[~drop]
 
 
 def _drop_repeats(path: np.ndarray) -> np.ndarray:
@@ -519,6 +556,9 @@ def _ordered_outline(path: np.ndarray, hull_area: float, step: float
         raise ContourError(ErrorCode.ZERO_AREA, "the outline encloses no area")
     if valid:
         return ring, 0.0
+    unfolded = _unfolded(ring) if step > 0 else ring
+    if len(unfolded) < len(ring) and shapely.Polygon(unfolded).is_valid:
+        return unfolded, 0.0
     # Points that scatter as measured ones do may cross their own polygon: whether the
     # crossings lie within their scatter is the fit's to tell (its outline is simple).
     noise = measured_noise(ring, step, crossing=True)

@@ -20,6 +20,7 @@ that bisector meets the circle, at the nose and at a round trailing edge alike.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -93,17 +94,25 @@ _RADIUS_WINDOW = 0.5
 """The leading-edge circle is fitted to the outline within this many nose radii (arc
 length) of the leading edge: a NACA nose's radius to 4 %."""
 _NOSE_PINNED = 0.005
-"""The nose polynomial's radius is taken where its fit pins it down to this share (the
-standard error of its square term, from the residual): exact points do, scattered ones do
-not (seven coefficients fitted to a dozen points hand the radius their scatter over the
-radius many times over, where the circle averages it out)..."""
-_NOSE_FIT_POINTS = 4
-"""...fitted to at least this many points either side of the leading edge (with three, a
-sparse thin nose is fitted by curves of every radius)..."""
+"""The nose series' radius is taken where its fit pins it down to this share (its standard
+error, from the residual): exact points do over a few points each side, points printed to
+five decimals over more of them, scattered ones over none (seven coefficients fitted to a
+dozen scattered points hand the radius their scatter over the radius many times over, where
+the circle averages it out)..."""
+_NOSE_WINDOWS = (4, 5, 6, 8, 11, 16, 23, 32)
+"""...fitted to this many of the outline's points nearest the leading edge on either side
+(or those within :data:`_RADIUS_WINDOW` of the circle's radius of arc, if more), the
+narrowest window that pins it (with three, a sparse thin nose is fitted by curves of every
+radius)..."""
 _NOSE_STABLE = 0.01
-"""...and keeping its radius to this share when fitted to a point more each side: a nose of
-another kind than NACA's is fitted as closely by the polynomial over a sparse file's
-points, but not as steadily..."""
+"""...if it keeps its radius to this share over the next wider window and with the frame
+moved :data:`_NOSE_SHIFT` of a radius along the outline either way: a nose the series does
+not follow over its points, or a frame its sparse points leave uncertain (a thick nose's
+leading edge read off its vertex), moves it more..."""
+_NOSE_SHIFT = 0.02
+_NOSE_SPARE = 2
+"""...fitted with this many points more than its seven coefficients at least (with one, the
+residual tells nothing of the radius' error)."""
 _NOSE_AGREES = 0.5
 """...and within this factor of the circle's radius (a guard)."""
 MIN_ARC_POINTS = 5
@@ -729,17 +738,22 @@ def _farthest_point(curve: Curve, point: np.ndarray, vertex: int) -> float:
                                     float(point[1]))
 
 
-def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
-    """Radius of the nose, the osculating circle's at the leading edge, and the number of
-    the outline's own points within one nose radius.
+def le_radius(curve: Curve, leading: float, scatter: float = 0.0) -> tuple[float, int, bool]:
+    """Radius of the nose, the osculating circle's at the leading edge; the number of the
+    outline's own points within one nose radius; whether the points pinned the radius down.
 
-    A circle (:func:`circle_fit`) fitted to the outline within :data:`_RADIUS_WINDOW` nose
-    radii (the radius of curvature there, first) of the leading edge reads it to a few per
-    cent where the nose is nearly a circle; a NACA nose is not (its curvature falls off as
-    ``|y|`` from the tip, steeply on a thick section). Where the points pin it down
-    (:data:`_NOSE_PINNED`), the radius is the osculating circle's of the curve ``x(y)`` that
-    :func:`_nose_polynomial` fits to them instead. On a polygon the
-    vertices in the window are fitted with a circle (at least two either side).
+    A round nose is, on each side, a series in the square root of the depth into the
+    section along the nose's normal, ``y = +-a sqrt(x) + b x + c x^1.5 + d x^2 + ...``, whose
+    radius is ``a^2 / 2`` (NACA's thickness is such a series, a circle's and an ellipse's
+    too). Where the outline's points pin it down (:func:`_nose_series`), that is the
+    radius. Else it is the radius of a circle (:func:`circle_fit`) fitted to the outline
+    within :data:`_RADIUS_WINDOW` nose radii (arc length) of the leading edge, which reads
+    the osculating circle to a few per cent where the nose is nearly a circle over that arc:
+    a thin NACA nose is, a thick one is not (its curvature falls off on the chord's scale,
+    which a large radius spans). On a polygon the vertices in the window are fitted with a
+    circle (at least two either side), never pinned. ``scatter``: the points' about the
+    curve (normalised frame), a fit's or their printed digits' (the radius is pinned down
+    against it).
 
     Examples
     --------
@@ -747,9 +761,9 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
     >>> from camberline.options import Outline
     >>> t = np.linspace(0.0, 2 * np.pi, 60, endpoint=False)
     >>> ellipse = np.column_stack([np.cos(t), 0.3 * np.sin(t)])  # nose radius b^2 / a
-    >>> radius, points = le_radius(read_outline(ellipse, Outline.SMOOTH), 0.0)
-    >>> round(radius, 2), points
-    (0.09, 5)
+    >>> radius, points, pinned = le_radius(read_outline(ellipse, Outline.SMOOTH), 0.0)
+    >>> round(radius, 4), points, pinned
+    (0.09, 5, True)
     """
     first = _kernels.radius_estimate(curve.knots, curve.coefficients, curve.vertices, leading,
                              curve.reading == "polygon")
@@ -761,56 +775,81 @@ def le_radius(curve: Curve, leading: float) -> tuple[float, int]:
         nearest = int(np.argmin(np.abs(offset)))
         window = np.union1d(np.flatnonzero(np.abs(offset) <= reach),
                             (nearest + np.arange(-2, 3)) % n)
-        return circle_fit(curve.vertices[window])[1], inside
+        return circle_fit(curve.vertices[window])[1], inside, False
     radius = circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1]
-    return _nose_polynomial(curve, leading, offset, radius), inside
+    series = _nose_series(curve, leading, radius, scatter)
+    return (radius, inside, False) if series is None else (series, inside, True)
 
 
-def _nose_polynomial(curve: Curve, leading: float, offset: np.ndarray, radius: float) -> float:
-    """The osculating radius at the leading edge of the polynomial ``x(y)`` least-squares
-    fitted to the outline's points round it, in the frame of the curve's tangent there
-    (``x`` into the section): powers of ``y`` to the fourth and odd powers of ``|y|`` to the
-    fifth, which a nose of the NACA kind (``y ~ sqrt(x)`` plus a series in ``x``) follows,
-    and a circle too, over :data:`_RADIUS_WINDOW` of ``radius`` (the circle's) or the
-    :data:`_NOSE_FIT_POINTS` nearest points each side. The fit must pin its radius down
-    (its standard error within :data:`_NOSE_PINNED`) and keep it, within
-    :data:`_NOSE_STABLE`, when a point more each side is fitted; else ``radius``."""
+def _nose_series(curve: Curve, leading: float, radius: float, scatter: float) -> float | None:
+    """The radius of the nose series (:func:`le_radius`) least-squares fitted to the
+    outline's points round the leading edge, in the frame of the curve's tangent there:
+    over the narrowest of :data:`_NOSE_WINDOWS` that pins it down (its standard error within
+    :data:`_NOSE_PINNED`, the points scattered by ``scatter`` at least) and keeps it, within
+    :data:`_NOSE_STABLE`, over the next wider window and in the frames :data:`_NOSE_SHIFT`
+    of ``radius`` (the circle's) along the outline either way; None where none does."""
+    frame = _nose_frame(curve, leading)
+    offset = frame[2]
     before, after = np.sort(-offset[offset < 0]), np.sort(offset[offset > 0])
-    if min(len(before), len(after)) <= _NOSE_FIT_POINTS:
-        return radius
-    point, tangent, _ = curve.jet(np.array(leading))
+    windows = np.array([k for k in _NOSE_WINDOWS if k <= min(len(before), len(after))])
+    if len(windows) < 2:
+        return None
+    reaches = np.maximum(_RADIUS_WINDOW * radius,
+                         np.maximum(before[windows - 1], after[windows - 1]))
+    moved: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # made once, when needed
+    for reach, wider in itertools.pairwise(reaches):
+        first, error = _series_radius(*frame, reach, radius, scatter)
+        if not (error <= _NOSE_PINNED and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
+            continue
+        moved = moved or [_nose_frame(curve, leading + shift * radius)
+                          for shift in (-_NOSE_SHIFT, _NOSE_SHIFT)]
+        checks = np.array([_series_radius(*frame, wider, radius, scatter)[0]]
+                          + [_series_radius(*other, reach, radius, scatter)[0]
+                             for other in moved])
+        if np.all(np.abs(checks / first - 1.0) <= _NOSE_STABLE):
+            return first
+    return None
+
+
+def _nose_frame(curve: Curve, anchor: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The outline's points in the frame of the curve's tangent at parameter ``anchor``:
+    their depth along its inward normal, their distance along the tangent and their
+    parameters' offsets from ``anchor``."""
+    point, tangent, _ = curve.jet(np.array(anchor))
     tangent = tangent / np.hypot(*tangent)
     local = curve.vertices - point
-    x, y = local @ np.array([-tangent[1], tangent[0]]), local @ tangent
-
-    def fitted(points: int) -> tuple[float, float]:
-        reach = max(_RADIUS_WINDOW * radius, before[points - 1], after[points - 1])
-        near = np.abs(offset) <= reach * (1.0 + 1e-9)
-        return _polynomial_radius(x[near], y[near])
-
-    first, error = fitted(_NOSE_FIT_POINTS)
-    if not (error <= _NOSE_PINNED and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
-        return radius  # (scattered points: the wider fit is spared)
-    wider, _ = fitted(_NOSE_FIT_POINTS + 1)
-    return first if abs(wider / first - 1.0) <= _NOSE_STABLE else radius
+    return (local @ np.array([-tangent[1], tangent[0]]), local @ tangent,
+            _kernels.offsets(curve.knots, anchor))
 
 
-def _polynomial_radius(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
-    """:func:`_nose_polynomial`'s radius from the points ``(x, y)`` of its frame, and its
-    relative standard error (from the fit's residual: noise leaves the radius unknown to
-    that share); NaN and infinity where no such fit holds (too few points, a curve bent the
-    other way)."""
-    size = float(np.abs(y).max())
-    if not size > 0:
+def _series_radius(depth: np.ndarray, along: np.ndarray, offset: np.ndarray, reach: float,
+                   radius: float, scatter: float) -> tuple[float, float]:
+    """:func:`_nose_series`'s radius from the points of a frame (:func:`_nose_frame`)
+    within ``reach`` of its anchor, and its relative standard error: from the fit's residual
+    or the points' ``scatter``, whichever is larger (rounding to a few printed digits moves
+    a sparse nose's points together, and the fit follows them); NaN and infinity where no
+    such fit holds (too few points, columns dependent).
+
+    A point's distance to the series is its offset along the tangent over ``sqrt(1 +
+    y'^2)``, ``y' ~ a / (2 sqrt(x))``: weighted so, with ``a^2 = 2 radius``, the points round
+    the tip, whose depth their scatter moves most against its size, count as much as their
+    distance from the curve."""
+    near = (np.abs(offset) <= reach * (1.0 + 1e-9)) & (depth > 0)
+    size = float(np.abs(along[near]).max(initial=0.0))
+    spare = int(near.sum()) - 7
+    if not size > 0 or spare < _NOSE_SPARE:
         return np.nan, np.inf
     # Scaled: the powers' columns stay of one order.
-    fit = _kernels.radius_fit(np.ascontiguousarray(y / size), np.ascontiguousarray(x / size))
-    spare = len(y) - 7
-    if fit is None or spare < 1 or not fit[1] > 0:
+    weight = 1.0 / np.sqrt(1.0 + radius / (2.0 * depth[near]))
+    fit = _kernels.nose_fit(np.ascontiguousarray(depth[near] / size),
+                            np.ascontiguousarray(along[near] / size),
+                            np.ascontiguousarray(offset[near] > 0, dtype=np.uint8),
+                            np.ascontiguousarray(weight))
+    if fit is None or not abs(fit[0]) > 0:
         return np.nan, np.inf
-    slope, bend, residual, entry = fit
-    variance = residual / spare * entry
-    return float(size * (1.0 + slope**2) ** 1.5 / (2.0 * bend)), float(np.sqrt(variance) / bend)
+    slope, residual, entry = fit
+    variance = max(residual / spare, (scatter / size) ** 2)
+    return float(size * slope**2 / 2.0), float(2.0 * np.sqrt(variance * entry) / abs(slope))
 
 
 def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False,

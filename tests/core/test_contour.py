@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import shapely
 
 import camberline
 from camberline.contour import MIN_POINTS
@@ -122,6 +123,20 @@ def test_self_touching_outline() -> None:
     with pytest.raises(camberline.ContourError) as info:
         camberline.prepare_contour(touching)
     assert info.value.code == "self_intersecting"
+
+
+@pytest.mark.parametrize(("code", "n"), [("0004", 400), ("0006", 400), ("0009", 800)])
+def test_a_sharp_edge_printed_onto_one_point_is_answered(code: str, n: int) -> None:
+    """A thin section's last stations printed to 5 decimals round onto one point on both
+    surfaces (on y = 0, 6e-5 before the trailing edge): a zero-width spike, its polygon
+    self-touching, not a crossing. Answered: the trailing edge at (1, 0), the line on the
+    chord to the digits' step."""
+    points = camberline.naca(code, n).round(5)
+    assert not shapely.Polygon(points).is_valid
+    result = camberline.extract_camber(points)
+    assert np.abs(result.trailing_edge - [1.0, 0.0]).max() <= 1e-5
+    assert abs(result.max_camber) <= 2e-5
+    assert result.noise == 0.0  # a design file still
 
 
 def test_two_loops() -> None:

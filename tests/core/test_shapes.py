@@ -10,6 +10,7 @@ import shapely
 
 import camberline
 from support import shapes
+from support.truth import DATA
 
 READINGS = ["smooth", "polygon"]
 END_TOL = 1e-3  # chord
@@ -182,21 +183,50 @@ def test_thick_sections_have_a_chord() -> None:
     assert "sparse_nose" not in codes(result)
 
 
-@pytest.mark.parametrize("n", [100, 160, 200, 400])
-def test_naca_00tt_leading_edge_radius(n: int) -> None:
+RADIUS_FLAGS = {"sparse_nose", "uncertain_le_radius"}
+
+
+@pytest.mark.parametrize("decimals", [None, 6, 5])
+@pytest.mark.parametrize("n", [30, 40, 50, 60, 100, 160, 200, 400])
+def test_naca_00tt_leading_edge_radius(n: int, decimals: int | None) -> None:
     """The osculating circle at the nose, 1.1019 t^2 for NACA 00tt, within 2 % from 4 % to
-    60 % thick, or the nose flagged as sparse: a circle fitted over half a radius of arc
-    read thick noses 3.5-14 % small (their curvature falls off as |y| from the tip) and thin
-    ones 2-4 % large; the polynomial fitted to the points instead keeps within 0.7 %."""
+    60 % thick, from exact points and from points printed to 6 or 5 decimals, or the radius
+    flagged. The nose series the points pin down keeps within 1 %; the circle over half a
+    radius of arc read thick noses 3.5-14 % small and thin ones 2-4 % large, unflagged."""
     worst = 0.0
     for tt in (4, 6, 9, 12, 15, 20, 30, 40, 50, 60):
-        result = camberline.extract_camber(camberline.naca(f"00{tt:02d}", n))
+        points = camberline.naca(f"00{tt:02d}", n)
+        result = camberline.extract_camber(points if decimals is None else
+                                           points.round(decimals))
         error = result.le_radius / (1.1019 * (tt / 100) ** 2) - 1.0
-        if "sparse_nose" not in codes(result):
+        if not RADIUS_FLAGS & set(codes(result)):
             worst = max(worst, abs(error))
             assert abs(error) <= 0.02, tt
-    print(f"NACA 00tt of {n} points: leading-edge radius within {worst:.1e} of 1.1019 t^2")
+    print(f"NACA 00tt of {n} points ({decimals} decimals): leading-edge radius within "
+          f"{worst:.1e} of 1.1019 t^2")
     assert worst <= 0.01
+
+
+def test_a_sparse_thick_nose_is_read_or_flagged() -> None:
+    """NACA 0060 from 40 points: the series pins the nose down to 1 % (the circle read it
+    14 % small). From 30 it cannot: the circle's radius, flagged (and the line, which the
+    smooth and polygon readings of so few points put apart)."""
+    nominal = 1.1019 * 0.6**2
+    result = camberline.extract_camber(camberline.naca("0060", 40))
+    assert result.le_radius == pytest.approx(nominal, rel=0.01)
+    assert codes(result) == []
+    sparser = camberline.extract_camber(camberline.naca("0060", 30))
+    assert "uncertain_le_radius" in codes(sparser)
+    assert f"{sparser.le_radius:.4f} chord" in str(sparser.warnings)  # the radius it read
+
+
+@pytest.mark.parametrize(("name", "thickness"), [("naca0018.dat", 0.18), ("naca0080.dat", 0.8)])
+def test_printed_naca_tables_give_their_radius(name: str, thickness: float) -> None:
+    """Two UIUC files of NACA sections: 35 points printed to 4-5 decimals (the classic
+    table's stations), and 399 points of an 80 % thick one. Their noses read to 0.5 % of
+    1.1019 t^2 (the circle read them 7 % small and 2.2 % large)."""
+    result = camberline.extract_camber(camberline.read_dat((DATA / name).read_text()))
+    assert result.le_radius == pytest.approx(1.1019 * thickness**2, rel=0.005)
 
 
 def test_a_noisy_nose_keeps_the_circles_radius() -> None:

@@ -120,7 +120,8 @@ def test_batch_accounts_for_every_file_and_resumes(folder: Path, tmp_path: Path)
     out = tmp_path / "out" / "results.jsonl"  # the folder is made
     run = camber("batch", folder, "--out", out, "--workers", "2")
     assert run.returncode == 0, run.stderr
-    assert run.stdout.startswith("9 files: 8 results, 1 errors, 0 already in")
+    files = len(list(folder.glob("*.dat")))  # the data files and the bad one
+    assert run.stdout.startswith(f"{files} files: {files - 1} results, 1 errors, 0 already in")
     assert re.search(r"done in \d+\.\d\d s from the command's start \(\d+ files/s; \d+ "
                      r"files/s once its 2 workers were up\)$", run.stdout.strip())
     found = result_lines(out)
@@ -132,8 +133,8 @@ def test_batch_accounts_for_every_file_and_resumes(folder: Path, tmp_path: Path)
     CamberResponse.model_validate(found["e694.dat"]["result"])
 
     again = camber("batch", folder, "--out", out)
-    assert again.stdout.startswith("9 files: 0 results, 0 errors, 9 already in")
-    assert len(result_lines(out)) == 9
+    assert again.stdout.startswith(f"{files} files: 0 results, 0 errors, {files} already in")
+    assert len(result_lines(out)) == files
 
     # An interrupted run: two lines missing and the last one torn mid-write.
     kept = out.read_text().splitlines(keepends=True)[:6]
@@ -141,8 +142,8 @@ def test_batch_accounts_for_every_file_and_resumes(folder: Path, tmp_path: Path)
     redone = set(found) - {json.loads(line)["file"] for line in kept}
     errors = int("zz-bad.dat" in redone)
     resumed = camber("batch", folder, "--out", out)
-    assert resumed.stdout.startswith(f"9 files: {3 - errors} results, {errors} errors, "
-                                     "6 already in")
+    assert resumed.stdout.startswith(f"{files} files: {files - 6 - errors} results, "
+                                     f"{errors} errors, 6 already in")
     assert sorted(result_lines(out)) == sorted(found)
 
 
