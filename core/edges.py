@@ -81,10 +81,14 @@ within 0.03 along its outline): the tangent of a thick root's camber line, fitte
 radii back (40 % of its chord) where its aft camber bends it, put its leading edge up to 16 %
 of the chord down the lower surface."""
 _FIT_NOSE_DEGREE = 2
-"""A fit through measured points has its camber line's forward tangent from a quadratic: the
-cubic's extrapolation to the nose hands it the medial points' scatter (the tangent of a 24 %
-thick section scattered by 3 degrees, its leading edge by 3.5e-3 chord, from 2,000 points at
-5e-4)."""
+"""A fit through points scattered by more than :data:`_CUBIC_NOSE_SCATTER` has its camber
+line's forward tangent from a quadratic: the cubic's extrapolation to the nose hands it the
+medial points' scatter (the tangent of a 24 % thick section scattered by 3 degrees, its
+leading edge by 3.5e-3 chord, from 2,000 points at 5e-4)..."""
+_CUBIC_NOSE_SCATTER = 1e-4
+"""...and through points scattered less, from the cubic, as a smooth reading's: a quadratic
+cannot follow a camber line that bends hard near its nose (NACA 23015's tangent 5.5 degrees
+off, its leading edge 2.4e-3 chord along the nose, from a file printed to 5 decimals)."""
 _SCATTERED_CIRCLE_TURN = np.radians(30.0)
 """A nose circle drawn only within a fit's scatter puts the leading edge where its axis
 crosses it only where the camber line leaves the nose turned this far off the chord or more
@@ -638,7 +642,7 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
         float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
         np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT,
-        _FIT_NOSE_DEGREE if curve.reading == "fit" else 3, _LEADING_REACH)
+        _FIT_NOSE_DEGREE if curve.scatter > _CUBIC_NOSE_SCATTER else 3, _LEADING_REACH)
     point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.

@@ -150,14 +150,17 @@ def test_crossings_larger_than_the_scatter_are_refused(sigma):
     assert error.value.code == camberline.ErrorCode.SELF_INTERSECTING
 
 
+@pytest.mark.parametrize("code", ["4412", "23015", "0006", "2412"])
 @pytest.mark.parametrize("decimals", [5, 6])
 @pytest.mark.parametrize("n", [2000, 4000, 10000, 20000])
-def test_dense_rounded_files_are_answered(n, decimals):
-    """NACA 4412 at up to 20,000 cosine-spaced points written with 5 or 6 decimals (the
-    rounding larger than the spacing at the nose): answered within 1e-4 chord of the
-    analytic section's medial axis (measured: 3.1e-6 at most)."""
-    result = camberline.extract_camber(rounded_naca("4412", n, decimals))
-    upper, lower = naca_truth("4412")
+def test_dense_rounded_files_are_answered(n, decimals, code):
+    """NACA sections at up to 20,000 cosine-spaced points written with 5 or 6 decimals (the
+    rounding larger than the spacing at the nose; NACA 0006's last stations printed onto
+    one point): answered within 1e-4 chord of the analytic section's medial axis. NACA
+    23015's camber line bends hard behind its nose: a quadratic fitted there put its
+    leading edge 2.4e-3 chord along the nose."""
+    result = camberline.extract_camber(rounded_naca(code, n, decimals))
+    upper, lower = naca_truth(code)
     points = checked_points(result.camber, result.chord_fraction)
     assert medial_errors(points, upper, lower, result.chord).max() <= 1e-4
     assert result.noise <= 10.0 ** -decimals
