@@ -450,16 +450,18 @@ def run_bounds(const unsigned char[::1] mask, Py_ssize_t index):
 
 
 def nose_fit(const double[::1] depth, const double[::1] along, const uint8_t[::1] upper,
-             const double[::1] weight):
-    """The least-squares fit of ``along`` by the columns ``+-s`` (the sign ``upper``'s) and
-    ``s^2, s^3, s^4`` on each side apart, ``s`` the square root of ``depth``, each point's
-    row and target times its ``weight`` (Householder's
-    QR: numpy's lstsq and inverse spend ten times as long in their set-up on the dozen points
-    of a nose): the coefficient of ``+-s``, the residual's sum of squares and the ``[0, 0]``
-    entry of the normal matrix's inverse; None where the points do not fix the seven
-    coefficients (fewer of them, or columns dependent to round-off)."""
+             double radius, double size):
+    """The weighted least-squares fit of ``along`` by the columns ``+-s`` (the sign
+    ``upper``'s) and ``s^2, s^3, s^4`` on each side apart, ``s`` the square root of
+    ``depth``, both over ``size`` (the columns stay of one order), each point's row and
+    target times ``1 / sqrt(1 + radius / (2 depth))`` (0 at no depth: see
+    :meth:`camberline.edges._NoseFrame.radius`) (Householder's QR: numpy's lstsq and inverse
+    spend ten times as long in their set-up on the dozen points of a nose): the coefficient
+    of ``+-s``, the residual's sum of squares and the ``[0, 0]`` entry of the normal
+    matrix's inverse; None where the points do not fix the seven coefficients (fewer of
+    them, or columns dependent to round-off)."""
     cdef Py_ssize_t n = depth.shape[0], i, j, k, side
-    cdef double root
+    cdef double root, weight
     if n < 7:
         return None
     cdef double[:, ::1] a = np.empty((n, 7))
@@ -468,16 +470,16 @@ def nose_fit(const double[::1] depth, const double[::1] along, const uint8_t[::1
     cdef double[7][7] inverse
     cdef double norm, alpha, dot, scale = 0.0, v0, residual = 0.0, total, entry = 0.0
     for i in range(n):
-        root = sqrt(max(depth[i], 0.0))
+        root = sqrt(max(depth[i] / size, 0.0))
+        weight = 1.0 / sqrt(1.0 + radius / (2.0 * depth[i])) if depth[i] > 0 else 0.0
         side = 1 if upper[i] else 2
-        a[i, 0] = root if upper[i] else -root
-        for k in range(1, 7):
-            a[i, k] = 0.0
-        a[i, side], a[i, side + 2], a[i, side + 4] = root * root, root * root * root, \
-            root * root * root * root
         for k in range(7):
-            a[i, k] *= weight[i]
-        b[i] = along[i] * weight[i]
+            a[i, k] = 0.0
+        a[i, 0] = weight * (root if upper[i] else -root)
+        a[i, side] = weight * root * root
+        a[i, side + 2] = weight * root * root * root
+        a[i, side + 4] = weight * root * root * root * root
+        b[i] = weight * along[i] / size
     for j in range(7):
         norm = 0.0
         for i in range(j, n):

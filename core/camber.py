@@ -78,7 +78,13 @@ _NOSE_POINTS = 3
 _BLUNT_NOSE = 0.03
 """Chords: a nose radius the points do not pin down, read from a circle, is flagged past this
 (a circle over half a radius of arc reads NACA noses from 30 % thick on 3.5-14 % small: their
-curvature falls off on the chord's scale, which a large radius spans)."""
+curvature falls off on the chord's scale, which a large radius spans)..."""
+_COARSE_DIGITS = 1e-3
+"""...and one whose points are rounded by their printed digits by more than this share of
+its radius (NACA 0004 from 500 points at 5 decimals: its circle 3.2 % large; eight of the
+UIUC sample's files, printed to four decimals or with small noses), or are exact (too sparse
+for the series: NACA 23012 from 53 points, its circle 3.6 % small). Measured points are
+flagged as such (``noisy_outline``)."""
 _BLUNT_CORNER = np.radians(45.0)
 """A corner nose this blunt (included angle) is likelier a round nose sampled too sparsely."""
 _READINGS_TOLERANCE = 5e-4
@@ -463,10 +469,8 @@ def extract_camber(
             curve = dataclasses.replace(curve, scatter=noise)
         # A thinned outline's polygon strays too little from its smooth reading for their
         # lines to differ: the readings are not compared.
-        # Printed digits round each coordinate by a uniform error of a step's width.
-        scatter = noise if outline is Outline.FIT else contour.step / np.sqrt(12.0)
         line = _refined_line(curve, nose, round_trailing_edge(curve, tail, te), ridge,
-                             n_points, convention, watch, scatter,
+                             n_points, convention, watch, contour, noise,
                              outline_points=None if kept is None else contour.ring)
 
     if contour.kind is InputKind.POINT_CLOUD:
@@ -655,12 +659,13 @@ def _plain_line(ring: np.ndarray, te: TrailingEdge, ridge: _Ridge,
 
 def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _Ridge,
                   n_points: int | None, convention: Convention, watch: _Stopwatch,
-                  scatter: float, outline_points: np.ndarray | None = None) -> _Line:
+                  contour: Contour, noise: float, outline_points: np.ndarray | None = None
+                  ) -> _Line:
     """Camber points with the edges, as many as keep the polyline on the line to
     :data:`camberline.refine.LINE_TOLERANCE` (or ``n_points`` cosine stations): equidistant from
     both sides (medial), or midway across the outline on each chord normal (chord-normal).
-    ``scatter``: the points' about ``curve`` (normalised frame), a fit's or their printed
-    digits'. ``outline_points``: all the outline's points, when ``curve`` was read through
+    ``contour``, ``noise``: the points read and their scatter as a fit reads it (normalised
+    frame). ``outline_points``: all the outline's points, when ``curve`` was read through
     fewer of them (:func:`camberline.outline.thin_outline`); the readings are then not
     compared."""
     ring = curve.vertices
@@ -669,6 +674,10 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     notes = []
     radius = 0.0
     if nose_end.kind is EndKind.ROUND:
+        # Printed digits round each coordinate by a uniform error of a step's width; points
+        # read smooth on request keep the scatter estimated.
+        digits = contour.step / np.sqrt(12.0)
+        scatter = noise if curve.reading is Outline.FIT else max(contour.noise, digits)
         radius, nose_points, pinned = le_radius(curve, nose[0], scatter)
         if nose_points < _NOSE_POINTS and outline_points is not None:
             nose_points = int(np.sum(np.hypot(*(outline_points - leading).T) <= radius))
@@ -677,12 +686,19 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                 f"{nose_points} of the outline's points within a nose radius of the leading "
                 f"edge (fewer than {_NOSE_POINTS}): the leading-edge radius, "
                 f"{radius / chord.scale:.4f} chord, is the spline's between them")))
-        elif not pinned and radius > _BLUNT_NOSE * chord.scale:
+        elif not pinned and (radius > _BLUNT_NOSE * chord.scale or scatter == 0
+                             or digits > _COARSE_DIGITS * radius):
+            if radius > _BLUNT_NOSE * chord.scale:
+                why = f"a nose over {_BLUNT_NOSE:.0%} of the chord departs from it there"
+            elif scatter == 0:
+                why = "exact points, too few round the nose for its series"
+            else:
+                why = (f"the points' printed digits round them by {digits / chord.scale:.1e} "
+                       f"chord, over {_COARSE_DIGITS:.1%} of it")
             notes.append(AnswerWarning(WarningCode.UNCERTAIN_LE_RADIUS, (
                 f"the points do not pin the nose's osculating circle down: the leading-edge "
                 f"radius, {radius / chord.scale:.4f} chord, is a circle's fitted over half a "
-                f"radius of arc, which on a nose this blunt (over {_BLUNT_NOSE:.0%} of the "
-                "chord) may be several per cent off")))
+                f"radius of arc ({why}), and may be several per cent off")))
     elif nose_end.kind is EndKind.SHARP and nose_end.angle >= _BLUNT_CORNER:
         notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
             f"the nose is one point where the outline turns by "

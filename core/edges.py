@@ -792,68 +792,80 @@ def _nose_series(curve: Curve, leading: float, radius: float, scatter: float) ->
     :data:`_NOSE_PINNED`, the points scattered by ``scatter`` at least) and keeps it, within
     :data:`_NOSE_STABLE`, over the next wider window and in the frames :data:`_NOSE_SHIFT`
     of ``radius`` (the circle's) along the outline either way; None where none does."""
-    frame = _nose_frame(curve, leading)
-    offset = frame[2]
-    before, after = np.sort(-offset[offset < 0]), np.sort(offset[offset > 0])
+    frame = _NoseFrame.at(curve, leading)
+    ahead = frame.ahead.astype(bool)
+    before, after = frame.reach[~ahead & (frame.reach > 0)], frame.reach[ahead]
     windows = np.array([k for k in _NOSE_WINDOWS if k <= min(len(before), len(after))])
     if len(windows) < 2:
         return None
     reaches = np.maximum(_RADIUS_WINDOW * radius,
                          np.maximum(before[windows - 1], after[windows - 1]))
-    moved: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # made once, when needed
+    moved: list[_NoseFrame] = []  # made once, when needed
     for reach, wider in itertools.pairwise(reaches):
-        first, error = _series_radius(*frame, reach, radius, scatter)
+        first, error = frame.radius(reach, radius, scatter)
         if not (error <= _NOSE_PINNED and _NOSE_AGREES <= first / radius <= 1.0 / _NOSE_AGREES):
             continue
-        moved = moved or [_nose_frame(curve, leading + shift * radius)
+        moved = moved or [_NoseFrame.at(curve, leading + shift * radius)
                           for shift in (-_NOSE_SHIFT, _NOSE_SHIFT)]
-        checks = np.array([_series_radius(*frame, wider, radius, scatter)[0]]
-                          + [_series_radius(*other, reach, radius, scatter)[0]
-                             for other in moved])
+        checks = np.array([frame.radius(wider, radius, scatter)[0]]
+                          + [other.radius(reach, radius, scatter)[0] for other in moved])
         if np.all(np.abs(checks / first - 1.0) <= _NOSE_STABLE):
             return first
     return None
 
 
-def _nose_frame(curve: Curve, anchor: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The outline's points in the frame of the curve's tangent at parameter ``anchor``:
-    their depth along its inward normal, their distance along the tangent and their
-    parameters' offsets from ``anchor``."""
-    point, tangent, _ = curve.jet(np.array(anchor))
-    tangent = tangent / np.hypot(*tangent)
-    local = curve.vertices - point
-    return (local @ np.array([-tangent[1], tangent[0]]), local @ tangent,
-            _kernels.offsets(curve.knots, anchor))
+@dataclass(frozen=True)
+class _NoseFrame:
+    """The outline's points in the frame of the curve's tangent at a parameter, nearest
+    first along the curve: their parameters' distance from it, their depth along its inward
+    normal, their distance along the tangent, whether they lie ahead of it, and over each
+    first so many of them the largest distance along the tangent and the count of points
+    deeper than the tangent."""
 
+    reach: np.ndarray
+    depth: np.ndarray
+    along: np.ndarray
+    ahead: np.ndarray
+    size: np.ndarray
+    inside: np.ndarray
 
-def _series_radius(depth: np.ndarray, along: np.ndarray, offset: np.ndarray, reach: float,
-                   radius: float, scatter: float) -> tuple[float, float]:
-    """:func:`_nose_series`'s radius from the points of a frame (:func:`_nose_frame`)
-    within ``reach`` of its anchor, and its relative standard error: from the fit's residual
-    or the points' ``scatter``, whichever is larger (rounding to a few printed digits moves
-    a sparse nose's points together, and the fit follows them); NaN and infinity where no
-    such fit holds (too few points, columns dependent).
+    @classmethod
+    def at(cls, curve: Curve, anchor: float) -> _NoseFrame:
+        point, tangent, _ = curve.jet(np.array(anchor))
+        tangent = tangent / np.hypot(*tangent)
+        offset = _kernels.offsets(curve.knots, anchor)
+        order = np.argsort(np.abs(offset), kind="stable")
+        local = curve.vertices[order] - point
+        along = local @ tangent
+        depth = local @ np.array([-tangent[1], tangent[0]])
+        return cls(np.abs(offset[order]), depth, along,
+                   (offset[order] > 0).astype(np.uint8), np.maximum.accumulate(np.abs(along)),
+                   np.cumsum(depth > 0))
 
-    A point's distance to the series is its offset along the tangent over ``sqrt(1 +
-    y'^2)``, ``y' ~ a / (2 sqrt(x))``: weighted so, with ``a^2 = 2 radius``, the points round
-    the tip, whose depth their scatter moves most against its size, count as much as their
-    distance from the curve."""
-    near = (np.abs(offset) <= reach * (1.0 + 1e-9)) & (depth > 0)
-    size = float(np.abs(along[near]).max(initial=0.0))
-    spare = int(near.sum()) - 7
-    if not size > 0 or spare < _NOSE_SPARE:
-        return np.nan, np.inf
-    # Scaled: the powers' columns stay of one order.
-    weight = 1.0 / np.sqrt(1.0 + radius / (2.0 * depth[near]))
-    fit = _kernels.nose_fit(np.ascontiguousarray(depth[near] / size),
-                            np.ascontiguousarray(along[near] / size),
-                            np.ascontiguousarray(offset[near] > 0, dtype=np.uint8),
-                            np.ascontiguousarray(weight))
-    if fit is None or not abs(fit[0]) > 0:
-        return np.nan, np.inf
-    slope, residual, entry = fit
-    variance = max(residual / spare, (scatter / size) ** 2)
-    return float(size * slope**2 / 2.0), float(2.0 * np.sqrt(variance * entry) / abs(slope))
+    def radius(self, reach: float, radius: float, scatter: float) -> tuple[float, float]:
+        """:func:`_nose_series`'s radius from the points within ``reach`` of the anchor, and
+        its relative standard error: from the fit's residual or the points' ``scatter``,
+        whichever is larger (rounding to a few printed digits moves a sparse nose's points
+        together, and the fit follows them); NaN and infinity where no such fit holds (too
+        few points, columns dependent).
+
+        A point's distance to the series is its offset along the tangent over ``sqrt(1 +
+        y'^2)``, ``y' ~ a / (2 sqrt(x))``: weighted so (``a^2 = 2 radius``), the points round
+        the tip, whose depth their scatter moves most against its size, count as much as
+        their distance from the curve."""
+        count = int(np.searchsorted(self.reach, reach * (1.0 + 1e-9), side="right"))
+        if count == 0:
+            return np.nan, np.inf
+        size, spare = float(self.size[count - 1]), int(self.inside[count - 1]) - 7
+        if not size > 0 or spare < _NOSE_SPARE:
+            return np.nan, np.inf
+        fit = _kernels.nose_fit(self.depth[:count], self.along[:count], self.ahead[:count],
+                                radius, size)
+        if fit is None or not abs(fit[0]) > 0:
+            return np.nan, np.inf
+        slope, residual, entry = fit
+        variance = max(residual / spare, (scatter / size) ** 2)
+        return float(size * slope**2 / 2.0), float(2.0 * np.sqrt(variance * entry) / abs(slope))
 
 
 def round_edges(ring: np.ndarray, points: np.ndarray, *, drawn_only: bool = False,

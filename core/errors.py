@@ -72,9 +72,10 @@ class WarningCode(_DescribedCode):
     SPIKE = "spike", "a point lies far off the curve through its neighbours"
     SPARSE_NOSE = ("sparse_nose", "too few points round the nose: the leading-edge radius is "
                    "read from the spline between them")
-    UNCERTAIN_LE_RADIUS = ("uncertain_le_radius", "the points do not pin a blunt nose's "
-                           "leading-edge radius down: it is read from a circle, and may be "
-                           "several per cent off")
+    UNCERTAIN_LE_RADIUS = ("uncertain_le_radius", "the points do not pin the leading-edge "
+                           "radius of a blunt nose, of a sparse one or of one small beside "
+                           "their scatter down: it is read from a circle, and may be several "
+                           "per cent off")
     LARGE_TE_GAP = ("large_te_gap", "the trailing edge is open or blunt by more than half the "
                     "section's thickness")
     READINGS_DISAGREE = ("readings_disagree", "the smooth and the polygon reading of the points "

@@ -220,6 +220,21 @@ def test_a_sparse_thick_nose_is_read_or_flagged() -> None:
     assert f"{sparser.le_radius:.4f} chord" in str(sparser.warnings)  # the radius it read
 
 
+@pytest.mark.parametrize(("code", "n", "decimals", "why"), [
+    ("0004", 500, 5, "printed digits"),  # the circle 3.2 % large
+    ("23012", 53, None, "exact points"),  # the circle 3.6 % small
+])
+def test_a_radius_read_from_a_circle_is_flagged(code: str, n: int, decimals: int | None,
+                                                why: str) -> None:
+    """A nose the series cannot pin, neither blunt nor sparse by the point count: a thin one
+    rounded by its digits, a sparse cambered one given exact. Its circle's radius is
+    flagged, saying why."""
+    points = camberline.naca(code, n)
+    result = camberline.extract_camber(points if decimals is None else points.round(decimals))
+    assert codes(result) == ["uncertain_le_radius"]
+    assert why in result.warnings[0].detail
+
+
 @pytest.mark.parametrize(("name", "thickness"), [("naca0018.dat", 0.18), ("naca0080.dat", 0.8)])
 def test_printed_naca_tables_give_their_radius(name: str, thickness: float) -> None:
     """Two UIUC files of NACA sections: 35 points printed to 4-5 decimals (the classic
