@@ -97,6 +97,30 @@ def points_on(const double[:, :, ::1] by_power, const int64_t[::1] piece,
     return point_, d1_, d2_
 
 
+def off_reading(const double[:, :, ::1] by_power, const double[::1] knots,
+                const int64_t[::1] kept, const double[::1] length,
+                const double[:, ::1] points, const double[::1] along):
+    """The distance of points of a ring from a curve read through the ring's vertices
+    ``kept`` (its coefficients by power first, and knots), to first order, in one pass: each
+    is taken at its share of its piece's length along the ring (``along``, increasing;
+    ``length``: the ring's cumulative lengths, its perimeter last) and measured along the
+    normal there (:func:`camberline.outline.thin_outline`)."""
+    cdef Py_ssize_t m = points.shape[0], pieces = kept.shape[0], i, k = 0
+    cdef double start = length[kept[0]], end, t, x, y, dx, dy, unused
+    off_ = np.empty(m)
+    cdef double[::1] off = off_
+    end = length[kept[1]] if pieces > 1 else length[length.shape[0] - 1]
+    for i in range(m):
+        while k + 1 < pieces and along[i] >= end:
+            k += 1
+            start = end
+            end = length[kept[k + 1]] if k + 1 < pieces else length[length.shape[0] - 1]
+        t = (along[i] - start) / (end - start) * (knots[k + 1] - knots[k])
+        x, y, dx, dy, unused, unused = cubic_at(by_power, k, t)
+        off[i] = fabs((x - points[i, 0]) * dy - (y - points[i, 1]) * dx) / hypot(dx, dy)
+    return off_
+
+
 def polygon_gaps(const double[::1] knots, const double[:, :, ::1] coefficients):
     """:meth:`camberline.outline.Curve.polygon_gap` on a curve's knots and coefficients."""
     cdef Py_ssize_t k, n = knots.shape[0] - 1

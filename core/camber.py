@@ -686,11 +686,15 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                 f"{nose_points} of the outline's points within a nose radius of the leading "
                 f"edge (fewer than {_NOSE_POINTS}): the leading-edge radius, "
                 f"{radius / chord.scale:.4f} chord, is the spline's between them")))
-        elif not pinned and (radius > _BLUNT_NOSE * chord.scale or scatter == 0
-                             or digits > _COARSE_DIGITS * radius):
+        # A polygon's radius is its vertices' circle, never pinned: flagged where blunt.
+        smooth = curve.reading is not Outline.POLYGON
+        exact = smooth and scatter == 0
+        coarse = smooth and digits > _COARSE_DIGITS * radius
+        if nose_points >= _NOSE_POINTS and not pinned and (
+                radius > _BLUNT_NOSE * chord.scale or exact or coarse):
             if radius > _BLUNT_NOSE * chord.scale:
                 why = f"a nose over {_BLUNT_NOSE:.0%} of the chord departs from it there"
-            elif scatter == 0:
+            elif exact:
                 why = "exact points, too few round the nose for its series"
             else:
                 why = (f"the points' printed digits round them by {digits / chord.scale:.1e} "

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from .polyline import bounds
+
 __all__ = [
     "Frame", "OrientedBox", "chord_frame", "normalising_frame", "oriented_box",
 ]
@@ -85,7 +87,7 @@ def normalising_frame(points: np.ndarray) -> Frame:
     >>> frame.origin.tolist(), frame.scale, frame.to_local(np.array([6.0, 3.0])).tolist()
     ([4.0, 2.0], 4.0, [0.5, 0.25])
     """
-    lo, hi = points.min(axis=0), points.max(axis=0)
+    lo, hi = bounds(points)
     return Frame(origin=(lo + hi) / 2, axes=np.eye(2), scale=float(np.max(hi - lo)))
 
 
@@ -168,7 +170,7 @@ def oriented_box(ring: np.ndarray) -> OrientedBox:
         long_side = _diameter(ring)
     axes = _rotation(long_side)
     local = ring @ axes.T
-    lo, hi = local.min(axis=0), local.max(axis=0)
+    lo, hi = bounds(local)
     extent = float(hi[0] - lo[0])
     return OrientedBox(frame=Frame(origin=lo @ axes, axes=axes, scale=extent),
                        length=float(lengths.max()) / extent)

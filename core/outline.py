@@ -56,7 +56,7 @@ def turn_angles(ring: np.ndarray) -> np.ndarray:
     incoming = ring - cyclic_shift(ring, 1)
     outgoing = cyclic_shift(ring, -1) - ring
     cross = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
-    dot = (incoming * outgoing).sum(axis=1)
+    dot = incoming[:, 0] * outgoing[:, 0] + incoming[:, 1] * outgoing[:, 1]
     return np.arctan2(cross, dot)
 
 
@@ -360,6 +360,7 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
     >>> thin_outline(ellipse[::50], 1e-8, 1e-4) is None  # 80 points: their polygon strays
     True
     """
+    ring = np.ascontiguousarray(ring, dtype=float)
     n = len(ring)
     corners = find_corners(ring)
     keep = corners.copy()
@@ -370,16 +371,17 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
         curve = read_outline(ring[kept], Outline.SMOOTH)
         if not np.array_equal(curve.corners, corners[kept]):
             return None  # the thinned ring's corners are not the ring's own
-        piece = np.searchsorted(kept, np.arange(n), side="right") - 1
-        off = _off_reading(curve, kept, length, piece, ring, length[:n])
-        bad = off > tolerance
-        if not bad.any():
+        off = _kernels.off_reading(curve.coefficients, curve.knots, kept, length, ring,
+                                   length[:n])
+        bad = np.flatnonzero(off > tolerance)
+        if not len(bad):
             halfway = 0.5 * (ring + cyclic_shift(ring, -1))
-            strays = _off_reading(curve, kept, length, piece, halfway,
-                                  0.5 * (length[:n] + length[1:]))
+            strays = _kernels.off_reading(curve.coefficients, curve.knots, kept, length,
+                                          halfway, 0.5 * (length[:n] + length[1:]))
             return kept if strays.max() <= sagitta else None
+        # A vertex's piece is the last kept vertex's at or before it.
         worst = np.zeros(len(kept))
-        np.maximum.at(worst, piece[bad], off[bad])
+        np.maximum.at(worst, np.searchsorted(kept, bad, side="right") - 1, off[bad])
         split = np.flatnonzero(worst > 0)
         # The gap of a cubic spline falls as the fourth power of its knots' spacing.
         parts = np.ceil(_THIN_MARGIN * (worst[split] / tolerance) ** 0.25).astype(int)
@@ -387,19 +389,6 @@ def thin_outline(ring: np.ndarray, tolerance: float, sagitta: float) -> np.ndarr
         rows, step = group_offsets(parts - 1)
         keep[first[rows] + ((step + 1) * count[rows]) // parts[rows]] = True
     return None
-
-
-def _off_reading(curve: Curve, kept: np.ndarray, length: np.ndarray, piece: np.ndarray,
-                 points: np.ndarray, along: np.ndarray) -> np.ndarray:
-    """Distance of points from a thinned curve, to first order: each is taken at its share
-    of its piece's length along the ring (``along``) and measured along the normal there."""
-    start = length[kept][piece]
-    span = np.append(length[kept[1:]], length[-1])[piece] - start
-    t = (along - start) / span * np.diff(curve.knots)[piece]
-    position, tangent, _ = _kernels.points_on(curve.coefficients, piece, t, True)
-    away = position - points
-    return np.abs(away[:, 0] * tangent[:, 1] - away[:, 1] * tangent[:, 0]) / np.hypot(
-        tangent[:, 0], tangent[:, 1])
 
 
 @dataclass(frozen=True, eq=False)
