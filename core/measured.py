@@ -26,7 +26,7 @@ from scipy.spatial import cKDTree
 
 from . import _kernels
 from .outline import CORNER_RATIO, CORNER_TURN, SHARP_TURN
-from .polyline import bounds, edge_lengths
+from .polyline import bounds, edge_lengths, lengths
 
 __all__ = ["MIN_MEASURED_POINTS", "crossings_inside", "estimate_noise", "fit_outline",
            "measured_noise", "order_cloud", "printed_step"]
@@ -208,7 +208,7 @@ def estimate_noise(ring: np.ndarray) -> float:
         residual = _kernels.leave_one_out(ring, step)
         residual = residual[np.isfinite(residual)]
         found = float(np.sqrt(np.median(residual**2) / _RESIDUAL_SCALE)) if len(residual) else 0.0
-        apart = float(np.median(np.hypot(*(np.roll(ring, -step, axis=0) - ring).T)))
+        apart = float(np.median(lengths(np.roll(ring, -step, axis=0) - ring)))
         if apart >= _ESTIMATE_SPACING * found or n // (2 * step) < _ESTIMATE_WINDOWS:
             return found
         step *= 2
@@ -776,7 +776,7 @@ def _reparameterised(spline: BSpline, s: np.ndarray, points: np.ndarray) -> np.n
         a, edge = dense[k - 1], dense[k] - dense[k - 1]
         share = np.clip(np.einsum("ij,ij->i", points - a, edge)
                         / np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-300), 0.0, 1.0)
-        distance = np.hypot(*(points - a - share[:, None] * edge).T)
+        distance = lengths(points - a - share[:, None] * edge)
         nearer = distance < best
         best = np.where(nearer, distance, best)
         found = np.where(nearer, dense_s[k - 1] + share * (dense_s[k] - dense_s[k - 1]), found)
@@ -909,4 +909,4 @@ def _running_mean(points: np.ndarray, width: int) -> np.ndarray:
 
 
 def _arc_length(points: np.ndarray) -> np.ndarray:
-    return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+    return np.concatenate([[0.0], np.cumsum(lengths(np.diff(points, axis=0)))])
