@@ -187,8 +187,8 @@ class CamberResult:
         Radius of the osculating circle at the leading edge: of the nose series (each side
         ``+-a sqrt(x)`` and powers of ``sqrt(x)``) fitted to the outline's points round it
         where they pin it down, else of the circle fitted to the smooth reading within half
-        a nose radius of arc, flagged on a blunt nose (see
-        :func:`camberline.edges.le_radius`).
+        a nose radius of arc, flagged (``uncertain_le_radius``) where that may be several
+        per cent off (see :func:`camberline.edges.le_radius`).
     te_thickness : float
         Trailing-edge gap: the distance between the corners of a blunt or open trailing
         edge (0 for a sharp edge).
@@ -686,23 +686,9 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
                 f"{nose_points} of the outline's points within a nose radius of the leading "
                 f"edge (fewer than {_NOSE_POINTS}): the leading-edge radius, "
                 f"{radius / chord.scale:.4f} chord, is the spline's between them")))
-        # A polygon's radius is its vertices' circle, never pinned: flagged where blunt.
-        smooth = curve.reading is not Outline.POLYGON
-        exact = smooth and scatter == 0
-        coarse = smooth and digits > _COARSE_DIGITS * radius
-        if nose_points >= _NOSE_POINTS and not pinned and (
-                radius > _BLUNT_NOSE * chord.scale or exact or coarse):
-            if radius > _BLUNT_NOSE * chord.scale:
-                why = f"a nose over {_BLUNT_NOSE:.0%} of the chord departs from it there"
-            elif exact:
-                why = "exact points, too few round the nose for its series"
-            else:
-                why = (f"the points' printed digits round them by {digits / chord.scale:.1e} "
-                       f"chord, over {_COARSE_DIGITS:.1%} of it")
-            notes.append(AnswerWarning(WarningCode.UNCERTAIN_LE_RADIUS, (
-                f"the points do not pin the nose's osculating circle down: the leading-edge "
-                f"radius, {radius / chord.scale:.4f} chord, is a circle's fitted over half a "
-                f"radius of arc ({why}), and may be several per cent off")))
+        elif not pinned:
+            notes.extend(_circle_radius(radius / chord.scale, scatter / chord.scale,
+                                        digits / chord.scale, curve.reading))
     elif nose_end.kind is EndKind.SHARP and nose_end.angle >= _BLUNT_CORNER:
         notes.append(AnswerWarning(WarningCode.SPARSE_NOSE, (
             f"the nose is one point where the outline turns by "
@@ -753,6 +739,28 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     watch.lap("refine")
     return _Line(chord=chord, points=points, thickness=thickness, le_radius=radius,
                  te_thickness=te_thickness, warnings=tuple(notes), measured=measured)
+
+
+def _circle_radius(radius: float, scatter: float, digits: float, reading: Outline
+                   ) -> list[AnswerWarning]:
+    """The warning on a nose radius read from a circle (the points did not pin its series
+    down), all in chords, where that may be several per cent off: a blunt nose, exact points
+    (too sparse), or printed digits coarse beside it. A polygon's radius is its vertices'
+    circle, never pinned: flagged where blunt only."""
+    smooth = reading is not Outline.POLYGON
+    if radius > _BLUNT_NOSE:
+        why = f"a nose over {_BLUNT_NOSE:.0%} of the chord departs from it there"
+    elif smooth and scatter == 0:
+        why = "exact points, too few round the nose for its series"
+    elif smooth and digits > _COARSE_DIGITS * radius:
+        why = (f"the points' printed digits round them by {digits:.1e} chord, over "
+               f"{_COARSE_DIGITS:.1%} of it")
+    else:
+        return []
+    return [AnswerWarning(WarningCode.UNCERTAIN_LE_RADIUS, (
+        f"the points do not pin the nose's osculating circle down: the leading-edge radius, "
+        f"{radius:.4f} chord, is a circle's fitted over half a radius of arc ({why}), and "
+        "may be several per cent off"))]
 
 
 def _crests(solve: Callable[[np.ndarray, np.ndarray | None, np.ndarray],
