@@ -18,6 +18,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra, minimum_spanning_tree
 from scipy.spatial import Delaunay, QhullError, cKDTree
 
+from .polyline import extent
+
 __all__ = ["GAP_RATIO", "closed_loops", "separate_bodies"]
 
 GAP_RATIO = 1.5
@@ -67,10 +69,10 @@ def separate_bodies(points: np.ndarray, min_points: int = 10) -> list[np.ndarray
     points = np.asarray(points, dtype=float)
     n = len(points)
     whole = [np.arange(n)]
-    extent = float(np.ptp(points, axis=0).max()) if n else 0.0
-    if n < 2 * min_points or not extent > 0:
+    span = extent(points)
+    if n < 2 * min_points or not span > 0:
         return whole
-    _, first, back = np.unique(np.round(points / (_SAME * extent)), axis=0,
+    _, first, back = np.unique(np.round(points / (_SAME * span)), axis=0,
                                return_index=True, return_inverse=True)
     tree = _Tree(points[first])
     if tree.size < 2 * min_points:
@@ -225,11 +227,11 @@ class _Tree:
         far = farthest(order[starts])
         other = farthest(far)
         grouped = self.points[order]
-        extent = np.maximum(*(np.maximum.reduceat(grouped, starts) - np.minimum.reduceat(
+        spans = np.maximum(*(np.maximum.reduceat(grouped, starts) - np.minimum.reduceat(
             grouped, starts)).T)
         apart = np.hypot(*(self.points[far] - self.points[other]).T)
         long_edge = self._typical(labels, count, kept, _LONG_EDGE)
-        return apart <= np.minimum(_CLOSED * extent, _CLOSED_EDGES * long_edge)
+        return apart <= np.minimum(_CLOSED * spans, _CLOSED_EDGES * long_edge)
 
 
 def closed_loops(path: np.ndarray, same: float) -> list[np.ndarray] | None:

@@ -27,7 +27,7 @@ from .measured import (
     printed_step,
 )
 from .options import InputKind
-from .polyline import bounds, edge_lengths, signed_area
+from .polyline import edge_lengths, extent, signed_area
 
 __all__ = ["MIN_POINTS", "SEVERAL_BODIES", "Contour", "decode_text", "prepare_contour", "read_dat",
            "read_dat_elements"]
@@ -376,8 +376,8 @@ def _block_points(rows: list[tuple[int, list[float]]]) -> np.ndarray:
 
 def _closes(points: np.ndarray) -> bool:
     """Whether a block's first and last points are within a tenth of its extent."""
-    extent = float(np.max(np.subtract(*bounds(points)[::-1]))) if len(points) > 2 else 0.0
-    return extent > 0 and float(np.hypot(*(points[-1] - points[0]))) <= 0.1 * extent
+    span = extent(points) if len(points) > 2 else 0.0
+    return span > 0 and float(np.hypot(*(points[-1] - points[0]))) <= 0.1 * span
 
 
 def _drop_constant_column(xyz: np.ndarray) -> np.ndarray:

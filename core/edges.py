@@ -814,7 +814,7 @@ def _nose_series(curve: Curve, leading: float, radius: float, scatter: float) ->
     return None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class _NoseFrame:
     """The outline's points in the frame of the curve's tangent at a parameter, nearest
     first along the curve: their parameters' distance from it, their depth along its inward

@@ -28,6 +28,7 @@ from .errors import ContourError, ErrorCode
 from .grid import GridPlan
 from .options import Options
 from .outline import Side, nearest_points, read_outline
+from .polyline import extent
 
 __all__ = ["MultiElementResult", "extract_elements"]
 
@@ -200,8 +201,8 @@ def _bodies(points: np.ndarray) -> list[np.ndarray]:
     bodies the points fall into."""
     if not np.all(np.isfinite(points)):
         return [np.arange(len(points))]  # refused as non_finite by the element
-    extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
-    loops = closed_loops(points, _SAME * extent) if extent > 0 else None
+    span = extent(points)
+    loops = closed_loops(points, _SAME * span) if span > 0 else None
     if loops is not None and min(len(loop) for loop in loops) > MIN_POINTS:
         return loops
     return separate_bodies(points, MIN_POINTS)

@@ -26,7 +26,7 @@ from scipy.spatial import cKDTree
 
 from . import _kernels
 from .outline import CORNER_RATIO, CORNER_TURN, SHARP_TURN
-from .polyline import bounds, edge_lengths, lengths
+from .polyline import edge_lengths, extent, lengths
 
 __all__ = ["MIN_MEASURED_POINTS", "crossings_inside", "estimate_noise", "fit_outline",
            "measured_noise", "order_cloud", "printed_step"]
@@ -164,8 +164,7 @@ def printed_step(points: np.ndarray) -> float:
     largest = float(values.max(initial=0.0))
     # A step is the points' digits where it is fine beside their extent (whole millimetres on
     # a section of 100 mm are; coordinates below one thousandth of the step are not).
-    lo, hi = bounds(points) if len(points) else (np.zeros(1), np.zeros(1))
-    coarsest = _PRINTED_EXTENT * float(np.max(hi - lo))
+    coarsest = _PRINTED_EXTENT * extent(points)
 
     def on_grid(values: np.ndarray, digits: np.ndarray) -> np.ndarray:
         # Parsed from d decimals, a value is a whole number of steps but for its round-off.

@@ -18,6 +18,7 @@ __all__ = [
     "cyclic_shift",
     "distance_near_ring",
     "edge_lengths",
+    "extent",
     "group_offsets",
     "lengths",
     "ring_segments",
@@ -57,6 +58,20 @@ def bounds(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     columns = np.asarray(points, dtype=float).T
     return (np.array([float(column.min()) for column in columns]),
             np.array([float(column.max()) for column in columns]))
+
+
+def extent(points: np.ndarray) -> float:
+    """The largest of the points' spans along the coordinates (:func:`bounds`), 0 for none.
+
+    Examples
+    --------
+    >>> extent(np.array([[2.0, 1.0], [6.0, 3.0]])), extent(np.zeros((0, 2)))
+    (4.0, 0.0)
+    """
+    if not len(points):
+        return 0.0
+    lo, hi = bounds(points)
+    return float(np.max(hi - lo))
 
 
 def signed_area(ring: np.ndarray) -> float:
