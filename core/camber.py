@@ -36,7 +36,7 @@ from .edges import (
 from .errors import AnswerWarning, ContourError, ErrorCode, WarningCode
 from .frame import Frame, OrientedBox, chord_frame, oriented_box
 from .grid import Grid, GridPlan, cartesian_grid, grid_plan, inside_mask, signed_level_set
-from .measured import estimate_noise, fit_outline
+from .measured import estimate_noise, fit_outline, printed_scatter
 from .options import (
     AUTO_RESOLUTION,
     N_POINTS_RANGE,
@@ -674,9 +674,8 @@ def _refined_line(curve: Curve, nose_end: SectionEnd, te: TrailingEdge, ridge: _
     notes = []
     radius = 0.0
     if nose_end.kind is EndKind.ROUND:
-        # Printed digits round each coordinate by a uniform error of a step's width; points
-        # read smooth on request keep the scatter estimated.
-        digits = contour.step / np.sqrt(12.0)
+        # Points read smooth on request keep the scatter estimated.
+        digits = printed_scatter(contour.step)
         scatter = noise if curve.reading is Outline.FIT else max(contour.noise, digits)
         radius, nose_points, pinned = le_radius(curve, nose[0], scatter)
         if nose_points < _NOSE_POINTS and outline_points is not None:

@@ -27,7 +27,7 @@ from .measured import (
     printed_step,
 )
 from .options import InputKind
-from .polyline import edge_lengths, extent, signed_area
+from .polyline import cyclic_shift, edge_lengths, extent, signed_area
 
 __all__ = ["MIN_POINTS", "SEVERAL_BODIES", "Contour", "decode_text", "prepare_contour", "read_dat",
            "read_dat_elements"]
@@ -507,7 +507,7 @@ def _unfolded(ring: np.ndarray) -> np.ndarray:
     depth = np.zeros(n, dtype=int)
     folding = np.ones(n, dtype=bool)
     for m in range(1, min(_MAX_FOLD, (n - 1) // 2) + 1):
-        folding &= np.all(np.roll(ring, m, axis=0) == np.roll(ring, -m, axis=0), axis=1)
+        folding &= np.all(cyclic_shift(ring, m) == cyclic_shift(ring, -m), axis=1)
         if not folding.any():
             break
         depth[folding] = m

@@ -26,10 +26,10 @@ from scipy.spatial import cKDTree
 
 from . import _kernels
 from .outline import CORNER_RATIO, CORNER_TURN, SHARP_TURN
-from .polyline import edge_lengths, extent, lengths
+from .polyline import cyclic_shift, edge_lengths, extent, lengths
 
 __all__ = ["MIN_MEASURED_POINTS", "crossings_inside", "estimate_noise", "fit_outline",
-           "measured_noise", "order_cloud", "printed_step"]
+           "measured_noise", "order_cloud", "printed_scatter", "printed_step"]
 
 MIN_MEASURED_POINTS = 200
 """Fewer points than this are read as design coordinates unless the fit is asked for: at
@@ -183,6 +183,18 @@ def printed_step(points: np.ndarray) -> float:
     return 0.0
 
 
+def printed_scatter(step: float) -> float:
+    """The scatter printed digits give coordinates: rounding to a step ``q`` moves each by
+    a uniform error over ``q``, of standard deviation ``q / sqrt(12)``.
+
+    Examples
+    --------
+    >>> round(printed_scatter(1e-5), 9)
+    2.887e-06
+    """
+    return step / float(np.sqrt(12.0))
+
+
 def estimate_noise(ring: np.ndarray) -> float:
     """Standard deviation of a ring's points about a smooth curve, from the median of their
     leave-one-out residuals (each point's distance across the cubic through its four
@@ -207,7 +219,7 @@ def estimate_noise(ring: np.ndarray) -> float:
         residual = _kernels.leave_one_out(ring, step)
         residual = residual[np.isfinite(residual)]
         found = float(np.sqrt(np.median(residual**2) / _RESIDUAL_SCALE)) if len(residual) else 0.0
-        apart = float(np.median(lengths(np.roll(ring, -step, axis=0) - ring)))
+        apart = float(np.median(lengths(cyclic_shift(ring, -step) - ring)))
         if apart >= _ESTIMATE_SPACING * found or n // (2 * step) < _ESTIMATE_WINDOWS:
             return found
         step *= 2
@@ -248,7 +260,7 @@ def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> flo
     0.0
     """
     n = len(ring)
-    rounding = step / np.sqrt(12.0)
+    rounding = printed_scatter(step)
     if step > 0 and float(edge_lengths(ring).min()) <= _ROUNDING_SEEN * step:
         return max(estimate_noise(ring), rounding)
     if n < MIN_MEASURED_POINTS:
