@@ -1,8 +1,9 @@
 # The kernels of camberline.measured: a penalised spline's banded solve, its fitted values'
-# trace by the selected inverse within the band, and the leave-one-out cubics that tell a
-# ring's scatter.
+# trace by the selected inverse within the band, the leave-one-out cubics that tell a ring's
+# scatter, the turns between the lines through each vertex's sides that tell its corners,
+# and the feet of points on a polyline.
 
-from libc.math cimport atan2, cos, sin
+from libc.math cimport atan2
 
 
 def penalised_solve(const double[:, ::1] gram, const double[:, ::1] penalty,
@@ -115,15 +116,16 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
     vertices ``i - 2 step``, ``i - step``, ``i + step``, ``i + 2 step`` (Lagrange's, in the
     axes of their chord), signed: the leave-one-out residuals whose median tells the ring's
     scatter. NaN where the four project onto fewer than four places."""
-    cdef Py_ssize_t n = ring.shape[0], i, j, m, at
+    cdef Py_ssize_t n = ring.shape[0], i, j, m, at, first
     out_ = np.empty(n)
     cdef double[::1] out = out_
-    cdef double ax, ay, length, dx, dy, x, pred, weight
+    cdef double ax, ay, length, dx, dy, x, pred, above, below
     cdef double[5] u, v
     cdef Py_ssize_t[5] offsets = [-2, -1, 0, 1, 2]
     for i in range(n):
-        ax = ring[wrap(i + 2 * step, n), 0] - ring[wrap(i - 2 * step, n), 0]
-        ay = ring[wrap(i + 2 * step, n), 1] - ring[wrap(i - 2 * step, n), 1]
+        first = wrap(i - 2 * step, n)
+        ax = ring[wrap(i + 2 * step, n), 0] - ring[first, 0]
+        ay = ring[wrap(i + 2 * step, n), 1] - ring[first, 1]
         length = hypot(ax, ay)
         if not length > 0.0:
             out[i] = NAN
@@ -131,22 +133,20 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
         ax, ay = ax / length, ay / length
         for j in range(5):
             at = wrap(i + offsets[j] * step, n)
-            dx = ring[at, 0] - ring[wrap(i - 2 * step, n), 0]
-            dy = ring[at, 1] - ring[wrap(i - 2 * step, n), 1]
+            dx = ring[at, 0] - ring[first, 0]
+            dy = ring[at, 1] - ring[first, 1]
             u[j], v[j] = dx * ax + dy * ay, dy * ax - dx * ay
+        # Lagrange's weights, one division each (a tie in u makes the cubic undefined: NaN).
         x, pred = u[2], 0.0
         for j in range(5):
             if j == 2:
                 continue
-            weight = 1.0
+            above, below = 1.0, 1.0
             for m in range(5):
-                if m == 2 or m == j:
-                    continue
-                if u[j] == u[m]:
-                    weight = NAN
-                    break
-                weight *= (x - u[m]) / (u[j] - u[m])
-            pred += weight * v[j]
+                if m != 2 and m != j:
+                    above *= x - u[m]
+                    below *= u[j] - u[m]
+            pred += (above / below if below != 0.0 else NAN) * v[j]
         out[i] = v[2] - pred
     return out_
 
@@ -166,9 +166,22 @@ def spatial_groups(const double[:, ::1] points, double length):
     return starts_[:count]
 
 
-cdef void _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way, double reach,
-                          Py_ssize_t fewest, bint sides, double* dx, double* dy,
-                          double* lever, double* rough) noexcept:
+cdef inline void _major_axis(double cxx, double cxy, double cyy, double* ux,
+                             double* uy) noexcept:
+    """The unit major axis of a 2 x 2 covariance, at half the angle ``atan2(2 cxy, cxx -
+    cyy)`` (so within a right angle of +x), by the half-angle formulas: no trigonometry."""
+    cdef double across = 2.0 * cxy, along = cxx - cyy, r = hypot(across, along), c
+    if not r > 0.0:
+        ux[0], uy[0] = 1.0, 0.0
+        return
+    c = along / r
+    ux[0] = sqrt(max(0.5 * (1.0 + c), 0.0))
+    uy[0] = copysign(sqrt(max(0.5 * (1.0 - c), 0.0)), across)
+
+
+cdef Py_ssize_t _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way,
+                                double reach, Py_ssize_t fewest, bint sides, double* dx,
+                                double* dy, double* lever, double* rough) noexcept:
     """The unit direction of the points within ``reach`` of vertex ``i`` on one side (``way``
     -1 behind, +1 ahead), walked outwards, at least ``fewest`` and at most a quarter of the
     ring: the principal axis of their scatter with the vertex, pointing along the walk
@@ -176,11 +189,11 @@ cdef void _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way, doub
     unit scatter of the points (``sqrt(12 / count)`` over their extent, as for points evenly
     spread along it); and, ``sides``, the root-mean-square residual of the quadratic
     least-squares fitted to the side's points (the vertex left out) across that axis (how far
-    they are from a gently bent side)."""
+    they are from a gently bent side). Returns how many points the side has."""
     cdef Py_ssize_t n = ring.shape[0], j = i, k, count = 0, last = 0, a, b
     cdef double x0 = ring[i, 0], y0 = ring[i, 1], x, y, u, v, far
     cdef double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0
-    cdef double mx, my, cxx, cxy, cyy, angle, ux, uy, scale = 0.0, total
+    cdef double mx, my, cxx, cxy, cyy, ux, uy, scale = 0.0, total
     cdef double[3][3] normal
     cdef double[3] rhs, c
     for k in range(1, n // 4 + 1):
@@ -205,8 +218,7 @@ cdef void _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way, doub
     count += 1
     mx, my = sx / count, sy / count
     cxx, cxy, cyy = sxx / count - mx * mx, sxy / count - mx * my, syy / count - my * my
-    angle = 0.5 * atan2(2.0 * cxy, cxx - cyy)
-    ux, uy = cos(angle), sin(angle)
+    _major_axis(cxx, cxy, cyy, &ux, &uy)
     if (ux * mx + uy * my) * way < 0.0:
         ux, uy = -ux, -uy
     dx[0], dy[0] = ux, uy
@@ -216,7 +228,7 @@ cdef void _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way, doub
     # The quadratic v(u) across the axis, u scaled by the farthest point's distance, from the
     # sums of its normal equations (its residual too: the sum of squares less the fitted part).
     if not sides or count < 6 or not scale > 0.0:
-        return
+        return last
     cdef double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, t0 = 0.0, t1 = 0.0
     cdef double t2 = 0.0, vv = 0.0, u2
     # The side's own points only: across a gap (a base without points) the vertex lies off
@@ -242,6 +254,7 @@ cdef void _side_direction(const double[:, ::1] ring, Py_ssize_t i, int way, doub
     _solve3(normal, rhs, c)
     total = vv - (c[0] * t0 + c[1] * t1 + c[2] * t2)
     rough[0] = sqrt(max(total, 0.0) / (count - 4))
+    return last
 
 
 cdef void _solve3(double[3][3] matrix, double[3] rhs, double[3] x) noexcept:
@@ -284,3 +297,55 @@ def side_turns(const double[:, ::1] ring, double reach, Py_ssize_t fewest,
         spread[q] = hypot(lever_b, lever_a)
         rough[q] = max(behind, ahead)
     return turns_, spread_, rough_
+
+
+def nearest_feet(const double[:, ::1] points, const double[:, ::1] vertices,
+                 const double[::1] params, const int64_t[:, ::1] starts):
+    """Where points fall on a polyline (``vertices`` at parameters ``params``): the
+    parameter at each point's foot on the nearest of the edges that start at the vertices of
+    its row of ``starts`` (the first of those equally near)."""
+    cdef Py_ssize_t m = points.shape[0], i, c, a
+    found_ = np.empty(m)
+    cdef double[::1] found = found_
+    cdef double ax, ay, ex, ey, px, py, share, best, distance
+    for i in range(m):
+        best = INFINITY
+        found[i] = params[starts[i, 0]]
+        for c in range(starts.shape[1]):
+            a = starts[i, c]
+            ax, ay = vertices[a, 0], vertices[a, 1]
+            ex, ey = vertices[a + 1, 0] - ax, vertices[a + 1, 1] - ay
+            px, py = points[i, 0] - ax, points[i, 1] - ay
+            share = min(max((px * ex + py * ey) / max(ex * ex + ey * ey, 1e-300), 0.0), 1.0)
+            px, py = px - share * ex, py - share * ey
+            distance = hypot(px, py)
+            if distance < best:
+                best = distance
+                found[i] = params[a] + share * (params[a + 1] - params[a])
+    return found_
+
+
+
+def sampled_turns(const double[:, ::1] ring, double reach, Py_ssize_t fewest,
+                  Py_ssize_t per_side):
+    """:func:`side_turns` (without the sides' residuals) at vertices from the first on, each
+    the next but the smaller side's points over ``per_side`` on (one at least): sampled as
+    finely along the ring as the sides are long, in O(n per_side). Returns the vertices, their
+    turns and spreads."""
+    cdef Py_ssize_t n = ring.shape[0], i = 0, m = 0, behind_count, ahead_count
+    at_ = np.empty(n, dtype=np.int64)
+    turns_, spread_ = np.empty(n), np.empty(n)
+    cdef int64_t[::1] at = at_
+    cdef double[::1] turns = turns_, spread = spread_
+    cdef double bx, by, ax, ay, lever_b, lever_a, unused
+    while i < n:
+        behind_count = _side_direction(ring, i, -1, reach, fewest, False, &bx, &by, &lever_b,
+                                       &unused)
+        ahead_count = _side_direction(ring, i, 1, reach, fewest, False, &ax, &ay, &lever_a,
+                                      &unused)
+        at[m] = i
+        turns[m] = atan2(bx * ay - by * ax, bx * ax + by * ay)
+        spread[m] = hypot(lever_b, lever_a)
+        m += 1
+        i += max(1, min(behind_count, ahead_count) // per_side)
+    return at_[:m], turns_[:m], spread_[:m]

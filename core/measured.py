@@ -71,6 +71,8 @@ and ahead of each point (among denser points the scatter turns the outline from 
 the next by more than its corners do; the lines through eight scatters, by a few degrees)..."""
 _CORNER_POINTS = 4
 """...and through this many points at least on either side..."""
+_TURN_SAMPLES = 8
+"""...looked for at this many samples along each side's length at least..."""
 _CORNER_SURE = 4.0
 """...by this many times as much as the points' scatter may turn them (from each side's
 count and extent; half as many for a turn of :data:`camberline.outline.SHARP_TURN`)..."""
@@ -198,8 +200,9 @@ def printed_scatter(step: float) -> float:
 def estimate_noise(ring: np.ndarray) -> float:
     """Standard deviation of a ring's points about a smooth curve, from the median of their
     leave-one-out residuals (each point's distance across the cubic through its four
-    neighbours), read off every ``k``-th point where the points are denser than their scatter
-    (:data:`_ESTIMATE_SPACING`). A design file's smooth shape contributes its misfit at the
+    neighbours), read off every ``k``-th point, ``k`` the least power of two that sets them
+    :data:`_ESTIMATE_SPACING` estimates apart (searched from a guess; points denser than
+    their scatter are thinned so). A design file's smooth shape contributes its misfit at the
     spacing, a scan's scatter its standard deviation (within a few per cent from 2,000 points).
 
     Examples
@@ -214,15 +217,37 @@ def estimate_noise(ring: np.ndarray) -> float:
     """
     ring = np.ascontiguousarray(ring, dtype=float)
     n = len(ring)
-    step = 1
-    while True:
-        residual = _kernels.leave_one_out(ring, step)
-        residual = residual[np.isfinite(residual)]
-        found = float(np.sqrt(np.median(residual**2) / _RESIDUAL_SCALE)) if len(residual) else 0.0
-        apart = float(np.median(lengths(cyclic_shift(ring, -step) - ring)))
-        if apart >= _ESTIMATE_SPACING * found or n // (2 * step) < _ESTIMATE_WINDOWS:
-            return found
-        step *= 2
+    rounds: dict[int, tuple[float, bool]] = {}
+
+    def read(step: int) -> tuple[float, bool]:
+        """The estimate at ``step``, and whether the points are as far apart as it needs."""
+        if step not in rounds:
+            residual = _kernels.leave_one_out(ring, step)
+            residual = residual[np.isfinite(residual)]
+            found = (float(np.sqrt(np.median(residual**2) / _RESIDUAL_SCALE)) if len(residual)
+                     else 0.0)
+            apart = float(np.median(lengths(cyclic_shift(ring, -step) - ring)))
+            rounds[step] = found, (apart >= _ESTIMATE_SPACING * found
+                                   or n // (2 * step) < _ESTIMATE_WINDOWS)
+        return rounds[step]
+
+    found, done = read(1)
+    if done:
+        return found
+    # The first step that passes, searched from where the outline's own spacing (a thinned
+    # ring's length per point) reaches the first estimate's share: among points denser than
+    # their scatter that estimate is up to twice the scatter.
+    thinned = ring[:: max(1, n // 256)]
+    spacing = float(lengths(cyclic_shift(thinned, -1) - thinned).sum()) / n
+    step = 2 ** int(np.ceil(np.log2(max(2.0, 0.5 * _ESTIMATE_SPACING * found
+                                        / max(spacing, 1e-300)))))
+    if read(step)[1]:
+        while step > 2 and read(step // 2)[1]:
+            step //= 2
+    else:
+        while not read(step)[1]:
+            step *= 2
+    return read(step)[0]
 
 
 def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> float:
@@ -273,7 +298,7 @@ def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> flo
 
 def crossings_inside(path: np.ndarray, noise: float) -> bool:
     """Whether a closed path that crosses itself does so only within its points' scatter:
-    each loop its crossings cut off (the pieces of :func:`shapely.make_valid` but the
+    each loop its crossings cut off (the faces of :func:`_faces` but the
     largest) holds no more area than a band of twice the scatter along its own length (a
     lens three scatters wide at most), as the zig-zags of scattered points and the fit's
     loops where two surfaces meet at a small angle do (0.3 of it at most) and a figure of
@@ -288,7 +313,15 @@ def crossings_inside(path: np.ndarray, noise: float) -> bool:
     """
     if not noise > 0:
         return False
-    return _loops_inside(shapely.get_parts(shapely.make_valid(shapely.Polygon(path))), noise)
+    return _loops_inside(_faces(path), noise)
+
+
+def _faces(path: np.ndarray) -> np.ndarray:
+    """The polygons a closed path that crosses itself bounds: each face of its noded
+    linework once (:func:`shapely.make_valid` builds its pieces from the same faces, at many
+    times the cost where the path crosses itself often, as scattered points do)."""
+    ring = shapely.LinearRing(path)
+    return shapely.get_parts(shapely.polygonize(shapely.get_parts(shapely.node(ring))))
 
 
 def _loops_inside(parts: np.ndarray, noise: float) -> bool:
@@ -402,20 +435,15 @@ def _projected(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.ndarra
     arc = _arc_length(np.vstack([spine, spine[:1]]) if closed else spine)
     _, nearest = cKDTree(spine).query(points, k=min(_PROJECTION_VERTICES, count))
     nearest = nearest.reshape(len(points), -1)
-    best, where = np.full(len(points), np.inf), arc[nearest[:, 0]].copy()
-    for first in itertools.chain.from_iterable((near - 1, near) for near in nearest.T):
-        if closed:
-            a, b = first % count, (first + 1) % count
-        else:
-            a = np.clip(first, 0, count - 2)
-            b = a + 1
-        edge = spine[b] - spine[a]
-        share = np.clip(np.einsum("ij,ij->i", points - spine[a], edge)
-                        / np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-300), 0.0, 1.0)
-        distance = np.hypot(*(points - spine[a] - share[:, None] * edge).T)
-        nearer = distance < best
-        best = np.where(nearer, distance, best)
-        where = np.where(nearer, arc[a] + share * (arc[a + 1] - arc[a]), where)
+    # The edges before and after each near vertex, in that order.
+    starts = np.stack([nearest - 1, nearest], axis=2).reshape(len(points), -1)
+    if closed:
+        starts %= count
+        spine = np.vstack([spine, spine[:1]])
+    else:
+        starts = np.clip(starts, 0, count - 2)
+    where = _kernels.nearest_feet(np.ascontiguousarray(points, dtype=float),
+                                  np.ascontiguousarray(spine, dtype=float), arc, starts)
     return where
 
 
@@ -565,7 +593,7 @@ def _untangled(ring: np.ndarray, noise: float) -> np.ndarray:
     polygon = shapely.Polygon(ring)
     if polygon.is_valid or not noise > 0:
         return ring
-    parts = shapely.get_parts(shapely.make_valid(polygon))
+    parts = _faces(ring)
     if not _loops_inside(parts, noise):
         return ring
     pieces = [g for g in parts if isinstance(g, shapely.Polygon)]
@@ -585,14 +613,19 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
     points. A bend turns those lines by its curvature over the reach, a corner by its angle."""
     n = len(ring)
     reach = max(_CORNER_GROUP * noise, 1e-12)
-    turn, spread, _ = _kernels.side_turns(ring, reach, _CORNER_POINTS, np.arange(n), False)
-    turn = np.abs(turn)
+    turn, spread = _turns_near_corners(ring, reach)
     # The turn two reaches away, on either side: along the ring by the points' spacing there.
     arc = np.concatenate([[0.0], np.cumsum(edge_lengths(ring))])
     period = float(arc[-1])
-    offset = np.searchsorted(arc, (arc[:n] + 2.0 * reach) % period) % n
-    before = np.searchsorted(arc, (arc[:n] - 2.0 * reach) % period) % n
-    away = np.maximum(turn[offset], turn[before])
+    at = np.flatnonzero(turn >= CORNER_TURN)
+    offset = np.searchsorted(arc, (arc[at] + 2.0 * reach) % period) % n
+    before = np.searchsorted(arc, (arc[at] - 2.0 * reach) % period) % n
+    seen = turn.copy()
+    unknown = np.unique(np.concatenate([offset, before]))
+    unknown = unknown[np.isinf(spread[unknown])]
+    seen[unknown] = np.abs(_kernels.side_turns(ring, reach, _CORNER_POINTS, unknown, False)[0])
+    away = np.zeros(n)
+    away[at] = np.maximum(seen[offset], seen[before])
     candidate = (turn >= SHARP_TURN) | ((turn >= CORNER_TURN) & (turn >= CORNER_RATIO * away))
     candidate &= turn >= np.where(turn >= SHARP_TURN, 0.5, 1.0) * _CORNER_SURE * noise * spread
     # A corner turns the outline as much seen from farther: scattered points do not.
@@ -630,6 +663,33 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
         keep.pop(0 if turn[keep[0]] < turn[keep[-1]] else -1)
     keep += pinned
     return np.array(sorted(set(keep)), dtype=int)
+
+
+def _turns_near_corners(ring: np.ndarray, reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """The turn (absolute) and its spread per unit scatter of the lines through each vertex's
+    sides within ``reach`` (:func:`camberline._compiled.side_turns`) wherever the vertex may
+    be a corner; 0 and infinity elsewhere. The ring is sampled as finely as its sides are long
+    (:data:`_TURN_SAMPLES` samples a side) and every vertex is looked at between the samples
+    either side of one that turns by half :data:`camberline.outline.CORNER_TURN`: a corner
+    turns its neighbours within the reach by about as much, so that none is missed, and the
+    dense ends of a long outline cost a few samples a side instead of a side each."""
+    n = len(ring)
+    at, sampled, spreads = _kernels.sampled_turns(ring, reach, _CORNER_POINTS, _TURN_SAMPLES)
+    turn, spread = np.zeros(n), np.full(n, np.inf)
+    turn[at], spread[at] = np.abs(sampled), spreads
+    near = np.flatnonzero(np.abs(sampled) >= 0.5 * CORNER_TURN)
+    if len(near):
+        # The vertices strictly between each such sample's neighbours (round the ring), by
+        # counting the spans that cover each place from -n to 2n.
+        lows = np.where(near > 0, at[near - 1], at[-1] - n) + n
+        highs = np.append(at, at[0] + n)[near + 1] + n
+        cover = np.cumsum(np.bincount(lows + 1, minlength=3 * n + 1)
+                          - np.bincount(highs, minlength=3 * n + 1))
+        between = np.unique(np.flatnonzero(cover > 0) % n)
+        between = between[np.isinf(spread[between])]
+        turns, spreads, _ = _kernels.side_turns(ring, reach, _CORNER_POINTS, between, False)
+        turn[between], spread[between] = np.abs(turns), spreads
+    return turn, spread
 
 
 class _Run:
@@ -781,16 +841,9 @@ def _reparameterised(spline: BSpline, s: np.ndarray, points: np.ndarray) -> np.n
     dense = spline(dense_s)
     arc = _arc_length(dense)
     at = np.clip(np.searchsorted(dense_s, s), 1, len(dense_s) - 1)
-    best, found = np.full(m, np.inf), s.copy()
-    for shift in (-2, -1, 0, 1):
-        k = np.clip(at + shift, 1, len(dense_s) - 1)
-        a, edge = dense[k - 1], dense[k] - dense[k - 1]
-        share = np.clip(np.einsum("ij,ij->i", points - a, edge)
-                        / np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-300), 0.0, 1.0)
-        distance = lengths(points - a - share[:, None] * edge)
-        nearer = distance < best
-        best = np.where(nearer, distance, best)
-        found = np.where(nearer, dense_s[k - 1] + share * (dense_s[k] - dense_s[k - 1]), found)
+    starts = np.clip(at[:, None] + np.arange(-3, 1), 0, len(dense_s) - 2)
+    found = _kernels.nearest_feet(np.ascontiguousarray(points, dtype=float),
+                                  np.ascontiguousarray(dense), dense_s, starts)
     found[0], found[-1] = dense_s[0], dense_s[-1]
     found = np.interp(np.maximum.accumulate(found), dense_s, arc)
     # Strictly increasing: ties (points whose feet coincide) a hair apart.
