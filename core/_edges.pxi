@@ -94,15 +94,16 @@ cpdef (double, double, double, double) stretches(double nose_back, double nose_f
 def round_nose(const double[::1] knots, const double[:, :, ::1] coefficients,
                const double[:, ::1] vertices, bint polygon, double anchor, double trailing_x,
                double trailing_y, double first, double last, const double[:, ::1] ridge,
-               double nose_fit, int degree=3, double shift=INFINITY):
+               double nose_fit, double significance=0.0, double shift=INFINITY):
     """:func:`camberline.edges.leading_edge` on a round nose but its edge circle, both rounds
     in one kernel (each is a dozen small steps: a frame, the moved curve, its sides, the
     medial points, the fit, the extreme point), on the curve's knots, coefficients and
     vertices: the leading edge's parameter and the camber line's unit tangent there.
     ``anchor``: the point farthest from the trailing edge; ``first``, ``last``: where the
     sides end; ``ridge``: nose end first; ``nose_fit``: the chord the tangent is fitted
-    over; ``degree``: the fitted polynomial's (a quadratic where fewer than six stations
-    hold a medial point); ``shift``: the farthest (chords) the leading edge is sought from
+    over by a cubic (a quadratic where fewer than six stations hold a medial point, or where
+    its cubic term is within ``significance`` standard errors of nothing, see
+    :func:`slope_at_zero`); ``shift``: the farthest (chords) the leading edge is sought from
     ``anchor``."""
     cdef double period = knots[knots.shape[0] - 1], x, y, length, s, tangent_x, tangent_y
     cdef double origin_x, origin_y, scale, x_axis, y_axis, radius, start, slope, along_x
@@ -145,7 +146,8 @@ def round_nose(const double[::1] knots, const double[:, :, ::1] coefficients,
                 count += 1
         if count < 4:
             break
-        slope = slope_at_zero(found_x[:count], found_y[:count], degree if count >= 6 else 2)
+        slope = slope_at_zero(found_x[:count], found_y[:count], 3 if count >= 6 else 2,
+                              significance)
         # (1, slope) in the chord frame, in the curve's coordinates.
         along_x, along_y = x_axis - y_axis * slope, y_axis + x_axis * slope
         length = hypot(along_x, along_y)
@@ -168,21 +170,25 @@ cdef void _linspace(double[::1] out, double start, double stop) noexcept:
         out[0] = start
 
 
-cpdef double slope_at_zero(const double[::1] x, const double[::1] y, int degree):
+cpdef double slope_at_zero(const double[::1] x, const double[::1] y, int degree,
+                           double significance=0.0):
     """The slope at ``x = 0`` of the polynomial of ``degree`` fitted to ``(x, y)`` by least
     squares (``np.polyfit``'s), as the sum of its components along the polynomials
     orthogonal over the points (Forsythe's three-term recurrence, in ``x`` mapped onto
     [-1, 1]): no system to solve, and nearer the exact fit than polyfit's. Needs more
     distinct ``x`` than ``degree`` (the nose fits at least four): with no more, the fit is
-    not unique."""
+    not unique. ``significance`` > 0: the polynomial a degree lower unless the top
+    component stands out of the fit's residual by that many standard errors (and more
+    points than two past the degree tell the residual)."""
     cdef Py_ssize_t n = x.shape[0], j
     cdef double lo = INFINITY, hi = -INFINITY, middle, half, zero
     cdef double value = 1.0, slope = 0.0, last_value = 0.0, last_slope = 0.0
     cdef double fitted = 0.0, last_norm = 1.0, norm, moment, weight, alpha, beta
-    cdef double new_value, new_slope, current_j
+    cdef double new_value, new_slope, current_j, squares = 0.0
     cdef int k
     for j in range(n):
         lo, hi = min(lo, x[j]), max(hi, x[j])
+        squares += y[j] * y[j]
     middle, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
     zero = -middle / half
     # p_k and p_(k-1) at the points; their values and slopes at zero.
@@ -193,9 +199,16 @@ cpdef double slope_at_zero(const double[::1] x, const double[::1] y, int degree)
             norm += current[j] * current[j]
             moment += y[j] * current[j]
             weight += (x[j] - middle) / half * current[j] * current[j]
-        fitted += moment / norm * slope  # the component's coefficient times its slope at zero
+        squares -= moment * moment / norm  # the residual sum of squares so far
         if k == degree:
+            # The top component's t statistic: its coefficient over its standard error.
+            if significance > 0.0 and (n <= degree + 2 or moment * moment / norm
+                                       < significance * significance
+                                       * max(squares, 0.0) / (n - degree - 1)):
+                break
+            fitted += moment / norm * slope
             break
+        fitted += moment / norm * slope  # the component's coefficient times its slope at zero
         # p_(k+1) = (u - alpha) p_k - beta p_(k-1), orthogonal to both over the points.
         alpha, beta = weight / norm, (norm / last_norm if k else 0.0)
         for j in range(n):

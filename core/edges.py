@@ -80,15 +80,19 @@ straight line, where Goettingen sections' camber lines meet their noses, and NAC
 within 0.03 along its outline): the tangent of a thick root's camber line, fitted two nose
 radii back (40 % of its chord) where its aft camber bends it, put its leading edge up to 16 %
 of the chord down the lower surface."""
-_FIT_NOSE_DEGREE = 2
-"""A fit through points scattered by more than :data:`_CUBIC_NOSE_SCATTER` has its camber
-line's forward tangent from a quadratic: the cubic's extrapolation to the nose hands it the
-medial points' scatter (the tangent of a 24 % thick section scattered by 3 degrees, its
-leading edge by 3.5e-3 chord, from 2,000 points at 5e-4)..."""
 _CUBIC_NOSE_SCATTER = 1e-4
-"""...and through points scattered less, from the cubic, as a smooth reading's: a quadratic
-cannot follow a camber line that bends hard near its nose (NACA 23015's tangent 5.5 degrees
-off, its leading edge 2.4e-3 chord along the nose, from a file printed to 5 decimals)."""
+"""The camber line's forward tangent comes from a cubic through the medial points behind the
+nose, as a smooth reading's, in a fit through points scattered by this much or less (a
+quadratic cannot follow a camber line that bends hard near its nose: NACA 23015's leading
+edge 2.4e-3 chord along the nose from a file printed to 5 decimals)..."""
+_CUBIC_SIGNIFICANCE = 16.0
+"""...and in a fit through points scattered more, where the cubic term stands out of the
+medial points' residual about the cubic by this many standard errors, else from a quadratic:
+where nothing bends, the cubic's extrapolation to the nose hands it their scatter (the
+tangent of a 24 % thick section 3 degrees off, its leading edge 3.5e-3 chord, from 2,000
+points at 5e-4). A fit's medial points lie on a smooth curve, whose residual understates the
+term's uncertainty many times: NACA 23015 and 23012 stand out by more than 16 from 200 to
+20,000 points at 1e-4 to 5e-4, NACA 0024 and 4424 by 8 to 16."""
 _SCATTERED_CIRCLE_TURN = np.radians(30.0)
 """A nose circle drawn only within a fit's scatter puts the leading edge where its axis
 crosses it only where the camber line leaves the nose turned this far off the chord or more
@@ -642,7 +646,7 @@ def leading_edge(curve: Curve, nose: SectionEnd, trailing: TrailingEdge, ridge: 
         curve.knots, curve.coefficients, ring, curve.reading == "polygon", anchor,
         float(trailing.point[0]), float(trailing.point[1]), *_side_ends(curve, trailing),
         np.ascontiguousarray(ridge, dtype=float), _NOSE_FIT,
-        _FIT_NOSE_DEGREE if curve.scatter > _CUBIC_NOSE_SCATTER else 3, _LEADING_REACH)
+        _CUBIC_SIGNIFICANCE if curve.scatter > _CUBIC_NOSE_SCATTER else 0.0, _LEADING_REACH)
     point = curve.at(np.array(s))
     # An edge circle is sought where that puts the leading edge: the point farthest from the
     # trailing edge leaves the circle for a surface when the inlet turns far off the chord.

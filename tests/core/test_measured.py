@@ -238,3 +238,18 @@ def test_order_cloud_follows_the_outline():
     assert ordered is not None and len(ordered) == len(points)
     jumps = np.hypot(*np.diff(ordered, axis=0).T)
     assert jumps.max() <= 0.05
+
+
+@pytest.mark.parametrize("sigma", [2e-4, 5e-4])
+@pytest.mark.parametrize("code", ["23015", "23012", "4424", "0024"])
+def test_a_noisy_nose_keeps_its_leading_edge(code, sigma):
+    """Scattered points above the cubic's threshold: the camber tangent from the cubic where
+    the camber line bends hard near the nose (the 230 series), from the quadratic where the
+    cubic would only follow the scatter (thick sections); either way the leading edge within
+    half the ends' bound of the clean section's."""
+    clean = camberline.extract_camber(camberline.naca(code, 2000))
+    points = camberline.naca(code, 2000)
+    result = camberline.extract_camber(points + np.random.default_rng(0).normal(0.0, sigma,
+                                                                               points.shape))
+    limit = max(ENDS[0] * sigma, ENDS[1])
+    assert np.hypot(*(result.leading_edge - clean.leading_edge)) <= 0.5 * limit
