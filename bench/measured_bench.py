@@ -11,7 +11,7 @@ Prints, on the same sections:
   clean section's ends in max(3 sigma, 0.2 % chord), and camberline's noise estimate over
   sigma;
 - what a noisy section costs: camberline's time on it over its time on the same section
-  without the scatter (in the same order), and engeom's times;
+  without the scatter (in the same order, the two timed in turns), and engeom's times;
 - dense files printed to 5 and 6 decimals (NACA 4412, 2,000 to 20,000 points): answered,
   worst medial error (chords), time;
 - the comparison of a measured NACA 4412 made from its nominal with known changes (camber
@@ -70,6 +70,25 @@ def timed(points: np.ndarray, repeat: int) -> tuple[camberline.CamberResult | st
     return result, best
 
 
+def paired(noisy: np.ndarray, clean: np.ndarray, repeat: int
+           ) -> tuple[camberline.CamberResult | str, float, float]:
+    """A noisy section's answer and best time, and its clean twin's best time, taken in
+    turns (the machine's speed drifts over seconds: only paired times compare)."""
+    best_noisy = best_clean = np.inf
+    result: camberline.CamberResult | str = ""
+    for _ in range(repeat):
+        start = time.perf_counter()
+        camberline.extract_camber(clean)
+        best_clean = min(best_clean, time.perf_counter() - start)
+        start = time.perf_counter()
+        try:
+            result = camberline.extract_camber(noisy)
+        except camberline.CamberError as error:
+            return error.code, float("nan"), best_clean
+        best_noisy = min(best_noisy, time.perf_counter() - start)
+    return result, best_noisy, best_clean
+
+
 def offsets(camber: np.ndarray, leading: np.ndarray, trailing: np.ndarray,
             truth: tuple[np.ndarray, np.ndarray]) -> float:
     """Worst medial error (chords) over 5-95 % chord of a camber line between its edges."""
@@ -92,20 +111,17 @@ def noisy_set(repeat: int, engeom: Engeom | None) -> None:
     costs: dict[int, list[float]] = {n: [] for n in COUNTS}
     engeom_times: dict[int, list[float]] = {n: [] for n in COUNTS}
     for n in COUNTS:
-        cleans = {}
-        for kind in sorted(KINDS):
-            points = clean_section(kind, n)
-            cleans[kind] = {order: timed(scanned(points, 0.0, order), repeat)
-                            for order in ORDERS}
+        cleans = {kind: camberline.extract_camber(clean_section(kind, n)) for kind in KINDS}
         for sigma in SIGMAS:
             ours, theirs = [], []
             for kind in sorted(KINDS):
                 truth = kind_truth(kind)
-                clean = cleans[kind]["ordered"][0]
+                clean = cleans[kind]
                 limit = max(3 * sigma, 2e-3)
                 for order in ORDERS:
                     points = scanned(clean_section(kind, n), sigma, order)
-                    result, seconds = timed(points, repeat)
+                    result, seconds, clean_seconds = paired(
+                        points, scanned(clean_section(kind, n), 0.0, order), repeat)
                     if isinstance(result, str):
                         ours.append(None)
                     else:
@@ -113,7 +129,7 @@ def noisy_set(repeat: int, engeom: Engeom | None) -> None:
                                              result.trailing_edge, truth) / sigma,
                                      ends(result.leading_edge, result.trailing_edge, clean)
                                      / limit, result.noise / sigma))
-                        costs[n].append(seconds / cleans[kind][order][1])
+                        costs[n].append(seconds / clean_seconds)
                     if engeom is not None:
                         answer: Answer = engeom.solve(points)
                         if answer.refused:
