@@ -4,7 +4,10 @@
 
 
 cdef inline Py_ssize_t wrap(Py_ssize_t index, Py_ssize_t n) noexcept nogil:
-    """``index % n`` as Python takes it (never negative): an index round a ring."""
+    """``index % n`` as Python takes it (never negative): an index round a ring (most are
+    on it already: no division for those)."""
+    if 0 <= index < n:
+        return index
     cdef Py_ssize_t r = index % n
     return r + n if r < 0 else r
 
