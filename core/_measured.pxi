@@ -115,10 +115,11 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
     """For each vertex ``i`` of a closed ring, its distance across the cubic through the
     vertices ``i - 2 step``, ``i - step``, ``i + step``, ``i + 2 step`` (Lagrange's, in the
     axes of their chord), signed: the leave-one-out residuals whose median tells the ring's
-    scatter. NaN where the four project onto fewer than four places."""
+    scatter. NaN where the four project onto fewer than four places. And each vertex's
+    distance to vertex ``i + step``."""
     cdef Py_ssize_t n = ring.shape[0], i, j, m, at, first
-    out_ = np.empty(n)
-    cdef double[::1] out = out_
+    out_, apart_ = np.empty(n), np.empty(n)
+    cdef double[::1] out = out_, apart = apart_
     cdef double ax, ay, length, dx, dy, x, pred, above, below
     cdef double[5] u, v
     cdef Py_ssize_t[5] offsets = [-2, -1, 0, 1, 2]
@@ -129,6 +130,9 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
         length = hypot(ax, ay)
         if not length > 0.0:
             out[i] = NAN
+            dx = ring[wrap(i + step, n), 0] - ring[i, 0]
+            dy = ring[wrap(i + step, n), 1] - ring[i, 1]
+            apart[i] = sqrt(dx * dx + dy * dy)
             continue
         ax, ay = ax / length, ay / length
         for j in range(5):
@@ -136,6 +140,9 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
             dx = ring[at, 0] - ring[first, 0]
             dy = ring[at, 1] - ring[first, 1]
             u[j], v[j] = dx * ax + dy * ay, dy * ax - dx * ay
+            if j == 3:
+                dx, dy = ring[at, 0] - ring[i, 0], ring[at, 1] - ring[i, 1]
+                apart[i] = sqrt(dx * dx + dy * dy)
         # Lagrange's weights, one division each (a tie in u makes the cubic undefined: NaN).
         x, pred = u[2], 0.0
         for j in range(5):
@@ -148,7 +155,7 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
                     below *= u[j] - u[m]
             pred += (above / below if below != 0.0 else NAN) * v[j]
         out[i] = v[2] - pred
-    return out_
+    return out_, apart_
 
 
 def spatial_groups(const double[:, ::1] points, double length):

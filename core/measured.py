@@ -222,11 +222,11 @@ def estimate_noise(ring: np.ndarray) -> float:
     def read(step: int) -> tuple[float, bool]:
         """The estimate at ``step``, and whether the points are as far apart as it needs."""
         if step not in rounds:
-            residual = _kernels.leave_one_out(ring, step)
+            residual, spacing = _kernels.leave_one_out(ring, step)
             residual = residual[np.isfinite(residual)]
             found = (float(np.sqrt(np.median(residual**2) / _RESIDUAL_SCALE)) if len(residual)
                      else 0.0)
-            apart = float(np.median(lengths(cyclic_shift(ring, -step) - ring)))
+            apart = float(np.median(spacing))
             rounds[step] = found, (apart >= _ESTIMATE_SPACING * found
                                    or n // (2 * step) < _ESTIMATE_WINDOWS)
         return rounds[step]
@@ -766,7 +766,8 @@ def _penalised_spline(s: np.ndarray, points: np.ndarray, basis: int, noise: floa
     degree = 3
     levels = np.linspace(0.0, 1.0, basis - degree + 1)
     if bend is None:
-        inner = np.quantile(s, levels)
+        # The parameters' quantiles (they increase: no sort needed).
+        inner = np.interp(levels * (len(s) - 1), np.arange(len(s)), s)
     else:
         grid, warp = bend
         share = 0.5 * (np.searchsorted(np.sort(s), grid) / len(s) + warp / warp[-1])
