@@ -51,10 +51,13 @@ _PRINTED_SAMPLE = 256
 _PRINTED_EXTENT = 0.01
 """A decimal step is read as the points' printed digits only when it is at most this share of
 their extent."""
-_ROUNDING_SEEN = 2.0
+_ROUNDING_SEEN = 4.0
 """...but where two points lie within this many printed steps of each other, the rounding
 bends their polygon as much as the section does: the points are fitted (5- and 6-decimal
-files of thousands of points; the UIUC sample's closest pair is 6 steps apart)."""
+files of thousands of points; the UIUC sample's closest pair is 6 steps apart). An
+interpolation through them turns with the rounding, and a thick section's medial axis moves
+with its sides' turn times its inscribed radius: NACA 0040 from 2,000 to 5,000 points at 6
+decimals, their closest pairs 2.2 steps apart, read 7e-4 to 2e-3 chord off."""
 _ESTIMATE_SPACING = 4.0
 """The scatter is read off every ``k``-th point, ``k`` doubled until those points lie this many
 estimated scatters apart (at the median): among points denser than their scatter, the chord

@@ -150,7 +150,7 @@ def test_crossings_larger_than_the_scatter_are_refused(sigma):
     assert error.value.code == camberline.ErrorCode.SELF_INTERSECTING
 
 
-@pytest.mark.parametrize("code", ["4412", "23015", "0006", "2412"])
+@pytest.mark.parametrize("code", ["4412", "23015", "0006", "2412", "0040"])
 @pytest.mark.parametrize("decimals", [5, 6])
 @pytest.mark.parametrize("n", [2000, 4000, 10000, 20000])
 def test_dense_rounded_files_are_answered(n, decimals, code):
@@ -158,7 +158,9 @@ def test_dense_rounded_files_are_answered(n, decimals, code):
     rounding larger than the spacing at the nose; NACA 0006's last stations printed onto
     one point): answered within 1e-4 chord of the analytic section's medial axis. NACA
     23015's camber line bends hard behind its nose: a quadratic fitted there put its
-    leading edge 2.4e-3 chord along the nose."""
+    leading edge 2.4e-3 chord along the nose. NACA 0040's medial axis moves with its sides'
+    turn times its inscribed radius: an interpolation through the rounded points put it up
+    to 2e-3 chord off."""
     result = camberline.extract_camber(rounded_naca(code, n, decimals))
     upper, lower = naca_truth(code)
     points = checked_points(result.camber, result.chord_fraction)
