@@ -136,7 +136,9 @@ def test_a_sharp_edge_printed_onto_one_point_is_answered(code: str, n: int) -> N
     result = camberline.extract_camber(points)
     assert np.abs(result.trailing_edge - [1.0, 0.0]).max() <= 1e-5
     assert abs(result.max_camber) <= 2e-5
-    assert result.noise == 0.0  # a design file still
+    # A design file still: no more scatter than its digits make (a fit where they round
+    # points within a few steps of each other, NACA 0009's from 800 points).
+    assert result.noise <= 1e-5
 
 
 def test_two_loops() -> None:

@@ -150,7 +150,7 @@ def test_crossings_larger_than_the_scatter_are_refused(sigma):
     assert error.value.code == camberline.ErrorCode.SELF_INTERSECTING
 
 
-@pytest.mark.parametrize("code", ["4412", "23015", "0006", "2412", "0040"])
+@pytest.mark.parametrize("code", ["4412", "23015", "0006", "2412"])
 @pytest.mark.parametrize("decimals", [5, 6])
 @pytest.mark.parametrize("n", [2000, 4000, 10000, 20000])
 def test_dense_rounded_files_are_answered(n, decimals, code):
@@ -158,14 +158,29 @@ def test_dense_rounded_files_are_answered(n, decimals, code):
     rounding larger than the spacing at the nose; NACA 0006's last stations printed onto
     one point): answered within 1e-4 chord of the analytic section's medial axis. NACA
     23015's camber line bends hard behind its nose: a quadratic fitted there put its
-    leading edge 2.4e-3 chord along the nose. NACA 0040's medial axis moves with its sides'
-    turn times its inscribed radius: an interpolation through the rounded points put it up
-    to 2e-3 chord off."""
+    leading edge 2.4e-3 chord along the nose."""
     result = camberline.extract_camber(rounded_naca(code, n, decimals))
     upper, lower = naca_truth(code)
     points = checked_points(result.camber, result.chord_fraction)
     assert medial_errors(points, upper, lower, result.chord).max() <= 1e-4
     assert result.noise <= 10.0 ** -decimals
+
+
+@pytest.mark.parametrize("n", [2000, 5000])
+@pytest.mark.parametrize("code", ["0030", "0040"])
+def test_thick_sections_printed_densely_keep_their_leading_edge(code, n):
+    """Thick sections printed to 6 decimals, their closest points 2.2 steps apart: an
+    interpolation turns with the rounding, and the medial axis with it times the inscribed
+    radius. Read as a fit: the leading edge within 1e-4 chord of the exact file's (the
+    interpolation put NACA 0040's up to 2.5e-3 chord up the nose), the camber line within
+    1e-4 of the analytic medial axis."""
+    result = camberline.extract_camber(camberline.naca(code, n).round(6))
+    exact = camberline.extract_camber(camberline.naca(code, n))
+    assert result.outline is camberline.Outline.FIT
+    assert np.hypot(*(result.leading_edge - exact.leading_edge)) <= 1e-4
+    upper, lower = naca_truth(code)
+    points = checked_points(result.camber, result.chord_fraction)
+    assert medial_errors(points, upper, lower, result.chord).max() <= 1e-4
 
 
 FILES = sorted(SAMPLE.glob("*.dat")) if SAMPLE.is_dir() else []
