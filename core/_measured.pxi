@@ -124,15 +124,15 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
     cdef double[5] u, v
     cdef Py_ssize_t[5] offsets = [-2, -1, 0, 1, 2]
     for i in range(n):
+        dx = ring[wrap(i + step, n), 0] - ring[i, 0]
+        dy = ring[wrap(i + step, n), 1] - ring[i, 1]
+        apart[i] = sqrt(dx * dx + dy * dy)
         first = wrap(i - 2 * step, n)
         ax = ring[wrap(i + 2 * step, n), 0] - ring[first, 0]
         ay = ring[wrap(i + 2 * step, n), 1] - ring[first, 1]
         length = hypot(ax, ay)
         if not length > 0.0:
             out[i] = NAN
-            dx = ring[wrap(i + step, n), 0] - ring[i, 0]
-            dy = ring[wrap(i + step, n), 1] - ring[i, 1]
-            apart[i] = sqrt(dx * dx + dy * dy)
             continue
         ax, ay = ax / length, ay / length
         for j in range(5):
@@ -140,9 +140,6 @@ def leave_one_out(const double[:, ::1] ring, Py_ssize_t step):
             dx = ring[at, 0] - ring[first, 0]
             dy = ring[at, 1] - ring[first, 1]
             u[j], v[j] = dx * ax + dy * ay, dy * ax - dx * ay
-            if j == 3:
-                dx, dy = ring[at, 0] - ring[i, 0], ring[at, 1] - ring[i, 1]
-                apart[i] = sqrt(dx * dx + dy * dy)
         # Lagrange's weights, one division each (a tie in u makes the cubic undefined: NaN).
         x, pred = u[2], 0.0
         for j in range(5):
@@ -330,7 +327,6 @@ def nearest_feet(const double[:, ::1] points, const double[:, ::1] vertices,
                 best = distance
                 found[i] = params[a] + share * (params[a + 1] - params[a])
     return found_
-
 
 
 def sampled_turns(const double[:, ::1] ring, double reach, Py_ssize_t fewest,
