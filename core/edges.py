@@ -91,8 +91,8 @@ medial points' residual about the cubic by this many standard errors, else from 
 where nothing bends, the cubic's extrapolation to the nose hands it their scatter (the
 tangent of a 24 % thick section 3 degrees off, its leading edge 3.5e-3 chord, from 2,000
 points at 5e-4). A fit's medial points lie on a smooth curve, whose residual understates the
-term's uncertainty many times: from 2,000 points at 2e-4 to 5e-4, NACA 0024 and 4424 passed 8
-(their leading edges then up to 1.5 of the ends' bound off), and NACA 23015 failed 32."""
+term's uncertainty many times: from 2,000 points at 5e-4, NACA 4424 passed 4 (its leading
+edge then 1.5 of the ends' bound off) and NACA 0024 passed 8, and NACA 23015 failed 32."""
 _SCATTERED_CIRCLE_TURN = np.radians(30.0)
 """A nose circle drawn only within a fit's scatter puts the leading edge where its axis
 crosses it only where the camber line leaves the nose turned this far off the chord or more
