@@ -289,18 +289,27 @@ def side_turns(const double[:, ::1] ring, double reach, Py_ssize_t fewest,
     a quadratic. A corner turns the lines by its angle between sides that a quadratic
     follows to their scatter, a bend by its curvature times the reach, scattered points by
     their scatter over the reach."""
-    cdef Py_ssize_t m = at.shape[0], q, i
+    cdef Py_ssize_t m = at.shape[0], q
     turns_, spread_, rough_ = np.empty(m), np.empty(m), np.empty(m)
     cdef double[::1] turns = turns_, spread = spread_, rough = rough_
-    cdef double bx, by, ax, ay, behind, ahead, lever_b, lever_a
     for q in range(m):
-        i = at[q]
-        _side_direction(ring, i, -1, reach, fewest, sides, &bx, &by, &lever_b, &behind)
-        _side_direction(ring, i, 1, reach, fewest, sides, &ax, &ay, &lever_a, &ahead)
-        turns[q] = atan2(bx * ay - by * ax, bx * ax + by * ay)
-        spread[q] = hypot(lever_b, lever_a)
-        rough[q] = max(behind, ahead)
+        _vertex_turn(ring, at[q], reach, fewest, sides, &turns[q], &spread[q], &rough[q])
     return turns_, spread_, rough_
+
+
+cdef Py_ssize_t _vertex_turn(const double[:, ::1] ring, Py_ssize_t i, double reach,
+                             Py_ssize_t fewest, bint sides, double* turn, double* spread,
+                             double* rough) noexcept:
+    """:func:`side_turns` at vertex ``i``; returns the smaller side's count of points."""
+    cdef double bx, by, ax, ay, behind, ahead, lever_b, lever_a
+    cdef Py_ssize_t before = _side_direction(ring, i, -1, reach, fewest, sides, &bx, &by,
+                                             &lever_b, &behind)
+    cdef Py_ssize_t after = _side_direction(ring, i, 1, reach, fewest, sides, &ax, &ay,
+                                            &lever_a, &ahead)
+    turn[0] = atan2(bx * ay - by * ax, bx * ax + by * ay)
+    spread[0] = hypot(lever_b, lever_a)
+    rough[0] = max(behind, ahead)
+    return min(before, after)
 
 
 def nearest_feet(const double[:, ::1] points, const double[:, ::1] vertices,
@@ -335,20 +344,15 @@ def sampled_turns(const double[:, ::1] ring, double reach, Py_ssize_t fewest,
     the next but the smaller side's points over ``per_side`` on (one at least): sampled as
     finely along the ring as the sides are long, in O(n per_side). Returns the vertices, their
     turns and spreads."""
-    cdef Py_ssize_t n = ring.shape[0], i = 0, m = 0, behind_count, ahead_count
+    cdef Py_ssize_t n = ring.shape[0], i = 0, m = 0, fewer
     at_ = np.empty(n, dtype=np.int64)
     turns_, spread_ = np.empty(n), np.empty(n)
     cdef int64_t[::1] at = at_
     cdef double[::1] turns = turns_, spread = spread_
-    cdef double bx, by, ax, ay, lever_b, lever_a, unused
+    cdef double unused
     while i < n:
-        behind_count = _side_direction(ring, i, -1, reach, fewest, False, &bx, &by, &lever_b,
-                                       &unused)
-        ahead_count = _side_direction(ring, i, 1, reach, fewest, False, &ax, &ay, &lever_a,
-                                      &unused)
+        fewer = _vertex_turn(ring, i, reach, fewest, False, &turns[m], &spread[m], &unused)
         at[m] = i
-        turns[m] = atan2(bx * ay - by * ax, bx * ax + by * ay)
-        spread[m] = hypot(lever_b, lever_a)
         m += 1
-        i += max(1, min(behind_count, ahead_count) // per_side)
+        i += max(1, fewer // per_side)
     return at_[:m], turns_[:m], spread_[:m]

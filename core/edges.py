@@ -785,18 +785,20 @@ def le_radius(curve: Curve, leading: float, scatter: float = 0.0) -> tuple[float
                             (nearest + np.arange(-2, 3)) % n)
         return circle_fit(curve.vertices[window])[1], inside, False
     radius = circle_fit(curve.at(leading + np.linspace(-reach, reach, 31)))[1]
-    series = _nose_series(curve, leading, radius, scatter)
+    series = _nose_series(curve, leading, radius, scatter, offset)
     return (radius, inside, False) if series is None else (series, inside, True)
 
 
-def _nose_series(curve: Curve, leading: float, radius: float, scatter: float) -> float | None:
+def _nose_series(curve: Curve, leading: float, radius: float, scatter: float,
+                 offset: np.ndarray) -> float | None:
     """The radius of the nose series (:func:`le_radius`) least-squares fitted to the
     outline's points round the leading edge, in the frame of the curve's tangent there:
     over the narrowest of :data:`_NOSE_WINDOWS` that pins it down (its standard error within
     :data:`_NOSE_PINNED`, the points scattered by ``scatter`` at least) and keeps it, within
     :data:`_NOSE_STABLE`, over the next wider window and in the frames :data:`_NOSE_SHIFT`
-    of ``radius`` (the circle's) along the outline either way; None where none does."""
-    frame = _NoseFrame.at(curve, leading)
+    of ``radius`` (the circle's) along the outline either way; None where none does.
+    ``offset``: the vertices' parameters' offsets from ``leading``."""
+    frame = _NoseFrame.at(curve, leading, offset)
     ahead = frame.ahead.astype(bool)
     before, after = frame.reach[~ahead & (frame.reach > 0)], frame.reach[ahead]
     windows = np.array([k for k in _NOSE_WINDOWS if k <= min(len(before), len(after))])
@@ -834,10 +836,13 @@ class _NoseFrame:
     inside: np.ndarray
 
     @classmethod
-    def at(cls, curve: Curve, anchor: float) -> _NoseFrame:
+    def at(cls, curve: Curve, anchor: float, offset: np.ndarray | None = None) -> _NoseFrame:
+        """The frame at ``anchor``; ``offset``: the vertices' parameters' offsets from it,
+        if known."""
         point, tangent, _ = curve.jet(np.array(anchor))
         tangent = tangent / np.hypot(*tangent)
-        offset = _kernels.offsets(curve.knots, anchor)
+        if offset is None:
+            offset = _kernels.offsets(curve.knots, anchor)
         order = np.argsort(np.abs(offset), kind="stable")
         local = curve.vertices[order] - point
         along = local @ tangent

@@ -26,7 +26,7 @@ from scipy.spatial import cKDTree
 
 from . import _kernels
 from .outline import CORNER_RATIO, CORNER_TURN, SHARP_TURN
-from .polyline import cyclic_shift, edge_lengths, extent, lengths
+from .polyline import edge_lengths, extent, lengths
 
 __all__ = ["MIN_MEASURED_POINTS", "crossings_inside", "estimate_noise", "fit_outline",
            "measured_noise", "order_cloud", "printed_scatter", "printed_step"]
@@ -241,7 +241,7 @@ def estimate_noise(ring: np.ndarray) -> float:
     # ring's length per point) reaches the first estimate's share: among points denser than
     # their scatter that estimate is up to twice the scatter.
     thinned = ring[:: max(1, n // 256)]
-    spacing = float(lengths(cyclic_shift(thinned, -1) - thinned).sum()) / n
+    spacing = float(edge_lengths(thinned).sum()) / n
     step = 2 ** int(np.ceil(np.log2(max(2.0, 0.5 * _ESTIMATE_SPACING * found
                                         / max(spacing, 1e-300)))))
     if read(step)[1]:

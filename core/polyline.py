@@ -46,8 +46,8 @@ def cyclic_shift(values: np.ndarray, shift: int) -> np.ndarray:
 
 def bounds(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each coordinate's least and greatest value over points of shape (n, d), a column at
-    a time: numpy reduces an (n, 2) array along its first axis some thirty times slower than
-    its two columns one by one (1.2 ms for 20,000 points).
+    a time: numpy reduces an (n, 2) array along its first axis many times slower than its
+    columns one by one.
 
     Examples
     --------
@@ -102,8 +102,8 @@ def edge_lengths(ring: np.ndarray) -> np.ndarray:
 
 def lengths(vectors: np.ndarray) -> np.ndarray:
     """Length of each of vectors of shape (n, 2): their squares summed in place, a column at a
-    time (``np.hypot`` of the columns, or a sum along the rows, takes three times as long on
-    a dense outline's edges).
+    time (``np.hypot`` of the columns, or a sum along the rows, takes several times as long
+    on a dense outline's edges).
 
     Examples
     --------

@@ -245,9 +245,8 @@ def test_printed_naca_tables_give_their_radius(name: str, thickness: float) -> N
 
 
 def test_a_noisy_nose_keeps_the_circles_radius() -> None:
-    """Scattered points (1e-5 chord) do not pin the nose polynomial down: the radius is the
-    circle's, within 3 % of the nominal on each of ten scatters (the polynomial's would be
-    off by 13 % on some)."""
+    """Scattered points (1e-5 chord) do not pin the nose series down: the radius is the
+    circle's, within 3 % of the nominal on each of ten scatters."""
     rng = np.random.default_rng(5)
     clean = camberline.naca("0012", 160)
     for _ in range(10):
