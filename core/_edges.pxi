@@ -101,14 +101,16 @@ def round_nose(const double[::1] knots, const double[:, :, ::1] coefficients,
     vertices: the leading edge's parameter and the camber line's unit tangent there.
     ``anchor``: the point farthest from the trailing edge; ``first``, ``last``: where the
     sides end; ``ridge``: nose end first; ``nose_fit``: the chord the tangent is fitted
-    over by a cubic (a quadratic where fewer than six stations hold a medial point, or where
-    its cubic term is within ``significance`` standard errors of nothing, see
-    :func:`slope_at_zero`); ``shift``: the farthest (chords) the leading edge is sought from
+    over by a cubic (a quadratic where fewer than six stations hold a medial point; with
+    ``significance`` > 0, also where its cubic term is within that many standard errors of
+    nothing, see :func:`slope_at_zero`, or the stations start farther from the nose than
+    ``nose_fit``); ``shift``: the farthest (chords) the leading edge is sought from
     ``anchor``."""
     cdef double period = knots[knots.shape[0] - 1], x, y, length, s, tangent_x, tangent_y
     cdef double origin_x, origin_y, scale, x_axis, y_axis, radius, start, slope, along_x
     cdef double along_y, allowed, forward_lo, forward_hi, backward_lo, backward_hi, unused
     cdef Py_ssize_t k, i, count, rounds, r = ridge.shape[0]
+    cdef int degree
     cdef double t
     k, t = piece_at(knots, anchor)
     x, y, unused, unused, unused, unused = cubic_at(coefficients, k, t)
@@ -146,8 +148,12 @@ def round_nose(const double[::1] knots, const double[:, :, ::1] coefficients,
                 count += 1
         if count < 4:
             break
-        slope = slope_at_zero(found_x[:count], found_y[:count], 3 if count >= 6 else 2,
-                              significance)
+        # A fit's cubic is tested, and only where the stations start within their own span
+        # of the nose: extrapolated farther (a thick nose's), its bend hands the tangent the
+        # medial points' scatter however it stands out.
+        degree = 3 if count >= 6 and (significance == 0 or start <= nose_fit) else 2
+        slope = slope_at_zero(found_x[:count], found_y[:count], degree,
+                              significance if degree == 3 else 0.0)
         # (1, slope) in the chord frame, in the curve's coordinates.
         along_x, along_y = x_axis - y_axis * slope, y_axis + x_axis * slope
         length = hypot(along_x, along_y)

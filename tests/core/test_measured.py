@@ -166,6 +166,19 @@ def test_dense_rounded_files_are_answered(n, decimals, code):
     assert result.noise <= 10.0 ** -decimals
 
 
+def test_a_thick_noisy_nose_keeps_the_quadratic():
+    """NACA 0040 from 2,000 points at 5e-4: its camber tangent's stations start 0.35 chord
+    behind the nose, farther than they span. The cubic's bend, extrapolated so far, stood
+    out of the scatter and put the leading edge 3e-2 chord off; the quadratic keeps it within
+    the ends' bound."""
+    clean = camberline.extract_camber(camberline.naca("0040", 2000))
+    points = camberline.naca("0040", 2000)
+    result = camberline.extract_camber(points + np.random.default_rng(0).normal(0.0, 5e-4,
+                                                                               points.shape))
+    limit = max(ENDS[0] * 5e-4, ENDS[1])
+    assert np.hypot(*(result.leading_edge - clean.leading_edge)) <= limit
+
+
 @pytest.mark.parametrize("n", [2000, 5000])
 @pytest.mark.parametrize("code", ["0030", "0040"])
 def test_thick_sections_printed_densely_keep_their_leading_edge(code, n):
