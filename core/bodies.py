@@ -35,6 +35,10 @@ _CLOSED_EDGES = 100.0
 """... and than this many of its long tree edges (:data:`_LONG_EDGE`): a section cut across
 at one station is a U whose ends are its thickness apart (a UIUC sample file's ends are
 50 such edges apart at most)."""
+_FACING = 4.0
+"""A piece whose two ends each face one same other piece across less than their distance
+apart over this is an arc of a loop that goes on through the other: scattered points whose
+spanning tree has gaps by chance on both surfaces at one station."""
 _AROUND = 16
 """Points whose spacing is the spacing about a point (:meth:`_Tree._around`)."""
 _LONG_EDGE = 0.9
@@ -145,8 +149,9 @@ class _Tree:
 
     def bodies(self, weight: np.ndarray, min_points: int) -> np.ndarray:
         """A body label per point: the tree cut at its gaps, each piece a closed loop of
-        ``min_points`` points (by ``weight``, the points each distinct point stands for)
-        or joined again to a neighbour across its weakest gap, another such piece first."""
+        ``min_points`` points (by ``weight``, the points each distinct point stands for),
+        no arc of a loop through another piece (:data:`_FACING`), or joined again to a
+        neighbour across its weakest gap, another such piece first."""
         ratio = self.gaps()
         # A gap is one beside the spacing about both its ends too (a dense cluster of
         # scattered points at a sharp edge stands out of its own).
@@ -166,9 +171,12 @@ class _Tree:
             joined = self.edges[(sides[:, 0] != sides[:, 1]) & (
                 self.edge_length <= GAP_RATIO * np.maximum(spacing, typical[sides].max(axis=1)))]
             joined = joined.ravel()
+            ends = self._path_ends(labels, count, ~cut)
             bad = ((np.bincount(labels, weights=weight, minlength=count) < min_points)
-                   | ~self._closed(labels, count, ~cut)
+                   | ~self._closed(labels, count, ~cut, ends)
                    | (np.bincount(labels[joined], minlength=count) > 0))
+            if not bad.any():
+                bad = self._arcs(labels, count, ends)
             if not bad.any():
                 return labels
             # Every piece that is no body joins a neighbour at once, across its weakest cut.
@@ -209,11 +217,10 @@ class _Tree:
                            shape=(self.size, self.size))
         return connected_components(graph, directed=False)[1]
 
-    def _closed(self, labels: np.ndarray, count: int, kept: np.ndarray) -> np.ndarray:
-        """Whether each piece of the tree (``labels``, the ``kept`` edges) is closed: the ends
-        of its longest path, where a loop's tree leaves out its longest step, lie close beside
-        each other, not at the two ends of an arc. Every piece at once: two sweeps of the
-        forest from one point of each piece, then from the farthest point found."""
+    def _path_ends(self, labels: np.ndarray, count: int, kept: np.ndarray) -> np.ndarray:
+        """The two ends of each piece's longest path (``labels``, the ``kept`` edges), shape
+        (2, count). Every piece at once: two sweeps of the forest from one point of each
+        piece, then from the farthest point found."""
         graph = coo_matrix((self.length[kept], (self.start[kept], self.end[kept])),
                            shape=(self.size, self.size)).tocsr()
         order = np.argsort(labels, kind="stable")
@@ -225,13 +232,32 @@ class _Tree:
             return ranked[starts]
 
         far = farthest(order[starts])
-        other = farthest(far)
+        return np.stack([far, farthest(far)])
+
+    def _closed(self, labels: np.ndarray, count: int, kept: np.ndarray, ends: np.ndarray
+                ) -> np.ndarray:
+        """Whether each piece of the tree is closed: the ``ends`` of its longest path, where
+        a loop's tree leaves out its longest step, lie close beside each other, not at the
+        two ends of an arc."""
+        order = np.argsort(labels, kind="stable")
+        starts = np.searchsorted(labels[order], np.arange(count))
         grouped = self.points[order]
         spans = np.maximum(*(np.maximum.reduceat(grouped, starts) - np.minimum.reduceat(
             grouped, starts)).T)
-        apart = np.hypot(*(self.points[far] - self.points[other]).T)
+        apart = np.hypot(*(self.points[ends[0]] - self.points[ends[1]]).T)
         long_edge = self._typical(labels, count, kept, _LONG_EDGE)
         return apart <= np.minimum(_CLOSED * spans, _CLOSED_EDGES * long_edge)
+
+    def _arcs(self, labels: np.ndarray, count: int, ends: np.ndarray) -> np.ndarray:
+        """Whether each piece is an arc (:data:`_FACING`): the larger of its ends' distances
+        to another piece, the nearest such piece, against their distance apart."""
+        facing = np.full((count, count), np.inf)
+        for label in range(count):
+            reach, _ = cKDTree(self.points[labels == label]).query(self.points[ends.T])
+            facing[:, label] = reach.max(axis=1)
+        np.fill_diagonal(facing, np.inf)
+        apart = np.hypot(*(self.points[ends[0]] - self.points[ends[1]]).T)
+        return _FACING * facing.min(axis=1) < apart
 
 
 def closed_loops(path: np.ndarray, same: float) -> list[np.ndarray] | None:

@@ -110,6 +110,16 @@ def test_a_dense_scattered_cloud_is_one_body(sigma: float) -> None:
     assert len(separate_bodies(rng.permutation(points))) == 1
 
 
+@pytest.mark.parametrize("code", ["23012", "2412"])
+def test_a_scattered_cloud_cut_at_one_station_is_one_body(code: str) -> None:
+    """2,000 points scattered by 5e-4, in no order, whose spanning tree has gaps by chance
+    on both surfaces at 0.82 chord: they were refused as two bodies of 1,429 and 571 points,
+    a C and a U whose ends face each other across a spacing or two."""
+    rng = np.random.default_rng(101)
+    points = camberline.naca(code, 2000) + rng.normal(0.0, 5e-4, (2000, 2))
+    assert len(separate_bodies(rng.permutation(points))) == 1
+
+
 @pytest.mark.parametrize("pair", [(0, 1), (1, 2)])
 def test_two_elements_as_a_cloud_are_refused(pair: tuple[int, int]) -> None:
     outlines = slat_main_flap(160)
