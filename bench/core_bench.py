@@ -232,6 +232,12 @@ def main() -> None:
         times = [ours(make(count), args.repeat).seconds for count in (200, 2000, 20000)]
         print(f"  {name:<24}" + "".join(f"{1e3 * t:>7.2f}ms" for t in times)
               + f"{times[-1] / times[0]:>7.1f}x")
+    print("  the same, shuffled (unordered clouds: bodies, then the hull through every point):")
+    for name, make in KINDS.items():
+        times = [ours(np.random.default_rng(0).permutation(make(count)), args.repeat).seconds
+                 for count in (200, 2000, 20000)]
+        print(f"  {name:<24}" + "".join(f"{1e3 * t:>7.2f}ms" for t in times)
+              + f"{times[-1] / times[0]:>7.1f}x")
 
     print("\nheat against fast marching, max camber on every file:")
     gaps = []

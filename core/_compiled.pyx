@@ -38,6 +38,7 @@ DIGEST = KERNELS_DIGEST.decode()
 """The SHA-256 of the sources (``_*.pxi`` in name order, then this file) it was built from."""
 
 include "_polyline.pxi"
+include "_contour.pxi"
 include "_measured.pxi"
 include "_grid.pxi"
 include "_ridge.pxi"

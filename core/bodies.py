@@ -20,7 +20,7 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 
 from .polyline import extent
 
-__all__ = ["GAP_RATIO", "closed_loops", "separate_bodies"]
+__all__ = ["GAP_RATIO", "closed_loops", "separate_bodies", "triangulate"]
 
 GAP_RATIO = 1.5
 """A gap between bodies is this many times longer than the spacing of the points at both its
@@ -45,7 +45,8 @@ _LONG_EDGE = 0.9
 """The quantile of a piece's tree edges that measures its spacing where it is sparse."""
 
 
-def separate_bodies(points: np.ndarray, min_points: int = 10) -> list[np.ndarray]:
+def separate_bodies(points: np.ndarray, min_points: int = 10,
+                    triangulation: Delaunay | None = None) -> list[np.ndarray]:
     """The bodies that ``points`` fall into, as index arrays (each increasing, so that a
     body's points keep the order they came in), front-most first (by their smallest x).
 
@@ -54,6 +55,9 @@ def separate_bodies(points: np.ndarray, min_points: int = 10) -> list[np.ndarray
     points : ndarray, shape (n, 2)
     min_points : int
         Fewest points a body holds.
+    triangulation : scipy.spatial.Delaunay, optional
+        The points' own (:func:`triangulate`), where the caller has made one: used unless
+        two of the points coincide.
 
     Returns
     -------
@@ -78,36 +82,59 @@ def separate_bodies(points: np.ndarray, min_points: int = 10) -> list[np.ndarray
         return whole
     _, first, back = np.unique(np.round(points / (_SAME * span)), axis=0,
                                return_index=True, return_inverse=True)
-    tree = _Tree(points[first])
+    back = back.ravel()
+    distinct = points[first]
+    if triangulation is None or len(first) < n:
+        tree = _Tree(distinct, _edges(triangulate(distinct), None))
+    else:  # the caller's triangulation numbers the points as they came
+        tree = _Tree(distinct, _edges(triangulation, back))
     if tree.size < 2 * min_points:
         return whole
-    labels = tree.bodies(np.bincount(back.ravel(), minlength=tree.size), min_points)
-    labels = labels[back.ravel()]
+    labels = tree.bodies(np.bincount(back, minlength=tree.size), min_points)
+    labels = labels[back]
     if labels.max() == 0:
         return whole
     bodies = [np.flatnonzero(labels == label) for label in range(labels.max() + 1)]
     return sorted(bodies, key=lambda body: float(points[body, 0].min()))
 
 
-class _Tree:
-    """The minimum spanning tree of distinct points, over their Delaunay edges (``edges``,
-    ``edge_length``)."""
+def triangulate(points: np.ndarray) -> Delaunay | None:
+    """The points' Delaunay triangulation (Qhull's), None where they all lie on one line."""
+    try:
+        return Delaunay(points)
+    except QhullError:
+        return None
 
-    def __init__(self, points: np.ndarray) -> None:
+
+def _edges(triangulation: Delaunay | None, number: np.ndarray | None) -> np.ndarray:
+    """The triangulation's edges, each once, as pairs of point numbers (``number``, each
+    triangulated point's, else its own), shape (m, 2). Qhull leaves out the points it finds
+    coplanar (within its precision of another, at a dense nose): each is joined to its
+    nearest vertex."""
+    if triangulation is None:
+        return np.zeros((0, 2), dtype=np.int64)
+    simplices, coplanar = triangulation.simplices, triangulation.coplanar
+    pairs = np.concatenate([simplices[:, [0, 1]], simplices[:, [1, 2]], simplices[:, [0, 2]],
+                            coplanar[:, [0, 2]]]).astype(np.int64)
+    if number is not None:
+        pairs = number[pairs]
+    pairs.sort(axis=1)
+    # Each edge once, by one number for its pair (rows' np.unique sorts records).
+    size = int(pairs.max()) + 1
+    return np.column_stack(np.divmod(np.unique(pairs[:, 0] * size + pairs[:, 1]), size))
+
+
+class _Tree:
+    """The minimum spanning tree of distinct points, over the candidate ``edges`` (their
+    Delaunay triangulation's, :func:`_edges`; none where they all lie on one line)."""
+
+    def __init__(self, points: np.ndarray, edges: np.ndarray) -> None:
         self.points, self.size = points, len(points)
-        try:
-            triangulation = Delaunay(points)
-        except QhullError:  # all on one line: one body, nothing to cut
+        if not len(edges):  # one body, nothing to cut
             self.start = self.end = np.zeros(0, dtype=int)
             self.length = np.zeros(0)
-            self.edges, self.edge_length = np.zeros((0, 2), dtype=int), np.zeros(0)
+            self.edges, self.edge_length = edges, np.zeros(0)
             return
-        simplices = triangulation.simplices
-        # Qhull leaves out the points it finds coplanar (within its precision of another, at
-        # a dense nose): each is joined to its nearest vertex.
-        edges = np.unique(np.sort(np.concatenate([
-            simplices[:, [0, 1]], simplices[:, [1, 2]], simplices[:, [0, 2]],
-            triangulation.coplanar[:, [0, 2]]]), axis=1), axis=0)
         lengths = np.hypot(*(points[edges[:, 0]] - points[edges[:, 1]]).T)
         tree = minimum_spanning_tree(coo_matrix((lengths, (edges[:, 0], edges[:, 1])),
                                                 shape=(self.size, self.size))).tocoo()

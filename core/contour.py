@@ -13,9 +13,10 @@ from functools import cached_property
 
 import numpy as np
 import shapely
-from scipy.spatial import cKDTree
+from scipy.spatial import Delaunay, cKDTree
 
-from .bodies import separate_bodies
+from . import _kernels
+from .bodies import separate_bodies, triangulate
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .measured import (
@@ -54,7 +55,6 @@ _CLOUD_PATH_RATIO = 3.0
 # k-th of its points is short again (k doubled while this many of them remain), where every
 # k-th point of a shuffled cloud still jumps across the section.
 _THINNED_PATH = 64
-_CONCAVE_RATIOS = (0.0, 0.02, 0.05, 0.1, 0.2)
 _JUMP = 3.0
 """An ordered path's step this many times longer than both steps beside it may cross from one
 body to another (the path from an element's last point to the next's first)."""
@@ -477,8 +477,12 @@ def prepare_contour(points: np.ndarray) -> Contour:
     hull = shapely.convex_hull(shapely.linestrings(np.vstack([sample, path[-1:]])))
     step = printed_step(points) / frame.scale
     if _looks_unordered(path, hull):
-        _refuse_several_bodies(path)
-        ring, noise = _cloud_outline(path, step)
+        # One triangulation of the cloud for its bodies and its hull.
+        twins = np.array(sorted(cKDTree(path).query_pairs(_DUPLICATE)), dtype=int)
+        cloud = np.ascontiguousarray(np.delete(path, twins.reshape(-1, 2)[:, 1], axis=0))
+        triangulation = triangulate(cloud)
+        _refuse_several_bodies(cloud, triangulation=triangulation)
+        ring, noise = _cloud_outline(cloud, step, triangulation)
         kind, open_gap = InputKind.POINT_CLOUD, False
     else:
         if _jumps(path):
@@ -570,14 +574,16 @@ def _ordered_outline(path: np.ndarray, hull_area: float, step: float
     return ring, noise
 
 
-def _cloud_outline(cloud: np.ndarray, step: float) -> tuple[np.ndarray, float]:
-    """An unordered cloud in outline order (see :func:`prepare_contour`) and the points'
+def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | None
+                   ) -> tuple[np.ndarray, float]:
+    """An unordered cloud (no two points within :data:`_DUPLICATE`, ``triangulation`` its
+    Delaunay triangulation) in outline order (see :func:`prepare_contour`) and the points'
     scatter if they are measured. Of a measured cloud's orders (the tightest hull through
     all of its points, where one is, and its spanning tree's), the shorter round: a hull
     through every point of a band of scattered ones runs out along one side of the band and
     back along the other."""
     try:
-        ring = _concave_outline(cloud)
+        ring = _concave_outline(cloud, triangulation)
     except ContourError:
         ordered = order_cloud(cloud)
         if ordered is None:
@@ -628,11 +634,12 @@ def _jumps(path: np.ndarray) -> bool:
     return bool(np.any(candidates > _JUMP * np.partition(steps, rank)[rank]))
 
 
-def _refuse_several_bodies(path: np.ndarray, ordered: bool = False) -> None:
+def _refuse_several_bodies(path: np.ndarray, ordered: bool = False,
+                           triangulation: Delaunay | None = None) -> None:
     """Refuse points that fall into several bodies (:func:`camberline.bodies.separate_bodies`).
     In an ordered path each body is one run of it: pieces that interleave along the path are
     one outline whose points thin out across both surfaces at one station."""
-    bodies = separate_bodies(path, MIN_POINTS)
+    bodies = separate_bodies(path, MIN_POINTS, triangulation)
     if ordered and any(body[-1] - body[0] + 1 != len(body) for body in bodies):
         return
     if len(bodies) > 1:
@@ -645,21 +652,35 @@ def _counter_clockwise(ring: np.ndarray) -> np.ndarray:
     return ring if signed_area(ring) > 0 else ring[::-1].copy()
 
 
-def _concave_outline(cloud: np.ndarray) -> np.ndarray:
-    """The tightest concave hull that passes through every point of the cloud (points that
-    coincide to round-off counted once)."""
-    twins = np.array(sorted(cKDTree(cloud).query_pairs(_DUPLICATE)), dtype=int).reshape(-1, 2)
-    points = np.delete(cloud, twins[:, 1], axis=0)
-    multipoint = shapely.MultiPoint(points)
-    for ratio in _CONCAVE_RATIOS:
-        hull = shapely.concave_hull(multipoint, ratio=ratio)
-        if not isinstance(hull, shapely.Polygon) or not hull.is_valid:
-            continue
-        ring = np.asarray(hull.exterior.coords)[:-1]
-        if len(ring) == len(points) and hull.area >= _MIN_AREA:
-            return _counter_clockwise(ring)
-        if len(ring) < len(points):
-            break  # a looser hull passes through fewer of them still
+def _with_left_out(points: np.ndarray, order: np.ndarray, left_out: np.ndarray) -> np.ndarray:
+    """A ring's vertex order (``order``) with the points Qhull left out of its triangulation
+    (``left_out``: its ``coplanar`` rows, each a point and its nearest vertex) put back,
+    each beside its vertex on the side that lengthens the ring least. Qhull leaves out
+    points by its precision in the lifted space, which at a dense outline's points is far
+    coarser than round-off (2.5e-8 of the chord apart)."""
+    order = np.asarray(order)
+    for point, _, vertex in left_out:
+        at = int(np.flatnonzero(order == vertex)[0])
+        before, after = order[at - 1], order[(at + 1) % len(order)]
+        added = [np.hypot(*(points[a] - points[point])) + np.hypot(*(points[point] - points[b]))
+                 - np.hypot(*(points[a] - points[b])) for a, b in ((before, vertex),
+                                                                   (vertex, after))]
+        order = np.insert(order, at + int(added[1] < added[0]), point)
+    return order
+
+
+def _concave_outline(cloud: np.ndarray, triangulation: Delaunay | None) -> np.ndarray:
+    """The tightest concave hull that passes through every point of the cloud,
+    counter-clockwise: the points' Delaunay ``triangulation`` eroded from its convex hull
+    inwards, the triangle of the longest border edge first, while the region stays one
+    polygon through every point it passed through (a chi-shape, as GEOS's concave hull of
+    ratio 0, whose own triangulation takes time quadratic in a dense outline's points)."""
+    if triangulation is not None:
+        order = _kernels.eroded_hull(cloud, triangulation.simplices, triangulation.neighbors)
+        if len(order) == len(cloud) - len(triangulation.coplanar):
+            ring = cloud[_with_left_out(cloud, order, triangulation.coplanar)]
+            if signed_area(ring) >= _MIN_AREA:
+                return ring
     raise ContourError(
         ErrorCode.CLOUD_AMBIGUOUS,
         "the unordered points do not lie on one closed outline; send them in outline order",

@@ -166,8 +166,12 @@ def test_closed_outline_drops_its_closing_copy() -> None:
     assert len(contour.ring) == 59 >= MIN_POINTS
 
 
-def test_shuffled_points_are_read_as_a_cloud_and_reordered() -> None:
-    points = camberline.naca("4412", 80)[:-1]
+@pytest.mark.parametrize("n", [80, 20000])
+def test_shuffled_points_are_read_as_a_cloud_and_reordered(n: int) -> None:
+    """The outline's own order comes back, 20,000 points too: Qhull leaves two of those out
+    of its triangulation (within its precision of a vertex, 2.5e-8 of the chord from it),
+    and they are put back beside their vertices."""
+    points = camberline.naca("4412", n)[:-1]
     shuffled = points[np.random.default_rng(0).permutation(len(points))]
     contour = camberline.prepare_contour(shuffled)
     assert contour.kind == "point_cloud"
