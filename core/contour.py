@@ -680,7 +680,9 @@ def _concave_outline(cloud: np.ndarray, triangulation: Delaunay | None) -> np.nd
         if len(order) == len(cloud) - len(triangulation.coplanar):
             ring = cloud[_with_left_out(cloud, order, triangulation.coplanar)]
             if signed_area(ring) >= _MIN_AREA:
-                return ring
+                # From the point farthest from the middle, as a file starts at its tail.
+                far = int(np.argmax(np.hypot(*(ring - ring.mean(axis=0)).T)))
+                return np.roll(ring, -far, axis=0)
     raise ContourError(
         ErrorCode.CLOUD_AMBIGUOUS,
         "the unordered points do not lie on one closed outline; send them in outline order",
