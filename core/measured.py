@@ -76,9 +76,10 @@ _CORNER_POINTS = 4
 """...and through this many points at least on either side..."""
 _TURN_SAMPLES = 8
 """...looked for at this many samples along each side's length at least..."""
-_CORNER_SURE = 4.0
+_CORNER_SURE = 5.0
 """...by this many times as much as the points' scatter may turn them (from each side's
-count and extent; half as many for a turn of :data:`camberline.outline.SHARP_TURN`)..."""
+count and extent; half as many for a turn of :data:`camberline.outline.SHARP_TURN`): a
+round nose's own bend adds to the scatter's turn there, over many points..."""
 _CORNER_WIDER = 4.0
 """...and seen from this many times as far, as corners are and scattered points are not..."""
 _CORNER_GROWTH = 1.5

@@ -270,6 +270,24 @@ def test_order_cloud_follows_the_outline():
     assert jumps.max() <= 0.05
 
 
+@pytest.mark.parametrize(("code", "seed", "shuffled"), [("0012", 105, False),
+                                                        ("2412", 107, True),
+                                                        ("4412", 107, True)])
+def test_a_noisy_round_nose_is_no_corner(code, seed, shuffled):
+    """2,000 points scattered by 5e-4 where the scatter turned the lines through the points
+    near the nose just past four times its spread, on top of the nose's own bend: they were
+    read as a corner there (warned sparse_nose, leading-edge radius 0), the leading edge up to
+    6.8 times the ends' bound off (1.4e-2 chord, NACA 0012)."""
+    clean = camberline.extract_camber(camberline.naca(code, 2000))
+    rng = np.random.default_rng(seed)
+    points = camberline.naca(code, 2000) + rng.normal(0.0, 5e-4, (2000, 2))
+    result = camberline.extract_camber(rng.permutation(points) if shuffled else points)
+    assert "sparse_nose" not in [warning.code for warning in result.warnings]
+    assert result.le_radius == pytest.approx(clean.le_radius, rel=0.5)
+    limit = max(ENDS[0] * 5e-4, ENDS[1])
+    assert np.hypot(*(result.leading_edge - clean.leading_edge)) <= limit
+
+
 @pytest.mark.parametrize("sigma", [2e-4, 5e-4])
 @pytest.mark.parametrize("code", ["23015", "23012", "4424", "0024"])
 def test_a_noisy_nose_keeps_its_leading_edge(code, sigma):
