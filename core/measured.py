@@ -525,7 +525,27 @@ def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
         joined[0] = _trimmed_start(joined[0], runs[0].points, noise)
         joined[-2] = _trimmed_start(joined[-2][::-1], runs[-2].points, noise)[::-1]
         joined[-1] = np.vstack([joined[-2][-1], joined[0][0]])
-    return _untangled(_resample_runs(joined, closed=False, samples_out=samples), noise)
+    resampled = _resample_runs(joined, closed=False, samples_out=samples)
+    untangled = _untangled(resampled, noise)
+    if len(untangled) < len(resampled):
+        # The loops took a share of the samples by their turn (a cloud's fit through a sharp
+        # edge's points, ordered only within the scatter, winds round them): untangled
+        # before the resampling, the surfaces keep theirs.
+        untangled = _untangled(_resample_runs(_untangled_runs(joined, noise), closed=False,
+                                              samples_out=samples), noise)
+    return untangled
+
+
+def _untangled_runs(runs: list[np.ndarray], noise: float) -> list[np.ndarray]:
+    """Sampled runs, each from its corner to the next's (the last back to the first's),
+    :func:`_untangled` as one ring and cut again at the corners left on it."""
+    ring = _untangled(np.vstack([run[:-1] for run in runs]), noise)
+    at = sorted({int(found[0]) for run in runs
+                 if len(found := np.flatnonzero(np.all(ring == run[0], axis=1)))} or {0})
+    ring = np.roll(ring, -at[0], axis=0)
+    bounds = [k - at[0] for k in at] + [len(ring)]
+    return [np.vstack([ring[first:last], ring[last % len(ring)][None]])
+            for first, last in itertools.pairwise(bounds)]
 
 
 def _trimmed_start(samples: np.ndarray, points: np.ndarray, noise: float) -> np.ndarray:

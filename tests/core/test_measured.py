@@ -79,6 +79,16 @@ def test_noisy_section_is_answered_on_the_clean_medial_axis(kind, n, sigma, orde
         assert result.te_thickness == pytest.approx(KINDS[kind][1], abs=limit)
 
 
+def test_a_cloud_wound_round_its_sharp_edge_keeps_its_surfaces():
+    """20,000 points of a sharp trailing edge scattered by 2e-5, in no order (seed 8): the
+    fit through the edge's points, ordered only within the scatter, winds round them in
+    loops that took 168 of the resampling's 240 points by their turn, untangled away after:
+    the camber line swung 1.4e-3 chord off at 98 % chord (20 sigma)."""
+    result = camberline.extract_camber(scanned(clean_section("sharp", 20000), 2e-5,
+                                               "shuffled", seed=8))
+    assert _medial_error(result, "sharp") <= ACCURACY[20000] * 2e-5
+
+
 def test_camber_line_does_not_follow_the_noise():
     """The fit's camber line is as smooth as the clean one over 5-95 % chord: no more
     points, and no turn of its direction between neighbouring segments beyond the clean
