@@ -4,7 +4,8 @@ Prints, on the same sections:
 
 - the noisy set: NACA 4412 with a 0.5 % blunt trailing edge (its base given without
   points), NACA 0012 and NACA 4424 at 200, 2,000 and 20,000 cosine-spaced points, Gaussian
-  scatter of 2e-5 to 5e-4 chord, ordered, reversed and shuffled: for camberline at default
+  scatter of 2e-5 to 5e-4 chord, ordered, reversed and shuffled, each drawn with
+  ``--seeds`` seeds of the scatter (7, 8, ...): for camberline at default
   options and for engeom (``pip install -e '.[bench]'``; it is given the points as they
   come, a shuffled cloud too), the share answered, the worst medial error over 5-95 % chord
   against the clean section's dense surfaces in scatters, the ends' worst offset from the
@@ -20,7 +21,7 @@ Prints, on the same sections:
 - with ``--alternatives``, the fits tried for the measured reading on 2,000 points, each
   resampled as the chosen one is and read smooth: worst medial error in scatters.
 
-    python bench/measured_bench.py [--repeat 2] [--skip-engeom] [--alternatives]
+    python bench/measured_bench.py [--repeat 2] [--seeds 3] [--skip-engeom] [--alternatives]
 """
 
 from __future__ import annotations
@@ -102,10 +103,11 @@ def ends(leading: np.ndarray, trailing: np.ndarray, clean: camberline.CamberResu
                np.hypot(*(trailing - clean.trailing_edge)))
 
 
-def noisy_set(repeat: int, engeom: Engeom | None) -> None:
-    print("noisy sections: share answered, worst medial error over 5-95 % chord (sigmas), "
-          "worst end offset (in max(3 sigma, 0.2 % chord)), noise estimate / sigma; "
-          "camberline | engeom, over the three kinds and three orders")
+def noisy_set(repeat: int, seeds: int, engeom: Engeom | None) -> None:
+    print(f"noisy sections ({seeds} seeds of the scatter each): share answered, worst medial "
+          "error over 5-95 % chord (sigmas), worst end offset (in max(3 sigma, 0.2 % "
+          "chord)), noise estimate / sigma; camberline | engeom, over the three kinds, three "
+          "orders and the seeds")
     print(f"{'points':>7}{'sigma':>8} | {'answered':>9}{'offset':>8}{'ends':>7}{'estimate':>13}"
           f" | {'answered':>9}{'offset':>8}{'ends':>7}")
     costs: dict[int, list[float]] = {n: [] for n in COUNTS}
@@ -118,10 +120,10 @@ def noisy_set(repeat: int, engeom: Engeom | None) -> None:
                 truth = kind_truth(kind)
                 clean = cleans[kind]
                 limit = max(3 * sigma, 2e-3)
-                for order in ORDERS:
-                    points = scanned(clean_section(kind, n), sigma, order)
+                for order, seed in ((o, 7 + k) for o in ORDERS for k in range(seeds)):
+                    points = scanned(clean_section(kind, n), sigma, order, seed)
                     result, seconds, clean_seconds = paired(
-                        points, scanned(clean_section(kind, n), 0.0, order), repeat)
+                        points, scanned(clean_section(kind, n), 0.0, order, seed), repeat)
                     if isinstance(result, str):
                         ours.append(None)
                     else:
@@ -276,13 +278,14 @@ def _arc_length(points: np.ndarray) -> np.ndarray:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--timeout", type=float, default=30.0)
     parser.add_argument("--skip-engeom", action="store_true")
     parser.add_argument("--alternatives", action="store_true")
     args = parser.parse_args()
     engeom = None if args.skip_engeom else Engeom(args.timeout)
     try:
-        noisy_set(args.repeat, engeom)
+        noisy_set(args.repeat, args.seeds, engeom)
     finally:
         if engeom is not None:
             engeom.close()
