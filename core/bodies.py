@@ -99,7 +99,15 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
 
 
 def triangulate(points: np.ndarray) -> Delaunay | None:
-    """The points' Delaunay triangulation (Qhull's), None where they all lie on one line."""
+    """The points' Delaunay triangulation (Qhull's), None where they all lie on one line.
+
+    Examples
+    --------
+    >>> triangulate(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])).simplices.shape
+    (1, 3)
+    >>> triangulate(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])) is None
+    True
+    """
     try:
         return Delaunay(points)
     except QhullError:

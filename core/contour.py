@@ -657,7 +657,7 @@ def _with_left_out(points: np.ndarray, order: np.ndarray, left_out: np.ndarray) 
     (``left_out``: its ``coplanar`` rows, each a point and its nearest vertex) put back,
     each beside its vertex on the side that lengthens the ring least. Qhull leaves out
     points by its precision in the lifted space, which at a dense outline's points is far
-    coarser than round-off (2.5e-8 of the chord apart)."""
+    coarser than round-off."""
     order = np.asarray(order)
     for point, _, vertex in left_out:
         at = int(np.flatnonzero(order == vertex)[0])
