@@ -427,7 +427,37 @@ def _local_axes(points: np.ndarray, neighbours: np.ndarray, use: np.ndarray | No
 
 def _by_projection(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.ndarray:
     """The order of points by where they fall on a polyline (:func:`_projected`)."""
-    return np.argsort(_projected(points, spine, closed), kind="stable")
+    return _projection_order(points, spine, closed)[0]
+
+
+def _projection_order(points: np.ndarray, spine: np.ndarray, closed: bool
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """The order of points by where they fall on a polyline (:func:`_projected`), and where
+    each falls in that order. Points whose nearest point is one vertex (beyond both its
+    edges: past a fit's tip, where it ends short of the points) are in the order round it,
+    by the angle from its incoming edge (turned the way the polyline turns there)."""
+    where = _projected(points, spine, closed)
+    ring = np.vstack([spine, spine[:1]]) if closed else spine
+    arc = _arc_length(ring)
+    k = np.clip(np.searchsorted(arc, where), 1, len(arc) - 1)
+    k -= (where - arc[k - 1]) < (arc[k] - where)
+    at = np.flatnonzero(np.abs(where - arc[k]) <= 1e-12 * max(float(arc[-1]), 1e-300))
+    key = np.zeros(len(points))
+    if len(at):
+        vertex = k[at] % len(spine) if closed else k[at]
+        inner = (vertex > 0) | closed
+        inner &= (vertex < len(spine) - 1) | closed
+        at, vertex = at[inner], vertex[inner]
+        incoming = spine[vertex] - spine[vertex - 1]
+        outgoing = spine[(vertex + 1) % len(spine)] - spine[vertex]
+        offset = points[at] - spine[vertex]
+        angle = np.arctan2(incoming[:, 0] * offset[:, 1] - incoming[:, 1] * offset[:, 0],
+                           np.einsum("ij,ij->i", incoming, offset))
+        turn = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
+        where[at] = arc[k[at]]
+        key[at] = np.where(turn < 0, -angle, angle)
+    order = np.lexsort((key, where))
+    return order, where[order]
 
 
 def _projected(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.ndarray:
@@ -578,9 +608,8 @@ def _in_fit_order(ring: np.ndarray, noise: float) -> tuple[np.ndarray, bool]:
     # Sampled as densely as the points are (within bounds): a coarse polyline would stray
     # from the fit by more than the scatter round a nose.
     first = _fitted(ring, noise, False, int(np.clip(len(ring), _SAMPLES, _RUN_SAMPLES[2])))
-    where = _projected(ring, first, closed=True)
-    order = np.argsort(where, kind="stable")
-    ring, where = np.ascontiguousarray(ring[order]), where[order]
+    order, where = _projection_order(ring, first, closed=True)
+    ring = np.ascontiguousarray(ring[order])
     arc = _arc_length(np.vstack([first, first[:1]]))
     gaps = np.append(np.diff(where), where[0] + arc[-1] - where[-1])
     count = min(_GAP_BESIDE, (len(ring) - 1) // 2)

@@ -89,6 +89,19 @@ def test_a_cloud_wound_round_its_sharp_edge_keeps_its_surfaces():
     assert _medial_error(result, "sharp") <= ACCURACY[20000] * 2e-5
 
 
+@pytest.mark.parametrize(("sigma", "seed"), [(5e-4, 9), (5e-4, 33), (5e-4, 19), (2e-4, 32)])
+def test_a_clouds_sharp_edge_keeps_its_tip(sigma, seed):
+    """2,000 points of a sharp trailing edge in no order: where the surfaces lie within the
+    scatter of each other, the points past the first fit's tip all fell on its last vertex
+    and kept no order among them, so the second fit ended short too. The trailing edge was
+    1.09-1.29 times the ends' bound short of the clean one (2.2e-3 to 2.6e-3 chord)."""
+    clean = _clean("sharp", 2000)
+    result = camberline.extract_camber(scanned(clean_section("sharp", 2000), sigma,
+                                               "shuffled", seed=seed))
+    limit = max(ENDS[0] * sigma, ENDS[1])
+    assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= 0.5 * limit
+
+
 def test_camber_line_does_not_follow_the_noise():
     """The fit's camber line is as smooth as the clean one over 5-95 % chord: no more
     points, and no turn of its direction between neighbouring segments beyond the clean
