@@ -701,11 +701,12 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
         if len(runs) > 1 and runs[0][0] == 0 and runs[-1][-1] == n - 1:
             runs[0] = np.concatenate([runs.pop(), runs[0]])
         found = sorted(int(run[np.argmax(turn[run])]) for run in runs)
-    # Corners closer than a reach are one (the larger turn kept); an open outline's ends stay.
+    # Corners closer than a reach are one (the larger turn kept); an open outline's ends stay,
+    # and no other corner within their wide view, whose sides there look across the gap.
     pinned = [0, n - 1] if open_base else []
     keep: list[int] = []
     for corner in found:
-        if any(np.hypot(*(ring[corner] - ring[p])) <= _CORNERS_APART * reach for p in pinned):
+        if any(np.hypot(*(ring[corner] - ring[p])) <= _CORNER_WIDER * reach for p in pinned):
             continue
         if keep and np.hypot(*(ring[corner] - ring[keep[-1]])) <= _CORNERS_APART * reach:
             if turn[corner] > turn[keep[-1]]:

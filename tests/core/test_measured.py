@@ -102,6 +102,20 @@ def test_a_clouds_sharp_edge_keeps_its_tip(sigma, seed):
     assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= 0.5 * limit
 
 
+@pytest.mark.parametrize("seed", [25, 34])
+def test_an_open_base_keeps_its_corners_alone(seed):
+    """2,000 points at 2e-4 in order, the 0.5 % base given without its points: a corner
+    was found two reaches before the lower end, whose sides there look across the gap, and
+    the base was read as a sharp edge at its upper corner (te_thickness 0, the trailing edge
+    1.2 times the ends' bound off)."""
+    clean = _clean("cambered", 2000)
+    result = camberline.extract_camber(scanned(clean_section("cambered", 2000), 2e-4,
+                                               "ordered", seed=seed))
+    limit = max(ENDS[0] * 2e-4, ENDS[1])
+    assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= 0.5 * limit
+    assert result.te_thickness == pytest.approx(KINDS["cambered"][1], abs=limit)
+
+
 def test_camber_line_does_not_follow_the_noise():
     """The fit's camber line is as smooth as the clean one over 5-95 % chord: no more
     points, and no turn of its direction between neighbouring segments beyond the clean
