@@ -92,6 +92,12 @@ their own)."""
 _CORNERS_APART = 1.25
 """...corners found closer than this many reaches being one (a noisy sharp trailing edge,
 whose surfaces meet over a few points)."""
+_OPEN_BASE = 6.0
+"""An open outline's ends are a base's corners where they lie this many scatters apart (two
+ends of one sharp edge, each scattered, lie so far apart once in ten thousand)..."""
+_OPEN_STEPS = 3.0
+"""...and this many times the steps beside them (a closed ring given without its closing
+point lies a step apart)..."""
 _POINTS_PER_BASIS = 2
 """Measured points per B-spline coefficient of a run's fit..."""
 _MAX_BASIS = 300
@@ -688,9 +694,14 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
     wide = np.abs(wide)
     candidate[at] = ((wide >= CORNER_TURN) & (wide <= _CORNER_GROWTH * turn[at])
                      & (rough <= _CORNER_SIDES * noise))
-    # An open outline's ends are corners of their own across a closing edge wider than the
-    # reach (a blunt base given without its points), or a gap found in a cloud.
-    open_base = gap_found or (open_gap and float(np.hypot(*(ring[-1] - ring[0]))) > reach)
+    # An open outline's ends are corners of their own across a closing edge wider than two
+    # ends of one sharp edge scatter apart (a blunt base given without its points), or a gap
+    # found in a cloud.
+    closing = float(np.hypot(*(ring[-1] - ring[0])))
+    beside = float(max(np.median(edge_lengths(ring[: _GAP_BESIDE + 1])[:-1]),
+                       np.median(edge_lengths(ring[-_GAP_BESIDE - 1 :])[:-1])))
+    open_base = gap_found or (open_gap and closing > max(_OPEN_BASE * noise,
+                                                         _OPEN_STEPS * beside))
     if open_base:
         candidate[[0, -1]] = False
     found = []

@@ -28,6 +28,7 @@ from support.scans import (
     rounded_naca,
     scanned,
 )
+from support.shapes import flatback
 from support.truth import SAMPLE, checked_points, medial_errors, naca_truth
 
 SIGMAS = (2e-5, 1e-4, 5e-4)
@@ -114,6 +115,24 @@ def test_an_open_base_keeps_its_corners_alone(seed):
     limit = max(ENDS[0] * 2e-4, ENDS[1])
     assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= 0.5 * limit
     assert result.te_thickness == pytest.approx(KINDS["cambered"][1], abs=limit)
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_a_ring_without_its_closing_point_has_no_base_there(seed):
+    """A flatback root (NACA 0030 cut at 80 %), 2,000 points spaced evenly round it from the
+    nose, the first not repeated at the end, scattered by 2e-5: its closing edge, one step
+    long, was taken for a base given without points (its ends more than the corners' reach
+    apart), and the nose read as one. The base at the tail was lost (te_thickness 0) and the
+    leading edge was 1.1e-3 to 1.3e-2 chord off."""
+    ring, base = flatback("0030", 0.8, 400)
+    closed = np.vstack([ring, ring[:1]])
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
+    at = np.linspace(0.0, arc[-1], 2000, endpoint=False)
+    points = np.column_stack([np.interp(at, arc, closed[:, 0]), np.interp(at, arc, closed[:, 1])])
+    result = camberline.extract_camber(points + np.random.default_rng(seed).normal(
+        0.0, 2e-5, points.shape))
+    assert result.te_thickness == pytest.approx(base / 0.8, abs=2e-3)  # chords of 0.8
+    assert np.hypot(*result.leading_edge) <= 5e-4
 
 
 def test_camber_line_does_not_follow_the_noise():
