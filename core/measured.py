@@ -698,8 +698,8 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
     # ends of one sharp edge scatter apart (a blunt base given without its points), or a gap
     # found in a cloud.
     closing = float(np.hypot(*(ring[-1] - ring[0])))
-    beside = float(max(np.median(edge_lengths(ring[: _GAP_BESIDE + 1])[:-1]),
-                       np.median(edge_lengths(ring[-_GAP_BESIDE - 1 :])[:-1])))
+    beside = float(max(np.median(lengths(np.diff(ring[: _GAP_BESIDE + 1], axis=0))),
+                       np.median(lengths(np.diff(ring[-_GAP_BESIDE - 1 :], axis=0)))))
     open_base = gap_found or (open_gap and closing > max(_OPEN_BASE * noise,
                                                          _OPEN_STEPS * beside))
     if open_base:
