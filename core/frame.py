@@ -99,7 +99,40 @@ def _box_sides(ring: np.ndarray) -> np.ndarray:
     """The four sides of the ring's oriented (minimum-area) bounding box, as vectors."""
     # The envelope of the ring's line (a polygon would be built and checked first for nothing).
     box = shapely.get_coordinates(shapely.oriented_envelope(shapely.linestrings(ring)))[:4]
-    return np.diff(box, axis=0, append=box[:1])
+    sides = np.diff(box, axis=0, append=box[:1])
+    if len(sides) == 4 and _holds(sides[:2], ring):
+        return sides
+    # GEOS's box (3.14) can be a sliver of the hull where long runs of points on the hull
+    # lie in line (a wedge sampled evenly): the box is then sought along every hull edge.
+    return _caliper_sides(ring)
+
+
+def _holds(sides: np.ndarray, ring: np.ndarray) -> bool:
+    """Whether a box of two such sides is as long and wide as the ring across them."""
+    size = np.hypot(*sides.T)
+    if not np.all(size > 0):
+        return False
+    across = ring @ (sides / size[:, None]).T
+    return bool(np.all(across.max(axis=0) - across.min(axis=0) <= size * (1.0 + 1e-9)))
+
+
+def _caliper_sides(ring: np.ndarray) -> np.ndarray:
+    """The least-area box's sides with one along an edge of the ring's convex hull, all
+    edges tried at once (rotating calipers)."""
+    hull = shapely.get_coordinates(shapely.convex_hull(shapely.multipoints(ring)))
+    if len(hull) < 4:  # all the points in line: the box is the segment
+        side = hull[-1] - hull[0]
+        return np.array([side, [0.0, 0.0], -side, [0.0, 0.0]])
+    edges = np.diff(hull, axis=0)
+    size = np.hypot(*edges.T)
+    along = edges[size > 0] / size[size > 0, None]
+    across = np.column_stack([-along[:, 1], along[:, 0]])
+    vertices = hull[:-1]
+    span_along = np.ptp(vertices @ along.T, axis=0)
+    span_across = np.ptp(vertices @ across.T, axis=0)
+    best = int(np.argmin(span_along * span_across))
+    first, second = along[best] * span_along[best], across[best] * span_across[best]
+    return np.array([first, second, -first, -second])
 
 
 def _diameter(ring: np.ndarray) -> np.ndarray:

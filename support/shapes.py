@@ -90,3 +90,13 @@ def cambered_blade(turning_deg: float, thickness: float, n: int = 80) -> np.ndar
     t = naca_half_thickness(s, thickness)
     upper, lower = line + t[:, None] * normal, line - t[:, None] * normal
     return np.concatenate([upper[::-1], lower[1:]])
+
+
+def evenly(ring: np.ndarray, n: int) -> np.ndarray:
+    """A closed outline resampled at ``n`` points evenly along its perimeter from its first
+    point, not repeated at the end (as a scanner or a CAD export samples it: its corners
+    mostly fall between two points)."""
+    closed = np.vstack([ring, ring[:1]])
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
+    at = np.linspace(0.0, arc[-1], n, endpoint=False)
+    return np.column_stack([np.interp(at, arc, closed[:, 0]), np.interp(at, arc, closed[:, 1])])

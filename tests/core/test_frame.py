@@ -8,6 +8,7 @@ import shapely
 
 from camberline.frame import Frame, chord_frame, normalising_frame, oriented_box
 from camberline.naca import naca
+from support import shapes
 
 # Round trips and compositions are a handful of multiply-adds on O(1..100) numbers; 1e-12
 # leaves three orders of magnitude above double rounding (~1e-14 at these sizes).
@@ -149,6 +150,17 @@ def test_oriented_box_length_is_the_box_measured_in_its_frame(ring: np.ndarray,
     assert box.length == pytest.approx(measured, rel=1e-14)
     if length is not None:
         assert box.length == pytest.approx(length, rel=1e-12)
+
+
+def test_oriented_box_of_points_in_line() -> None:
+    """A wedge sampled evenly has long runs of its hull's points in line, where GEOS's own
+    box (3.14) is a sliver: the box is the wedge's."""
+    points = shapes.evenly(shapes.wedge_with_base(0.1), 200)
+    ring = normalising_frame(points).to_local(points)
+    box = oriented_box(ring)
+    local = box.frame.to_local(ring)
+    assert box.length == pytest.approx(1.0, rel=1e-12)
+    assert 0.099 <= np.ptp(local[:, 1]) <= 0.1  # along a side: a tenth as wide as long
 
 
 def test_chord_frame_maps_edges() -> None:
