@@ -52,6 +52,7 @@ from .outline import (
     find_spikes,
     nearest_points,
     read_outline,
+    restore_corners,
     thin_outline,
 )
 from .parameters import crest_rise, extremum
@@ -441,6 +442,8 @@ def extract_camber(
     contour = prepare_contour(points)
     points_used = len(contour.ring)
     contour, outline, noise, reading = _read_points(contour, options.outline, plain)
+    if outline is not Outline.POLYGON and not plain:
+        contour = dataclasses.replace(contour, ring=restore_corners(contour.ring))
     kept = None
     if outline is Outline.SMOOTH and not plain and len(contour.ring) > _THIN_ABOVE:
         kept = thin_outline(contour.ring, _THIN_TOLERANCE, _THIN_STRAY)

@@ -22,7 +22,7 @@ from .options import Outline
 from .polyline import cyclic_shift, edge_lengths, group_offsets
 
 __all__ = ["Curve", "NearestPoints", "Side", "find_corners", "find_spikes", "nearest_points",
-           "read_outline", "thin_outline", "turn_angles"]
+           "read_outline", "restore_corners", "thin_outline", "turn_angles"]
 
 CORNER_TURN = np.radians(30.0)
 """A corner turns the outline by at least this much at one vertex..."""
@@ -30,6 +30,11 @@ CORNER_RATIO = 3.0
 """...and this many times more than its neighbours do."""
 SHARP_TURN = np.radians(60.0)
 """Turns this sharp are corners if they stand out against their gentler neighbours."""
+BLUNT_TURN = np.radians(135.0)
+"""Corners turning less than this are blunt (a base's, a plate's), not a sharp edge's."""
+_CUT_SIDES = 8.0
+"""A corner the sampling cut turns the outline at two vertices, and this many times less
+beside them (see :func:`restore_corners`)."""
 _STRAIGHT_TURN = 1e-9
 """A vertex where the outline turns less than this (radians) lies on a straight run: points
 on one line to round-off, as a flat plate's or a flat bottom's are given."""
@@ -80,6 +85,65 @@ def find_corners(ring: np.ndarray) -> np.ndarray:
     [0, 2, 3]
     """
     return _kernels.corners(turn_angles(ring), CORNER_TURN, CORNER_RATIO, SHARP_TURN)
+
+
+def restore_corners(ring: np.ndarray) -> np.ndarray:
+    """A ring with its blunt corners that fell between two vertices put back: the two
+    replaced by the point where the lines of the edges on either side meet.
+
+    Sampled evenly along the outline (as a scanner or a CAD export samples it), a base's
+    corner mostly falls between two points, and the outline turns by its angle over both:
+    by neither enough to be a corner, or at one by less than the corner's angle, the corner
+    cut. Such a pair turns by :data:`SHARP_TURN` to :data:`BLUNT_TURN` in all, its
+    neighbours by less than its lesser turn over :data:`_CUT_SIDES`; the lines meet within
+    the cut edge's length of both.
+
+    Examples
+    --------
+    A wedge whose base corners fell between points:
+
+    >>> wedge = np.array([[0.0, 0.0], [0.5, -0.05], [0.9, -0.09], [0.98, -0.098],
+    ...                   [1.0, -0.08], [1.0, 0.0], [1.0, 0.08], [0.98, 0.098], [0.9, 0.09],
+    ...                   [0.5, 0.05]])
+    >>> bool(find_corners(wedge)[3:8].any())
+    False
+    >>> restored = restore_corners(wedge)
+    >>> restored.round(3).tolist()[2:7]
+    [[0.9, -0.09], [1.0, -0.1], [1.0, 0.0], [1.0, 0.1], [0.9, 0.09]]
+    >>> np.flatnonzero(find_corners(restored)).tolist()
+    [0, 3, 5]
+    """
+    n = len(ring)
+    if n < 6:
+        return ring
+    turn = turn_angles(ring)
+    here, ahead = turn, np.roll(turn, -1)
+    total = here + ahead
+    beside = np.maximum(np.abs(np.roll(turn, 1)), np.abs(np.roll(turn, -2)))
+    # The lesser turn of a cut corner is its own: the sides beside it run on straight, or
+    # nearly (a sparsely sampled round nose turns by a quarter as much or more beside).
+    pair = ((total >= SHARP_TURN) & (total < BLUNT_TURN)
+            & (_CUT_SIDES * beside < np.minimum(here, ahead)))
+    pair[[0, n - 2, n - 1]] = False  # not across the closing edge, which may be a gap
+    at = np.flatnonzero(pair)
+    if not len(at):
+        return ring
+    at = at[np.concatenate([[True], np.diff(at) > 1])]  # pairs of three in a row: the first
+    before, first, second, after = ring[at - 1], ring[at], ring[at + 1], ring[at + 2]
+    d1, d2 = first - before, after - second
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    gap = second - before
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (gap[:, 0] * d2[:, 1] - gap[:, 1] * d2[:, 0]) / cross
+    meet = before + t[:, None] * d1
+    cut = np.hypot(*(second - first).T)
+    near = (np.isfinite(t) & (np.hypot(*(meet - first).T) <= cut)
+            & (np.hypot(*(meet - second).T) <= cut))
+    if not near.any():
+        return ring
+    restored = ring.copy()
+    restored[at[near]] = meet[near]
+    return np.delete(restored, at[near] + 1, axis=0)
 
 
 def find_spikes(ring: np.ndarray) -> np.ndarray:

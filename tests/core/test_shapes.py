@@ -115,6 +115,25 @@ def test_flatback_bases(code: str, cut: float, reading: str) -> None:
         assert np.abs(result.camber[:, 1]).max() <= SYMMETRIC_CAMBER
 
 
+@pytest.mark.parametrize("n", [200, 201, 300, 400, 2000])
+@pytest.mark.parametrize(("name", "outline", "te_thickness"), [
+    ("wedge with a base", shapes.wedge_with_base(0.1), 0.1),
+    ("flatback NACA 0030 cut at 80 %", shapes.flatback("0030", 0.8, 400)[0], 0.16),
+    ("square-ended plate", shapes.square_plate(0.03), 0.03),
+])
+def test_corners_between_points(name: str, outline: np.ndarray, te_thickness: float,
+                                n: int) -> None:
+    """Sections sampled evenly along their outline, as a scanner or a CAD export samples
+    them: their base corners fall between points, the outline turning over two. The base is
+    still the trailing edge, as wide as it is, and the ends where they are."""
+    result = camberline.extract_camber(shapes.evenly(outline, n))
+    chord = 0.8 if name.startswith("flatback") else 1.0
+    ends = sorted([result.leading_edge.tolist(), result.trailing_edge.tolist()])
+    assert np.hypot(*(np.array(ends[0]) - [0.0, 0.0])) <= 2 * END_TOL * chord, name
+    assert np.hypot(*(np.array(ends[1]) - [chord, 0.0])) <= 2 * END_TOL * chord, name
+    assert result.te_thickness == pytest.approx(te_thickness, rel=0.01), name
+
+
 @pytest.mark.parametrize(("turning", "thickness"), [(60.0, 0.1), (110.0, 0.08)])
 def test_highly_cambered_blades(turning: float, thickness: float) -> None:
     """Circular-arc camber lines turning 60 and 110 degrees: the ends and the max camber of
