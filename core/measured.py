@@ -98,8 +98,18 @@ ends of one sharp edge, each scattered, lie so far apart once in ten thousand)..
 _OPEN_STEPS = 3.0
 """...and this many times the steps beside them (a closed ring given without its closing
 point lies a step apart)..."""
-_POINTS_PER_BASIS = 2
-"""Measured points per B-spline coefficient of a run's fit..."""
+_POINTS_PER_BASIS = (1, 2)
+"""Measured points per B-spline coefficient of a run's fit: a knot at every point, as a
+smoothing spline has, on runs of :data:`_LONG_RUN` points or more whose outline's points lie
+farther apart than :data:`_APART_SCATTERS` scatters (each then tells its own station; a
+knot at every other point left NACA four-digit sections a scatter off where their mean
+line's curvature jumps, from 200 points at 2e-5); else at every other point (a cloud's
+order is only as good as the scatter, and a short run's ends as its few points: with a knot
+at each, they crossed themselves or curled into their corners)..."""
+_LONG_RUN = 100
+_APART_SCATTERS = 4.0
+"""...the points' spacing taken as twice the outline's extent over their count (a thin
+section's perimeter; the noisy points' own path is longer by their zig-zag)."""
 _MAX_BASIS = 300
 """...and at most this many coefficients (the knots lie at the points' quantiles: where the
 points are dense, as round a nose, the spline is supple)."""
@@ -544,9 +554,12 @@ def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
     if open_gap is None:
         ring, gap = _in_fit_order(ring, noise)
     n = len(ring)
+    apart = 2.0 * extent(ring) / n > _APART_SCATTERS * noise
+    per_basis = _POINTS_PER_BASIS[0 if apart else 1]
     corners = _noisy_corners(ring, noise, open_gap if gap is None else gap, gap is True)
     if not len(corners):
-        return _resample_runs([_periodic_run(ring, noise)], closed=True, samples_out=samples)
+        return _resample_runs([_periodic_run(ring, noise, per_basis)], closed=True,
+                              samples_out=samples)
     start = int(corners[0])
     order = np.roll(np.arange(n), -start)
     rolled = ring[order]
@@ -554,7 +567,7 @@ def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
     runs = []
     for first, last in itertools.pairwise(ends):
         points = rolled[first : last + 1] if last < n else np.vstack([rolled[first:], rolled[:1]])
-        runs.append(_fit_run(points, noise))
+        runs.append(_fit_run(points, noise, per_basis))
     joined = _joined(runs, _CROSSING_REACH * noise)
     if gap and len(joined) > 1:
         # A cloud's points nearest a gap are those that scatter farthest into it.
@@ -770,15 +783,17 @@ class _Run:
         return self.spline(np.clip(s, 0.0, self.length))
 
 
-def _fit_run(points: np.ndarray, noise: float) -> _Run:
-    """The penalised spline of one run between corners (see :func:`fit_outline`)."""
+def _fit_run(points: np.ndarray, noise: float, per_basis: int) -> _Run:
+    """The penalised spline of one run between corners (see :func:`fit_outline`), with a
+    coefficient for each ``per_basis`` points."""
     m = len(points)
     if m < 2 * (_PENALTY_ORDER + 2):
         return _Run(None, points[[0, -1]], float(np.hypot(*(points[-1] - points[0]))))
     spacing = float(_arc_length(points)[-1]) / (m - 1)
     width = max(1, 2 * int(np.ceil(1.5 * noise / max(spacing, 1e-300))) + 1)
     s = _arc_length(_running_mean(points, width))
-    basis = int(max(_PENALTY_ORDER + 5, min(m // _POINTS_PER_BASIS, _MAX_BASIS)))
+    per_basis = per_basis if m >= _LONG_RUN else _POINTS_PER_BASIS[1]
+    basis = int(max(_PENALTY_ORDER + 5, min(m // per_basis, _MAX_BASIS)))
     weights, bend, log_weight = None, None, None
     for rounds in range(_PROJECTIONS + 1):
         spline, log_weight = _penalised_spline(s, points, basis, noise, weights, bend,
@@ -801,14 +816,14 @@ def _fit_run(points: np.ndarray, noise: float) -> _Run:
     return _Run(_rescaled(spline, s[0], s[-1], length), points, length)
 
 
-def _periodic_run(ring: np.ndarray, noise: float) -> np.ndarray:
-    """Dense samples of a ring without corners, fitted as one run with a tenth of it wrapped
-    on at either end, cut back to one turn from the fit's point nearest the ring's first
-    point round to the next."""
+def _periodic_run(ring: np.ndarray, noise: float, per_basis: int) -> np.ndarray:
+    """Dense samples of a ring without corners, fitted as one run with a tenth of it (at
+    least 16 points) wrapped on at either end, cut back to one turn from the fit's point
+    nearest the ring's first point round to the next."""
     n = len(ring)
-    pad = max(8 * _POINTS_PER_BASIS, n // 10)
+    pad = max(16, n // 10)
     wrapped = np.vstack([ring[-pad:], ring, ring[: pad + 1]])
-    run = _fit_run(wrapped, noise)
+    run = _fit_run(wrapped, noise, per_basis)
     dense = run.at(np.linspace(0.0, run.length, 8 * len(wrapped) + 1))
     arc = _arc_length(dense)
     distance = np.hypot(*(dense - ring[0]).T)

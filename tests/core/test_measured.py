@@ -103,6 +103,18 @@ def test_a_clouds_sharp_edge_keeps_its_tip(sigma, seed):
     assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= 0.5 * limit
 
 
+@pytest.mark.parametrize("kind", ["cambered", "thick"])
+def test_sparse_points_follow_a_jump_of_curvature(kind):
+    """200 points at 2e-5, ten seeds: NACA four-digit mean lines change their curvature at
+    once at 40 % chord. With a knot at every other point the fit's smoothing there left the
+    camber line up to 1.66 scatters off (seed 9); with one at every point, as a smoothing
+    spline has, all within the issue's 1.5."""
+    for seed in range(7, 17):
+        result = camberline.extract_camber(scanned(clean_section(kind, 200), 2e-5, "ordered",
+                                                   seed=seed))
+        assert _medial_error(result, kind) <= ACCURACY[200] * 2e-5, seed
+
+
 @pytest.mark.parametrize("seed", [25, 34])
 def test_an_open_base_keeps_its_corners_alone(seed):
     """2,000 points at 2e-4 in order, the 0.5 % base given without its points: a corner
