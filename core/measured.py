@@ -25,7 +25,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra, minimum_spannin
 from scipy.spatial import cKDTree
 
 from . import _kernels
-from .outline import CORNER_RATIO, CORNER_TURN, SHARP_TURN
+from .outline import BLUNT_TURN, CORNER_RATIO, CORNER_TURN, SHARP_TURN
 from .polyline import edge_lengths, extent, lengths
 
 __all__ = ["MIN_MEASURED_POINTS", "crossings_inside", "estimate_noise", "fit_outline",
@@ -556,7 +556,7 @@ def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
     n = len(ring)
     apart = 2.0 * extent(ring) / n > _APART_SCATTERS * noise
     per_basis = _POINTS_PER_BASIS[0 if apart else 1]
-    corners = _noisy_corners(ring, noise, open_gap if gap is None else gap, gap is True)
+    corners, pinned = _noisy_corners(ring, noise, open_gap if gap is None else gap, gap is True)
     if not len(corners):
         return _resample_runs([_periodic_run(ring, noise, per_basis)], closed=True,
                               samples_out=samples)
@@ -564,11 +564,15 @@ def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
     order = np.roll(np.arange(n), -start)
     rolled = ring[order]
     ends = np.append((corners - start) % n, n)
+    blunt = _blunt_corners(ring, corners, noise, pinned)
     runs = []
-    for first, last in itertools.pairwise(ends):
+    for k, (first, last) in enumerate(itertools.pairwise(ends)):
         points = rolled[first : last + 1] if last < n else np.vstack([rolled[first:], rolled[:1]])
-        runs.append(_fit_run(points, noise, per_basis))
-    joined = _joined(runs, _CROSSING_REACH * noise)
+        # A blunt corner's point lies on one side or the other: neither fits it, and the
+        # corner is where their fits meet.
+        lo, hi = int(blunt[k]), len(points) - int(blunt[(k + 1) % len(blunt)])
+        runs.append(_fit_run(points[lo:hi] if hi - lo >= 2 else points, noise, per_basis))
+    joined = _joined(runs, _CROSSING_REACH * noise, blunt)
     if gap and len(joined) > 1:
         # A cloud's points nearest a gap are those that scatter farthest into it.
         joined[0] = _trimmed_start(joined[0], runs[0].points, noise)
@@ -676,9 +680,10 @@ def _untangled(ring: np.ndarray, noise: float) -> np.ndarray:
 
 
 def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
-                   gap_found: bool = False) -> np.ndarray:
+                   gap_found: bool = False) -> tuple[np.ndarray, bool]:
     """Ring indices of the real corners of scattered points (see :func:`fit_outline`),
-    increasing: where the lines through the points within :data:`_CORNER_GROUP` scatters
+    increasing, and whether the first and last points are among them as an open outline's
+    pinned ends: where the lines through the points within :data:`_CORNER_GROUP` scatters
     behind and ahead of a point turn by :data:`camberline.outline.CORNER_TURN` or more, and by
     :data:`camberline.outline.CORNER_RATIO` times more than two such reaches away on either
     side (or by :data:`camberline.outline.SHARP_TURN`): the largest turn of each run of such
@@ -740,7 +745,7 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
     if len(keep) > 1 and np.hypot(*(ring[keep[0]] - ring[keep[-1]])) <= _CORNERS_APART * reach:
         keep.pop(0 if turn[keep[0]] < turn[keep[-1]] else -1)
     keep += pinned
-    return np.array(sorted(set(keep)), dtype=int)
+    return np.array(sorted(set(keep)), dtype=int), open_base
 
 
 def _turns_near_corners(ring: np.ndarray, reach: float) -> tuple[np.ndarray, np.ndarray]:
@@ -937,16 +942,41 @@ def _rescaled(spline: BSpline, lo: float, hi: float, length: float) -> BSpline:
     return BSpline((spline.t - lo) * factor, spline.c, spline.k)
 
 
-def _joined(runs: list[_Run], near: float) -> list[np.ndarray]:
+def _blunt_corners(ring: np.ndarray, corners: np.ndarray, noise: float, pinned: bool
+                   ) -> np.ndarray:
+    """Which of the corners are blunt, turning the outline by less than
+    :data:`camberline.outline.BLUNT_TURN` (a base's, a plate's, not a sharp edge's), but for
+    an open outline's ``pinned`` ends."""
+    reach = max(_CORNER_GROUP * noise, 1e-12)
+    turn = np.abs(_kernels.side_turns(ring, reach, _CORNER_POINTS,
+                                      np.ascontiguousarray(corners, dtype=np.int64), False)[0])
+    blunt = turn < BLUNT_TURN
+    if pinned:
+        blunt &= (corners != 0) & (corners != len(ring) - 1)
+    return blunt
+
+
+def _joined(runs: list[_Run], near: float, blunt: np.ndarray | None = None
+            ) -> list[np.ndarray]:
     """Dense samples of each run, cut where consecutive runs cross within ``near`` of their
     shared corner or else joined halfway between their ends (the last run meets the
-    first)."""
+    first). Where the corner at a run's start is ``blunt`` (one flag a run), the two are
+    drawn on straight past their ends, by twice the gap between them and a scatter more,
+    to cross."""
     samples = [_unhooked(run.at(np.linspace(0.0, run.length, _run_samples(len(run.points)) + 1)))
                for run in runs]
     count = len(samples)
     for j in range(count):
         before, after = samples[j], samples[(j + 1) % count]
-        cut = _crossing(before, after, near) if count > 1 or len(before) > 8 else None
+        cut = None
+        if blunt is not None and blunt[(j + 1) % count] and count > 1:
+            reach = 2.0 * float(np.hypot(*(after[0] - before[-1]))) + near / _CROSSING_REACH
+            longer_before, longer_after = _drawn_on(before, reach), _drawn_on(after[::-1], reach)
+            cut = _crossing(longer_before, longer_after[::-1], max(near, 2.0 * reach))
+            if cut is not None:
+                before, after = longer_before, longer_after[::-1]
+        if cut is None:
+            cut = _crossing(before, after, near) if count > 1 or len(before) > 8 else None
         if cut is None:
             middle = 0.5 * (before[-1] + after[0])
             before[-1] = middle
@@ -959,6 +989,22 @@ def _joined(runs: list[_Run], near: float) -> list[np.ndarray]:
         else:
             samples[(j + 1) % count] = np.vstack([point, after[k + 1 :]])
     return samples
+
+
+def _drawn_on(samples: np.ndarray, reach: float) -> np.ndarray:
+    """A sampled run's last ``reach`` (where a fit's end may curl into its corner) redrawn
+    straight, along its chord over the ``reach`` before, and drawn on twice as far past."""
+    def back_to(at: int) -> int:
+        far = np.flatnonzero(np.hypot(*(samples[: at + 1] - samples[at]).T) >= reach)
+        return int(far[-1]) if len(far) else 0
+
+    behind = back_to(len(samples) - 1)
+    direction = samples[behind] - samples[back_to(behind)]
+    size = float(np.hypot(*direction))
+    if size == 0:
+        return samples
+    steps = np.linspace(0.0, 3.0 * reach, 25)[1:, None]
+    return np.vstack([samples[: behind + 1], samples[behind] + steps * direction / size])
 
 
 def _unhooked(samples: np.ndarray) -> np.ndarray:

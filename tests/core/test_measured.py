@@ -28,7 +28,7 @@ from support.scans import (
     rounded_naca,
     scanned,
 )
-from support.shapes import flatback
+from support.shapes import evenly, flatback, wedge_with_base
 from support.truth import SAMPLE, checked_points, medial_errors, naca_truth
 
 SIGMAS = (2e-5, 1e-4, 5e-4)
@@ -137,14 +137,36 @@ def test_a_ring_without_its_closing_point_has_no_base_there(seed):
     apart), and the nose read as one. The base at the tail was lost (te_thickness 0) and the
     leading edge was 1.1e-3 to 1.3e-2 chord off."""
     ring, base = flatback("0030", 0.8, 400)
-    closed = np.vstack([ring, ring[:1]])
-    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
-    at = np.linspace(0.0, arc[-1], 2000, endpoint=False)
-    points = np.column_stack([np.interp(at, arc, closed[:, 0]), np.interp(at, arc, closed[:, 1])])
+    points = evenly(ring, 2000)
     result = camberline.extract_camber(points + np.random.default_rng(seed).normal(
         0.0, 2e-5, points.shape))
     assert result.te_thickness == pytest.approx(base / 0.8, abs=2e-3)  # chords of 0.8
     assert np.hypot(*result.leading_edge) <= 5e-4
+
+
+@pytest.mark.parametrize("sent", ["ordered", "cloud"])
+@pytest.mark.parametrize("sigma", [2e-5, 1e-4])
+@pytest.mark.parametrize(("name", "outline", "chord", "base"), [
+    ("wedge with a base", wedge_with_base(0.1), 1.0, 0.1),
+    ("flatback NACA 0030 cut at 80 %", flatback("0030", 0.8, 400)[0], 0.8,
+     flatback("0030", 0.8, 400)[1]),
+])
+def test_scattered_bases_keep_their_corners(name, outline, chord, base, sigma, sent):
+    """2,000 points spaced evenly round a section with a base, scattered, in order or not
+    (four seeds each): the fit's runs ended on the corner point, which lies on one side or
+    the other, and the other side's fit curled to it within a few scatters. The corner
+    read as two lesser turns, the base was lost (te_thickness 0) on most seeds of the wedge
+    and up to half of the flatback's."""
+    points = evenly(outline, 2000)
+    clean = camberline.extract_camber(points)
+    limit = max(ENDS[0] * sigma, ENDS[1]) * chord
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        noisy = points + rng.normal(0.0, sigma * chord, points.shape)
+        result = camberline.extract_camber(rng.permutation(noisy) if sent == "cloud" else noisy)
+        assert result.te_thickness * chord == pytest.approx(base, rel=0.05), (name, seed)
+        assert np.hypot(*(result.leading_edge - clean.leading_edge)) <= limit, (name, seed)
+        assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= limit, (name, seed)
 
 
 def test_camber_line_does_not_follow_the_noise():
