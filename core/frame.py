@@ -109,11 +109,10 @@ def _box_sides(ring: np.ndarray) -> np.ndarray:
 
 def _holds(sides: np.ndarray, ring: np.ndarray) -> bool:
     """Whether a box of two such sides is as long and wide as the ring across them."""
-    size = np.hypot(*sides.T)
-    if not np.all(size > 0):
-        return False
-    across = ring @ (sides / size[:, None]).T
-    return bool(np.all(across.max(axis=0) - across.min(axis=0) <= size * (1.0 + 1e-9)))
+    squared = np.einsum("ij,ij->i", sides, sides)
+    across = sides @ ring.T  # the ring's spans along each side, times its length
+    return bool(np.all(squared > 0)
+                and np.all(across.max(axis=1) - across.min(axis=1) <= squared * (1.0 + 1e-9)))
 
 
 def _caliper_sides(ring: np.ndarray) -> np.ndarray:

@@ -117,15 +117,12 @@ def restore_corners(ring: np.ndarray) -> np.ndarray:
     if n < 6:
         return ring
     turn = turn_angles(ring)
-    here, ahead = turn, np.roll(turn, -1)
-    total = here + ahead
-    beside = np.maximum(np.abs(np.roll(turn, 1)), np.abs(np.roll(turn, -2)))
+    total = turn[1:-2] + turn[2:-1]  # pairs from the second vertex on, not across the closing
+    at = np.flatnonzero((total >= SHARP_TURN) & (total < BLUNT_TURN)) + 1  # edge (maybe a gap)
     # The lesser turn of a cut corner is its own: the sides beside it run on straight, or
     # nearly (a sparsely sampled round nose turns by a quarter as much or more beside).
-    pair = ((total >= SHARP_TURN) & (total < BLUNT_TURN)
-            & (_CUT_SIDES * beside < np.minimum(here, ahead)))
-    pair[[0, n - 2, n - 1]] = False  # not across the closing edge, which may be a gap
-    at = np.flatnonzero(pair)
+    beside = np.maximum(np.abs(turn[at - 1]), np.abs(turn[(at + 2) % n]))
+    at = at[_CUT_SIDES * beside < np.minimum(turn[at], turn[at + 1])]
     if not len(at):
         return ring
     at = at[np.concatenate([[True], np.diff(at) > 1])]  # pairs of three in a row: the first
