@@ -945,12 +945,16 @@ def _rescaled(spline: BSpline, lo: float, hi: float, length: float) -> BSpline:
 def _blunt_corners(ring: np.ndarray, corners: np.ndarray, noise: float, pinned: bool
                    ) -> np.ndarray:
     """Which of the corners are blunt, turning the outline by less than
-    :data:`camberline.outline.BLUNT_TURN` (a base's, a plate's, not a sharp edge's), but for
-    an open outline's ``pinned`` ends."""
+    :data:`camberline.outline.BLUNT_TURN` (a base's, a plate's, not a sharp edge's) next to
+    another such (a base has two), but for an open outline's ``pinned`` ends."""
     reach = max(_CORNER_GROUP * noise, 1e-12)
     turn = np.abs(_kernels.side_turns(ring, reach, _CORNER_POINTS,
                                       np.ascontiguousarray(corners, dtype=np.int64), False)[0])
     blunt = turn < BLUNT_TURN
+    # A lone one is no base's: a noisy nose read as a corner, whose runs drawn on straight
+    # would cut it.
+    blunt &= np.roll(blunt, 1) | np.roll(blunt, -1)
+    blunt &= len(corners) > 1
     if pinned:
         blunt &= (corners != 0) & (corners != len(ring) - 1)
     return blunt

@@ -169,6 +169,17 @@ def test_scattered_bases_keep_their_corners(name, outline, chord, base, sigma, s
         assert np.hypot(*(result.trailing_edge - clean.trailing_edge)) <= limit, (name, seed)
 
 
+def test_a_lone_blunt_corner_is_no_base():
+    """NACA 0012 from 2,000 points at 5e-4 in no order (seed 9): its noisy nose reads as a
+    corner turning 60 degrees. Taken for a base's corner, the runs either side were drawn on
+    straight past it and cut the nose: the leading edge 1.15 times the ends' bound off."""
+    clean = _clean("sharp", 2000)
+    result = camberline.extract_camber(scanned(clean_section("sharp", 2000), 5e-4, "shuffled",
+                                               seed=9))
+    limit = max(ENDS[0] * 5e-4, ENDS[1])
+    assert np.hypot(*(result.leading_edge - clean.leading_edge)) <= 0.5 * limit
+
+
 def test_camber_line_does_not_follow_the_noise():
     """The fit's camber line is as smooth as the clean one over 5-95 % chord: no more
     points, and no turn of its direction between neighbouring segments beyond the clean
