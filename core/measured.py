@@ -107,6 +107,7 @@ line's curvature jumps, from 200 points at 2e-5); else at every other point (a c
 order is only as good as the scatter, and a short run's ends as its few points: with a knot
 at each, they crossed themselves or curled into their corners)..."""
 _LONG_RUN = 100
+"""...(a run this long or longer)..."""
 _APART_SCATTERS = 4.0
 """...the points' spacing taken as twice the outline's extent over their count (a thin
 section's perimeter; the noisy points' own path is longer by their zig-zag)."""

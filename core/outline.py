@@ -121,7 +121,7 @@ def restore_corners(ring: np.ndarray) -> np.ndarray:
     at = np.flatnonzero((total >= SHARP_TURN) & (total < BLUNT_TURN)) + 1  # edge (maybe a gap)
     # The lesser turn of a cut corner is its own: the sides beside it run on straight, or
     # nearly (a sparsely sampled round nose turns by a quarter as much or more beside).
-    beside = np.maximum(np.abs(turn[at - 1]), np.abs(turn[(at + 2) % n]))
+    beside = np.maximum(np.abs(turn[at - 1]), np.abs(turn[at + 2]))
     at = at[_CUT_SIDES * beside < np.minimum(turn[at], turn[at + 1])]
     if not len(at):
         return ring
