@@ -13,6 +13,11 @@ Prints, on the same sections:
   sigma;
 - what a noisy section costs: camberline's time on it over its time on the same section
   without the scatter (in the same order, the two timed in turns), and engeom's times;
+- sections with corners (a wedge with a base, flatbacks of NACA 0030 and 4412, 1 % and 3 %
+  plates, a double wedge, a biconvex section), 2,000 points spaced evenly round each (their
+  corners fall between points), scattered by 2e-5 to 5e-4 chord, four times ``--seeds``
+  seeds, in order and shuffled: the share with both ends where the section's are (within
+  max(3 sigma, 0.2 % chord)) and its base within 10 %;
 - dense files printed to 5 and 6 decimals (NACA 4412, 2,000 to 20,000 points): answered,
   worst medial error (chords), time;
 - the comparison of a measured NACA 4412 made from its nominal with known changes (camber
@@ -43,6 +48,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from core_bench import Answer, Engeom  # noqa: E402
 
 import camberline  # noqa: E402
+from support import shapes  # noqa: E402
 from support.scans import (  # noqa: E402
     KINDS,
     ORDERS,
@@ -57,6 +63,7 @@ from support.truth import checked_points, medial_errors, naca_truth  # noqa: E40
 
 COUNTS = (200, 2000, 20000)
 SIGMAS = (2e-5, 5e-5, 1e-4, 2e-4, 5e-4)
+CORNERED_SIGMAS = (2e-5, 1e-4, 2e-4, 5e-4)
 
 
 def timed(points: np.ndarray, repeat: int) -> tuple[camberline.CamberResult | str, float]:
@@ -275,6 +282,59 @@ def _arc_length(points: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
 
 
+def _cornered_kinds() -> dict[str, tuple[np.ndarray, float, np.ndarray]]:
+    """The cornered kinds: outline (its leading edge at the origin), base width (input units;
+    0 for a sharp tail) and trailing edge (the tail's tip or the base's middle)."""
+    kinds = {"wedge with a 10 % base": (shapes.wedge_with_base(0.1), 0.1, [1.0, 0.0]),
+             "plate 1 %": (shapes.square_plate(0.01), 0.01, [1.0, 0.0]),
+             "plate 3 %": (shapes.square_plate(0.03), 0.03, [1.0, 0.0]),
+             "double wedge 8 %": (shapes.double_wedge(0.08), 0.0, [1.0, 0.0]),
+             "biconvex 6 %": (shapes.biconvex(0.06, 200), 0.0, [1.0, 0.0])}
+    for code, cut in (("0030", 0.8), ("4412", 0.9)):
+        stations = 400
+        outline, base = shapes.flatback(code, cut, stations)
+        # The lower surface's last station, five drawn base points, the upper's last.
+        corners = outline[[stations - 1, stations + 5]]
+        kinds[f"flatback NACA {code} at {100 * cut:.0f} %"] = (outline, base, corners.mean(axis=0))
+    return {name: (outline, base, np.asarray(tail)) for name, (outline, base, tail)
+            in kinds.items()}
+
+
+def cornered_set(seeds: int) -> None:
+    """Sections with corners, spaced evenly (their corners between points), scattered: the
+    share whose ends lie within max(3 sigma, 0.2 % chord) of the section's own (its nose,
+    its tail's tip or its base's middle; either way round for a plate, a double wedge and a
+    biconvex section, whose ends are alike) and whose te_thickness is its base's within 10 %
+    (or 6 sigma)."""
+    print(f"\nsections with corners (2,000 points spaced evenly round each, {seeds} seeds, in "
+          "order and shuffled): share with both ends within max(3 sigma, 0.2 % chord) of "
+          "theirs and the base within 10 %")
+    print(f"{'':>28}" + "".join(f"{sigma:>9.0e}" for sigma in CORNERED_SIGMAS))
+    for name, (outline, base, tail) in _cornered_kinds().items():
+        truth = np.array([[0.0, 0.0], tail])
+        chord = float(np.hypot(*tail))
+        points = shapes.evenly(outline, 2000)
+        shares = []
+        for sigma in CORNERED_SIGMAS:
+            limit, right, count = max(3 * sigma, 2e-3) * chord, 0, 0
+            for seed in range(seeds):
+                rng = np.random.default_rng(seed)
+                noisy = points + rng.normal(0.0, sigma * chord, points.shape)
+                for sent in (noisy, rng.permutation(noisy)):
+                    count += 1
+                    try:
+                        result = camberline.extract_camber(sent)
+                    except camberline.CamberError:
+                        continue
+                    found = np.array([result.leading_edge, result.trailing_edge])
+                    off = min(np.hypot(*(found - truth).T).max(),
+                              np.hypot(*(found[::-1] - truth).T).max())
+                    te = result.te_thickness * result.chord
+                    right += off <= limit and abs(te - base) <= max(0.1 * base, 6 * sigma)
+            shares.append(f"{right / count:>9.0%}")
+        print(f"{name:>28}" + "".join(shares))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=2)
@@ -289,6 +349,7 @@ def main() -> None:
     finally:
         if engeom is not None:
             engeom.close()
+    cornered_set(args.seeds * 4)
     rounded_files(args.repeat)
     comparison()
     if args.alternatives:
