@@ -313,6 +313,7 @@ def cornered_set(seeds: int) -> None:
     for name, (outline, base, tail) in _cornered_kinds().items():
         truth = np.array([[0.0, 0.0], tail])
         chord = float(np.hypot(*tail))
+        alike = name.startswith(("plate", "double wedge", "biconvex"))
         points = shapes.evenly(outline, 2000)
         shares = []
         for sigma in CORNERED_SIGMAS:
@@ -327,8 +328,9 @@ def cornered_set(seeds: int) -> None:
                     except camberline.CamberError:
                         continue
                     found = np.array([result.leading_edge, result.trailing_edge])
-                    off = min(np.hypot(*(found - truth).T).max(),
-                              np.hypot(*(found[::-1] - truth).T).max())
+                    off = np.hypot(*(found - truth).T).max()
+                    if alike:
+                        off = min(off, np.hypot(*(found[::-1] - truth).T).max())
                     te = result.te_thickness * result.chord
                     right += off <= limit and abs(te - base) <= max(0.1 * base, 6 * sigma)
             shares.append(f"{right / count:>9.0%}")
