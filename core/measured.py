@@ -408,7 +408,7 @@ def order_cloud(cloud: np.ndarray, noise: float | None = None) -> np.ndarray | N
     path = [end]
     while path[-1] != far:
         path.append(int(before[path[-1]]))
-    return cloud[_by_projection(thinned, thinned[path[::-1]], closed=False)]
+    return cloud[_projection_order(thinned, thinned[path[::-1]], closed=False)[0]]
 
 
 def _on_local_lines(points: np.ndarray, neighbours: np.ndarray,
@@ -440,11 +440,6 @@ def _local_axes(points: np.ndarray, neighbours: np.ndarray, use: np.ndarray | No
     axis = np.column_stack([np.cos(angle), np.sin(angle)])
     across = np.sqrt(np.maximum(0.5 * (cxx + cyy) - np.hypot(0.5 * (cxx - cyy), cxy), 0.0))
     return mean, axis, across
-
-
-def _by_projection(points: np.ndarray, spine: np.ndarray, closed: bool) -> np.ndarray:
-    """The order of points by where they fall on a polyline (:func:`_projected`)."""
-    return _projection_order(points, spine, closed)[0]
 
 
 def _projection_order(points: np.ndarray, spine: np.ndarray, closed: bool
@@ -556,23 +551,21 @@ def _fitted(ring: np.ndarray, noise: float, open_gap: bool | None, samples: int
         ring, gap = _in_fit_order(ring, noise)
     n = len(ring)
     apart = 2.0 * extent(ring) / n > _APART_SCATTERS * noise
-    per_basis = _POINTS_PER_BASIS[0 if apart else 1]
-    corners, pinned = _noisy_corners(ring, noise, open_gap if gap is None else gap, gap is True)
+    corners, blunt = _noisy_corners(ring, noise, open_gap if gap is None else gap, gap is True)
     if not len(corners):
-        return _resample_runs([_periodic_run(ring, noise, per_basis)], closed=True,
+        return _resample_runs([_periodic_run(ring, noise, apart)], closed=True,
                               samples_out=samples)
     start = int(corners[0])
     order = np.roll(np.arange(n), -start)
     rolled = ring[order]
     ends = np.append((corners - start) % n, n)
-    blunt = _blunt_corners(ring, corners, noise, pinned)
     runs = []
     for k, (first, last) in enumerate(itertools.pairwise(ends)):
         points = rolled[first : last + 1] if last < n else np.vstack([rolled[first:], rolled[:1]])
         # A blunt corner's point lies on one side or the other: neither fits it, and the
         # corner is where their fits meet.
         lo, hi = int(blunt[k]), len(points) - int(blunt[(k + 1) % len(blunt)])
-        runs.append(_fit_run(points[lo:hi] if hi - lo >= 2 else points, noise, per_basis))
+        runs.append(_fit_run(points[lo:hi] if hi - lo >= 2 else points, noise, apart))
     joined = _joined(runs, _CROSSING_REACH * noise, blunt)
     if gap and len(joined) > 1:
         # A cloud's points nearest a gap are those that scatter farthest into it.
@@ -681,11 +674,11 @@ def _untangled(ring: np.ndarray, noise: float) -> np.ndarray:
 
 
 def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
-                   gap_found: bool = False) -> tuple[np.ndarray, bool]:
+                   gap_found: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Ring indices of the real corners of scattered points (see :func:`fit_outline`),
-    increasing, and whether the first and last points are among them as an open outline's
-    pinned ends: where the lines through the points within :data:`_CORNER_GROUP` scatters
-    behind and ahead of a point turn by :data:`camberline.outline.CORNER_TURN` or more, and by
+    increasing, and which are blunt (:func:`_blunt`): where the lines through the points
+    within :data:`_CORNER_GROUP` scatters behind and ahead of a point turn by
+    :data:`camberline.outline.CORNER_TURN` or more, and by
     :data:`camberline.outline.CORNER_RATIO` times more than two such reaches away on either
     side (or by :data:`camberline.outline.SHARP_TURN`): the largest turn of each run of such
     points. A bend turns those lines by its curvature over the reach, a corner by its angle."""
@@ -746,7 +739,13 @@ def _noisy_corners(ring: np.ndarray, noise: float, open_gap: bool = True,
     if len(keep) > 1 and np.hypot(*(ring[keep[0]] - ring[keep[-1]])) <= _CORNERS_APART * reach:
         keep.pop(0 if turn[keep[0]] < turn[keep[-1]] else -1)
     keep += pinned
-    return np.array(sorted(set(keep)), dtype=int), open_base
+    corners = np.array(sorted(set(keep)), dtype=int)
+    # The turns already found at the corners, but at an open outline's ends.
+    unknown = corners[np.isinf(spread[corners])]
+    if len(unknown):
+        turn[unknown] = np.abs(_kernels.side_turns(ring, reach, _CORNER_POINTS, unknown,
+                                                   False)[0])
+    return corners, _blunt(corners, turn[corners], pinned)
 
 
 def _turns_near_corners(ring: np.ndarray, reach: float) -> tuple[np.ndarray, np.ndarray]:
@@ -789,16 +788,16 @@ class _Run:
         return self.spline(np.clip(s, 0.0, self.length))
 
 
-def _fit_run(points: np.ndarray, noise: float, per_basis: int) -> _Run:
-    """The penalised spline of one run between corners (see :func:`fit_outline`), with a
-    coefficient for each ``per_basis`` points."""
+def _fit_run(points: np.ndarray, noise: float, apart: bool) -> _Run:
+    """The penalised spline of one run between corners (see :func:`fit_outline`), of an
+    outline whose points lie ``apart`` (:data:`_POINTS_PER_BASIS`)."""
     m = len(points)
     if m < 2 * (_PENALTY_ORDER + 2):
         return _Run(None, points[[0, -1]], float(np.hypot(*(points[-1] - points[0]))))
     spacing = float(_arc_length(points)[-1]) / (m - 1)
     width = max(1, 2 * int(np.ceil(1.5 * noise / max(spacing, 1e-300))) + 1)
     s = _arc_length(_running_mean(points, width))
-    per_basis = per_basis if m >= _LONG_RUN else _POINTS_PER_BASIS[1]
+    per_basis = _POINTS_PER_BASIS[0 if apart and m >= _LONG_RUN else 1]
     basis = int(max(_PENALTY_ORDER + 5, min(m // per_basis, _MAX_BASIS)))
     weights, bend, log_weight = None, None, None
     for rounds in range(_PROJECTIONS + 1):
@@ -822,14 +821,14 @@ def _fit_run(points: np.ndarray, noise: float, per_basis: int) -> _Run:
     return _Run(_rescaled(spline, s[0], s[-1], length), points, length)
 
 
-def _periodic_run(ring: np.ndarray, noise: float, per_basis: int) -> np.ndarray:
+def _periodic_run(ring: np.ndarray, noise: float, apart: bool) -> np.ndarray:
     """Dense samples of a ring without corners, fitted as one run with a tenth of it (at
     least 16 points) wrapped on at either end, cut back to one turn from the fit's point
     nearest the ring's first point round to the next."""
     n = len(ring)
     pad = max(16, n // 10)
     wrapped = np.vstack([ring[-pad:], ring, ring[: pad + 1]])
-    run = _fit_run(wrapped, noise, per_basis)
+    run = _fit_run(wrapped, noise, apart)
     dense = run.at(np.linspace(0.0, run.length, 8 * len(wrapped) + 1))
     arc = _arc_length(dense)
     distance = np.hypot(*(dense - ring[0]).T)
@@ -943,26 +942,19 @@ def _rescaled(spline: BSpline, lo: float, hi: float, length: float) -> BSpline:
     return BSpline((spline.t - lo) * factor, spline.c, spline.k)
 
 
-def _blunt_corners(ring: np.ndarray, corners: np.ndarray, noise: float, pinned: bool
-                   ) -> np.ndarray:
-    """Which of the corners are blunt, turning the outline by less than
-    :data:`camberline.outline.BLUNT_TURN` (a base's, a plate's, not a sharp edge's) next to
-    another such (a base has two), but for an open outline's ``pinned`` ends."""
-    reach = max(_CORNER_GROUP * noise, 1e-12)
-    turn = np.abs(_kernels.side_turns(ring, reach, _CORNER_POINTS,
-                                      np.ascontiguousarray(corners, dtype=np.int64), False)[0])
+def _blunt(corners: np.ndarray, turn: np.ndarray, pinned: list[int]) -> np.ndarray:
+    """Which corners (ring indices, their ``turn``) are blunt, turning the outline by less
+    than :data:`camberline.outline.BLUNT_TURN` (a base's, a plate's, not a sharp edge's) next
+    to another such (a base has two), but for an open outline's ``pinned`` ends."""
     blunt = turn < BLUNT_TURN
     # A lone one is no base's: a noisy nose read as a corner, whose runs drawn on straight
     # would cut it.
     blunt &= np.roll(blunt, 1) | np.roll(blunt, -1)
     blunt &= len(corners) > 1
-    if pinned:
-        blunt &= (corners != 0) & (corners != len(ring) - 1)
-    return blunt
+    return blunt & ~np.isin(corners, pinned)
 
 
-def _joined(runs: list[_Run], near: float, blunt: np.ndarray | None = None
-            ) -> list[np.ndarray]:
+def _joined(runs: list[_Run], near: float, blunt: np.ndarray) -> list[np.ndarray]:
     """Dense samples of each run, cut where consecutive runs cross within ``near`` of their
     shared corner or else joined halfway between their ends (the last run meets the
     first). Where the corner at a run's start is ``blunt`` (one flag a run), the two are
@@ -974,7 +966,7 @@ def _joined(runs: list[_Run], near: float, blunt: np.ndarray | None = None
     for j in range(count):
         before, after = samples[j], samples[(j + 1) % count]
         cut = None
-        if blunt is not None and blunt[(j + 1) % count] and count > 1:
+        if blunt[(j + 1) % count] and count > 1:
             reach = 2.0 * float(np.hypot(*(after[0] - before[-1]))) + near / _CROSSING_REACH
             longer_before, longer_after = _drawn_on(before, reach), _drawn_on(after[::-1], reach)
             cut = _crossing(longer_before, longer_after[::-1], max(near, 2.0 * reach))
