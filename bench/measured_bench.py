@@ -291,10 +291,10 @@ def _cornered_kinds() -> dict[str, tuple[np.ndarray, float, np.ndarray]]:
              "double wedge 8 %": (shapes.double_wedge(0.08), 0.0, [1.0, 0.0]),
              "biconvex 6 %": (shapes.biconvex(0.06, 200), 0.0, [1.0, 0.0])}
     for code, cut in (("0030", 0.8), ("4412", 0.9)):
-        stations = 400
-        outline, base = shapes.flatback(code, cut, stations)
-        # The lower surface's last station, five drawn base points, the upper's last.
-        corners = outline[[stations - 1, stations + 5]]
+        outline, base = shapes.flatback(code, cut, 400)
+        # The base's corners: the outline's farthest points up and down the tail.
+        corners = outline[[np.argmax(outline[:, 0] + outline[:, 1]),
+                           np.argmax(outline[:, 0] - outline[:, 1])]]
         kinds[f"flatback NACA {code} at {100 * cut:.0f} %"] = (outline, base, corners.mean(axis=0))
     return {name: (outline, base, np.asarray(tail)) for name, (outline, base, tail)
             in kinds.items()}

@@ -146,12 +146,11 @@ def test_a_ring_without_its_closing_point_has_no_base_there(seed):
 
 @pytest.mark.parametrize("sent", ["ordered", "cloud"])
 @pytest.mark.parametrize("sigma", [2e-5, 1e-4])
-@pytest.mark.parametrize(("name", "outline", "chord", "base"), [
-    ("wedge with a base", wedge_with_base(0.1), 1.0, 0.1),
-    ("flatback NACA 0030 cut at 80 %", flatback("0030", 0.8, 400)[0], 0.8,
-     flatback("0030", 0.8, 400)[1]),
+@pytest.mark.parametrize(("name", "outline", "base", "chord"), [
+    ("wedge with a base", wedge_with_base(0.1), 0.1, 1.0),
+    ("flatback NACA 0030 cut at 80 %", *flatback("0030", 0.8, 400), 0.8),
 ])
-def test_scattered_bases_keep_their_corners(name, outline, chord, base, sigma, sent):
+def test_scattered_bases_keep_their_corners(name, outline, base, chord, sigma, sent):
     """2,000 points spaced evenly round a section with a base, scattered, in order or not
     (four seeds each): the fit's runs ended on the corner point, which lies on one side or
     the other, and the other side's fit curled to it within a few scatters. The corner
