@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import shapely
 
-from .chain import chain_points
+from .chain import chain_points, stray_extent
 from .contour import Contour, prepare_contour
 from .distance import fast_marching, heat
 from .edges import (
@@ -66,6 +66,9 @@ __all__ = ["CamberResult", "Fields", "extract_camber", "plan_extraction"]
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
 _MIN_CHAIN_CELLS = 4
+_STRAY_RIDGE = 2.5
+"""A cloud's ridge apart from its chain longer than this many of the section's largest
+inscribed radii is another body's (see :func:`_refuse_stray_ridge`)."""
 _NO_CHORD_THICKNESS = 0.85
 """An outline whose largest inscribed circle spans more than this share of its length has no
 chord (NACA 0080, 80 % thick, has one)."""
@@ -105,7 +108,11 @@ _STRAY_MARGIN = 1.1
 edges' middles, where :func:`camberline.outline.thin_outline` measures it."""
 _WAIST = 0.25
 """A cloud's outline thinner than this share of the thickness on both sides of it pinches
-between two lobes (see :func:`_refuse_waist`)."""
+between two lobes (see :func:`_refuse_waist`)..."""
+_WAIST_LOBE = 0.1
+"""...each lobe at least this share of the section's thickness: a slat or a flap is a sixth
+to a third as thick as the main element it may be joined to, where a section's own thickness
+only falls towards its ends."""
 _TE_GAP_WARNING = 0.5
 """A trailing-edge gap over this share of the max thickness is flagged."""
 _CAP_MARGIN_CELLS = 3
@@ -450,6 +457,8 @@ def extract_camber(
     ring = contour.ring if kept is None else contour.ring[kept]
     watch.lap("contour")
     ridge = _distance_ridge(ring, contour.frame, method, resolution, plain, admit, watch)
+    if contour.kind is InputKind.POINT_CLOUD:
+        _refuse_stray_ridge(ridge.fields)
     corners = find_corners(ring)
     nose, tail = section_ends(ring, corners, ridge.points, ridge.radius,
                               _CAP_MARGIN_CELLS * ridge.spacing)
@@ -895,17 +904,20 @@ def _check_whole(contour: Contour, te: TrailingEdge, ridge: _Ridge,
 def _refuse_waist(line: _Line) -> None:
     """Refuse a cloud whose outline, as its order was recovered, pinches between two lobes:
     the thickness falls somewhere below :data:`_WAIST` of the thinner of the largest ahead
-    and behind, each half the section's thickness at least (a section thickens from its
-    nose and thins to its tail). Two bodies
-    touching, or one outline crossing itself (a figure of eight), give such points."""
+    and behind, each :data:`_WAIST_LOBE` of the section's thickness at least, over the
+    stations between the edges (a section thickens from its nose and thins to its tail; an
+    edge's own thickness is its base's, no lobe). Two bodies touching (a slat's tail on the
+    main element's nose), or one outline crossing itself (a figure of eight), give such
+    points."""
     points, thickness = line.measured or (line.points, line.thickness)
-    order = np.argsort(points[:, 0], kind="stable")
+    order = np.argsort(points[:, 0], kind="stable")[1:-1]
     thickness = thickness[order]
     ahead = np.maximum.accumulate(thickness)
     behind = np.maximum.accumulate(thickness[::-1])[::-1]
     lobes = np.minimum(ahead[:-2], behind[2:])
     with np.errstate(divide="ignore", invalid="ignore"):
-        depth = np.where(lobes >= 0.5 * thickness.max(), thickness[1:-1] / lobes, np.inf)
+        depth = np.where(lobes >= _WAIST_LOBE * thickness.max(initial=0.0),
+                         thickness[1:-1] / lobes, np.inf)
     if len(depth) and float(depth.min()) < _WAIST:
         k = int(np.argmin(depth)) + 1
         at = float(points[order[k], 0])
@@ -914,6 +926,23 @@ def _refuse_waist(line: _Line) -> None:
             f"{float(depth.min()):.0%} of the thickness on either side at {at:.2f} of the "
             "length: two bodies touching, or an outline that crosses itself (a figure of "
             "eight); send each outline's points in order"))
+
+
+def _refuse_stray_ridge(fields: Fields) -> None:
+    """Refuse a cloud whose outline, as its order was recovered, holds a second medial axis:
+    a ridge apart from the chain (:func:`camberline.chain.stray_extent`) longer than
+    :data:`_STRAY_RIDGE` of the largest inscribed radii. The outline was drawn round two
+    bodies (a flap beside the main element's trailing edge, joined to it across their gap),
+    or round two lobes that cross (a figure of eight), and the camber line runs from one
+    into the other."""
+    stray = stray_extent(fields.ridge_mask) * fields.grid.spacing
+    radius = float(fields.distance.max())
+    if stray > _STRAY_RIDGE * radius:
+        raise ContourError(ErrorCode.CLOUD_AMBIGUOUS, (
+            f"the unordered points, joined as tightly as they go, have a second medial axis "
+            f"{stray / radius:.1f} times the largest inscribed radius long apart from the "
+            "camber line's: two bodies joined into one outline, or an outline that crosses "
+            "itself (a figure of eight); send each outline's points in order"))
 
 
 def _closes_base(corners: tuple[int, int], n: int) -> bool:

@@ -8,11 +8,12 @@ trailing edge or a noisy outline fall away.
 from __future__ import annotations
 
 import numpy as np
+from scipy import ndimage
 
 from . import _kernels
 from .grid import Grid
 
-__all__ = ["chain_points", "longest_chain"]
+__all__ = ["chain_points", "longest_chain", "stray_extent"]
 
 
 def longest_chain(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -89,3 +90,27 @@ def chain_points(grid: Grid, distance: np.ndarray, mask: np.ndarray, offset: np.
     y = np.bincount(step, grid.y[rows] + grid.spacing * offset[rows, cols])[keep] / count[keep]
     d = np.bincount(step, distance[rows, cols])[keep] / count[keep]
     return np.stack([x, y], axis=1), d
+
+
+def stray_extent(mask: np.ndarray) -> float:
+    """Length in cells (the diagonal of its bounding box) of the longest 8-connected part of
+    a mask but its largest: the ridge apart from the chain's. One section's medial axis is one
+    tree of cells, whose forks fall apart from it within about an inscribed radius; a ridge
+    apart from it and longer than the section is thick is another body's.
+
+    Examples
+    --------
+    A chain, a five-cell ridge apart, and a lone cell:
+
+    >>> mask = np.zeros((6, 12), dtype=bool)
+    >>> mask[0, :] = mask[3, 2:7] = mask[5, 10] = True
+    >>> round(stray_extent(mask), 3), stray_extent(mask[:1])
+    (5.099, 0.0)
+    """
+    labels, count = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
+    if count < 2:
+        return 0.0
+    extents = np.array([np.hypot(rows.stop - rows.start, cols.stop - cols.start)
+                        for rows, cols in ndimage.find_objects(labels)])
+    extents[np.argmax(np.bincount(labels.ravel())[1:])] = 0.0
+    return float(extents.max())

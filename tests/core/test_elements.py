@@ -222,13 +222,37 @@ def test_no_sample_section_falls_apart() -> None:
 @pytest.mark.parametrize("n", [80, 160, 400])
 def test_a_shuffled_figure_of_eight_is_refused(n: int) -> None:
     """A lemniscate's points, shuffled, were joined into an hourglass and answered 200 with
-    no warning: its outline pinches to a few per cent of the thickness between two lobes.
-    In order it crosses itself."""
+    no warning: its outline pinches to a few per cent of the thickness between two lobes,
+    each with a medial axis of its own. In order it crosses itself."""
     t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     eight = np.column_stack([np.cos(t), 0.2 * np.sin(2 * t)])
-    with pytest.raises(camberline.ContourError, match="pinch to") as refusal:
+    with pytest.raises(camberline.ContourError, match=r"pinch to|second medial axis") as refusal:
         camberline.extract_camber(np.random.default_rng(n).permutation(eight))
     assert refusal.value.code == "cloud_ambiguous"
     with pytest.raises(camberline.ContourError) as refusal:
         camberline.extract_camber(eight)
     assert refusal.value.code == "self_intersecting"
+
+
+@pytest.mark.parametrize(("pair", "seeds"), [((0, 1), (0, 6, 9, 15, 18)),
+                                            ((1, 2), (8, 11, 13, 21, 28))])
+def test_sparse_scattered_elements_joined_into_one_are_refused(
+        pair: tuple[int, int], seeds: tuple[int, ...]) -> None:
+    """160 points an element scattered by 5e-4, shuffled together: on these seeds the slat and
+    the main element, or the main element and the flap, were separated as one body and
+    answered 200 as one section of 1.01-1.16 chords. The slat's tail on the main element's
+    nose pinches the outline between a lobe a sixth as thick as the other (the waist); a
+    flap joined beside the main element's trailing edge leaves its medial axis apart from the
+    chain's (a stray ridge). Either way the cloud is refused, or its elements found."""
+    outlines = slat_main_flap(160)
+    for seed in seeds:
+        rng = np.random.default_rng(seed)
+        cloud = rng.permutation(np.vstack([outlines[k] for k in pair])
+                                + rng.normal(0.0, 5e-4, (320, 2)))
+        try:
+            found = camberline.extract_elements(cloud)
+        except camberline.ContourError as refusal:
+            assert refusal.code == "cloud_ambiguous", (seed, refusal.message)
+            continue
+        assert [round(e.chord, 1) for e in found.elements] == [
+            round(SLAT_MAIN_FLAP[k].chord, 1) for k in pair], seed
