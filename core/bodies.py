@@ -20,7 +20,8 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 
 from .polyline import extent
 
-__all__ = ["GAP_RATIO", "closed_loops", "separate_bodies", "triangulate"]
+__all__ = ["GAP_RATIO", "NEAREST", "closed_loops", "nearest_points", "separate_bodies",
+           "triangulate"]
 
 GAP_RATIO = 1.5
 """A gap between bodies is this many times longer than the spacing of the points at both its
@@ -39,14 +40,17 @@ _FACING = 4.0
 """A piece whose two ends each face one same other piece across less than their distance
 apart over this is an arc of a loop that goes on through the other: scattered points whose
 spanning tree has gaps by chance on both surfaces at one station."""
-_AROUND = 16
-"""Points whose spacing is the spacing about a point (:meth:`_Tree._around`)."""
+NEAREST = 16
+"""A cloud's points nearest each (itself among them) that it is read against: their spacing
+is the spacing about it (:meth:`_Tree._around`), their line the line through it
+(:func:`camberline.measured.order_cloud`); queried once for both (:func:`nearest_points`)."""
 _LONG_EDGE = 0.9
 """The quantile of a piece's tree edges that measures its spacing where it is sparse."""
 
 
 def separate_bodies(points: np.ndarray, min_points: int = 10,
-                    triangulation: Delaunay | None = None) -> list[np.ndarray]:
+                    triangulation: Delaunay | None = None,
+                    nearest: np.ndarray | None = None) -> list[np.ndarray]:
     """The bodies that ``points`` fall into, as index arrays (each increasing, so that a
     body's points keep the order they came in), front-most first (by their smallest x).
 
@@ -58,6 +62,9 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
     triangulation : scipy.spatial.Delaunay, optional
         The points' own (:func:`triangulate`), where the caller has made one: used unless
         two of the points coincide.
+    nearest : ndarray of int, shape (n, k), optional
+        The points' own nearest points (:func:`nearest_points`' indices), where the caller
+        has them: used likewise.
 
     Returns
     -------
@@ -84,10 +91,15 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
                                return_index=True, return_inverse=True)
     back = back.ravel()
     distinct = points[first]
-    if triangulation is None or len(first) < n:
-        tree = _Tree(distinct, _edges(triangulate(distinct), None))
-    else:  # the caller's triangulation numbers the points as they came
-        tree = _Tree(distinct, _edges(triangulation, back))
+    if len(first) < n:
+        triangulation = nearest = None
+    elif nearest is not None:  # numbered as the points came, as the triangulation is
+        renumbered = np.empty_like(nearest)
+        renumbered[back] = back[nearest]
+        nearest = renumbered
+    edges = _edges(triangulate(distinct), None) if triangulation is None else _edges(
+        triangulation, back)
+    tree = _Tree(distinct, edges, nearest)
     if tree.size < 2 * min_points:
         return whole
     labels = tree.bodies(np.bincount(back, minlength=tree.size), min_points)
@@ -96,6 +108,21 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
         return whole
     bodies = [np.flatnonzero(labels == label) for label in range(labels.max() + 1)]
     return sorted(bodies, key=lambda body: float(points[body, 0].min()))
+
+
+def nearest_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distances to and indices of each point's :data:`NEAREST` nearest points (all of
+    them if fewer), itself first, nearest first.
+
+    Examples
+    --------
+    >>> distance, index = nearest_points(np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]))
+    >>> index.tolist(), distance[2].tolist()
+    ([[0, 1, 2], [1, 0, 2], [2, 1, 0]], [0.0, 2.0, 3.0])
+    """
+    count = min(NEAREST, len(points))
+    distance, index = cKDTree(points).query(points, k=count)
+    return distance.reshape(len(points), count), index.reshape(len(points), count)
 
 
 def triangulate(points: np.ndarray) -> Delaunay | None:
@@ -136,8 +163,9 @@ class _Tree:
     """The minimum spanning tree of distinct points, over the candidate ``edges`` (their
     Delaunay triangulation's, :func:`_edges`; none where they all lie on one line)."""
 
-    def __init__(self, points: np.ndarray, edges: np.ndarray) -> None:
-        self.points, self.size = points, len(points)
+    def __init__(self, points: np.ndarray, edges: np.ndarray,
+                 nearest: np.ndarray | None = None) -> None:
+        self.points, self.size, self._nearest = points, len(points), nearest
         if not len(edges):  # one body, nothing to cut
             self.start = self.end = np.zeros(0, dtype=int)
             self.length = np.zeros(0)
@@ -227,11 +255,10 @@ class _Tree:
 
     def _around(self) -> np.ndarray:
         """The spacing about each point: the median of the longest tree edges at its
-        :data:`_AROUND` nearest points."""
+        :data:`NEAREST` nearest points."""
         longest, = self._longest(np.ones(len(self.length), dtype=bool), 1)
-        count = min(_AROUND, self.size)
-        _, nearest = cKDTree(self.points).query(self.points, k=count)
-        return np.median(longest[nearest.reshape(self.size, count)], axis=1)
+        nearest = nearest_points(self.points)[1] if self._nearest is None else self._nearest
+        return np.median(longest[nearest], axis=1)
 
     def _typical(self, labels: np.ndarray, count: int, kept: np.ndarray, share: float = 0.5
                  ) -> np.ndarray:
@@ -260,11 +287,13 @@ class _Tree:
                            shape=(self.size, self.size)).tocsr()
         order = np.argsort(labels, kind="stable")
         starts = np.searchsorted(labels[order], np.arange(count))
+        sizes = np.diff(np.append(starts, len(order)))
 
         def farthest(sources: np.ndarray) -> np.ndarray:
-            reach = dijkstra(graph, directed=False, indices=sources, min_only=True)
-            ranked = np.lexsort((-reach, labels))
-            return ranked[starts]
+            """Each piece's point farthest from its source, the first in number of ties."""
+            reach = dijkstra(graph, directed=False, indices=sources, min_only=True)[order]
+            at = np.flatnonzero(reach == np.repeat(np.maximum.reduceat(reach, starts), sizes))
+            return order[at[np.searchsorted(at, starts)]]
 
         far = farthest(order[starts])
         return np.stack([far, farthest(far)])

@@ -16,7 +16,7 @@ import shapely
 from scipy.spatial import Delaunay, cKDTree
 
 from . import _kernels
-from .bodies import separate_bodies, triangulate
+from .bodies import nearest_points, separate_bodies, triangulate
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .measured import (
@@ -480,9 +480,9 @@ def prepare_contour(points: np.ndarray) -> Contour:
         # One triangulation of the cloud for its bodies and its hull.
         twins = np.array(sorted(cKDTree(path).query_pairs(_DUPLICATE)), dtype=int)
         cloud = np.ascontiguousarray(np.delete(path, twins.reshape(-1, 2)[:, 1], axis=0))
-        triangulation = triangulate(cloud)
-        _refuse_several_bodies(cloud, triangulation=triangulation)
-        ring, noise = _cloud_outline(cloud, step, triangulation)
+        triangulation, nearest = triangulate(cloud), nearest_points(cloud)
+        _refuse_several_bodies(cloud, triangulation=triangulation, nearest=nearest[1])
+        ring, noise = _cloud_outline(cloud, step, triangulation, nearest)
         kind, open_gap = InputKind.POINT_CLOUD, False
     else:
         if _jumps(path):
@@ -574,18 +574,19 @@ def _ordered_outline(path: np.ndarray, hull_area: float, step: float
     return ring, noise
 
 
-def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | None
-                   ) -> tuple[np.ndarray, float]:
+def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | None,
+                   nearest: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, float]:
     """An unordered cloud (no two points within :data:`_DUPLICATE`, ``triangulation`` its
-    Delaunay triangulation) in outline order (see :func:`prepare_contour`) and the points'
-    scatter if they are measured. Of a measured cloud's orders (the tightest hull through
-    all of its points, where one is, and its spanning tree's), the shorter round: a hull
-    through every point of a band of scattered ones runs out along one side of the band and
-    back along the other."""
+    Delaunay triangulation, ``nearest`` its points' nearest,
+    :func:`camberline.bodies.nearest_points`) in outline order (see :func:`prepare_contour`)
+    and the points' scatter if they are measured. Of a measured cloud's orders (the tightest
+    hull through all of its points, where one is, and its spanning tree's), the shorter
+    round: a hull through every point of a band of scattered ones runs out along one side of
+    the band and back along the other."""
     try:
         ring = _concave_outline(cloud, triangulation)
     except ContourError:
-        ordered = order_cloud(cloud)
+        ordered = order_cloud(cloud, nearest=nearest)
         if ordered is None:
             raise
         ring = _counter_clockwise(ordered)
@@ -635,11 +636,13 @@ def _jumps(path: np.ndarray) -> bool:
 
 
 def _refuse_several_bodies(path: np.ndarray, ordered: bool = False,
-                           triangulation: Delaunay | None = None) -> None:
-    """Refuse points that fall into several bodies (:func:`camberline.bodies.separate_bodies`).
+                           triangulation: Delaunay | None = None,
+                           nearest: np.ndarray | None = None) -> None:
+    """Refuse points that fall into several bodies (:func:`camberline.bodies.separate_bodies`,
+    with the triangulation and nearest points the caller has).
     In an ordered path each body is one run of it: pieces that interleave along the path are
     one outline whose points thin out across both surfaces at one station."""
-    bodies = separate_bodies(path, MIN_POINTS, triangulation)
+    bodies = separate_bodies(path, MIN_POINTS, triangulation, nearest)
     if ordered and any(body[-1] - body[0] + 1 != len(body) for body in bodies):
         return
     if len(bodies) > 1:

@@ -25,6 +25,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra, minimum_spannin
 from scipy.spatial import cKDTree
 
 from . import _kernels
+from .bodies import nearest_points
 from .outline import BLUNT_TURN, CORNER_RATIO, CORNER_TURN, SHARP_TURN
 from .polyline import edge_lengths, extent, lengths
 
@@ -161,9 +162,7 @@ _END_SHARE = 0.2
 """...and this share of either."""
 _CLOUD_NEIGHBOURS = 8
 """Neighbours of each point a cloud's spanning tree is drawn from."""
-_CLOUD_LINE = 16
-"""Nearest neighbours (the point among them) whose principal axis a cloud's point is moved
-onto before its points are ordered..."""
+
 _PROJECTION_VERTICES = 4
 """Vertices of a polyline nearest a point, beside which the point's nearest place on it is
 sought."""
@@ -355,10 +354,13 @@ def _loops_inside(parts: np.ndarray, noise: float) -> bool:
                for loop in parts[:-1])
 
 
-def order_cloud(cloud: np.ndarray, noise: float | None = None) -> np.ndarray | None:
+def order_cloud(cloud: np.ndarray, noise: float | None = None,
+                nearest: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray | None:
     """An unordered cloud that scatters about one closed outline, in outline order.
 
-    Each point is first moved onto the line through its neighbours within
+    Each point is first moved onto the principal axis of its
+    :data:`camberline.bodies.NEAREST` nearest points (``nearest``, their distances and
+    indices, :func:`camberline.bodies.nearest_points`, where the caller has them) within
     :data:`_CLOUD_REACH` scatters (``noise``, else estimated from the spread of each point's
     nearest neighbours across their principal axis), three at least: the band of scattered
     points thins to a curve, corners kept to within that reach. The spanning tree of the
@@ -381,8 +383,7 @@ def order_cloud(cloud: np.ndarray, noise: float | None = None) -> np.ndarray | N
     cloud = np.asarray(cloud, dtype=float)
     n = len(cloud)
     k = min(_CLOUD_NEIGHBOURS, n - 1)
-    tree = cKDTree(cloud)
-    distance, neighbour = tree.query(cloud, k=min(_CLOUD_LINE, n))
+    distance, neighbour = nearest_points(cloud) if nearest is None else nearest
     if noise is None:
         noise = float(np.median(_across_spread(cloud, neighbour[:, : k + 1])))
     near = (distance <= _CLOUD_REACH * noise) | (np.arange(neighbour.shape[1]) < 3)
@@ -405,9 +406,9 @@ def order_cloud(cloud: np.ndarray, noise: float | None = None) -> np.ndarray | N
     far = int(np.argmax(dijkstra(spanning, indices=0)))
     reach, before = dijkstra(spanning, indices=far, return_predecessors=True)
     end = int(np.argmax(reach))
-    path = [end]
+    path, previous = [end], before.tolist()  # a list walks faster than an array's scalars
     while path[-1] != far:
-        path.append(int(before[path[-1]]))
+        path.append(previous[path[-1]])
     return cloud[_projection_order(thinned, thinned[path[::-1]], closed=False)[0]]
 
 
