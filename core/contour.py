@@ -591,11 +591,11 @@ def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | Non
             raise
         ring = _counter_clockwise(ordered)
         simple = bool(shapely.Polygon(ring).is_valid)
-        noise = measured_noise(ring, step, crossing=not simple)
+        noise = measured_noise(ring, step, crossing=not simple, cloud=True)
         if not noise > 0:
             raise
         return ring, noise
-    noise = measured_noise(ring, step)
+    noise = measured_noise(ring, step, cloud=True)
     # A hull through every point of measured ones may fold where they lie closer than
     # their scatter, or cut across a stretch of them and come back; along such a hull they
     # seem to scatter less (by 0.6 of it, a cloud of 20,000 points).
@@ -604,7 +604,7 @@ def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | Non
     ordered = order_cloud(ring, noise or None) if suspect else None
     if ordered is not None and edge_lengths(ordered).sum() < edge_lengths(ring).sum():
         ordered = _counter_clockwise(ordered)
-        scatter = measured_noise(ordered, step)
+        scatter = measured_noise(ordered, step, cloud=True)
         if scatter > 0 or noise > 0:
             return ordered, scatter or noise
     return ring, noise

@@ -26,16 +26,17 @@ from scipy.spatial import cKDTree
 
 from . import _kernels
 from .bodies import nearest_points
-from .outline import BLUNT_TURN, CORNER_RATIO, CORNER_TURN, SHARP_TURN
+from .outline import BLUNT_TURN, CORNER_RATIO, CORNER_TURN, SHARP_TURN, find_spikes
 from .polyline import edge_lengths, extent, lengths
 
 __all__ = ["MIN_MEASURED_POINTS", "crossings_inside", "estimate_noise", "fit_outline",
            "measured_noise", "order_cloud", "printed_scatter", "printed_step"]
 
 MIN_MEASURED_POINTS = 200
-"""Fewer points than this are read as design coordinates unless the fit is asked for: at
-their spacing the cubics through a point's neighbours miss a design file's own shape by as
-much as a scan scatters (the UIUC sample's files of 30 to 140 points, by 1e-6 to 8e-4)."""
+"""Fewer points than this are read as design coordinates unless the fit is asked for (or a
+cloud's hull through them zig-zags, :func:`measured_noise`): at their spacing the cubics
+through a point's neighbours miss a design file's own shape by as much as a scan scatters
+(the UIUC sample's files of 30 to 140 points, by 1e-6 to 8e-4)."""
 SCATTER_FLOOR = 1.5e-5
 """Points that scatter less than this (normalised frame: about chords) are read as design
 coordinates unless their polygon crosses itself: every file of 200 points or more of the
@@ -270,15 +271,19 @@ def estimate_noise(ring: np.ndarray) -> float:
     return read(step)[0]
 
 
-def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> float:
+def measured_noise(ring: np.ndarray, step: float, crossing: bool = False,
+                   cloud: bool = False) -> float:
     """The scatter of an outline's points if they read as measured, else 0: the automatic
     reading's decision.
 
     Points are measured when they scatter (:func:`estimate_noise`) more than design
     coordinates do: over :data:`SCATTER_FLOOR` (or crossing their own polygon) and over
     :data:`_PRINTED_FACTOR` times what their printed digits explain, from
-    :data:`MIN_MEASURED_POINTS` points; or when their printed digits are coarser than their
-    spacing (:data:`_ROUNDING_SEEN`), at least the rounding's scatter.
+    :data:`MIN_MEASURED_POINTS` points (fewer, for a cloud's outline that turns back and
+    forth round points off it, :func:`camberline.outline.find_spikes`: a hull through
+    scattered points does, one through design coordinates does not); or when their printed
+    digits are coarser than their spacing (:data:`_ROUNDING_SEEN`), at least the rounding's
+    scatter.
 
     Parameters
     ----------
@@ -288,6 +293,8 @@ def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> flo
         Their coordinates' printed step (:func:`printed_step`), normalised frame.
     crossing : bool
         Whether their polygon crosses itself.
+    cloud : bool
+        Whether the points came unordered (``ring`` is the order found for them).
 
     Returns
     -------
@@ -308,7 +315,7 @@ def measured_noise(ring: np.ndarray, step: float, crossing: bool = False) -> flo
     rounding = printed_scatter(step)
     if step > 0 and float(edge_lengths(ring).min()) <= _ROUNDING_SEEN * step:
         return max(estimate_noise(ring), rounding)
-    if n < MIN_MEASURED_POINTS:
+    if n < MIN_MEASURED_POINTS and not (cloud and len(find_spikes(ring))):
         return 0.0
     scatter = estimate_noise(ring)
     if scatter > _PRINTED_FACTOR * rounding and (crossing or scatter > SCATTER_FLOOR):
