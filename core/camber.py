@@ -66,6 +66,9 @@ __all__ = ["CamberResult", "Fields", "extract_camber", "plan_extraction"]
 _CELLS_ACROSS = 8.0
 """Automatic resolution puts this many cells across the section's mean thickness."""
 _MIN_CHAIN_CELLS = 4
+_OVERHANG = 0.05
+"""A cloud's outline reaching farther than this share of the chord ahead of the leading edge
+or behind the trailing edge holds another body (see :func:`_refuse_overhang`)."""
 _STRAY_RIDGE = 2.5
 """A cloud's ridge apart from its chain longer than this many of the section's largest
 inscribed radii is another body's (see :func:`_refuse_stray_ridge`)."""
@@ -487,6 +490,7 @@ def extract_camber(
 
     if contour.kind is InputKind.POINT_CLOUD:
         _refuse_waist(line)
+        _refuse_overhang(line, ring)
     to_input = contour.frame.then(line.chord)
     camber_c = line.points
     max_camber, max_camber_at, max_thickness, max_thickness_at = line.parameters
@@ -926,6 +930,24 @@ def _refuse_waist(line: _Line) -> None:
             f"{float(depth.min()):.0%} of the thickness on either side at {at:.2f} of the "
             "length: two bodies touching, or an outline that crosses itself (a figure of "
             "eight); send each outline's points in order"))
+
+
+def _refuse_overhang(line: _Line, ring: np.ndarray) -> None:
+    """Refuse a cloud whose outline, as its order was recovered, reaches along the chord
+    farther than :data:`_OVERHANG` ahead of the leading edge or behind the trailing edge
+    (``ring``: the outline, normalised frame). A section's outline ends about where its
+    camber line meets it (a round edge reaches past it by a part of its radius); beyond it
+    lies another body (a slat hung on the main element's nose) that the camber line does
+    not enter."""
+    along = line.chord.to_local(ring)[:, 0]
+    ahead, behind = -float(along.min()), float(along.max()) - 1.0
+    if max(ahead, behind) > _OVERHANG:
+        where = ("ahead of the leading edge" if ahead >= behind
+                 else "behind the trailing edge")
+        raise ContourError(ErrorCode.CLOUD_AMBIGUOUS, (
+            f"the unordered points, joined as tightly as they go, reach {max(ahead, behind):.2f}"
+            f" of the chord {where}: a body the camber line does not enter, joined into one "
+            "outline; send each outline's points in order"))
 
 
 def _refuse_stray_ridge(fields: Fields) -> None:

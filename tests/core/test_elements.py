@@ -234,16 +234,18 @@ def test_a_shuffled_figure_of_eight_is_refused(n: int) -> None:
     assert refusal.value.code == "self_intersecting"
 
 
-@pytest.mark.parametrize(("pair", "seeds"), [((0, 1), (0, 6, 9, 15, 18)),
+@pytest.mark.parametrize(("pair", "seeds"), [((0, 1), (0, 6, 9, 15, 18, 5, 25, 38, 39)),
                                             ((1, 2), (8, 11, 13, 21, 28))])
 def test_sparse_scattered_elements_joined_into_one_are_refused(
         pair: tuple[int, int], seeds: tuple[int, ...]) -> None:
     """160 points an element scattered by 5e-4, shuffled together: on these seeds the slat and
     the main element, or the main element and the flap, were separated as one body and
     answered 200 as one section of 1.01-1.16 chords. The slat's tail on the main element's
-    nose pinches the outline between a lobe a sixth as thick as the other (the waist); a
-    flap joined beside the main element's trailing edge leaves its medial axis apart from the
-    chain's (a stray ridge). Either way the cloud is refused, or its elements found."""
+    nose pinches the outline between a lobe a sixth as thick as the other (the waist), or
+    the slat hangs on the nose ahead of the leading edge, which the camber line does not
+    enter (the overhang); a flap joined beside the main element's trailing edge leaves its
+    medial axis apart from the chain's (a stray ridge). Either way the cloud is refused, or
+    its elements found."""
     outlines = slat_main_flap(160)
     for seed in seeds:
         rng = np.random.default_rng(seed)
