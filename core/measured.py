@@ -163,7 +163,6 @@ _END_SHARE = 0.2
 """...and this share of either."""
 _CLOUD_NEIGHBOURS = 8
 """Neighbours of each point a cloud's spanning tree is drawn from."""
-
 _PROJECTION_VERTICES = 4
 """Vertices of a polyline nearest a point, beside which the point's nearest place on it is
 sought."""
