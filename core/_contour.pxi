@@ -48,7 +48,7 @@ cdef inline double _edge_length(const double[:, ::1] points, const int[:, ::1] s
 
 def eroded_hull(const double[:, ::1] points, const int[:, ::1] simplices,
                 const int[:, ::1] neighbours):
-    """:func:`camberline.contour._concave_outline`'s erosion of a Delaunay triangulation
+    """:func:`camberline.contour._concave_order`'s erosion of a Delaunay triangulation
     (``simplices`` and their ``neighbours``, -1 across the hull, as scipy's ``Delaunay``
     gives them): the indices of the boundary's vertices, counter-clockwise."""
     cdef Py_ssize_t n = points.shape[0], m = simplices.shape[0]

@@ -20,8 +20,8 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 
 from .polyline import extent
 
-__all__ = ["GAP_RATIO", "NEAREST", "closed_loops", "nearest_points", "separate_bodies",
-           "triangulate"]
+__all__ = ["GAP_RATIO", "NEAREST", "closed_loops", "nearest_points", "renumbered",
+           "separate_bodies", "triangulate"]
 
 GAP_RATIO = 1.5
 """A gap between bodies is this many times longer than the spacing of the points at both its
@@ -94,9 +94,7 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
     if len(first) < n:
         triangulation = nearest = None
     elif nearest is not None:  # numbered as the points came, as the triangulation is
-        renumbered = np.empty_like(nearest)
-        renumbered[back] = back[nearest]
-        nearest = renumbered
+        nearest = renumbered(nearest, first)
     edges = _edges(triangulate(distinct), None) if triangulation is None else _edges(
         triangulation, back)
     tree = _Tree(distinct, edges, nearest)
@@ -123,6 +121,24 @@ def nearest_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     count = min(NEAREST, len(points))
     distance, index = cKDTree(points).query(points, k=count)
     return distance.reshape(len(points), count), index.reshape(len(points), count)
+
+
+def renumbered(index: np.ndarray, order: np.ndarray) -> np.ndarray:
+    """The nearest points' indices (:func:`nearest_points`) of ``points[order]``, from those of
+    ``points``: ``order`` a permutation of them.
+
+    Examples
+    --------
+    >>> points = np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]])
+    >>> order = np.array([2, 0, 1])
+    >>> renumbered(nearest_points(points)[1], order).tolist()
+    [[0, 2, 1], [1, 2, 0], [2, 1, 0]]
+    >>> nearest_points(points[order])[1].tolist()
+    [[0, 2, 1], [1, 2, 0], [2, 1, 0]]
+    """
+    inverse = np.empty_like(order)
+    inverse[order] = np.arange(len(order))
+    return inverse[index[order]]
 
 
 def triangulate(points: np.ndarray) -> Delaunay | None:

@@ -16,7 +16,7 @@ import shapely
 from scipy.spatial import Delaunay, cKDTree
 
 from . import _kernels
-from .bodies import nearest_points, separate_bodies, triangulate
+from .bodies import nearest_points, renumbered, separate_bodies, triangulate
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .measured import (
@@ -584,7 +584,7 @@ def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | Non
     round: a hull through every point of a band of scattered ones runs out along one side of
     the band and back along the other."""
     try:
-        ring = _concave_outline(cloud, triangulation)
+        order = _concave_order(cloud, triangulation)
     except ContourError:
         ordered = order_cloud(cloud, nearest=nearest)
         if ordered is None:
@@ -595,13 +595,15 @@ def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | Non
         if not noise > 0:
             raise
         return ring, noise
+    ring = cloud[order]
     noise = measured_noise(ring, step, cloud=True)
     # A hull through every point of measured ones may fold where they lie closer than
     # their scatter, or cut across a stretch of them and come back; along such a hull they
     # seem to scatter less (by 0.6 of it, a cloud of 20,000 points).
     suspect = noise > 0 or (len(ring) >= MIN_MEASURED_POINTS
                             and estimate_noise(ring) > _HULL_SCATTER * SCATTER_FLOOR)
-    ordered = order_cloud(ring, noise or None) if suspect else None
+    ordered = order_cloud(ring, noise or None, nearest=(
+        nearest[0][order], renumbered(nearest[1], order))) if suspect else None
     if ordered is not None and edge_lengths(ordered).sum() < edge_lengths(ring).sum():
         ordered = _counter_clockwise(ordered)
         scatter = measured_noise(ordered, step, cloud=True)
@@ -672,20 +674,21 @@ def _with_left_out(points: np.ndarray, order: np.ndarray, left_out: np.ndarray) 
     return order
 
 
-def _concave_outline(cloud: np.ndarray, triangulation: Delaunay | None) -> np.ndarray:
-    """The tightest concave hull that passes through every point of the cloud,
-    counter-clockwise: the points' Delaunay ``triangulation`` eroded from its convex hull
-    inwards, the triangle of the longest border edge first, while the region stays one
-    polygon through every point it passed through (a chi-shape, as GEOS's concave hull of
+def _concave_order(cloud: np.ndarray, triangulation: Delaunay | None) -> np.ndarray:
+    """The cloud's points in the order of the tightest concave hull that passes through
+    every one of them, counter-clockwise: the points' Delaunay ``triangulation`` eroded from
+    its convex hull inwards, the triangle of the longest border edge first, while the region
+    stays one polygon through every point it passed through (a chi-shape, as GEOS's concave hull of
     ratio 0, whose own triangulation takes time quadratic in a dense outline's points)."""
     if triangulation is not None:
         order = _kernels.eroded_hull(cloud, triangulation.simplices, triangulation.neighbors)
         if len(order) == len(cloud) - len(triangulation.coplanar):
-            ring = cloud[_with_left_out(cloud, order, triangulation.coplanar)]
+            order = _with_left_out(cloud, order, triangulation.coplanar)
+            ring = cloud[order]
             if signed_area(ring) >= _MIN_AREA:
                 # From the point farthest from the middle, as a file starts at its tail.
                 far = int(np.argmax(np.hypot(*(ring - ring.mean(axis=0)).T)))
-                return np.roll(ring, -far, axis=0)
+                return np.roll(order, -far)
     raise ContourError(
         ErrorCode.CLOUD_AMBIGUOUS,
         "the unordered points do not lie on one closed outline; send them in outline order",
