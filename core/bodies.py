@@ -20,7 +20,7 @@ from scipy.spatial import Delaunay, QhullError, cKDTree
 
 from .polyline import extent
 
-__all__ = ["GAP_RATIO", "NEAREST", "closed_loops", "nearest_points", "renumbered",
+__all__ = ["GAP_RATIO", "NEAREST", "closed_loops", "nearest_neighbours", "renumbered",
            "separate_bodies", "triangulate"]
 
 GAP_RATIO = 1.5
@@ -43,7 +43,8 @@ spanning tree has gaps by chance on both surfaces at one station."""
 NEAREST = 16
 """A cloud's points nearest each (itself among them) that it is read against: their spacing
 is the spacing about it (:meth:`_Tree._around`), their line the line through it
-(:func:`camberline.measured.order_cloud`); queried once for both (:func:`nearest_points`)."""
+(:func:`camberline.measured.order_cloud`); queried once for both
+(:func:`nearest_neighbours`)."""
 _LONG_EDGE = 0.9
 """The quantile of a piece's tree edges that measures its spacing where it is sparse."""
 
@@ -63,7 +64,7 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
         The points' own (:func:`triangulate`), where the caller has made one: used unless
         two of the points coincide.
     nearest : ndarray of int, shape (n, k), optional
-        The points' own nearest points (:func:`nearest_points`' indices), where the caller
+        The points' own nearest points (:func:`nearest_neighbours`' indices), where the caller
         has them: used likewise.
 
     Returns
@@ -108,13 +109,13 @@ def separate_bodies(points: np.ndarray, min_points: int = 10,
     return sorted(bodies, key=lambda body: float(points[body, 0].min()))
 
 
-def nearest_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def nearest_neighbours(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The distances to and indices of each point's :data:`NEAREST` nearest points (all of
     them if fewer), itself first, nearest first.
 
     Examples
     --------
-    >>> distance, index = nearest_points(np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]))
+    >>> distance, index = nearest_neighbours(np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]))
     >>> index.tolist(), distance[2].tolist()
     ([[0, 1, 2], [1, 0, 2], [2, 1, 0]], [0.0, 2.0, 3.0])
     """
@@ -124,16 +125,16 @@ def nearest_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def renumbered(index: np.ndarray, order: np.ndarray) -> np.ndarray:
-    """The nearest points' indices (:func:`nearest_points`) of ``points[order]``, from those of
-    ``points``: ``order`` a permutation of them.
+    """The nearest points' indices (:func:`nearest_neighbours`) of ``points[order]``, from
+    those of ``points``: ``order`` a permutation of them.
 
     Examples
     --------
     >>> points = np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]])
     >>> order = np.array([2, 0, 1])
-    >>> renumbered(nearest_points(points)[1], order).tolist()
+    >>> renumbered(nearest_neighbours(points)[1], order).tolist()
     [[0, 2, 1], [1, 2, 0], [2, 1, 0]]
-    >>> nearest_points(points[order])[1].tolist()
+    >>> nearest_neighbours(points[order])[1].tolist()
     [[0, 2, 1], [1, 2, 0], [2, 1, 0]]
     """
     inverse = np.empty_like(order)
@@ -273,7 +274,8 @@ class _Tree:
         """The spacing about each point: the median of the longest tree edges at its
         :data:`NEAREST` nearest points."""
         longest, = self._longest(np.ones(len(self.length), dtype=bool), 1)
-        nearest = nearest_points(self.points)[1] if self._nearest is None else self._nearest
+        nearest = (nearest_neighbours(self.points)[1] if self._nearest is None
+                   else self._nearest)
         return np.median(longest[nearest], axis=1)
 
     def _typical(self, labels: np.ndarray, count: int, kept: np.ndarray, share: float = 0.5

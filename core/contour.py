@@ -16,7 +16,7 @@ import shapely
 from scipy.spatial import Delaunay, cKDTree
 
 from . import _kernels
-from .bodies import nearest_points, renumbered, separate_bodies, triangulate
+from .bodies import nearest_neighbours, renumbered, separate_bodies, triangulate
 from .errors import ContourError, ErrorCode
 from .frame import Frame, normalising_frame
 from .measured import (
@@ -480,7 +480,7 @@ def prepare_contour(points: np.ndarray) -> Contour:
         # One triangulation of the cloud for its bodies and its hull.
         twins = np.array(sorted(cKDTree(path).query_pairs(_DUPLICATE)), dtype=int)
         cloud = np.ascontiguousarray(np.delete(path, twins.reshape(-1, 2)[:, 1], axis=0))
-        triangulation, nearest = triangulate(cloud), nearest_points(cloud)
+        triangulation, nearest = triangulate(cloud), nearest_neighbours(cloud)
         _refuse_several_bodies(cloud, triangulation=triangulation, nearest=nearest[1])
         ring, noise = _cloud_outline(cloud, step, triangulation, nearest)
         kind, open_gap = InputKind.POINT_CLOUD, False
@@ -578,11 +578,11 @@ def _cloud_outline(cloud: np.ndarray, step: float, triangulation: Delaunay | Non
                    nearest: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, float]:
     """An unordered cloud (no two points within :data:`_DUPLICATE`, ``triangulation`` its
     Delaunay triangulation, ``nearest`` its points' nearest,
-    :func:`camberline.bodies.nearest_points`) in outline order (see :func:`prepare_contour`)
-    and the points' scatter if they are measured. Of a measured cloud's orders (the tightest
-    hull through all of its points, where one is, and its spanning tree's), the shorter
-    round: a hull through every point of a band of scattered ones runs out along one side of
-    the band and back along the other."""
+    :func:`camberline.bodies.nearest_neighbours`) in outline order (see
+    :func:`prepare_contour`) and the points' scatter if they are measured. Of a measured
+    cloud's orders (the tightest hull through all of its points, where one is, and its
+    spanning tree's), the shorter round: a hull through every point of a band of scattered
+    ones runs out along one side of the band and back along the other."""
     try:
         order = _concave_order(cloud, triangulation)
     except ContourError:

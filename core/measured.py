@@ -25,7 +25,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra, minimum_spannin
 from scipy.spatial import cKDTree
 
 from . import _kernels
-from .bodies import nearest_points
+from .bodies import nearest_neighbours
 from .outline import BLUNT_TURN, CORNER_RATIO, CORNER_TURN, SHARP_TURN, find_spikes
 from .polyline import edge_lengths, extent, lengths
 
@@ -366,7 +366,7 @@ def order_cloud(cloud: np.ndarray, noise: float | None = None,
 
     Each point is first moved onto the principal axis of its
     :data:`camberline.bodies.NEAREST` nearest points (``nearest``, their distances and
-    indices, :func:`camberline.bodies.nearest_points`, where the caller has them) within
+    indices, :func:`camberline.bodies.nearest_neighbours`, where the caller has them) within
     :data:`_CLOUD_REACH` scatters (``noise``, else estimated from the spread of each point's
     nearest neighbours across their principal axis), three at least: the band of scattered
     points thins to a curve, corners kept to within that reach. The spanning tree of the
@@ -389,7 +389,7 @@ def order_cloud(cloud: np.ndarray, noise: float | None = None,
     cloud = np.asarray(cloud, dtype=float)
     n = len(cloud)
     k = min(_CLOUD_NEIGHBOURS, n - 1)
-    distance, neighbour = nearest_points(cloud) if nearest is None else nearest
+    distance, neighbour = nearest_neighbours(cloud) if nearest is None else nearest
     if noise is None:
         noise = float(np.median(_across_spread(cloud, neighbour[:, : k + 1])))
     near = (distance <= _CLOUD_REACH * noise) | (np.arange(neighbour.shape[1]) < 3)
